@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.22)
+project(paprsek VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(PAPRSEK_BUILD_VIEWER "Build the GLFW + ImGui viewer into the paprsek executable" ON)
+option(PAPRSEK_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(PAPRSEK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+set(PAPRSEK_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address,undefined' or 'thread'")
+
+if(PAPRSEK_SANITIZE)
+  add_compile_options(-fsanitize=${PAPRSEK_SANITIZE} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${PAPRSEK_SANITIZE})
+endif()
+
+find_package(embree 3.13 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(OpenEXR 3 REQUIRED)
+find_package(Imath REQUIRED)
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(Threads REQUIRED)
+
+set(PAPRSEK_WARNINGS -Wall -Wextra -Wno-missing-field-initializers)
+
+add_subdirectory(renderer)
+add_subdirectory(app)
+
+if(PAPRSEK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,12 @@
+# The `paprsek` executable: command line tools and (optionally) the interactive viewer.
+add_library(paprsek_cli STATIC
+  cli/args.cpp
+  cli/render_command.cpp
+)
+target_include_directories(paprsek_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(paprsek_cli PRIVATE ${PAPRSEK_WARNINGS})
+target_link_libraries(paprsek_cli PUBLIC paprsek_renderer)
+
+add_executable(paprsek main.cpp)
+target_compile_options(paprsek PRIVATE ${PAPRSEK_WARNINGS})
+target_link_libraries(paprsek PRIVATE paprsek_cli)

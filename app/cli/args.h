@@ -1,0 +1,58 @@
+// Command-line parsing shared by the subcommands: positional arguments, `--flag value` pairs,
+// the RenderSettings flags (every field of describe(), e.g. --direct mis), and the scene
+// argument (a file, or the embedded Cornell box when omitted).
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "integrator/settings.h"
+#include "scene/scene.h"
+
+namespace paprsek::cli {
+
+/// A user error on the command line: printed as "paprsek: <message>", exit code 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Args {
+ public:
+  Args(int argc, char** argv, int first);
+  /// Takes `--name value` (or `-n value`); nullopt if absent.
+  std::optional<std::string> take(const std::string& name, const std::string& alias = "");
+  /// Takes a valueless `--name`.
+  bool takeFlag(const std::string& name);
+  /// Takes every RenderSettings flag (validated), in command-line order of keys.
+  std::vector<SettingField> takeSettingFlags();
+  /// Remaining positional arguments; throws if any unknown `--flag` is left.
+  std::vector<std::string> positionals();
+
+ private:
+  std::vector<std::string> args_;
+  std::vector<bool> used_;
+};
+
+struct LoadedScene {
+  std::shared_ptr<const Scene> scene;
+  std::string name;  ///< file stem or "cornell-box"
+};
+
+/// Loads a scene file, or the embedded default when `path` is empty; prints warnings to
+/// stderr. Throws SceneError.
+LoadedScene loadScene(const std::string& path);
+
+/// Settings: defaults, then the scene's "render" object, then `flags` (command line wins).
+RenderSettings settingsFor(const Scene& scene, const std::vector<SettingField>& flags);
+
+/// A float command-line value; throws UsageError naming `flag`.
+float parseFloat(const std::string& text, const std::string& flag);
+
+/// Human-readable duration, e.g. "1m 05s" or "3.2 s".
+std::string formatSeconds(double s);
+
+}  // namespace paprsek::cli

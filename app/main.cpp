@@ -1,0 +1,83 @@
+// paprsek: an interactive, progressive CPU path tracer. Entry point: dispatches subcommands.
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "cli/args.h"
+#include "cli/commands.h"
+#include "io/io_error.h"
+#include "io/snapshot.h"
+#include "scene/scene_error.h"
+
+namespace {
+
+const char* kUsage = R"(paprsek — an interactive, progressive CPU path tracer
+
+usage:
+  paprsek render [SCENE] [options]   headless render to EXR + PNG (default scene: the
+                                     embedded Cornell box)
+  paprsek --help | --version
+
+render options:
+  -o, --output FILE.exr   output (default: <scene name>.exr); a PNG is written beside it
+  --exposure E            PNG exposure in stops (default 0)
+  --quiet                 no progress bar
+
+settings (any command that renders; the scene file's "render" object sets defaults):
+  --spp N                 target samples per pixel (default 64)
+  --time S                render for S seconds (without --spp: no spp target)
+  --threads N             worker threads (default: all cores)
+  --seed S                random seed (default 0)
+  --width W --height H    override the camera's resolution
+  --direct mis|bsdf|light                 direct-lighting technique (default mis)
+  --heuristic balance|power               MIS heuristic (default balance)
+  --lights all|uniform|power|heuristic    light selection (default power)
+  --survival max-depth|threshold|rr-albedo|rr-ratio|rr-throughput   (default rr-albedo)
+  --max-depth N           bounces; a safety cap for the unbiased strategies (default 64)
+  --rr-start N            first vertex where roulette may end a path (default 1)
+  --threshold X           throughput cut-off of --survival threshold (default 0.01)
+  --env-sampling mis|bsdf|map             environment sampling (default mis)
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace paprsek;
+  try {
+    const std::string cmd = argc > 1 ? argv[1] : "";
+    if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    if (cmd == "--version") {
+      std::printf("paprsek %s\n", programVersion());
+      return 0;
+    }
+    if (cmd == "render") {
+      cli::Args args(argc, argv, 2);
+      return cli::renderCommand(args);
+    }
+    if (cmd.empty()) {
+      // Until the viewer opens here: render the default scene headlessly.
+      cli::Args args(argc, argv, 2);
+      return cli::renderCommand(args);
+    }
+    std::fprintf(stderr, "paprsek: unknown command '%s' (see paprsek --help)\n", cmd.c_str());
+    return 2;
+  } catch (const cli::UsageError& e) {
+    std::fprintf(stderr, "paprsek: %s\n", e.what());
+    return 2;
+  } catch (const SceneError& e) {
+    std::fprintf(stderr, "paprsek: scene error: %s\n", e.what());
+    return 1;
+  } catch (const IoError& e) {
+    std::fprintf(stderr, "paprsek: %s\n", e.what());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "paprsek: out of memory\n");
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "paprsek: error: %s\n", e.what());
+    return 1;
+  }
+}

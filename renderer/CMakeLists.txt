@@ -1,0 +1,41 @@
+# paprsek_renderer: everything that computes an image. No OpenGL, GLFW or ImGui here.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+# The default scene, compiled into the binary so `paprsek` works from any folder.
+set(PAPRSEK_DEFAULT_SCENE ${PROJECT_SOURCE_DIR}/assets/scenes/cornell-box.json)
+set(EMBEDDED_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_scene.cpp)
+add_custom_command(
+  OUTPUT ${EMBEDDED_CPP}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${PAPRSEK_DEFAULT_SCENE} -DOUTPUT=${EMBEDDED_CPP}
+          -P ${PROJECT_SOURCE_DIR}/renderer/embed_file.cmake
+  DEPENDS ${PAPRSEK_DEFAULT_SCENE} ${PROJECT_SOURCE_DIR}/renderer/embed_file.cmake
+  COMMENT "Embedding the default scene")
+
+add_library(paprsek_renderer STATIC
+  film/film.cpp
+  integrator/path_tracer.cpp
+  integrator/settings.cpp
+  io/atomic_file.cpp
+  io/exr.cpp
+  io/png.cpp
+  io/snapshot.cpp
+  lights/light.cpp
+  materials/bsdf.cpp
+  materials/ggx.cpp
+  sampling/distribution1d.cpp
+  sampling/warp.cpp
+  scene/camera.cpp
+  scene/scene.cpp
+  scene/scene_loader.cpp
+  session/render_session.cpp
+  ${EMBEDDED_CPP}
+)
+target_include_directories(paprsek_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(paprsek_renderer PRIVATE ${PAPRSEK_WARNINGS})
+target_compile_definitions(paprsek_renderer PUBLIC GLM_FORCE_XYZW_ONLY
+  PRIVATE PAPRSEK_VERSION="${PROJECT_VERSION}")
+target_link_libraries(paprsek_renderer
+  PUBLIC embree glm::glm Threads::Threads
+  PRIVATE OpenEXR::OpenEXR Imath::Imath nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader
+          PkgConfig::STB TBB::tbb)

@@ -1,0 +1,53 @@
+// The path tracer: one estimator of pixel radiance in which every technique of the lecture is a
+// setting. At each vertex it may send shadow rays to lights (light sampling) and always samples
+// the BSDF once; that one BSDF ray both counts for direct light (MIS-weighted when it hits an
+// emitter) and continues the path (lecture §9). `bsdf` and `light` modes force the MIS weights
+// to 1 or 0, so the three modes cannot drift apart. The Russian-roulette survival probability
+// and the light-pick probability enter the MIS weights.
+#pragma once
+
+#include <cstdint>
+
+#include "core/rng.h"
+#include "integrator/settings.h"
+#include "scene/scene.h"
+
+namespace paprsek {
+
+/// Where a contribution came from (the lecture's figure 4 and the EXR layers).
+enum class Part : uint8_t {
+  Emitted,      ///< emitters and background seen directly from the camera
+  DirectLight,  ///< light-sampled direct light at the first hit (its MIS weight applied)
+  DirectBsdf,   ///< BSDF-sampled direct light at the first hit (its MIS weight applied)
+  Indirect,     ///< everything else: light that bounced more than once
+};
+inline constexpr int kPartCount = 4;
+inline constexpr std::array kPartNames = {"emitted", "direct_light", "direct_bsdf", "indirect"};
+
+struct PathSample {
+  vec3 L{0.f};
+  vec3 parts[kPartCount] = {vec3(0.f), vec3(0.f), vec3(0.f), vec3(0.f)};
+  vec3 albedo{0.f};  ///< first-hit reflectance (AOV)
+  vec3 normal{0.f};  ///< first-hit shading normal, facing the camera (AOV)
+  uint32_t rays = 0;
+  bool capped = false;  ///< an unbiased strategy hit the max-depth safety cap
+};
+
+class PathTracer {
+ public:
+  PathTracer(const Scene& scene, const RenderSettings& settings)
+      : scene_(scene), s_(settings) {}
+
+  PathSample Li(Ray ray, Pcg32& rng) const;
+
+  /// Probability that a path at scattering vertex `depth` with throughput `beta` continues in a
+  /// direction whose BSDF weight is `weight` (f |cos| / pdf), at a surface of reflectance
+  /// `albedo`. 1 where nothing ends the path; 0 where the strategy stops it.
+  float survival(int depth, const vec3& beta, const vec3& weight, const vec3& albedo) const;
+
+ private:
+  const Scene& scene_;
+  RenderSettings s_;
+};
+
+}  // namespace paprsek

@@ -1,0 +1,113 @@
+#include "integrator/settings.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace paprsek {
+namespace {
+
+template <typename T>
+bool parseNumber(std::string_view text, T& out) {
+  if (text.empty()) return false;
+  if constexpr (std::is_floating_point_v<T>) {
+    // std::from_chars for double is available in GCC 11+; strtod for portability of locale.
+    std::string tmp(text);
+    char* end = nullptr;
+    const double v = std::strtod(tmp.c_str(), &end);
+    if (end != tmp.c_str() + tmp.size() || !std::isfinite(v)) return false;
+    out = static_cast<T>(v);
+    return true;
+  } else {
+    const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
+    return ec == std::errc() && ptr == text.data() + text.size();
+  }
+}
+
+template <typename E, size_t N>
+std::string setEnum(E& field, std::string_view value, const std::array<const char*, N>& names) {
+  if (auto v = parseEnum<E>(value, names)) {
+    field = *v;
+    return {};
+  }
+  return "'" + std::string(value) + "' is not one of " + joinNames(names, ", ");
+}
+
+template <typename T>
+std::string setNumber(T& field, std::string_view value, T lo, T hi) {
+  T v{};
+  if (!parseNumber(value, v)) return "'" + std::string(value) + "' is not a number";
+  if (v < lo || v > hi)
+    return "'" + std::string(value) + "' is out of range [" + std::to_string(lo) + ", " +
+           std::to_string(hi) + "]";
+  field = v;
+  return {};
+}
+
+std::string formatFloat(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+}  // namespace
+
+bool RenderSettings::sameEstimator(const RenderSettings& o) const {
+  RenderSettings a = *this, b = o;
+  a.spp = b.spp = 0;
+  a.timeLimit = b.timeLimit = 0;
+  a.threads = b.threads = 0;
+  return a == b;
+}
+
+std::vector<SettingField> describe(const RenderSettings& s) {
+  return {
+      {"direct", name(s.direct)},
+      {"heuristic", name(s.heuristic)},
+      {"lights", name(s.lights)},
+      {"survival", name(s.survival)},
+      {"env-sampling", name(s.envSampling)},
+      {"max-depth", std::to_string(s.maxDepth)},
+      {"rr-start", std::to_string(s.rrStartDepth)},
+      {"threshold", formatFloat(s.threshold)},
+      {"width", std::to_string(s.width)},
+      {"height", std::to_string(s.height)},
+      {"seed", std::to_string(s.seed)},
+      {"spp", std::to_string(s.spp)},
+      {"time", formatFloat(s.timeLimit)},
+      {"threads", std::to_string(s.threads)},
+  };
+}
+
+// Limits: resolution up to 16384 per side (a 16k x 16k film already needs ~40 GiB of sums),
+// depth up to 100000.
+std::string setField(RenderSettings& s, std::string_view key, std::string_view value) {
+  if (key == "direct") return setEnum(s.direct, value, kDirectTechniqueNames);
+  if (key == "heuristic") return setEnum(s.heuristic, value, kMisHeuristicNames);
+  if (key == "lights") return setEnum(s.lights, value, kLightSelectionNames);
+  if (key == "survival") return setEnum(s.survival, value, kSurvivalNames);
+  if (key == "env-sampling") return setEnum(s.envSampling, value, kEnvSamplingNames);
+  if (key == "max-depth") return setNumber(s.maxDepth, value, 1, 100000);
+  if (key == "rr-start") return setNumber(s.rrStartDepth, value, 1, 100000);
+  if (key == "threshold") return setNumber(s.threshold, value, 0.f, 1.f);
+  if (key == "width") return setNumber(s.width, value, 0, 16384);
+  if (key == "height") return setNumber(s.height, value, 0, 16384);
+  if (key == "seed")
+    return setNumber(s.seed, value, uint64_t(0), std::numeric_limits<uint64_t>::max());
+  if (key == "spp") return setNumber(s.spp, value, 0, 1 << 30);
+  if (key == "time") return setNumber(s.timeLimit, value, 0.0, 1e9);
+  if (key == "threads") return setNumber(s.threads, value, 0, 1024);
+  return "unknown setting '" + std::string(key) + "'";
+}
+
+std::string validate(const RenderSettings& s) {
+  RenderSettings copy = s;
+  for (const auto& f : describe(s)) {
+    const std::string err = setField(copy, f.key, f.value);
+    if (!err.empty()) return f.key + ": " + err;
+  }
+  return {};
+}
+
+}  // namespace paprsek

@@ -1,0 +1,110 @@
+// RenderSettings: every user-switchable choice of the renderer in one aggregate. The command
+// line, the scene file's "render" defaults, the viewer's panels and the snapshot metadata all
+// read and write this struct (through the name tables below), so the four can never disagree.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace paprsek {
+
+/// How direct light is estimated at each path vertex (lecture §4-8). All three are one
+/// estimator: `bsdf` and `light` force the MIS weights to 1 or 0.
+enum class DirectTechnique : uint8_t { Mis, Bsdf, Light };
+inline constexpr std::array kDirectTechniqueNames = {"mis", "bsdf", "light"};
+
+/// MIS weighting heuristic (Veach 1997): balance (the lecture's) or power with exponent 2.
+enum class MisHeuristic : uint8_t { Balance, Power };
+inline constexpr std::array kMisHeuristicNames = {"balance", "power"};
+
+/// Which lights get a shadow ray at a vertex (lecture §9).
+///  all       a shadow ray to every light;
+///  uniform   one light picked uniformly;
+///  power     one light picked proportionally to emitted power;
+///  heuristic all lights until the path has made a non-glossy bounce, one power-picked after.
+enum class LightSelection : uint8_t { All, Uniform, Power, Heuristic };
+inline constexpr std::array kLightSelectionNames = {"all", "uniform", "power", "heuristic"};
+
+/// How paths end (lecture §1, §3).
+///  max-depth     a fixed number of bounces only (biased: longer paths are cut);
+///  threshold     stop when the largest throughput component falls under `threshold` (biased);
+///  rr-albedo     Russian roulette surviving with the surface reflectance rho (unbiased);
+///  rr-ratio      sample wi first, survive with min(1, f cos / p) (unbiased);
+///  rr-throughput survive with min(1, max throughput component) from `rrStartDepth` (unbiased).
+/// The unbiased ones still stop at `maxDepth` as a safety cap; capped paths are counted.
+enum class Survival : uint8_t { MaxDepth, Threshold, RrAlbedo, RrRatio, RrThroughput };
+inline constexpr std::array kSurvivalNames = {"max-depth", "threshold", "rr-albedo", "rr-ratio",
+                                              "rr-throughput"};
+
+/// How the environment (constant background or map) is sampled (lecture §10).
+enum class EnvSampling : uint8_t { Mis, Bsdf, Map };
+inline constexpr std::array kEnvSamplingNames = {"mis", "bsdf", "map"};
+
+struct RenderSettings {
+  DirectTechnique direct = DirectTechnique::Mis;
+  MisHeuristic heuristic = MisHeuristic::Balance;
+  LightSelection lights = LightSelection::Power;
+  Survival survival = Survival::RrAlbedo;
+  EnvSampling envSampling = EnvSampling::Mis;
+  int maxDepth = 64;        ///< scattering vertices per path; the whole path for `max-depth`
+  int rrStartDepth = 1;     ///< first vertex (1 = first hit) at which roulette may end a path
+  float threshold = 0.01f;  ///< throughput cut-off of the `threshold` strategy
+  int width = 0;            ///< 0: the scene camera's resolution
+  int height = 0;
+  uint64_t seed = 0;
+  int spp = 64;            ///< target samples per pixel (0: until stopped or `timeLimit`)
+  double timeLimit = 0.0;  ///< seconds, 0: none
+  int threads = 0;         ///< worker threads, 0: all cores
+
+  bool operator==(const RenderSettings&) const = default;
+  /// True for the settings that change the estimate (everything but spp, time and threads).
+  bool sameEstimator(const RenderSettings& o) const;
+};
+
+/// Enum <-> name, driven by the name tables above.
+template <typename E, size_t N>
+const char* enumName(E value, const std::array<const char*, N>& names) {
+  return names[static_cast<size_t>(value)];
+}
+template <typename E, size_t N>
+std::optional<E> parseEnum(std::string_view s, const std::array<const char*, N>& names) {
+  for (size_t i = 0; i < N; ++i)
+    if (s == names[i]) return static_cast<E>(i);
+  return std::nullopt;
+}
+template <size_t N>
+std::string joinNames(const std::array<const char*, N>& names, const char* sep = "|") {
+  std::string out;
+  for (size_t i = 0; i < N; ++i) (out += i ? sep : "") += names[i];
+  return out;
+}
+
+inline const char* name(DirectTechnique v) { return enumName(v, kDirectTechniqueNames); }
+inline const char* name(MisHeuristic v) { return enumName(v, kMisHeuristicNames); }
+inline const char* name(LightSelection v) { return enumName(v, kLightSelectionNames); }
+inline const char* name(Survival v) { return enumName(v, kSurvivalNames); }
+inline const char* name(EnvSampling v) { return enumName(v, kEnvSamplingNames); }
+inline bool isBiased(Survival s) { return s == Survival::MaxDepth || s == Survival::Threshold; }
+
+/// One settings field as text: its key (the command-line flag without "--", the scene file's
+/// "render" key and the EXR attribute name), its value, and whether it changes the estimate.
+struct SettingField {
+  std::string key;
+  std::string value;
+};
+/// Every field in a fixed order, for metadata and display.
+std::vector<SettingField> describe(const RenderSettings& s);
+
+/// Sets the field `key` from text. Returns an empty string on success, else the problem
+/// (unknown key, or a value that is not allowed), phrased for the user.
+std::string setField(RenderSettings& s, std::string_view key, std::string_view value);
+
+/// Checks ranges; returns the problem or an empty string.
+std::string validate(const RenderSettings& s);
+
+}  // namespace paprsek

@@ -1,0 +1,157 @@
+#include "lights/light.h"
+
+#include "core/ray_offset.h"
+#include "sampling/warp.h"
+#include "scene/scene.h"
+
+namespace paprsek {
+namespace {
+
+// Visible cap of a sphere seen from outside: sin^2(theta_max) = r^2 / d^2 and
+// 1 - cos(theta_max) = sin^2 / (1 + cos), exact and free of cancellation for tiny spheres.
+struct Cone {
+  float sin2Max, cosMax, oneMinusCosMax;
+};
+Cone sphereCone(float r2, float d2) {
+  Cone c;
+  c.sin2Max = r2 / d2;
+  c.cosMax = safeSqrt(1.f - c.sin2Max);
+  c.oneMinusCosMax = c.sin2Max / (1.f + c.cosMax);
+  return c;
+}
+
+LightSample sampleMesh(const Scene& scene, const Light& light, const vec3& ref, vec2 u) {
+  LightSample ls;
+  const TriangleMesh& m = scene.meshes()[light.shape];
+  float ux;
+  const uint32_t ti = light.triangles.sample(u.x, &ux);
+  const glm::uvec3 t = m.triangles[ti];
+  const vec3 &p0 = m.positions[t.x], &p1 = m.positions[t.y], &p2 = m.positions[t.z];
+  const vec2 b = squareToUniformTriangle(vec2(ux, u.y));
+  const vec3 p = (1.f - b.x - b.y) * p0 + b.x * p1 + b.y * p2;
+  const vec3 n = glm::normalize(glm::cross(p1 - p0, p2 - p0));
+  const vec3 d = p - ref;
+  const float dist2 = glm::dot(d, d);
+  if (!(dist2 > 0.f)) return ls;
+  const float dist = std::sqrt(dist2);
+  ls.wi = d / dist;
+  const float cosL = -glm::dot(n, ls.wi);
+  if (cosL == 0.f) return ls;
+  ls.pdf = dist2 / (std::abs(cosL) * light.area);
+  if (!std::isfinite(ls.pdf)) {
+    ls.pdf = 0.f;
+    return ls;
+  }
+  ls.Li = emittedRadiance(light, n, -ls.wi);
+  ls.point = offsetRayOrigin(p, cosL > 0.f ? n : -n);
+  return ls;
+}
+
+LightSample sampleSphere(const Scene& scene, const Light& light, const vec3& ref, vec2 u) {
+  LightSample ls;
+  const Sphere& s = scene.spheres()[light.shape];
+  const vec3 toC = s.center - ref;
+  const float d2 = glm::dot(toC, toC);
+  const float r2 = s.radius * s.radius;
+  if (d2 <= r2 * (1.f + 1e-5f)) {
+    // Inside (or on) the sphere: uniform area sampling, converted to solid angle.
+    const vec3 n = squareToUniformSphere(u);
+    const vec3 p = s.center + s.radius * n;
+    const vec3 d = p - ref;
+    const float dist2 = glm::dot(d, d);
+    if (!(dist2 > 0.f)) return ls;
+    ls.wi = d / std::sqrt(dist2);
+    const float cosL = std::abs(glm::dot(n, ls.wi));
+    if (cosL == 0.f) return ls;
+    ls.pdf = dist2 / (cosL * light.area);
+    if (!std::isfinite(ls.pdf)) return LightSample{};
+    ls.Li = emittedRadiance(light, n, -ls.wi);
+    ls.point = offsetRayOrigin(p, glm::dot(n, ls.wi) < 0.f ? n : -n);
+    return ls;
+  }
+  // Outside: uniform over the cone of the visible cap. The direction is drawn in the frame of
+  // the centre direction; the point on the sphere follows from the angle alpha at the centre
+  // between -z and the surface normal (Sphere::Sample of pbrt-v4 states the same relation), cos(alpha) = sin^2(theta) / sin(theta_max) +
+  // cos(theta) sqrt(1 - sin^2(theta) / sin^2(theta_max)).
+  const float d = std::sqrt(d2);
+  const Cone c = sphereCone(r2, d2);
+  const float m = u.x * c.oneMinusCosMax;  // 1 - cos(theta)
+  const float cosT = 1.f - m;
+  const float sin2T = m * (2.f - m);
+  const float sinMax = std::sqrt(c.sin2Max);
+  const float cosA = sin2T / sinMax + cosT * safeSqrt(1.f - sin2T / c.sin2Max);
+  const float sinA = safeSqrt(1.f - cosA * cosA);
+  const float phi = 2.f * kPi * u.y;
+  const float cp = std::cos(phi), sp = std::sin(phi);
+  const Frame f(toC / d);
+  const float sinT = std::sqrt(sin2T);
+  ls.wi = glm::normalize(f.toWorld(vec3(sinT * cp, sinT * sp, cosT)));
+  // The surface normal leans towards the same azimuth as wi.
+  const vec3 n = glm::normalize(f.toWorld(vec3(sinA * cp, sinA * sp, -cosA)));
+  const vec3 p = s.center + s.radius * n;
+  ls.pdf = uniformConePdf(c.oneMinusCosMax);
+  ls.Li = emittedRadiance(light, n, -ls.wi);
+  ls.point = offsetRayOrigin(p, n);
+  return ls;
+}
+
+}  // namespace
+
+vec3 emittedRadiance(const Light& light, const vec3& ng, const vec3& w) {
+  if (light.twoSided || glm::dot(ng, w) > 0.f) return light.emission;
+  return vec3(0.f);
+}
+
+LightSample sampleLight(const Scene& scene, const Light& light, const vec3& ref, vec2 u) {
+  switch (light.type) {
+    case LightType::Mesh:
+      return sampleMesh(scene, light, ref, u);
+    case LightType::Sphere:
+      return sampleSphere(scene, light, ref, u);
+    case LightType::Point: {
+      LightSample ls;
+      const vec3 d = light.position - ref;
+      const float dist2 = glm::dot(d, d);
+      if (!(dist2 > 0.f)) return ls;
+      ls.wi = d / std::sqrt(dist2);
+      ls.point = light.position;
+      ls.Li = light.intensity / dist2;
+      ls.pdf = 1.f;
+      ls.delta = true;
+      return ls;
+    }
+  }
+  return {};
+}
+
+float lightPdf(const Scene& scene, const Light& light, const vec3& ref, const vec3& wi,
+               const vec3& hitPoint, const vec3& hitNg) {
+  switch (light.type) {
+    case LightType::Mesh: {
+      const vec3 d = hitPoint - ref;
+      const float cosL = std::abs(glm::dot(hitNg, wi));
+      if (cosL == 0.f) return 0.f;
+      const float pdf = glm::dot(d, d) / (cosL * light.area);
+      return std::isfinite(pdf) ? pdf : 0.f;
+    }
+    case LightType::Sphere: {
+      const Sphere& s = scene.spheres()[light.shape];
+      const vec3 toC = s.center - ref;
+      const float d2 = glm::dot(toC, toC);
+      const float r2 = s.radius * s.radius;
+      if (d2 <= r2 * (1.f + 1e-5f)) {
+        const vec3 d = hitPoint - ref;
+        const float cosL = std::abs(glm::dot(hitNg, wi));
+        if (cosL == 0.f) return 0.f;
+        const float pdf = glm::dot(d, d) / (cosL * light.area);
+        return std::isfinite(pdf) ? pdf : 0.f;
+      }
+      return uniformConePdf(sphereCone(r2, d2).oneMinusCosMax);
+    }
+    case LightType::Point:
+      return 0.f;
+  }
+  return 0.f;
+}
+
+}  // namespace paprsek

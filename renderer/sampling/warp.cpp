@@ -1,0 +1,46 @@
+#include "sampling/warp.h"
+
+namespace paprsek {
+
+vec2 squareToUniformDisk(vec2 u) {
+  const vec2 o = 2.f * u - vec2(1.f);
+  if (o.x == 0.f && o.y == 0.f) return vec2(0.f);
+  float r, theta;
+  if (std::abs(o.x) > std::abs(o.y)) {
+    r = o.x;
+    theta = (kPi / 4.f) * (o.y / o.x);
+  } else {
+    r = o.y;
+    theta = kPi / 2.f - (kPi / 4.f) * (o.x / o.y);
+  }
+  return r * vec2(std::cos(theta), std::sin(theta));
+}
+
+vec3 squareToCosineHemisphere(vec2 u) {
+  const vec2 d = squareToUniformDisk(u);
+  const float z = safeSqrt(1.f - d.x * d.x - d.y * d.y);
+  return vec3(d.x, d.y, z);
+}
+
+vec3 squareToUniformSphere(vec2 u) {
+  const float z = 1.f - 2.f * u.x;
+  const float r = safeSqrt(1.f - z * z);
+  const float phi = 2.f * kPi * u.y;
+  return vec3(r * std::cos(phi), r * std::sin(phi), z);
+}
+
+vec3 squareToUniformCone(vec2 u, float oneMinusCosMax) {
+  // 1 - cos(theta) is uniform in [0, oneMinusCosMax]; sin^2 = (1-cos)(1+cos) = m (2 - m).
+  const float m = u.x * oneMinusCosMax;
+  const float cosTheta = 1.f - m;
+  const float sinTheta = safeSqrt(m * (2.f - m));
+  const float phi = 2.f * kPi * u.y;
+  return vec3(sinTheta * std::cos(phi), sinTheta * std::sin(phi), cosTheta);
+}
+
+vec2 squareToUniformTriangle(vec2 u) {
+  const float su = std::sqrt(u.x);
+  return vec2(1.f - su, u.y * su);
+}
+
+}  // namespace paprsek

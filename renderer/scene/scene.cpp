@@ -1,0 +1,378 @@
+#include "scene/scene.h"
+
+#include <cstdio>
+#include <limits>
+
+#include "scene/scene_error.h"
+
+namespace paprsek {
+namespace {
+
+void embreeError(void*, RTCError code, const char* str) {
+  std::fprintf(stderr, "paprsek: embree error %d: %s\n", int(code), str ? str : "");
+}
+
+// ---- exact spheres as Embree user geometry ------------------------------------------------
+// Ray-sphere intersection in the form of Haines et al., "Precision Improvements for Ray/Sphere
+// Intersection", Ray Tracing Gems (2019), ch. 7: the discriminant is computed from the
+// distance of the centre to the ray line, and the near root as c / q, so both tiny and distant
+// spheres keep their precision.
+
+bool sphereRoots(const Sphere& s, const vec3& o, const vec3& d, float& t0, float& t1) {
+  const vec3 f = o - s.center;
+  const float a = glm::dot(d, d);
+  const float b = glm::dot(f, d);
+  const vec3 l = f - (b / a) * d;
+  const float r2 = s.radius * s.radius;
+  const float disc = r2 - glm::dot(l, l);
+  if (disc < 0.f) return false;
+  const float c = glm::dot(f, f) - r2;
+  const float q = -b - std::copysign(std::sqrt(a * disc), b);
+  t0 = c / q;
+  t1 = q / a;
+  if (t0 > t1) std::swap(t0, t1);
+  return true;
+}
+
+void sphereBounds(const RTCBoundsFunctionArguments* args) {
+  const auto* spheres = static_cast<const Sphere*>(args->geometryUserPtr);
+  const Sphere& s = spheres[args->primID];
+  RTCBounds* b = args->bounds_o;
+  // Pad by a few ulps: the bounds must contain every point the intersector can report.
+  const float r = s.radius * (1.f + 1e-6f) + 1e-7f * std::max(1.f, glm::length(s.center));
+  b->lower_x = s.center.x - r;
+  b->lower_y = s.center.y - r;
+  b->lower_z = s.center.z - r;
+  b->upper_x = s.center.x + r;
+  b->upper_y = s.center.y + r;
+  b->upper_z = s.center.z + r;
+}
+
+void sphereIntersect(const RTCIntersectFunctionNArguments* args) {
+  if (!args->valid[0]) return;
+  const auto* spheres = static_cast<const Sphere*>(args->geometryUserPtr);
+  const Sphere& s = spheres[args->primID];
+  RTCRayHit* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);  // N == 1: rtcIntersect1 only
+  RTCRay& ray = rh->ray;
+  const vec3 o(ray.org_x, ray.org_y, ray.org_z), d(ray.dir_x, ray.dir_y, ray.dir_z);
+  float t0, t1;
+  if (!sphereRoots(s, o, d, t0, t1)) return;
+  float t = t0;
+  if (!(t > ray.tnear && t < ray.tfar)) {
+    t = t1;
+    if (!(t > ray.tnear && t < ray.tfar)) return;
+  }
+  const vec3 n = o + t * d - s.center;
+  ray.tfar = t;
+  rh->hit.Ng_x = n.x;
+  rh->hit.Ng_y = n.y;
+  rh->hit.Ng_z = n.z;
+  rh->hit.u = rh->hit.v = 0.f;
+  rh->hit.primID = args->primID;
+  rh->hit.geomID = args->geomID;
+  rh->hit.instID[0] = args->context->instID[0];
+}
+
+void sphereOccluded(const RTCOccludedFunctionNArguments* args) {
+  if (!args->valid[0]) return;
+  const auto* spheres = static_cast<const Sphere*>(args->geometryUserPtr);
+  const Sphere& s = spheres[args->primID];
+  RTCRay* ray = reinterpret_cast<RTCRay*>(args->ray);
+  const vec3 o(ray->org_x, ray->org_y, ray->org_z), d(ray->dir_x, ray->dir_y, ray->dir_z);
+  float t0, t1;
+  if (!sphereRoots(s, o, d, t0, t1)) return;
+  if ((t0 > ray->tnear && t0 < ray->tfar) || (t1 > ray->tnear && t1 < ray->tfar))
+    ray->tfar = -std::numeric_limits<float>::infinity();
+}
+
+std::string where(const std::string& field, const std::string& name) {
+  if (!field.empty()) return field;
+  return "'" + name + "'";
+}
+
+}  // namespace
+
+std::shared_ptr<const Scene> Scene::build(const SceneDesc& desc) {
+  std::shared_ptr<Scene> s(new Scene());
+  s->source_ = desc.source;
+  s->materials_ = desc.materials;
+  s->background_ = desc.background;
+  s->renderDefaults_ = desc.renderDefaults;
+  s->warnings_ = desc.warnings;
+  if (s->materials_.empty()) throw SceneError(desc.source, "materials", "no materials");
+
+  // Bounds of all geometry in double; their centre becomes the local origin.
+  dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+  for (const MeshDesc& m : desc.meshes)
+    for (const dvec3& p : m.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  for (const SphereDesc& sp : desc.spheres)
+    lo = glm::min(lo, sp.center - sp.radius), hi = glm::max(hi, sp.center + sp.radius);
+  for (const PointLightDesc& pl : desc.pointLights)
+    lo = glm::min(lo, pl.position), hi = glm::max(hi, pl.position);
+  if (!(lo.x <= hi.x)) lo = hi = dvec3(0.0);
+  s->origin_ = 0.5 * (lo + hi);
+  s->boundsMin_ = vec3(lo - s->origin_);
+  s->boundsMax_ = vec3(hi - s->origin_);
+  const auto local = [&](const dvec3& p) { return vec3(p - s->origin_); };
+
+  for (size_t mi = 0; mi < desc.meshes.size(); ++mi) {
+    const MeshDesc& md = desc.meshes[mi];
+    if (md.material >= s->materials_.size())
+      throw SceneError(desc.source, where(md.field, md.name) + ".material", "no such material");
+    TriangleMesh m;
+    m.name = md.name;
+    m.material = md.material;
+    m.positions.reserve(md.positions.size());
+    for (const dvec3& p : md.positions) m.positions.push_back(local(p));
+    const bool hasNormals = !md.normals.empty();
+    if (hasNormals && md.normals.size() != md.positions.size())
+      throw SceneError(desc.source, where(md.field, md.name) + ".normals",
+                       "normal count differs from vertex count");
+    size_t skipped = 0;
+    for (const glm::uvec3& t : md.triangles) {
+      if (t.x >= md.positions.size() || t.y >= md.positions.size() || t.z >= md.positions.size())
+        throw SceneError(desc.source, where(md.field, md.name) + ".triangles",
+                         "vertex index out of range");
+      // Degenerate in double or after rounding to float: either way it cannot be hit or sampled.
+      const dvec3 cd = glm::cross(md.positions[t.y] - md.positions[t.x],
+                                  md.positions[t.z] - md.positions[t.x]);
+      const vec3 cf = glm::cross(m.positions[t.y] - m.positions[t.x],
+                                 m.positions[t.z] - m.positions[t.x]);
+      if (!(glm::length(cd) > 0.0) || !(glm::length(cf) > 0.f)) {
+        ++skipped;
+        continue;
+      }
+      m.triangles.push_back(t);
+    }
+    if (skipped)
+      s->warnings_.push_back(desc.source + ": " + where(md.field, md.name) + ": skipped " +
+                             std::to_string(skipped) + " degenerate triangle(s)");
+    if (hasNormals) {
+      m.normals.reserve(md.normals.size());
+      for (vec3 n : md.normals) {
+        const float len = glm::length(n);
+        m.normals.push_back(len > 0.f && std::isfinite(len) ? n / len : vec3(0.f));
+      }
+    }
+    if (m.triangles.empty()) {
+      if (s->materials_[m.material].isEmissive())
+        throw SceneError(desc.source, where(md.field, md.name),
+                         "emitter has zero area (no non-degenerate triangles)");
+      s->warnings_.push_back(desc.source + ": " + where(md.field, md.name) +
+                             ": mesh has no usable triangles, ignored");
+      continue;
+    }
+    s->meshes_.push_back(std::move(m));
+  }
+
+  for (const SphereDesc& sd : desc.spheres) {
+    if (sd.material >= s->materials_.size())
+      throw SceneError(desc.source, where(sd.field, sd.name) + ".material", "no such material");
+    if (!(sd.radius > 0.0) || !std::isfinite(sd.radius))
+      throw SceneError(desc.source, where(sd.field, sd.name) + ".radius",
+                       "radius must be positive and finite");
+    Sphere sp;
+    sp.name = sd.name;
+    sp.material = sd.material;
+    sp.center = local(sd.center);
+    sp.radius = float(sd.radius);
+    if (!(sp.radius > 0.f))
+      throw SceneError(desc.source, where(sd.field, sd.name) + ".radius",
+                       "radius underflows single precision");
+    s->spheres_.push_back(sp);
+  }
+
+  for (const PointLightDesc& pd : desc.pointLights) {
+    Light l;
+    l.type = LightType::Point;
+    l.position = local(pd.position);
+    l.intensity = pd.intensity;
+    l.power = 4.f * kPi * luminance(pd.intensity);
+    s->lights_.push_back(l);
+  }
+
+  // Camera in local coordinates.
+  s->camera_.eye = local(desc.camera.eye);
+  s->camera_.lookAt = local(desc.camera.lookAt);
+  s->camera_.up = desc.camera.up;
+  s->camera_.vfovDeg = desc.camera.vfovDeg;
+  s->camera_.width = desc.camera.width;
+  s->camera_.height = desc.camera.height;
+
+  s->buildLights();
+  s->buildEmbree();
+  return s;
+}
+
+void Scene::buildLights() {
+  for (size_t mi = 0; mi < meshes_.size(); ++mi) {
+    TriangleMesh& m = meshes_[mi];
+    const MaterialDesc& mat = materials_[m.material];
+    if (!mat.isEmissive()) continue;
+    Light l;
+    l.type = LightType::Mesh;
+    l.shape = uint32_t(mi);
+    l.emission = mat.emission;
+    l.twoSided = mat.twoSidedEmission;
+    std::vector<double> areas;
+    areas.reserve(m.triangles.size());
+    double total = 0.0;
+    for (const glm::uvec3& t : m.triangles) {
+      const double a = 0.5 * glm::length(glm::cross(dvec3(m.positions[t.y] - m.positions[t.x]),
+                                                    dvec3(m.positions[t.z] - m.positions[t.x])));
+      areas.push_back(a);
+      total += a;
+    }
+    l.triangles = Distribution1D(areas);
+    l.area = float(total);
+    l.power = kPi * l.area * luminance(l.emission) * (l.twoSided ? 2.f : 1.f);
+    m.light = int32_t(lights_.size());
+    lights_.push_back(std::move(l));
+  }
+  for (size_t si = 0; si < spheres_.size(); ++si) {
+    Sphere& sp = spheres_[si];
+    const MaterialDesc& mat = materials_[sp.material];
+    if (!mat.isEmissive()) continue;
+    Light l;
+    l.type = LightType::Sphere;
+    l.shape = uint32_t(si);
+    l.emission = mat.emission;
+    l.twoSided = mat.twoSidedEmission;
+    l.area = 4.f * kPi * sp.radius * sp.radius;
+    l.power = kPi * l.area * luminance(l.emission) * (l.twoSided ? 2.f : 1.f);
+    sp.light = int32_t(lights_.size());
+    lights_.push_back(std::move(l));
+  }
+  std::vector<double> power, ones;
+  for (const Light& l : lights_) {
+    // A light whose luminance is zero still gets a small share so that it can be picked.
+    power.push_back(std::max(double(l.power), 1e-12));
+    ones.push_back(1.0);
+  }
+  powerDist_ = Distribution1D(power);
+  uniformDist_ = Distribution1D(ones);
+}
+
+void Scene::buildEmbree() {
+  device_ = rtcNewDevice(nullptr);
+  if (!device_) throw SceneError(source_, "", "cannot create the Embree device");
+  rtcSetDeviceErrorFunction(device_, embreeError, nullptr);
+  rtc_ = rtcNewScene(device_);
+  rtcSetSceneFlags(rtc_, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(rtc_, RTC_BUILD_QUALITY_HIGH);
+
+  for (size_t mi = 0; mi < meshes_.size(); ++mi) {
+    const TriangleMesh& m = meshes_[mi];
+    RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m.positions.size()));
+    auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m.triangles.size()));
+    if (!vb || !ib) throw SceneError(source_, m.name, "out of memory building the BVH");
+    for (size_t i = 0; i < m.positions.size(); ++i)
+      for (int k = 0; k < 3; ++k) vb[3 * i + k] = m.positions[i][k];
+    for (size_t i = 0; i < m.triangles.size(); ++i)
+      for (int k = 0; k < 3; ++k) ib[3 * i + k] = m.triangles[i][k];
+    rtcCommitGeometry(g);
+    const unsigned id = rtcAttachGeometry(rtc_, g);
+    rtcReleaseGeometry(g);
+    if (meshOfGeom_.size() <= id) meshOfGeom_.resize(id + 1, UINT32_MAX);
+    meshOfGeom_[id] = uint32_t(mi);
+  }
+  if (!spheres_.empty()) {
+    RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
+    rtcSetGeometryUserPrimitiveCount(g, unsigned(spheres_.size()));
+    rtcSetGeometryUserData(g, spheres_.data());
+    rtcSetGeometryBoundsFunction(g, sphereBounds, nullptr);
+    rtcSetGeometryIntersectFunction(g, sphereIntersect);
+    rtcSetGeometryOccludedFunction(g, sphereOccluded);
+    rtcCommitGeometry(g);
+    sphereGeomId_ = rtcAttachGeometry(rtc_, g);
+    rtcReleaseGeometry(g);
+  }
+  rtcCommitScene(rtc_);
+  const RTCError err = rtcGetDeviceError(device_);
+  if (err != RTC_ERROR_NONE)
+    throw SceneError(source_, "", "Embree failed to build the scene (error " +
+                                      std::to_string(int(err)) + ")");
+}
+
+Scene::~Scene() {
+  if (rtc_) rtcReleaseScene(rtc_);
+  if (device_) rtcReleaseDevice(device_);
+}
+
+size_t Scene::triangleCount() const {
+  size_t n = 0;
+  for (const TriangleMesh& m : meshes_) n += m.triangles.size();
+  return n;
+}
+
+bool Scene::intersect(const Ray& ray, Hit& hit, float tMax) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh;
+  rh.ray.org_x = ray.o.x;
+  rh.ray.org_y = ray.o.y;
+  rh.ray.org_z = ray.o.z;
+  rh.ray.dir_x = ray.d.x;
+  rh.ray.dir_y = ray.d.y;
+  rh.ray.dir_z = ray.d.z;
+  rh.ray.tnear = 0.f;
+  rh.ray.tfar = tMax;
+  rh.ray.mask = 0xffffffffu;
+  rh.ray.time = 0.f;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(rtc_, &ctx, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+
+  hit.t = rh.ray.tfar;
+  if (rh.hit.geomID == sphereGeomId_) {
+    const Sphere& s = spheres_[rh.hit.primID];
+    const vec3 n = glm::normalize(vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
+    hit.p = s.center + s.radius * n;  // re-projected onto the sphere
+    hit.ng = hit.ns = n;
+    hit.material = s.material;
+    hit.light = s.light;
+    return true;
+  }
+  const TriangleMesh& m = meshes_[meshOfGeom_[rh.hit.geomID]];
+  const glm::uvec3 tri = m.triangles[rh.hit.primID];
+  const vec3 &p0 = m.positions[tri.x], &p1 = m.positions[tri.y], &p2 = m.positions[tri.z];
+  const float u = rh.hit.u, v = rh.hit.v, w = 1.f - u - v;
+  hit.p = w * p0 + u * p1 + v * p2;
+  hit.ng = glm::normalize(glm::cross(p1 - p0, p2 - p0));
+  hit.ns = hit.ng;
+  if (!m.normals.empty()) {
+    const vec3 n = w * m.normals[tri.x] + u * m.normals[tri.y] + v * m.normals[tri.z];
+    const float len = glm::length(n);
+    if (len > 0.f) hit.ns = glm::dot(n, hit.ng) < 0.f ? -n / len : n / len;
+  }
+  hit.material = m.material;
+  hit.light = m.light;
+  return true;
+}
+
+bool Scene::occluded(const vec3& from, const vec3& to) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRay r;
+  const vec3 d = to - from;
+  r.org_x = from.x;
+  r.org_y = from.y;
+  r.org_z = from.z;
+  r.dir_x = d.x;
+  r.dir_y = d.y;
+  r.dir_z = d.z;
+  r.tnear = 0.f;
+  r.tfar = 1.f - 1e-5f;
+  r.mask = 0xffffffffu;
+  r.time = 0.f;
+  r.flags = 0;
+  rtcOccluded1(rtc_, &ctx, &r);
+  return r.tfar < 0.f;
+}
+
+}  // namespace paprsek

@@ -1,0 +1,107 @@
+// The immutable, render-ready scene: Embree BVH over triangle meshes and exact spheres,
+// materials, lights and the light-selection distributions. Built once from a SceneDesc;
+// thread-safe to query from any number of workers afterwards.
+//
+// Precision: positions are stored relative to `origin()` (the centre of the scene's bounds,
+// computed in double), so a scene far from the world origin keeps full float precision.
+// World coordinates = local + origin(). The camera is in local coordinates too.
+#pragma once
+
+#include <embree3/rtcore.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "lights/light.h"
+#include "sampling/distribution1d.h"
+#include "scene/camera.h"
+#include "scene/scene_desc.h"
+
+namespace paprsek {
+
+struct TriangleMesh {
+  std::string name;
+  uint32_t material = 0;
+  int32_t light = -1;  ///< index into Scene::lights() if emissive
+  std::vector<vec3> positions;
+  std::vector<vec3> normals;  ///< empty: flat shading
+  std::vector<glm::uvec3> triangles;
+};
+
+struct Sphere {
+  std::string name;
+  uint32_t material = 0;
+  int32_t light = -1;
+  vec3 center{0.f};
+  float radius = 1.f;
+};
+
+/// A ray-surface intersection, reconstructed from the surface for precision.
+struct Hit {
+  vec3 p;          ///< on the surface
+  vec3 ng;         ///< unit geometric normal: triangle winding / sphere outward (not flipped)
+  vec3 ns;         ///< unit shading normal, same hemisphere as ng
+  float t;         ///< ray distance
+  uint32_t material;
+  int32_t light;   ///< emitter index or -1
+};
+
+class Scene {
+ public:
+  /// Throws SceneError (scene/scene_error.h) if the description cannot be built.
+  static std::shared_ptr<const Scene> build(const SceneDesc& desc);
+  ~Scene();
+  Scene(const Scene&) = delete;
+  Scene& operator=(const Scene&) = delete;
+
+  /// Nearest hit along the ray within (0, tMax).
+  bool intersect(const Ray& ray, Hit& hit, float tMax = INFINITY) const;
+  /// True if anything blocks the open segment from `from` to `to`.
+  bool occluded(const vec3& from, const vec3& to) const;
+
+  const std::string& source() const { return source_; }
+  const CameraDesc& camera() const { return camera_; }  ///< local coordinates
+  dvec3 origin() const { return origin_; }
+  vec3 boundsMin() const { return boundsMin_; }
+  vec3 boundsMax() const { return boundsMax_; }
+
+  const std::vector<MaterialDesc>& materials() const { return materials_; }
+  const std::vector<TriangleMesh>& meshes() const { return meshes_; }
+  const std::vector<Sphere>& spheres() const { return spheres_; }
+  const std::vector<Light>& lights() const { return lights_; }
+  vec3 background() const { return background_; }
+  const std::vector<SettingField>& renderDefaults() const { return renderDefaults_; }
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
+  /// Light-pick distributions: by emitted power, and uniform.
+  const Distribution1D& powerDistribution() const { return powerDist_; }
+  const Distribution1D& uniformDistribution() const { return uniformDist_; }
+
+  size_t triangleCount() const;
+
+ private:
+  Scene() = default;
+  void buildEmbree();
+  void buildLights();
+
+  std::string source_;
+  CameraDesc camera_;
+  dvec3 origin_{0.0};
+  vec3 boundsMin_{0.f}, boundsMax_{0.f};
+  std::vector<MaterialDesc> materials_;
+  std::vector<TriangleMesh> meshes_;
+  std::vector<Sphere> spheres_;
+  std::vector<Light> lights_;
+  vec3 background_{0.f};
+  std::vector<SettingField> renderDefaults_;
+  std::vector<std::string> warnings_;
+  Distribution1D powerDist_, uniformDist_;
+
+  RTCDevice device_ = nullptr;
+  RTCScene rtc_ = nullptr;
+  unsigned sphereGeomId_ = RTC_INVALID_GEOMETRY_ID;
+  std::vector<uint32_t> meshOfGeom_;  ///< geomID -> mesh index
+};
+
+}  // namespace paprsek

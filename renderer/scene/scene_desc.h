@@ -1,0 +1,81 @@
+// The scene as data, exactly as a scene file (or a test) states it: camera, materials, shapes,
+// lights, background. `Scene` (scene.h) builds the acceleration structure and the light
+// distributions from it. Positions are double here so a far-from-origin scene can be re-centred
+// before it is rounded to float.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/math.h"
+#include "integrator/settings.h"
+#include "scene/camera.h"
+
+namespace paprsek {
+
+enum class MaterialType : uint8_t {
+  Lambert,  ///< albedo / pi
+  Ggx,      ///< GGX reflection, separable Smith G1, no Fresnel, tinted by `specular`
+  Mirror,   ///< ideal specular reflection tinted by `specular` (a delta lobe)
+};
+inline constexpr std::array kMaterialTypeNames = {"lambert", "ggx", "mirror"};
+
+struct MaterialDesc {
+  std::string name;
+  MaterialType type = MaterialType::Lambert;
+  vec3 albedo{0.f};    ///< Lambert reflectance
+  vec3 specular{0.f};  ///< GGX / mirror tint C
+  float alpha = 0.f;   ///< GGX roughness (the D and G1 parameter)
+  vec3 emission{0.f};  ///< emitted radiance (the pixel value when the surface is seen directly)
+  bool twoSidedEmission = false;  ///< else only the front face (winding / outward) emits
+  bool isEmissive() const { return !isBlack(emission); }
+};
+
+struct MeshDesc {
+  std::string name;
+  std::string field;  ///< where the scene file defines it (e.g. "shapes[3]"), for messages
+  uint32_t material = 0;
+  std::vector<dvec3> positions;
+  std::vector<vec3> normals;  ///< optional per-vertex shading normals (same count as positions)
+  std::vector<glm::uvec3> triangles;
+};
+
+struct SphereDesc {
+  std::string name;
+  std::string field;
+  uint32_t material = 0;
+  dvec3 center{0.0};
+  double radius = 1.0;
+};
+
+struct PointLightDesc {
+  std::string name;
+  dvec3 position{0.0};
+  vec3 intensity{0.f};  ///< radiant intensity (W/sr): irradiance I cos / d^2
+};
+
+/// The camera as the scene file gives it, in world coordinates.
+struct CameraSpec {
+  dvec3 eye{0.0, 0.0, 0.0};
+  dvec3 lookAt{0.0, 0.0, -1.0};
+  vec3 up{0.f, 1.f, 0.f};
+  float vfovDeg = 40.f;
+  int width = 512;
+  int height = 512;
+};
+
+struct SceneDesc {
+  std::string source;  ///< file the scene came from ("<embedded>" for the default)
+  CameraSpec camera;
+  std::vector<MaterialDesc> materials;
+  std::vector<MeshDesc> meshes;
+  std::vector<SphereDesc> spheres;
+  std::vector<PointLightDesc> pointLights;
+  vec3 background{0.f};
+  std::vector<SettingField> renderDefaults;  ///< the file's "render" object, applied in order
+  std::vector<std::string> warnings;  ///< non-fatal problems found while loading
+};
+
+}  // namespace paprsek

@@ -1,0 +1,97 @@
+// RenderSession: renders a scene progressively on worker threads. The API the viewer and the
+// command line share: start, stop, wait, pause, restart with new settings or camera, statistics
+// and a consistent snapshot of the film at any moment.
+//
+// Work is a sequence of passes; pass p adds sppOfPass(p) samples (1, 1, 2, 2, 4, 4, 4, ...) to
+// every pixel, tile by tile. A tile's passes merge in order and every sample draws from its own
+// generator (pixel, sample index, seed), so the film at a given spp is bit-identical whatever
+// the thread count. A restart bumps the epoch: in-flight tiles of the old epoch are dropped at
+// merge time, the film is cleared, and the next pass starts at once.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "film/film.h"
+#include "integrator/settings.h"
+#include "scene/scene.h"
+
+namespace paprsek {
+
+struct SessionStats {
+  uint64_t epoch = 0;
+  int spp = 0;                 ///< samples per pixel of every completed pass
+  int targetSpp = 0;           ///< 0: unbounded
+  uint64_t samples = 0;        ///< camera samples merged into the film (this epoch)
+  uint64_t rays = 0;           ///< rays traced for them (primary, bounce and shadow)
+  uint64_t invalidSamples = 0; ///< NaN/Inf samples dropped
+  uint64_t cappedPaths = 0;    ///< paths of an unbiased strategy stopped by the depth cap
+  double seconds = 0.0;        ///< rendering time of this epoch (pauses excluded)
+  double lastPassSeconds = 0.0;
+  bool finished = false;       ///< target spp or time reached
+  bool paused = false;
+};
+
+class RenderSession {
+ public:
+  using ProgressCallback = std::function<void(const SessionStats&)>;
+
+  /// `camera` overrides the scene's camera (local coordinates); its resolution is replaced
+  /// by settings.width/height when those are non-zero.
+  RenderSession(std::shared_ptr<const Scene> scene, const RenderSettings& settings,
+                const CameraDesc& camera);
+  ~RenderSession();
+  RenderSession(const RenderSession&) = delete;
+  RenderSession& operator=(const RenderSession&) = delete;
+
+  void start();  ///< spawns the workers; returns at once
+  void stop();   ///< cancels (in-flight tiles are dropped) and joins the workers
+  void wait();   ///< blocks until the target is reached or stop() is called
+  void setPaused(bool paused);
+  /// New settings and/or camera: clears the film and restarts accumulation.
+  void restart(const RenderSettings& settings, const CameraDesc& camera);
+  /// Called from a worker after every completed pass (keep it short).
+  void setProgressCallback(ProgressCallback cb);
+
+  SessionStats stats() const;
+  FilmSnapshot snapshot(unsigned layers = kLayerAll) const;
+  RenderSettings settings() const;
+  CameraDesc camera() const;
+  const Scene& scene() const { return *scene_; }
+  std::shared_ptr<const Scene> scenePtr() const { return scene_; }
+  int threadCount() const { return int(workers_.size()); }
+
+  static int sppOfPass(int pass) { return pass < 4 ? 1 << (pass / 2) : 4; }
+
+ private:
+  struct Item {
+    uint64_t epoch;
+    int pass;
+    int tile;
+    int firstSample;
+    int spp;
+  };
+  struct Epoch;  // one accumulation: settings, camera, film, pass bookkeeping
+
+  void workerLoop(int index);
+  bool nextItem(std::unique_lock<std::mutex>& lock, Item& item, std::shared_ptr<Epoch>& ep);
+  void beginEpoch(const RenderSettings& settings, const CameraDesc& camera);
+
+  std::shared_ptr<const Scene> scene_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;      // workers: work available / quit
+  std::condition_variable finished_;  // wait(): epoch finished
+  std::shared_ptr<Epoch> epoch_;
+  std::atomic<uint64_t> epochId_{0};
+  bool quit_ = false;
+  bool paused_ = false;
+  ProgressCallback progress_;
+  std::vector<std::thread> workers_;
+};
+
+}  // namespace paprsek
