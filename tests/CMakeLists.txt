@@ -1,1 +1,17 @@
+# GoogleTest suites, one binary per area, registered with CTest. Statistical tests use fixed
+# seeds and bounds from the estimator's own variance (see tests/stats.h).
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# paprsek_add_test(NAME source...): a gtest binary linked against the renderer.
+function(paprsek_add_test name)
+  add_executable(${name} ${ARGN})
+  target_compile_options(${name} PRIVATE ${PAPRSEK_WARNINGS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE paprsek_renderer GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    PAPRSEK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PAPRSEK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endfunction()
+
+# Suites (one line each; keep sorted).
