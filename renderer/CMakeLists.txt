@@ -23,6 +23,7 @@ add_library(paprsek_renderer STATIC
   lights/light.cpp
   materials/bsdf.cpp
   materials/ggx.cpp
+  metrics/error_metrics.cpp
   sampling/distribution1d.cpp
   sampling/warp.cpp
   scene/camera.cpp
