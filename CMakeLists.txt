@@ -30,6 +30,10 @@ find_package(tinyobjloader REQUIRED)
 find_package(Threads REQUIRED)
 
 set(PAPRSEK_WARNINGS -Wall -Wextra -Wno-missing-field-initializers)
+# GCC 12 reports a false -Wrestrict inside std::string concatenation at -O2+ (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND PAPRSEK_WARNINGS -Wno-restrict)
+endif()
 
 add_subdirectory(renderer)
 add_subdirectory(app)

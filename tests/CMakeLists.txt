@@ -15,3 +15,7 @@ function(paprsek_add_test name)
 endfunction()
 
 # Suites (one line each; keep sorted).
+paprsek_add_test(sampling_test sampling_test.cpp)
+paprsek_add_test(bsdf_test bsdf_test.cpp)
+paprsek_add_test(light_test light_test.cpp)
+paprsek_add_test(render_test render_test.cpp)

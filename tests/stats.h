@@ -54,7 +54,9 @@ inline double gammaP(double a, double x) {
 }
 
 /// P(X >= stat) for X ~ chi-square with `dof` degrees of freedom.
-inline double chiSquarePValue(double stat, double dof) { return 1.0 - gammaP(0.5 * dof, 0.5 * stat); }
+inline double chiSquarePValue(double stat, double dof) {
+  return 1.0 - gammaP(0.5 * dof, 0.5 * stat);
+}
 
 /// Sidak-corrected per-test significance for `tests` independent tests at family level alpha.
 inline double sidak(double alpha, int tests) { return 1.0 - std::pow(1.0 - alpha, 1.0 / tests); }

@@ -69,7 +69,8 @@ LoadedScene loadScene(const std::string& path) {
   LoadedScene out;
   out.scene = Scene::build(desc);
   out.name = path.empty() ? "cornell-box" : std::filesystem::path(path).stem().string();
-  for (const std::string& w : out.scene->warnings()) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  for (const std::string& w : out.scene->warnings())
+    std::fprintf(stderr, "warning: %s\n", w.c_str());
   return out;
 }
 
@@ -97,9 +98,12 @@ float parseFloat(const std::string& text, const std::string& flag) {
 
 std::string formatSeconds(double s) {
   char buf[64];
-  if (s < 60) std::snprintf(buf, sizeof buf, "%.1f s", s);
-  else if (s < 3600) std::snprintf(buf, sizeof buf, "%dm %02ds", int(s) / 60, int(s) % 60);
-  else std::snprintf(buf, sizeof buf, "%dh %02dm", int(s) / 3600, (int(s) / 60) % 60);
+  if (s < 60)
+    std::snprintf(buf, sizeof buf, "%.1f s", s);
+  else if (s < 3600)
+    std::snprintf(buf, sizeof buf, "%dm %02ds", int(s) / 60, int(s) % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%dh %02dm", int(s) / 3600, (int(s) / 60) % 60);
   return buf;
 }
 

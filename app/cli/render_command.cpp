@@ -20,8 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 
 void checkWritableFolder(const std::string& file) {
-  const fs::path dir = fs::path(file).parent_path().empty() ? fs::path(".")
-                                                            : fs::path(file).parent_path();
+  const fs::path dir =
+      fs::path(file).parent_path().empty() ? fs::path(".") : fs::path(file).parent_path();
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
     throw UsageError("-o " + file + ": folder '" + dir.string() + "' does not exist");
@@ -40,8 +40,7 @@ void printProgress(const SessionStats& st, bool tty, bool final) {
   if (st.targetSpp > 0) std::snprintf(target, sizeof target, "/%d", st.targetSpp);
   std::fprintf(stderr, "%sspp %d%s | %.2f Msamples/s | %.2f Mrays/s | %s%s%s%s", tty ? "\r" : "",
                st.spp, target, sps * 1e-6, rps * 1e-6, formatSeconds(st.seconds).c_str(), eta,
-               st.invalidSamples ? (" | NaN/Inf " + std::to_string(st.invalidSamples)).c_str()
-                                 : "",
+               st.invalidSamples ? (" | NaN/Inf " + std::to_string(st.invalidSamples)).c_str() : "",
                tty ? "   " : "\n");
   if (final && tty) std::fputc('\n', stderr);
 }
@@ -90,8 +89,8 @@ int renderCommand(Args& args) {
     writePng(pngPath, snap.width, snap.height, snap.mean, exposure);
   } catch (const IoError& e) {
     // Never lose a finished render: fall back to the temporary folder.
-    const fs::path fallback = fs::temp_directory_path() /
-                              (loaded.name + "-" + std::to_string(::getpid()) + ".exr");
+    const fs::path fallback =
+        fs::temp_directory_path() / (loaded.name + "-" + std::to_string(::getpid()) + ".exr");
     std::fprintf(stderr, "paprsek: %s\n", e.what());
     writeExr(fallback.string(), exr);
     std::fprintf(stderr, "paprsek: the render was saved to %s instead\n", fallback.c_str());

@@ -7,9 +7,9 @@
 
 namespace paprsek {
 
+using glm::dvec3;
 using glm::vec2;
 using glm::vec3;
-using glm::dvec3;
 
 inline constexpr float kPi = 3.14159265358979323846f;
 inline constexpr float kInvPi = 0.31830988618379067154f;

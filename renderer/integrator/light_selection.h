@@ -13,9 +13,15 @@ class LightPicker {
   /// `afterNonGlossy`: the path already made a non-glossy (Lambertian) bounce before this vertex.
   LightPicker(const Scene& scene, LightSelection mode, bool afterNonGlossy) {
     switch (mode) {
-      case LightSelection::All: dist_ = nullptr; break;
-      case LightSelection::Uniform: dist_ = &scene.uniformDistribution(); break;
-      case LightSelection::Power: dist_ = &scene.powerDistribution(); break;
+      case LightSelection::All:
+        dist_ = nullptr;
+        break;
+      case LightSelection::Uniform:
+        dist_ = &scene.uniformDistribution();
+        break;
+      case LightSelection::Power:
+        dist_ = &scene.powerDistribution();
+        break;
       case LightSelection::Heuristic:
         dist_ = afterNonGlossy ? &scene.powerDistribution() : nullptr;
         break;

@@ -42,7 +42,7 @@ PathSample PathTracer::Li(Ray ray, Pcg32& rng) const {
   bool afterNonGlossy = false;
   // The previous scattering vertex, for weighting emission found by its BSDF ray.
   vec3 prevP(0.f);
-  float prevPdfBsdf = 0.f;  // q * p_bsdf: the density of the path actually continuing there
+  float prevPdfBsdf = 0.f;   // q * p_bsdf: the density of the path actually continuing there
   bool prevMisable = false;  // light sampling ran there and the BSDF lobe was not a delta
   LightPicker prevPicker(scene_, s_.lights, false);
 

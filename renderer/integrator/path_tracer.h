@@ -35,8 +35,7 @@ struct PathSample {
 
 class PathTracer {
  public:
-  PathTracer(const Scene& scene, const RenderSettings& settings)
-      : scene_(scene), s_(settings) {}
+  PathTracer(const Scene& scene, const RenderSettings& settings) : scene_(scene), s_(settings) {}
 
   PathSample Li(Ray ray, Pcg32& rng) const;
 

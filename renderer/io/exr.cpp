@@ -69,8 +69,7 @@ void writeExr(const std::string& path, const ExrImage& img) {
       for (int c = 0; c < l.channels; ++c) {
         const std::string ch = channelName(l, c);
         header.channels().insert(ch, Imf::Channel(Imf::FLOAT));
-        fb.insert(ch, Imf::Slice(Imf::FLOAT, (char*)(l.data.data() + c),
-                                 sizeof(float) * l.channels,
+        fb.insert(ch, Imf::Slice(Imf::FLOAT, (char*)(l.data.data() + c), sizeof(float) * l.channels,
                                  sizeof(float) * l.channels * img.width));
       }
     }
@@ -97,8 +96,8 @@ ExrImage readExr(const std::string& path) {
     const long long w = (long long)dw.max.x - dw.min.x + 1;
     const long long hgt = (long long)dw.max.y - dw.min.y + 1;
     if (w <= 0 || hgt <= 0 || w > 65536 || hgt > 65536 || w * hgt > (1ll << 28))
-      throw IoError(path, "unsupported data window " + std::to_string(w) + " x " +
-                              std::to_string(hgt));
+      throw IoError(path,
+                    "unsupported data window " + std::to_string(w) + " x " + std::to_string(hgt));
     img.width = int(w);
     img.height = int(hgt);
     for (auto it = h.begin(); it != h.end(); ++it)

@@ -21,8 +21,8 @@ std::vector<unsigned char> toSrgb8(const std::vector<vec3>& linear, float exposu
   for (size_t i = 0; i < linear.size(); ++i)
     for (int c = 0; c < 3; ++c) {
       const float v = linear[i][c] * scale;
-      out[3 * i + c] = static_cast<unsigned char>(
-          std::lround(255.f * linearToSrgb(std::isfinite(v) ? v : 0.f)));
+      out[3 * i + c] =
+          static_cast<unsigned char>(std::lround(255.f * linearToSrgb(std::isfinite(v) ? v : 0.f)));
     }
   return out;
 }

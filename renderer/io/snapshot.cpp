@@ -81,8 +81,10 @@ FilmSnapshot exrToSnapshot(const ExrImage& img) {
   FilmSnapshot s;
   s.width = img.width;
   s.height = img.height;
-  if (const ExrLayer* l = img.layer("")) s.mean = rgbPixels(*l);
-  else if (!img.layers.empty()) s.mean = rgbPixels(img.layers.front());
+  if (const ExrLayer* l = img.layer(""))
+    s.mean = rgbPixels(*l);
+  else if (!img.layers.empty())
+    s.mean = rgbPixels(img.layers.front());
   if (const ExrLayer* l = img.layer("variance")) s.variance = rgbPixels(*l);
   if (const ExrLayer* l = img.layer("spp")) {
     s.spp.resize(l->data.size() / size_t(l->channels));

@@ -71,8 +71,9 @@ LightSample sampleSphere(const Scene& scene, const Light& light, const vec3& ref
   }
   // Outside: uniform over the cone of the visible cap. The direction is drawn in the frame of
   // the centre direction; the point on the sphere follows from the angle alpha at the centre
-  // between -z and the surface normal (Sphere::Sample of pbrt-v4 states the same relation), cos(alpha) = sin^2(theta) / sin(theta_max) +
-  // cos(theta) sqrt(1 - sin^2(theta) / sin^2(theta_max)).
+  // between -z and the surface normal (Sphere::Sample of pbrt-v4 states the same relation),
+  // cos(alpha) = sin^2(theta) / sin(theta_max) + cos(theta) sqrt(1 - sin^2(theta) /
+  // sin^2(theta_max)).
   const float d = std::sqrt(d2);
   const Cone c = sphereCone(r2, d2);
   const float m = u.x * c.oneMinusCosMax;  // 1 - cos(theta)

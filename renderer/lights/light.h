@@ -18,22 +18,22 @@ enum class LightType : uint8_t { Mesh, Sphere, Point };
 
 struct Light {
   LightType type = LightType::Mesh;
-  uint32_t shape = 0;     ///< mesh or sphere index in the Scene
-  vec3 emission{0.f};     ///< radiance (mesh, sphere)
-  bool twoSided = false;  ///< mesh/sphere emit from both faces
-  vec3 position{0.f};     ///< point light
-  vec3 intensity{0.f};    ///< point light, W/sr
-  float area = 0.f;       ///< total emitting area (mesh, sphere)
+  uint32_t shape = 0;        ///< mesh or sphere index in the Scene
+  vec3 emission{0.f};        ///< radiance (mesh, sphere)
+  bool twoSided = false;     ///< mesh/sphere emit from both faces
+  vec3 position{0.f};        ///< point light
+  vec3 intensity{0.f};       ///< point light, W/sr
+  float area = 0.f;          ///< total emitting area (mesh, sphere)
   Distribution1D triangles;  ///< mesh: triangle by area
   float power = 0.f;         ///< emitted flux (luminance), for power-proportional selection
   bool isDelta() const { return type == LightType::Point; }
 };
 
 struct LightSample {
-  vec3 wi{0.f};      ///< unit direction from the reference point to the light
-  vec3 point{0.f};   ///< the sampled point, already offset off the light's surface
-  vec3 Li{0.f};      ///< radiance arriving along wi (for a point light: I / d^2)
-  float pdf = 0.f;   ///< solid angle density (1 for a delta light)
+  vec3 wi{0.f};     ///< unit direction from the reference point to the light
+  vec3 point{0.f};  ///< the sampled point, already offset off the light's surface
+  vec3 Li{0.f};     ///< radiance arriving along wi (for a point light: I / d^2)
+  float pdf = 0.f;  ///< solid angle density (1 for a delta light)
   bool delta = false;
 };
 

@@ -18,8 +18,7 @@ vec3 Bsdf::eval(const vec3& wo, const vec3& wi) const {
     case MaterialType::Ggx: {
       const vec3 h = glm::normalize(wo + wi);
       const float a = m_->alpha;
-      return m_->specular *
-             (ggx::D(h, a) * ggx::G1(wi, a) * ggx::G1(wo, a) / (4.f * wi.z * wo.z));
+      return m_->specular * (ggx::D(h, a) * ggx::G1(wi, a) * ggx::G1(wo, a) / (4.f * wi.z * wo.z));
     }
     case MaterialType::Mirror:
       return vec3(0.f);

@@ -17,8 +17,8 @@ namespace paprsek {
 
 struct ErrorMetrics {
   double mse = 0, relMse = 0, relAe = 0, ae = 0;
-  uint64_t pixels = 0;        ///< pixels that entered the means
-  uint64_t nonFinite = 0;     ///< image pixels with a NaN or Inf channel (skipped)
+  uint64_t pixels = 0;     ///< pixels that entered the means
+  uint64_t nonFinite = 0;  ///< image pixels with a NaN or Inf channel (skipped)
 };
 
 /// Both images must have the same size (checked by the caller).

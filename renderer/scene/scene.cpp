@@ -134,10 +134,10 @@ std::shared_ptr<const Scene> Scene::build(const SceneDesc& desc) {
         throw SceneError(desc.source, where(md.field, md.name) + ".triangles",
                          "vertex index out of range");
       // Degenerate in double or after rounding to float: either way it cannot be hit or sampled.
-      const dvec3 cd = glm::cross(md.positions[t.y] - md.positions[t.x],
-                                  md.positions[t.z] - md.positions[t.x]);
-      const vec3 cf = glm::cross(m.positions[t.y] - m.positions[t.x],
-                                 m.positions[t.z] - m.positions[t.x]);
+      const dvec3 cd =
+          glm::cross(md.positions[t.y] - md.positions[t.x], md.positions[t.z] - md.positions[t.x]);
+      const vec3 cf =
+          glm::cross(m.positions[t.y] - m.positions[t.x], m.positions[t.z] - m.positions[t.x]);
       if (!(glm::length(cd) > 0.0) || !(glm::length(cf) > 0.f)) {
         ++skipped;
         continue;
@@ -293,8 +293,8 @@ void Scene::buildEmbree() {
   rtcCommitScene(rtc_);
   const RTCError err = rtcGetDeviceError(device_);
   if (err != RTC_ERROR_NONE)
-    throw SceneError(source_, "", "Embree failed to build the scene (error " +
-                                      std::to_string(int(err)) + ")");
+    throw SceneError(source_, "",
+                     "Embree failed to build the scene (error " + std::to_string(int(err)) + ")");
 }
 
 Scene::~Scene() {

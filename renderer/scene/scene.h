@@ -39,12 +39,12 @@ struct Sphere {
 
 /// A ray-surface intersection, reconstructed from the surface for precision.
 struct Hit {
-  vec3 p;          ///< on the surface
-  vec3 ng;         ///< unit geometric normal: triangle winding / sphere outward (not flipped)
-  vec3 ns;         ///< unit shading normal, same hemisphere as ng
-  float t;         ///< ray distance
+  vec3 p;   ///< on the surface
+  vec3 ng;  ///< unit geometric normal: triangle winding / sphere outward (not flipped)
+  vec3 ns;  ///< unit shading normal, same hemisphere as ng
+  float t;  ///< ray distance
   uint32_t material;
-  int32_t light;   ///< emitter index or -1
+  int32_t light;  ///< emitter index or -1
 };
 
 class Scene {

@@ -75,7 +75,7 @@ struct SceneDesc {
   std::vector<PointLightDesc> pointLights;
   vec3 background{0.f};
   std::vector<SettingField> renderDefaults;  ///< the file's "render" object, applied in order
-  std::vector<std::string> warnings;  ///< non-fatal problems found while loading
+  std::vector<std::string> warnings;         ///< non-fatal problems found while loading
 };
 
 }  // namespace paprsek

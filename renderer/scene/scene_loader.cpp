@@ -74,8 +74,8 @@ class Reader {
         if (d < bestD) bestD = d, best = a;
         (list += list.empty() ? "" : ", ") += a;
       }
-      fail(key(path, it.key()), "unknown key" + (best.empty() ? "" : " (did you mean '" + best +
-                                                                          "'?)") +
+      fail(key(path, it.key()), "unknown key" +
+                                    (best.empty() ? "" : " (did you mean '" + best + "'?)") +
                                     "; allowed here: " + list);
     }
   }
@@ -110,9 +110,9 @@ class Reader {
     if (!j.is_number_integer())
       fail(path, std::string("expected an integer, found ") +
                      (j.is_number() ? "a fractional number" : typeName(j)));
-    const long long v = j.is_number_unsigned() ? (long long)std::min<uint64_t>(
-                                                     j.get<uint64_t>(), uint64_t(INT64_MAX))
-                                               : j.get<long long>();
+    const long long v = j.is_number_unsigned()
+                            ? (long long)std::min<uint64_t>(j.get<uint64_t>(), uint64_t(INT64_MAX))
+                            : j.get<long long>();
     if (v < lo || v > hi)
       fail(path, std::to_string(v) + " is out of range [" + std::to_string(lo) + ", " +
                      std::to_string(hi) + "]");
@@ -224,7 +224,8 @@ void readInlineMesh(const Reader& r, const json& j, const std::string& path, Mes
   const json& verts = r.require(j, path, "vertices");
   const std::string vp = Reader::key(path, "vertices");
   r.expectArray(verts, vp);
-  for (size_t i = 0; i < verts.size(); ++i) m.positions.push_back(r.vec3d(verts[i], Reader::index(vp, i)));
+  for (size_t i = 0; i < verts.size(); ++i)
+    m.positions.push_back(r.vec3d(verts[i], Reader::index(vp, i)));
   if (const json* normals = r.optional(j, "normals")) {
     const std::string np = Reader::key(path, "normals");
     r.expectArray(*normals, np);
@@ -300,8 +301,8 @@ void readObj(const Reader& r, const std::string& file, const std::string& field,
   for (size_t i = 0; i < nv; ++i) {
     const dvec3 p(a.vertices[3 * i], a.vertices[3 * i + 1], a.vertices[3 * i + 2]);
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-      r.fail(field, "OBJ '" + path + "': vertex " + std::to_string(i + 1) +
-                        " is not finite (NaN or Inf)");
+      r.fail(field,
+             "OBJ '" + path + "': vertex " + std::to_string(i + 1) + " is not finite (NaN or Inf)");
     m.positions.push_back(p);
   }
   // Shading normals only if every corner has one; they are re-indexed per vertex position
@@ -317,8 +318,8 @@ void readObj(const Reader& r, const std::string& file, const std::string& field,
       for (int k = 0; k < 3; ++k) {
         const int vi = idx[f + k].vertex_index;
         if (vi < 0 || size_t(vi) >= nv)
-          r.fail(field, "OBJ '" + path + "': face index out of range in shape '" + shape.name +
-                            "'");
+          r.fail(field,
+                 "OBJ '" + path + "': face index out of range in shape '" + shape.name + "'");
         t[k] = uint32_t(vi);
         if (allNormals) {
           const int ni = idx[f + k].normal_index;
@@ -374,7 +375,8 @@ void readShape(const Reader& r, const json& j, const std::string& path,
     const std::string fp = Reader::key(path, "file");
     readObj(r, r.string(r.require(j, path, "file"), fp), fp, m);
   } else {
-    r.fail(Reader::key(path, "type"), "'" + type + "' is not a shape type (mesh, quad, obj, sphere)");
+    r.fail(Reader::key(path, "type"),
+           "'" + type + "' is not a shape type (mesh, quad, obj, sphere)");
   }
   scene.meshes.push_back(std::move(m));
 }
@@ -390,14 +392,17 @@ SceneDesc parseScene(const std::string& text, const std::string& source,
     // Line and column of the byte nlohmann stopped at.
     size_t line = 1, col = 1;
     for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-      if (text[i] == '\n') ++line, col = 1;
-      else ++col;
+      if (text[i] == '\n')
+        ++line, col = 1;
+      else
+        ++col;
     }
     std::string what = e.what();
     const size_t colon = what.find(": ");
     if (colon != std::string::npos) what = what.substr(colon + 2);
-    throw SceneError(source, "", "malformed JSON at line " + std::to_string(line) +
-                                     ", column " + std::to_string(col) + ": " + what);
+    throw SceneError(source, "",
+                     "malformed JSON at line " + std::to_string(line) + ", column " +
+                         std::to_string(col) + ": " + what);
   } catch (const json::exception& e) {
     throw SceneError(source, "", std::string("malformed JSON: ") + e.what());
   }
@@ -435,13 +440,15 @@ SceneDesc parseScene(const std::string& text, const std::string& source,
       const json& l = (*lights)[i];
       r.expectObject(l, path);
       const std::string type = r.string(r.require(l, path, "type"), Reader::key(path, "type"));
-      if (type != "point") r.fail(Reader::key(path, "type"), "'" + type + "' is not a light type (point)");
+      if (type != "point")
+        r.fail(Reader::key(path, "type"), "'" + type + "' is not a light type (point)");
       r.checkKeys(l, path, {"type", "name", "position", "intensity"});
       PointLightDesc p;
       p.name = path;
       if (const json* n = r.optional(l, "name")) p.name = r.string(*n, Reader::key(path, "name"));
       p.position = r.vec3d(r.require(l, path, "position"), Reader::key(path, "position"));
-      p.intensity = r.color(r.require(l, path, "intensity"), Reader::key(path, "intensity"), 0.0, 1e30);
+      p.intensity =
+          r.color(r.require(l, path, "intensity"), Reader::key(path, "intensity"), 0.0, 1e30);
       scene.pointLights.push_back(p);
     }
   }
@@ -452,10 +459,14 @@ SceneDesc parseScene(const std::string& text, const std::string& source,
     for (auto it = render->begin(); it != render->end(); ++it) {
       const std::string path = Reader::key("render", it.key());
       std::string value;
-      if (it->is_string()) value = it->get<std::string>();
-      else if (it->is_number_integer()) value = it->dump();
-      else if (it->is_number()) value = it->dump();
-      else r.fail(path, std::string("expected a string or a number, found ") + typeName(*it));
+      if (it->is_string())
+        value = it->get<std::string>();
+      else if (it->is_number_integer())
+        value = it->dump();
+      else if (it->is_number())
+        value = it->dump();
+      else
+        r.fail(path, std::string("expected a string or a number, found ") + typeName(*it));
       const std::string err = setField(probe, it.key(), value);
       if (!err.empty()) r.fail(path, err);
       scene.renderDefaults.push_back({it.key(), value});

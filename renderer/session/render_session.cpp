@@ -1,7 +1,7 @@
 #include "session/render_session.h"
 
-#include <xmmintrin.h>
 #include <pmmintrin.h>
+#include <xmmintrin.h>
 
 #include <chrono>
 
@@ -241,8 +241,10 @@ void RenderSession::workerLoop(int) {
           const PathSample ps = tracer.Li(cam.generateRay(float(x) + j.x, float(y) + j.y), rng);
           rays += ps.rays;
           capped += ps.capped;
-          if (acc.add(ps)) ++samples;
-          else ++invalid;
+          if (acc.add(ps))
+            ++samples;
+          else
+            ++invalid;
         }
       }
       stale = epochId_.load(std::memory_order_relaxed) != item.epoch || quit_;

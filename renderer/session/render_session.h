@@ -25,15 +25,15 @@ namespace paprsek {
 
 struct SessionStats {
   uint64_t epoch = 0;
-  int spp = 0;                 ///< samples per pixel of every completed pass
-  int targetSpp = 0;           ///< 0: unbounded
-  uint64_t samples = 0;        ///< camera samples merged into the film (this epoch)
-  uint64_t rays = 0;           ///< rays traced for them (primary, bounce and shadow)
-  uint64_t invalidSamples = 0; ///< NaN/Inf samples dropped
-  uint64_t cappedPaths = 0;    ///< paths of an unbiased strategy stopped by the depth cap
-  double seconds = 0.0;        ///< rendering time of this epoch (pauses excluded)
+  int spp = 0;                  ///< samples per pixel of every completed pass
+  int targetSpp = 0;            ///< 0: unbounded
+  uint64_t samples = 0;         ///< camera samples merged into the film (this epoch)
+  uint64_t rays = 0;            ///< rays traced for them (primary, bounce and shadow)
+  uint64_t invalidSamples = 0;  ///< NaN/Inf samples dropped
+  uint64_t cappedPaths = 0;     ///< paths of an unbiased strategy stopped by the depth cap
+  double seconds = 0.0;         ///< rendering time of this epoch (pauses excluded)
   double lastPassSeconds = 0.0;
-  bool finished = false;       ///< target spp or time reached
+  bool finished = false;  ///< target spp or time reached
   bool paused = false;
 };
 
