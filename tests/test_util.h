@@ -89,3 +89,44 @@ inline MaterialDesc lambert(vec3 albedo, vec3 emission = vec3(0.f), bool twoSide
 }
 
 }  // namespace paprsek::test
+
+namespace paprsek::test {
+
+/// Compares two independent renders region by region: z = (a - b) / sqrt(se_a^2 + se_b^2) of
+/// each channel's region mean. Returns the largest |z| and fills `report` with the worst.
+/// Only rows [rowBegin, rowEnd) are compared when given.
+inline double maxRegionZ(const FilmSnapshot& a, const FilmSnapshot& b, int nx, int ny,
+                         std::string* report = nullptr, int rowBegin = 0, int rowEnd = -1) {
+  double worst = 0;
+  if (rowEnd < 0) rowEnd = a.height;
+  const int rows = rowEnd - rowBegin;
+  for (int ry = 0; ry < ny; ++ry)
+    for (int rx = 0; rx < nx; ++rx) {
+      const int x0 = rx * a.width / nx, x1 = (rx + 1) * a.width / nx;
+      const int y0 = rowBegin + ry * rows / ny, y1 = rowBegin + (ry + 1) * rows / ny;
+      for (int c = 0; c < 3; ++c) {
+        const RegionEstimate ea = regionMean(a, x0, y0, x1, y1, c);
+        const RegionEstimate eb = regionMean(b, x0, y0, x1, y1, c);
+        const double se =
+            std::sqrt(ea.standardError * ea.standardError + eb.standardError * eb.standardError);
+        if (se == 0) {
+          if (ea.mean != eb.mean) worst = INFINITY;
+          continue;
+        }
+        const double z = std::abs(ea.mean - eb.mean) / se;
+        if (z > worst) {
+          worst = z;
+          if (report) {
+            char buf[200];
+            std::snprintf(buf, sizeof buf,
+                          "region (%d,%d) channel %d: %.6g vs %.6g (se %.3g, %.3g)", rx, ry, c,
+                          ea.mean, eb.mean, ea.standardError, eb.standardError);
+            *report = buf;
+          }
+        }
+      }
+    }
+  return worst;
+}
+
+}  // namespace paprsek::test

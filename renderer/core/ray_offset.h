@@ -1,31 +1,47 @@
-// Robust spawn points for secondary rays: move a surface point off its surface along the
-// geometric normal by a fixed number of float ulps (so the offset scales with the magnitude of
-// the coordinates), with a small absolute offset near the origin where ulps vanish. This is the
-// method of Waechter and Binder, "A Fast and Robust Method for Avoiding Self-Intersection",
-// Ray Tracing Gems (2019), ch. 6; it assumes the hit point was reconstructed from the surface
-// (barycentrics or sphere projection), not as o + t d.
+// Robust spawn points for secondary rays. A hit point reconstructed on its surface (from
+// barycentrics, or projected onto a sphere) carries an absolute error bound that scales with
+// the magnitudes of the coordinates it was computed from (pbrt-v4 derives such bounds,
+// "Pharr, Jakob & Humphreys, Physically Based Rendering, 4th ed., sec. 6.8"). A spawned ray
+// starts beyond that bound along the geometric normal, rounded away from the surface, so it
+// can neither re-hit its own surface nor leak through a nearby one; tiny and far-from-origin
+// geometry alike get offsets proportional to their own precision, not a fixed epsilon.
 #pragma once
 
-#include <bit>
-#include <cstdint>
+#include <cmath>
 
 #include "core/math.h"
 
 namespace paprsek {
 
-/// p moved to the side of `n` (a unit normal, pointing where the new ray goes).
-inline vec3 offsetRayOrigin(const vec3& p, const vec3& n) {
-  constexpr float kOrigin = 1.f / 32.f;
-  constexpr float kFloatScale = 1.f / 65536.f;
-  constexpr float kIntScale = 256.f;
-  vec3 out;
-  for (int i = 0; i < 3; ++i) {
-    const int32_t of = static_cast<int32_t>(kIntScale * n[i]);
-    const int32_t bits = std::bit_cast<int32_t>(p[i]);
-    const float pi = std::bit_cast<float>(bits + (p[i] < 0.f ? -of : of));
-    out[i] = std::abs(p[i]) < kOrigin ? p[i] + kFloatScale * n[i] : pi;
+/// gamma(n) = n u / (1 - n u), u = 2^-24: the bound on n rounded float operations.
+inline constexpr float floatGamma(int n) {
+  constexpr float u = 0x1p-24f;
+  return float(n) * u / (1.f - float(n) * u);
+}
+
+/// Absolute error bound of p = b0 p0 + b1 p1 + b2 p2 (component-wise max).
+inline float triangleHitError(const vec3& p0, const vec3& p1, const vec3& p2, float b0, float b1,
+                              float b2) {
+  const vec3 m = glm::abs(b0 * p0) + glm::abs(b1 * p1) + glm::abs(b2 * p2);
+  return floatGamma(7) * maxComponent(m);
+}
+
+/// Absolute error bound of p = c + r n with n a unit vector.
+inline float sphereHitError(const vec3& center, float radius) {
+  return floatGamma(6) * (maxComponent(glm::abs(center)) + radius);
+}
+
+/// p moved to the side of the unit normal `n` by a safe multiple of its error bound.
+inline vec3 offsetRayOrigin(const vec3& p, const vec3& n, float error) {
+  const float d = 4.f * error * (std::abs(n.x) + std::abs(n.y) + std::abs(n.z));
+  vec3 o = p + d * n;
+  for (int i = 0; i < 3; ++i) {  // round away from the surface
+    if (n[i] > 0.f)
+      o[i] = std::nextafter(o[i], INFINITY);
+    else if (n[i] < 0.f)
+      o[i] = std::nextafter(o[i], -INFINITY);
   }
-  return out;
+  return o;
 }
 
 }  // namespace paprsek

@@ -101,7 +101,7 @@ PathSample PathTracer::Li(Ray ray, Pcg32& rng) const {
     const LightPicker picker(scene_, s_.lights, afterNonGlossy);
     const bool misable = lightSampling && !bsdf.isDelta();
     if (misable) {
-      const vec3 shadowOrigin = offsetRayOrigin(hit.p, ng);
+      const vec3 shadowOrigin = offsetRayOrigin(hit.p, ng, hit.error);
       const auto sampleOne = [&](uint32_t li, float pick) {
         const LightSample ls = sampleLight(scene_, lights[li], hit.p, rng.next2D());
         if (!(ls.pdf > 0.f) || isBlack(ls.Li) || glm::dot(ls.wi, ng) <= 0.f) return;
@@ -143,7 +143,7 @@ PathSample PathTracer::Li(Ray ray, Pcg32& rng) const {
     prevMisable = misable && !bs->delta;
     prevPicker = picker;
     afterNonGlossy = afterNonGlossy || !bsdf.isGlossy();
-    ray = Ray{offsetRayOrigin(hit.p, ng), wiWorld};
+    ray = Ray{offsetRayOrigin(hit.p, ng, hit.error), wiWorld};
   }
   return out;
 }

@@ -43,7 +43,8 @@ LightSample sampleMesh(const Scene& scene, const Light& light, const vec3& ref, 
     return ls;
   }
   ls.Li = emittedRadiance(light, n, -ls.wi);
-  ls.point = offsetRayOrigin(p, cosL > 0.f ? n : -n);
+  ls.point = offsetRayOrigin(p, cosL > 0.f ? n : -n,
+                             triangleHitError(p0, p1, p2, 1.f - b.x - b.y, b.x, b.y));
   return ls;
 }
 
@@ -66,7 +67,8 @@ LightSample sampleSphere(const Scene& scene, const Light& light, const vec3& ref
     ls.pdf = dist2 / (cosL * light.area);
     if (!std::isfinite(ls.pdf)) return LightSample{};
     ls.Li = emittedRadiance(light, n, -ls.wi);
-    ls.point = offsetRayOrigin(p, glm::dot(n, ls.wi) < 0.f ? n : -n);
+    ls.point =
+        offsetRayOrigin(p, glm::dot(n, ls.wi) < 0.f ? n : -n, sphereHitError(s.center, s.radius));
     return ls;
   }
   // Outside: uniform over the cone of the visible cap. The direction is drawn in the frame of
@@ -92,7 +94,7 @@ LightSample sampleSphere(const Scene& scene, const Light& light, const vec3& ref
   const vec3 p = s.center + s.radius * n;
   ls.pdf = uniformConePdf(c.oneMinusCosMax);
   ls.Li = emittedRadiance(light, n, -ls.wi);
-  ls.point = offsetRayOrigin(p, n);
+  ls.point = offsetRayOrigin(p, n, sphereHitError(s.center, s.radius));
   return ls;
 }
 

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "core/ray_offset.h"
 #include "scene/scene_error.h"
 
 namespace paprsek {
@@ -333,6 +334,7 @@ bool Scene::intersect(const Ray& ray, Hit& hit, float tMax) const {
     const Sphere& s = spheres_[rh.hit.primID];
     const vec3 n = glm::normalize(vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
     hit.p = s.center + s.radius * n;  // re-projected onto the sphere
+    hit.error = sphereHitError(s.center, s.radius);
     hit.ng = hit.ns = n;
     hit.material = s.material;
     hit.light = s.light;
@@ -343,6 +345,7 @@ bool Scene::intersect(const Ray& ray, Hit& hit, float tMax) const {
   const vec3 &p0 = m.positions[tri.x], &p1 = m.positions[tri.y], &p2 = m.positions[tri.z];
   const float u = rh.hit.u, v = rh.hit.v, w = 1.f - u - v;
   hit.p = w * p0 + u * p1 + v * p2;
+  hit.error = triangleHitError(p0, p1, p2, w, u, v);
   hit.ng = glm::normalize(glm::cross(p1 - p0, p2 - p0));
   hit.ns = hit.ng;
   if (!m.normals.empty()) {

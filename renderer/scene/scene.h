@@ -39,10 +39,11 @@ struct Sphere {
 
 /// A ray-surface intersection, reconstructed from the surface for precision.
 struct Hit {
-  vec3 p;   ///< on the surface
-  vec3 ng;  ///< unit geometric normal: triangle winding / sphere outward (not flipped)
-  vec3 ns;  ///< unit shading normal, same hemisphere as ng
-  float t;  ///< ray distance
+  vec3 p;       ///< on the surface
+  vec3 ng;      ///< unit geometric normal: triangle winding / sphere outward (not flipped)
+  vec3 ns;      ///< unit shading normal, same hemisphere as ng
+  float t;      ///< ray distance
+  float error;  ///< absolute error bound of p (see core/ray_offset.h)
   uint32_t material;
   int32_t light;  ///< emitter index or -1
 };

@@ -1,0 +1,393 @@
+// The light-transport techniques agree: the three direct-lighting modes, the unbiased survival
+// strategies and the light-selection strategies converge to the same images (region z-tests
+// between independent renders), the biased strategies lose energy by a measured amount, and
+// analytic direct illumination (sphere and polygon lights) is matched by every technique.
+#include <gtest/gtest.h>
+
+#include "integrator/path_tracer.h"
+#include "materials/bsdf.h"
+#include "sampling/mis.h"
+#include "stats.h"
+#include "test_util.h"
+
+namespace paprsek {
+namespace {
+
+// Regions x channels x comparisons stay below ~100 per test: |z| > 4.5 has probability
+// 6.8e-6 each, so a false alarm is rarer than 1e-3 per test.
+constexpr double kMaxZ = 4.5;
+
+TEST(MisWeights, SumToOneForEveryPairAndHeuristic) {
+  const float pdfs[] = {0.f, 1e-20f, 1e-6f, 0.3f, 1.f, 7.f, 1e6f, 1e20f, INFINITY};
+  for (const MisHeuristic h : {MisHeuristic::Balance, MisHeuristic::Power})
+    for (float a : pdfs)
+      for (float b : pdfs) {
+        if (a == 0 && b == 0) continue;
+        const float wa = misWeight(a, b, h), wb = misWeight(b, a, h);
+        EXPECT_NEAR(wa + wb, 1.f, 1e-6f) << a << " " << b;
+        EXPECT_GE(wa, 0.f);
+        if (a == 0) {
+          EXPECT_EQ(wa, 0.f);
+        }
+      }
+  EXPECT_FLOAT_EQ(misWeight(1.f, 3.f, MisHeuristic::Balance), 0.25f);
+  EXPECT_FLOAT_EQ(misWeight(1.f, 3.f, MisHeuristic::Power), 0.1f);
+}
+
+// The survival probability a vertex uses for the MIS weight of a light sample (evaluated at
+// that direction) equals the one it uses when the BSDF samples the same direction.
+TEST(Survival, SameProbabilityForSampledAndEvaluatedDirections) {
+  const auto scene = Scene::build(parseScene(embeddedDefaultScene(), "cornell", ""));
+  MaterialDesc glossy;
+  glossy.type = MaterialType::Ggx;
+  glossy.specular = vec3(0.8f, 0.6f, 0.4f);
+  glossy.alpha = 0.2f;
+  MaterialDesc diffuse = test::lambert(vec3(0.7f, 0.5f, 0.3f));
+  Pcg32 rng(5, 5);
+  for (const Survival sv : {Survival::MaxDepth, Survival::Threshold, Survival::RrAlbedo,
+                            Survival::RrRatio, Survival::RrThroughput}) {
+    RenderSettings s;
+    s.survival = sv;
+    s.rrStartDepth = 2;
+    s.threshold = 0.3f;
+    const PathTracer pt(*scene, s);
+    for (const MaterialDesc* m : {&glossy, &diffuse}) {
+      const Bsdf bsdf(*m);
+      for (int i = 0; i < 200; ++i) {
+        const vec3 wo =
+            glm::normalize(vec3(rng.next1D() - 0.5f, rng.next1D() - 0.5f, 0.2f + rng.next1D()));
+        const auto bs = bsdf.sample(wo, rng.next2D());
+        if (!bs) continue;
+        const vec3 beta(0.2f + rng.next1D(), 0.5f, 0.9f * rng.next1D());
+        const int depth = 1 + int(rng.next1D() * 4);
+        const float q1 = pt.survival(depth, beta, bs->weight, bsdf.albedo(wo));
+        const vec3 evalWeight = bsdf.eval(wo, bs->wi) * bs->wi.z / bsdf.pdf(wo, bs->wi);
+        const float q2 = pt.survival(depth, beta, evalWeight, bsdf.albedo(wo));
+        EXPECT_NEAR(q1, q2, 2e-3f) << name(sv);
+        EXPECT_GE(q1, 0.f);
+        EXPECT_LE(q1, 1.f);
+        if (!isBiased(sv)) {
+          EXPECT_GT(q1, 0.f) << "an unbiased strategy must never survive with 0";
+        }
+      }
+    }
+  }
+}
+
+FilmSnapshot renderWith(const std::shared_ptr<const Scene>& scene, int w, int h, int spp,
+                        DirectTechnique d, Survival sv = Survival::RrAlbedo,
+                        LightSelection ls = LightSelection::Power, uint64_t seed = 1,
+                        int maxDepth = 64) {
+  RenderSettings s;
+  s.width = w;
+  s.height = h;
+  s.spp = spp;
+  s.direct = d;
+  s.survival = sv;
+  s.lights = ls;
+  s.seed = seed;
+  s.maxDepth = maxDepth;
+  return test::render(scene, s);
+}
+
+// The lecture's figure 2 claim starts from this: the three techniques estimate the same image.
+// Each technique has regions where it is heavy-tailed, and there the sample variance
+// underestimates the true one until the rare events number in the hundreds; so the image is
+// small, the sample count high and the regions large (each holds ~800k samples).
+// One combination stays beyond reach: light sampling of the two largest lights as seen in the
+// sharpest plate (alpha 0.0025), where a light sample lands in the BSDF lobe about once in 10^4
+// and then contributes ~10^3 times the mean. Measured in the bottom-right region (rows 16-32,
+// columns 36-48 of 48 x 32): MIS 0.3684 +- 0.0004; light-only 0.302 +- 0.0095 at 4096 spp and
+// 0.355 +- 0.0134 at 32768 spp: the estimated error grows with the sample count, the signature
+// of a variance the samples have not yet seen. The light-only comparison therefore leaves out
+// the rows of that plate and the floor below it (24-32); the BSDF-vs-MIS comparison covers all.
+TEST(DirectTechniques, AgreeOnVeachMis) {
+  const auto scene = test::loadAsset("assets/scenes/veach-mis.json");
+  const int w = 48, h = 32, spp = 4096;
+  const FilmSnapshot mis = renderWith(scene, w, h, spp, DirectTechnique::Mis, Survival::RrAlbedo,
+                                      LightSelection::Power, 1);
+  const FilmSnapshot bsdf = renderWith(scene, w, h, spp, DirectTechnique::Bsdf, Survival::RrAlbedo,
+                                       LightSelection::Power, 2);
+  const FilmSnapshot light = renderWith(scene, w, h, spp, DirectTechnique::Light,
+                                        Survival::RrAlbedo, LightSelection::Power, 3);
+  std::string r1, r2, r3;
+  EXPECT_LT(test::maxRegionZ(mis, bsdf, 4, 2, &r1), kMaxZ) << r1;
+  EXPECT_LT(test::maxRegionZ(mis, light, 4, 2, &r2, 0, 24), kMaxZ) << r2;
+  EXPECT_LT(test::maxRegionZ(bsdf, light, 4, 2, &r3, 0, 24), kMaxZ) << r3;
+  EXPECT_EQ(mis.invalidSamples + bsdf.invalidSamples + light.invalidSamples, 0u);
+}
+
+TEST(DirectTechniques, AgreeOnTheCornellBoxWithEverySurvivalStrategy) {
+  const auto scene = test::loadAsset("assets/scenes/cornell-box.json");
+  const int w = 32, h = 32, spp = 2048;
+  const FilmSnapshot ref = renderWith(scene, w, h, spp, DirectTechnique::Mis);
+  uint64_t seed = 10;
+  for (const DirectTechnique d : {DirectTechnique::Bsdf, DirectTechnique::Light})
+    for (const Survival sv : {Survival::RrAlbedo, Survival::RrThroughput}) {
+      const FilmSnapshot f = renderWith(scene, w, h, spp, d, sv, LightSelection::Power, ++seed);
+      std::string r;
+      EXPECT_LT(test::maxRegionZ(ref, f, 2, 2, &r), kMaxZ)
+          << name(d) << " " << name(sv) << ": " << r;
+    }
+}
+
+TEST(LightSelection, StrategiesAgreeOnTheManyLightsScene) {
+  const auto scene = test::loadAsset("assets/scenes/many-lights.json");
+  ASSERT_GE(scene->lights().size(), 64u);
+  const FilmSnapshot ref = renderWith(scene, 40, 25, 256, DirectTechnique::Mis, Survival::RrAlbedo,
+                                      LightSelection::All, 20);
+  uint64_t seed = 20;
+  for (const LightSelection ls :
+       {LightSelection::Uniform, LightSelection::Power, LightSelection::Heuristic}) {
+    const FilmSnapshot f =
+        renderWith(scene, 40, 25, 256, DirectTechnique::Mis, Survival::RrAlbedo, ls, ++seed);
+    std::string r;
+    EXPECT_LT(test::maxRegionZ(ref, f, 4, 3, &r), kMaxZ) << name(ls) << ": " << r;
+  }
+}
+
+// Unbiased strategies agree with each other and with a long max-depth render; biased ones lose
+// energy, and the test measures by how much and asserts the sign.
+TEST(SurvivalStrategies, UnbiasedAgreeBiasedLoseEnergy) {
+  const auto scene = test::loadAsset("assets/scenes/cornell-box.json");
+  const int w = 24, h = 24, spp = 1024;
+  const FilmSnapshot longDepth = renderWith(scene, w, h, spp, DirectTechnique::Mis,
+                                            Survival::MaxDepth, LightSelection::Power, 30, 200);
+  uint64_t seed = 30;
+  for (const Survival sv : {Survival::RrAlbedo, Survival::RrRatio, Survival::RrThroughput}) {
+    const FilmSnapshot f =
+        renderWith(scene, w, h, spp, DirectTechnique::Mis, sv, LightSelection::Power, ++seed);
+    std::string r;
+    EXPECT_LT(test::maxRegionZ(longDepth, f, 3, 3, &r), kMaxZ) << name(sv) << ": " << r;
+  }
+  const auto whole = [&](const FilmSnapshot& f) { return test::regionMean(f, 0, 0, w, h, 1); };
+  const auto ref = whole(longDepth);
+  // max-depth 2 (direct light plus one bounce) and a high threshold both cut paths.
+  const FilmSnapshot depth2 = renderWith(scene, w, h, spp, DirectTechnique::Mis, Survival::MaxDepth,
+                                         LightSelection::Power, 40, 2);
+  RenderSettings ts;
+  ts.width = w, ts.height = h, ts.spp = spp, ts.seed = 41;
+  ts.survival = Survival::Threshold;
+  ts.threshold = 0.5f;  // cuts white-wall paths after two bounces
+  const FilmSnapshot thresh = test::render(scene, ts);
+  for (const auto* f : {&depth2, &thresh}) {
+    const auto e = whole(*f);
+    const double bias = e.mean - ref.mean;
+    const double se = std::hypot(e.standardError, ref.standardError);
+    EXPECT_LT(bias, -5 * se) << "a biased strategy must lose energy: "
+                             << (f == &depth2 ? "max-depth 2" : "threshold 0.5") << " mean "
+                             << e.mean << " vs " << ref.mean;
+    RecordProperty(f == &depth2 ? "bias_max_depth_2" : "bias_threshold_0_5",
+                   std::to_string(bias / ref.mean));
+  }
+}
+
+// Analytic direct illumination. The camera looks at one point of a Lambertian receiver through
+// a field of view so narrow that every sample lands on that point (max depth 1: direct only).
+struct PointProbe {
+  SceneDesc desc;
+  double expected = 0;
+};
+
+PointProbe probe(const dvec3& point, const dvec3& viewFrom, double size = 20, float vfov = 1e-4f) {
+  PointProbe p;
+  p.desc = test::emptyScene(viewFrom, point, 2, 2, vfov);
+  p.desc.materials.push_back(test::lambert(vec3(0.5f)));
+  MeshDesc floor;  // receiver: a square of the plane y = point.y around the point
+  floor.material = 0;
+  const double y = point.y, h = size / 2, x = point.x, z = point.z;
+  floor.positions = {{x - h, y, z - h}, {x - h, y, z + h}, {x + h, y, z + h}, {x + h, y, z - h}};
+  floor.triangles = {{0, 1, 2}, {0, 2, 3}};
+  p.desc.meshes.push_back(floor);
+  return p;
+}
+
+void expectAllTechniquesMatch(const PointProbe& p, int spp,
+                              std::initializer_list<DirectTechnique> modes, const char* what) {
+  const auto scene = Scene::build(p.desc);
+  uint64_t seed = 50;
+  for (const DirectTechnique d : modes) {
+    RenderSettings s;
+    s.direct = d;
+    s.maxDepth = 1;
+    s.spp = spp;
+    s.seed = ++seed;
+    const FilmSnapshot f = test::render(scene, s);
+    const auto e = test::regionMean(f, 0, 0, 2, 2, 0);
+    EXPECT_NEAR(e.mean, p.expected, 5 * e.standardError + 1e-6 * p.expected)
+        << what << " " << name(d) << " (se " << e.standardError << ")";
+    EXPECT_LT(e.standardError, 0.02 * p.expected) << what << " " << name(d) << ": not decisive";
+    EXPECT_EQ(f.invalidSamples, 0u) << what << " " << name(d);
+  }
+}
+
+TEST(Analytic, SphereLightIrradiance) {
+  // E = pi L (r/d)^2 cos(theta) for a fully visible sphere; L_out = rho / pi * E.
+  const double r = 0.5, d = 3.0, theta = glm::radians(35.0);
+  PointProbe p = probe({0.2, 0, 0.1}, {0.2 - 2, 3, 0.1 + 1});
+  MaterialDesc e;
+  e.name = "light";
+  e.emission = vec3(4.f);
+  p.desc.materials.push_back(e);
+  SphereDesc s;
+  s.material = 1;
+  s.radius = r;
+  s.center = {0.2 + d * std::sin(theta), d * std::cos(theta), 0.1};
+  p.desc.spheres.push_back(s);
+  p.expected = 0.5 / M_PI * M_PI * 4.0 * (r / d) * (r / d) * std::cos(theta);
+  expectAllTechniquesMatch(
+      p, 100000, {DirectTechnique::Bsdf, DirectTechnique::Light, DirectTechnique::Mis}, "sphere");
+}
+
+// Lambert's formula for a polygon: E = L/2 sum_i angle_i (n . unit(v_i x v_{i+1})), v_i the
+// vertices relative to the shading point (Arvo 1995 restates it).
+double polygonIrradiance(const std::vector<dvec3>& verts, const dvec3& x, const dvec3& n,
+                         double L) {
+  double sum = 0;
+  for (size_t i = 0; i < verts.size(); ++i) {
+    const dvec3 a = glm::normalize(verts[i] - x),
+                b = glm::normalize(verts[(i + 1) % verts.size()] - x);
+    const double angle = std::acos(std::clamp(glm::dot(a, b), -1.0, 1.0));
+    sum += angle * glm::dot(n, glm::normalize(glm::cross(a, b)));
+  }
+  return 0.5 * L * std::abs(sum);
+}
+
+TEST(Analytic, QuadAndTriangleLightIrradiance) {
+  for (const bool triangle : {false, true}) {
+    PointProbe p = probe({0, 0, 0}, {-2, 3, 2});
+    MaterialDesc e;
+    e.name = "light";
+    e.emission = vec3(3.f);
+    p.desc.materials.push_back(e);
+    MeshDesc m;
+    m.material = 1;
+    // Tilted, facing the receiver point.
+    m.positions = {{0.5, 2.0, -0.5}, {1.5, 1.5, -0.5}, {1.5, 1.5, 0.7}, {0.5, 2.0, 0.7}};
+    if (triangle) m.positions.pop_back();
+    // Front, (v1 - v0) x (v2 - v0), faces down towards the receiver.
+    m.triangles = triangle ? std::vector<glm::uvec3>{{0, 1, 2}}
+                           : std::vector<glm::uvec3>{{0, 1, 2}, {0, 2, 3}};
+    p.desc.meshes.push_back(m);
+    p.expected = 0.5 / M_PI * polygonIrradiance(m.positions, {0, 0, 0}, {0, 1, 0}, 3.0);
+    expectAllTechniquesMatch(p, 100000,
+                             {DirectTechnique::Bsdf, DirectTechnique::Light, DirectTechnique::Mis},
+                             triangle ? "triangle" : "quad");
+  }
+}
+
+// Hard cases: zero NaN/Inf samples and the analytic value within its bounds.
+TEST(HardCases, TinySphereLightFarAway) {
+  const double r = 1e-4, d = 10.0;
+  PointProbe p = probe({0, 0, 0}, {-1, 1, 0});
+  MaterialDesc e;
+  e.name = "light";
+  e.emission = vec3(float(1.0 / (M_PI * (r / d) * (r / d))));  // E = 1 at normal incidence
+  p.desc.materials.push_back(e);
+  SphereDesc s;
+  s.material = 1;
+  s.radius = r;
+  s.center = {0, d, 0};
+  p.desc.spheres.push_back(s);
+  p.expected = 0.5 / M_PI;
+  // BSDF sampling hits a 1e-10 sr light essentially never: only light and MIS are decisive.
+  expectAllTechniquesMatch(p, 4000, {DirectTechnique::Light, DirectTechnique::Mis}, "tiny sphere");
+}
+
+TEST(HardCases, ShadingPointOneMicronFromAnEmitter) {
+  // A sphere light of radius 1e-3 hangs 1e-6 above the receiver point: from there it fills a
+  // cone of half-angle 87.4 degrees, E = pi L (r / (r + 1e-6))^2. The camera looks in under the
+  // sphere at 1 degree of elevation (the gap stays open below 2.5 degrees).
+  const double r = 1e-3, eps = 1e-6, elev = glm::radians(1.0);
+  PointProbe p = probe({0, 0, 0}, {-0.01 * std::cos(elev), 0.01 * std::sin(elev), 0}, 4e-3, 1e-5f);
+  MaterialDesc e;
+  e.name = "light";
+  e.emission = vec3(1.f);
+  p.desc.materials.push_back(e);
+  SphereDesc s;
+  s.material = 1;
+  s.radius = r;
+  s.center = {0, r + eps, 0};
+  p.desc.spheres.push_back(s);
+  p.expected = 0.5 / M_PI * M_PI * (r / (r + eps)) * (r / (r + eps));
+  expectAllTechniquesMatch(
+      p, 20000, {DirectTechnique::Bsdf, DirectTechnique::Light, DirectTechnique::Mis}, "contact");
+}
+
+TEST(HardCases, GrazingLightAt89Point9Degrees) {
+  const double r = 1e-3, d = 1.0, theta = glm::radians(89.9);
+  PointProbe p = probe({0, 0, 0}, {-1, 2, 1});
+  MaterialDesc e;
+  e.name = "light";
+  e.emission = vec3(float(1.0 / (M_PI * (r / d) * (r / d) * std::cos(theta))));
+  p.desc.materials.push_back(e);
+  SphereDesc s;
+  s.material = 1;
+  s.radius = r;
+  s.center = {d * std::sin(theta), d * std::cos(theta), 0};
+  p.desc.spheres.push_back(s);
+  p.expected = 0.5 / M_PI;
+  expectAllTechniquesMatch(p, 4000, {DirectTechnique::Light, DirectTechnique::Mis}, "grazing");
+}
+
+TEST(HardCases, NearMirrorGgxAlpha1e4) {
+  // A GGX plate (C = 0.5, alpha = 1e-4) inside a large uniform emitter: the reflected radiance
+  // is C E(alpha, mu) L, and E -> 1 as alpha -> 0 (within 1e-6 here).
+  SceneDesc d = test::emptyScene({-3, 3, 0}, {0, 0, 0}, 2, 2, 1e-4f);
+  MaterialDesc plate;
+  plate.name = "plate";
+  plate.type = MaterialType::Ggx;
+  plate.specular = vec3(0.5f);
+  plate.alpha = 1e-4f;
+  d.materials.push_back(plate);
+  d.materials.push_back(test::lambert(vec3(0.f), vec3(2.f), true));
+  MeshDesc m;
+  m.material = 0;
+  m.positions = {{-1, 0, -1}, {-1, 0, 1}, {1, 0, 1}, {1, 0, -1}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  d.meshes.push_back(m);
+  SphereDesc s;
+  s.material = 1;
+  s.radius = 100;
+  d.spheres.push_back(s);
+  const auto scene = Scene::build(d);
+  uint64_t seed = 60;
+  for (const DirectTechnique t :
+       {DirectTechnique::Bsdf, DirectTechnique::Mis, DirectTechnique::Light}) {
+    RenderSettings rs;
+    rs.direct = t;
+    rs.maxDepth = 1;
+    rs.spp = 4000;
+    rs.seed = ++seed;
+    const FilmSnapshot f = test::render(scene, rs);
+    EXPECT_EQ(f.invalidSamples, 0u) << name(t);
+    const auto e = test::regionMean(f, 0, 0, 2, 2, 0);
+    if (t != DirectTechnique::Light) {  // light sampling hits a 1e-8 sr lobe: not decisive
+      EXPECT_NEAR(e.mean, 1.0, 5 * e.standardError + 1e-5) << name(t);
+    }
+  }
+}
+
+TEST(HardCases, TranslatedAndScaledCornellBoxGivesTheSameImage) {
+  SceneDesc base =
+      loadSceneFile(std::string(PAPRSEK_SOURCE_DIR) + "/assets/scenes/cornell-box.json");
+  SceneDesc far = base;
+  const auto xf = [](const dvec3& p) { return p * 1e-3 + dvec3(1e5, -1e5, 1e5); };
+  for (MeshDesc& m : far.meshes)
+    for (dvec3& p : m.positions) p = xf(p);
+  far.camera.eye = xf(far.camera.eye);
+  far.camera.lookAt = xf(far.camera.lookAt);
+  RenderSettings s;
+  s.width = s.height = 32;
+  s.spp = 256;
+  s.seed = 70;
+  const FilmSnapshot a = test::render(Scene::build(base), s);
+  s.seed = 71;
+  const FilmSnapshot b = test::render(Scene::build(far), s);
+  std::string r;
+  EXPECT_LT(test::maxRegionZ(a, b, 4, 4, &r), kMaxZ) << r;
+  EXPECT_EQ(b.invalidSamples, 0u);
+}
+
+}  // namespace
+}  // namespace paprsek
