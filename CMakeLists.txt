@@ -28,6 +28,8 @@ find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET GLOBAL stb)
 
 set(PAPRSEK_WARNINGS -Wall -Wextra -Wno-missing-field-initializers)
 # GCC 12 reports a false -Wrestrict inside std::string concatenation at -O2+ (GCC bug 105329).

@@ -1,6 +1,4 @@
 # paprsek_renderer: everything that computes an image. No OpenGL, GLFW or ImGui here.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 # The default scene, compiled into the binary so `paprsek` works from any folder.
 set(PAPRSEK_DEFAULT_SCENE ${PROJECT_SOURCE_DIR}/assets/scenes/cornell-box.json)
@@ -14,17 +12,21 @@ add_custom_command(
 
 add_library(paprsek_renderer STATIC
   film/film.cpp
+  integrator/light_selection.cpp
   integrator/path_tracer.cpp
   integrator/settings.cpp
   io/atomic_file.cpp
   io/exr.cpp
   io/png.cpp
+  io/rgb_image.cpp
   io/snapshot.cpp
+  lights/environment.cpp
   lights/light.cpp
   materials/bsdf.cpp
   materials/ggx.cpp
   metrics/error_metrics.cpp
   sampling/distribution1d.cpp
+  sampling/distribution2d.cpp
   sampling/warp.cpp
   scene/camera.cpp
   scene/scene.cpp

@@ -242,15 +242,25 @@ std::shared_ptr<const Scene> manySpheres() {
   return Scene::build(d);
 }
 
+LightSelector selectorFor(const Scene& scene, LightSelection mode,
+                          DirectTechnique direct = DirectTechnique::Mis,
+                          EnvSampling env = EnvSampling::Mis) {
+  RenderSettings s;
+  s.lights = mode;
+  s.direct = direct;
+  s.envSampling = env;
+  return LightSelector(scene, s);
+}
+
 TEST(LightSelection, PickFrequenciesMatchThePmf) {
   const auto scene = manySpheres();
   const size_t n = scene->lights().size();
   // Power pmf is proportional to radiance x area.
   double total = 0;
   for (const Light& l : scene->lights()) total += l.power;
+  const LightSelector power = selectorFor(*scene, LightSelection::Power);
   for (size_t i = 0; i < n; ++i) {
-    EXPECT_NEAR(scene->powerDistribution().pmf(uint32_t(i)), scene->lights()[i].power / total,
-                1e-6);
+    EXPECT_NEAR(power.powerDistribution().pmf(uint32_t(i)), scene->lights()[i].power / total, 1e-6);
     const Sphere& s = scene->spheres()[i];
     EXPECT_NEAR(scene->lights()[i].power,
                 kPi * 4 * kPi * s.radius * s.radius * luminance(scene->lights()[i].emission),
@@ -258,7 +268,8 @@ TEST(LightSelection, PickFrequenciesMatchThePmf) {
   }
   for (const LightSelection mode :
        {LightSelection::Uniform, LightSelection::Power, LightSelection::Heuristic}) {
-    const LightPicker picker(*scene, mode, /*afterNonGlossy=*/true);
+    const LightSelector selector = selectorFor(*scene, mode);
+    const LightPicker picker = selector.picker(/*afterNonGlossy=*/true);
     ASSERT_FALSE(picker.all());
     std::vector<double> obs(n, 0.0), exp(n);
     Pcg32 rng(8, uint64_t(mode));
@@ -277,9 +288,40 @@ TEST(LightSelection, PickFrequenciesMatchThePmf) {
     EXPECT_GT(r.pValue, test::sidak(kAlpha, 3)) << name(mode) << "\n" << r.report;
   }
   // `all` and `heuristic` before the first non-glossy bounce shoot at every light, pmf 1.
-  EXPECT_TRUE(LightPicker(*scene, LightSelection::All, true).all());
-  EXPECT_TRUE(LightPicker(*scene, LightSelection::Heuristic, false).all());
-  EXPECT_EQ(LightPicker(*scene, LightSelection::Heuristic, false).pmf(3), 1.f);
+  EXPECT_TRUE(selectorFor(*scene, LightSelection::All).picker(true).all());
+  EXPECT_TRUE(selectorFor(*scene, LightSelection::Heuristic).picker(false).all());
+  EXPECT_EQ(selectorFor(*scene, LightSelection::Heuristic).picker(false).pmf(3), 1.f);
+  EXPECT_EQ(selectorFor(*scene, LightSelection::All).sampledLights().size(), n);
+}
+
+// Lights a configuration never samples are left out of the selection: their share would be
+// wasted shadow rays.
+TEST(LightSelection, LeavesOutLightsTheTechniqueNeverSamples) {
+  SceneDesc d = test::emptyScene({0, 0, 10}, {0, 0, 0}, 8, 8);
+  d.background = vec3(0.5f);
+  MaterialDesc e;
+  e.name = "e";
+  e.emission = vec3(3.f);
+  d.materials.push_back(e);
+  SphereDesc s;
+  s.radius = 0.5;
+  d.spheres.push_back(s);
+  PointLightDesc p;
+  p.position = {0, 3, 0};
+  p.intensity = vec3(1.f);
+  d.pointLights.push_back(p);
+  const auto scene = Scene::build(d);
+  ASSERT_EQ(scene->lights().size(), 3u);  // point, sphere, environment
+  const auto count = [&](DirectTechnique dt, EnvSampling es) {
+    return selectorFor(*scene, LightSelection::Power, dt, es).sampledLights().size();
+  };
+  EXPECT_EQ(count(DirectTechnique::Mis, EnvSampling::Mis), 3u);
+  EXPECT_EQ(count(DirectTechnique::Mis, EnvSampling::Bsdf), 2u);
+  EXPECT_EQ(count(DirectTechnique::Bsdf, EnvSampling::Map), 1u);   // only the environment
+  EXPECT_EQ(count(DirectTechnique::Bsdf, EnvSampling::Bsdf), 0u);  // pure BSDF sampling
+  const LightSelector sel =
+      selectorFor(*scene, LightSelection::Power, DirectTechnique::Mis, EnvSampling::Bsdf);
+  EXPECT_EQ(sel.powerDistribution().pmf(uint32_t(scene->environmentLight())), 0.f);
 }
 
 }  // namespace

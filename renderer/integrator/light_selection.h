@@ -1,33 +1,47 @@
 // Which lights a path vertex sends shadow rays to, and with what probability (lecture §9).
-// The same object answers `pmf` when a BSDF-sampled ray later hits a light, so the pick
-// probability in the MIS weights is exactly the one used to pick.
+// A LightSelector is built once per RenderSettings: it leaves out the lights that this
+// configuration never samples (point and area lights under `--direct bsdf`, the environment
+// under `--env-sampling bsdf`) and holds the uniform and power distributions over the rest.
+// The LightPicker of a vertex answers `pmf` when a BSDF-sampled ray later hits a light, so the
+// pick probability in the MIS weights is exactly the one used to pick.
 #pragma once
 
+#include <vector>
+
 #include "integrator/settings.h"
+#include "sampling/distribution1d.h"
 #include "scene/scene.h"
 
 namespace paprsek {
 
+/// How one light's direct contribution is estimated: the MIS combination, or one technique.
+enum class LightTechnique : uint8_t { Mis, BsdfOnly, LightOnly };
+
+LightTechnique lightTechnique(const Light& light, const RenderSettings& s);
+
+class LightPicker;
+
+class LightSelector {
+ public:
+  LightSelector(const Scene& scene, const RenderSettings& settings);
+
+  /// Lights that get shadow rays at all.
+  const std::vector<uint32_t>& sampledLights() const { return sampled_; }
+  bool anySampled() const { return !sampled_.empty(); }
+  /// `afterNonGlossy`: the path made a non-glossy (Lambertian) bounce before this vertex.
+  LightPicker picker(bool afterNonGlossy) const;
+  const Distribution1D& uniformDistribution() const { return uniform_; }
+  const Distribution1D& powerDistribution() const { return power_; }
+
+ private:
+  LightSelection mode_;
+  std::vector<uint32_t> sampled_;
+  Distribution1D uniform_, power_;  // over all lights; zero for lights not sampled
+};
+
 class LightPicker {
  public:
-  /// `afterNonGlossy`: the path already made a non-glossy (Lambertian) bounce before this vertex.
-  LightPicker(const Scene& scene, LightSelection mode, bool afterNonGlossy) {
-    switch (mode) {
-      case LightSelection::All:
-        dist_ = nullptr;
-        break;
-      case LightSelection::Uniform:
-        dist_ = &scene.uniformDistribution();
-        break;
-      case LightSelection::Power:
-        dist_ = &scene.powerDistribution();
-        break;
-      case LightSelection::Heuristic:
-        dist_ = afterNonGlossy ? &scene.powerDistribution() : nullptr;
-        break;
-    }
-  }
-  /// True: one shadow ray to every light (each with pmf 1). False: one picked light.
+  /// True: one shadow ray to every sampled light (each with pmf 1). False: one picked light.
   bool all() const { return dist_ == nullptr; }
   /// Picks one light; only when !all().
   uint32_t pick(float u, float* pmf) const {
@@ -35,10 +49,12 @@ class LightPicker {
     *pmf = dist_->pmf(i);
     return i;
   }
-  /// Probability that light `i` gets a shadow ray at this vertex.
+  /// Probability that light `i` gets a shadow ray at this vertex (for a sampled light).
   float pmf(uint32_t i) const { return dist_ ? dist_->pmf(i) : 1.f; }
 
  private:
+  friend class LightSelector;
+  explicit LightPicker(const Distribution1D* d) : dist_(d) {}
   const Distribution1D* dist_ = nullptr;
 };
 

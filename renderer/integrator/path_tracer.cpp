@@ -27,7 +27,7 @@ float PathTracer::survival(int depth, const vec3& beta, const vec3& weight,
 PathSample PathTracer::Li(Ray ray, Pcg32& rng) const {
   PathSample out;
   const auto& lights = scene_.lights();
-  const bool lightSampling = s_.direct != DirectTechnique::Bsdf && !lights.empty();
+  const EnvironmentMap* env = scene_.environment();
 
   // `vertex` is the scattering vertex that gathered a contribution: 0 = the camera.
   const auto add = [&](int vertex, bool viaLightSample, const vec3& c) {
@@ -42,16 +42,32 @@ PathSample PathTracer::Li(Ray ray, Pcg32& rng) const {
   bool afterNonGlossy = false;
   // The previous scattering vertex, for weighting emission found by its BSDF ray.
   vec3 prevP(0.f);
-  float prevPdfBsdf = 0.f;   // q * p_bsdf: the density of the path actually continuing there
-  bool prevMisable = false;  // light sampling ran there and the BSDF lobe was not a delta
-  LightPicker prevPicker(scene_, s_.lights, false);
+  float prevPdfBsdf = 0.f;  // q * p_bsdf: the density of the path actually continuing there
+  bool prevDelta = true;    // the camera, or a delta lobe: no light sample competed
+  LightPicker prevPicker = selector_.picker(false);
+  // MIS weight of emission from light `l` reached by the previous vertex's BSDF ray, given the
+  // light-sampling density of that direction (without the pick probability).
+  const auto emissionWeight = [&](int32_t l, auto&& pdfLight) -> float {
+    if (prevDelta) return 1.f;
+    switch (lightTechnique(lights[l], s_)) {
+      case LightTechnique::BsdfOnly:
+        return 1.f;
+      case LightTechnique::LightOnly:
+        return 0.f;
+      case LightTechnique::Mis:
+        break;
+    }
+    return misWeight(prevPdfBsdf, prevPicker.pmf(uint32_t(l)) * pdfLight(), s_.heuristic);
+  };
 
   for (int depth = 1;; ++depth) {  // depth: index of the vertex this ray finds
     Hit hit;
     ++out.rays;
     if (!scene_.intersect(ray, hit)) {
-      const vec3 bg = scene_.background();
-      if (!isBlack(bg)) add(depth - 1, false, beta * bg);
+      if (env) {
+        const float w = emissionWeight(scene_.environmentLight(), [&] { return env->pdf(ray.d); });
+        if (w > 0.f) add(depth - 1, false, beta * env->eval(ray.d) * w);
+      }
       break;
     }
 
@@ -59,16 +75,8 @@ PathSample PathTracer::Li(Ray ray, Pcg32& rng) const {
       const Light& light = lights[hit.light];
       const vec3 Le = emittedRadiance(light, hit.ng, -ray.d);
       if (!isBlack(Le)) {
-        float w = 1.f;
-        if (prevMisable) {
-          if (s_.direct == DirectTechnique::Light) {
-            w = 0.f;
-          } else {
-            const float pdfLight = prevPicker.pmf(uint32_t(hit.light)) *
-                                   lightPdf(scene_, light, prevP, ray.d, hit.p, hit.ng);
-            w = misWeight(prevPdfBsdf, pdfLight, s_.heuristic);
-          }
-        }
+        const float w = emissionWeight(
+            hit.light, [&] { return lightPdf(scene_, light, prevP, ray.d, hit.p, hit.ng); });
         if (w > 0.f) add(depth - 1, false, beta * Le * w);
       }
     }
@@ -96,32 +104,34 @@ PathSample PathTracer::Li(Ray ray, Pcg32& rng) const {
       out.albedo = albedo;
       out.normal = frame.n;
     }
+    const vec3 origin = offsetRayOrigin(hit.p, ng, hit.error);
 
     // Light sampling (next-event estimation).
-    const LightPicker picker(scene_, s_.lights, afterNonGlossy);
-    const bool misable = lightSampling && !bsdf.isDelta();
-    if (misable) {
-      const vec3 shadowOrigin = offsetRayOrigin(hit.p, ng, hit.error);
+    const LightPicker picker = selector_.picker(afterNonGlossy);
+    if (!bsdf.isDelta() && selector_.anySampled()) {
       const auto sampleOne = [&](uint32_t li, float pick) {
-        const LightSample ls = sampleLight(scene_, lights[li], hit.p, rng.next2D());
+        const Light& light = lights[li];
+        const LightSample ls = sampleLight(scene_, light, hit.p, rng.next2D());
         if (!(ls.pdf > 0.f) || isBlack(ls.Li) || glm::dot(ls.wi, ng) <= 0.f) return;
         const vec3 wi = frame.toLocal(ls.wi);
         const vec3 f = bsdf.eval(wo, wi);
         if (isBlack(f)) return;
         const float cosI = std::abs(wi.z);
         float w = 1.f;
-        if (!ls.delta && s_.direct == DirectTechnique::Mis) {
+        if (!ls.delta && lightTechnique(light, s_) == LightTechnique::Mis) {
           const float pdfBsdf = bsdf.pdf(wo, wi);
           const float q = pdfBsdf > 0.f ? survival(depth, beta, f * cosI / pdfBsdf, albedo) : 0.f;
           w = misWeight(pick * ls.pdf, q * pdfBsdf, s_.heuristic);
         }
         if (w == 0.f) return;
         ++out.rays;
-        if (scene_.occluded(shadowOrigin, ls.point)) return;
+        if (light.isInfinite() ? scene_.occludedToInfinity(origin, ls.wi)
+                               : scene_.occluded(origin, ls.point))
+          return;
         add(depth, true, beta * f * ls.Li * (w * cosI / (pick * ls.pdf)));
       };
       if (picker.all()) {
-        for (uint32_t li = 0; li < lights.size(); ++li) sampleOne(li, 1.f);
+        for (const uint32_t li : selector_.sampledLights()) sampleOne(li, 1.f);
       } else {
         float pick;
         const uint32_t li = picker.pick(rng.next1D(), &pick);
@@ -140,10 +150,10 @@ PathSample PathTracer::Li(Ray ray, Pcg32& rng) const {
 
     prevP = hit.p;
     prevPdfBsdf = bs->pdf * q;
-    prevMisable = misable && !bs->delta;
+    prevDelta = bs->delta;
     prevPicker = picker;
     afterNonGlossy = afterNonGlossy || !bsdf.isGlossy();
-    ray = Ray{offsetRayOrigin(hit.p, ng, hit.error), wiWorld};
+    ray = Ray{origin, wiWorld};
   }
   return out;
 }

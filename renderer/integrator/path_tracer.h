@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "core/rng.h"
+#include "integrator/light_selection.h"
 #include "integrator/settings.h"
 #include "scene/scene.h"
 
@@ -35,7 +36,9 @@ struct PathSample {
 
 class PathTracer {
  public:
-  PathTracer(const Scene& scene, const RenderSettings& settings) : scene_(scene), s_(settings) {}
+  /// Cheap to keep, not to build per sample: construct once per render configuration.
+  PathTracer(const Scene& scene, const RenderSettings& settings)
+      : scene_(scene), s_(settings), selector_(scene, settings) {}
 
   PathSample Li(Ray ray, Pcg32& rng) const;
 
@@ -44,9 +47,13 @@ class PathTracer {
   /// `albedo`. 1 where nothing ends the path; 0 where the strategy stops it.
   float survival(int depth, const vec3& beta, const vec3& weight, const vec3& albedo) const;
 
+  const RenderSettings& settings() const { return s_; }
+  const LightSelector& selector() const { return selector_; }
+
  private:
   const Scene& scene_;
   RenderSettings s_;
+  LightSelector selector_;
 };
 
 }  // namespace paprsek

@@ -111,6 +111,14 @@ LightSample sampleLight(const Scene& scene, const Light& light, const vec3& ref,
       return sampleMesh(scene, light, ref, u);
     case LightType::Sphere:
       return sampleSphere(scene, light, ref, u);
+    case LightType::Environment: {
+      LightSample ls;
+      const EnvironmentSample es = scene.environment()->sample(u);
+      ls.wi = es.direction;
+      ls.Li = es.radiance;
+      ls.pdf = es.pdf;
+      return ls;
+    }
     case LightType::Point: {
       LightSample ls;
       const vec3 d = light.position - ref;
@@ -151,6 +159,8 @@ float lightPdf(const Scene& scene, const Light& light, const vec3& ref, const ve
       }
       return uniformConePdf(sphereCone(r2, d2).oneMinusCosMax);
     }
+    case LightType::Environment:
+      return scene.environment()->pdf(wi);
     case LightType::Point:
       return 0.f;
   }

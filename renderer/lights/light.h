@@ -1,5 +1,6 @@
 // Emitters: emissive triangle meshes (sampled by area), exact spheres (sampled by the solid
-// angle of their visible cap; by area from inside) and point lights (delta). Every pdf returned
+// angle of their visible cap; by area from inside), point lights (delta) and the environment
+// (sampled by its map, see environment.h). Every pdf returned
 // here is per solid angle at the reference point and excludes the light-pick probability,
 // which the LightSampler supplies.
 #pragma once
@@ -14,7 +15,7 @@ namespace paprsek {
 
 class Scene;
 
-enum class LightType : uint8_t { Mesh, Sphere, Point };
+enum class LightType : uint8_t { Mesh, Sphere, Point, Environment };
 
 struct Light {
   LightType type = LightType::Mesh;
@@ -27,6 +28,7 @@ struct Light {
   Distribution1D triangles;  ///< mesh: triangle by area
   float power = 0.f;         ///< emitted flux (luminance), for power-proportional selection
   bool isDelta() const { return type == LightType::Point; }
+  bool isInfinite() const { return type == LightType::Environment; }
 };
 
 struct LightSample {

@@ -97,7 +97,6 @@ std::shared_ptr<const Scene> Scene::build(const SceneDesc& desc) {
   std::shared_ptr<Scene> s(new Scene());
   s->source_ = desc.source;
   s->materials_ = desc.materials;
-  s->background_ = desc.background;
   s->renderDefaults_ = desc.renderDefaults;
   s->warnings_ = desc.warnings;
   if (s->materials_.empty()) throw SceneError(desc.source, "materials", "no materials");
@@ -200,6 +199,18 @@ std::shared_ptr<const Scene> Scene::build(const SceneDesc& desc) {
   s->camera_.width = desc.camera.width;
   s->camera_.height = desc.camera.height;
 
+  // The environment: the map (if any) plus the constant background, as one light.
+  if (desc.environment || !isBlack(desc.background)) {
+    if (desc.environment) {
+      std::vector<vec3> texels = desc.environment->texels;
+      for (vec3& t : texels) t += desc.background;
+      s->env_ = std::make_unique<EnvironmentMap>(desc.environment->width, desc.environment->height,
+                                                 std::move(texels), desc.environment->rotationDeg);
+    } else {
+      s->env_ = std::make_unique<EnvironmentMap>(1, 1, std::vector<vec3>{desc.background}, 0.f);
+    }
+  }
+
   s->buildLights();
   s->buildEmbree();
   return s;
@@ -244,14 +255,15 @@ void Scene::buildLights() {
     sp.light = int32_t(lights_.size());
     lights_.push_back(std::move(l));
   }
-  std::vector<double> power, ones;
-  for (const Light& l : lights_) {
-    // A light whose luminance is zero still gets a small share so that it can be picked.
-    power.push_back(std::max(double(l.power), 1e-12));
-    ones.push_back(1.0);
+  if (env_ && env_->integratedLuminance() > 0.0) {
+    // Flux through the disk of the bounding sphere: pi R^2 x integral of L over the sphere.
+    Light l;
+    l.type = LightType::Environment;
+    const double r = std::max(double(boundingRadius()), 1e-6);
+    l.power = float(M_PI * r * r * env_->integratedLuminance());
+    envLight_ = int32_t(lights_.size());
+    lights_.push_back(std::move(l));
   }
-  powerDist_ = Distribution1D(power);
-  uniformDist_ = Distribution1D(ones);
 }
 
 void Scene::buildEmbree() {
@@ -358,11 +370,11 @@ bool Scene::intersect(const Ray& ray, Hit& hit, float tMax) const {
   return true;
 }
 
-bool Scene::occluded(const vec3& from, const vec3& to) const {
+namespace {
+bool occludedRay(RTCScene scene, const vec3& from, const vec3& d, float tfar) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRay r;
-  const vec3 d = to - from;
   r.org_x = from.x;
   r.org_y = from.y;
   r.org_z = from.z;
@@ -370,12 +382,21 @@ bool Scene::occluded(const vec3& from, const vec3& to) const {
   r.dir_y = d.y;
   r.dir_z = d.z;
   r.tnear = 0.f;
-  r.tfar = 1.f - 1e-5f;
+  r.tfar = tfar;
   r.mask = 0xffffffffu;
   r.time = 0.f;
   r.flags = 0;
-  rtcOccluded1(rtc_, &ctx, &r);
+  rtcOccluded1(scene, &ctx, &r);
   return r.tfar < 0.f;
+}
+}  // namespace
+
+bool Scene::occluded(const vec3& from, const vec3& to) const {
+  return occludedRay(rtc_, from, to - from, 1.f - 1e-5f);
+}
+
+bool Scene::occludedToInfinity(const vec3& from, const vec3& dir) const {
+  return occludedRay(rtc_, from, dir, INFINITY);
 }
 
 }  // namespace paprsek

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "lights/environment.h"
 #include "lights/light.h"
 #include "sampling/distribution1d.h"
 #include "scene/camera.h"
@@ -60,6 +61,8 @@ class Scene {
   bool intersect(const Ray& ray, Hit& hit, float tMax = INFINITY) const;
   /// True if anything blocks the open segment from `from` to `to`.
   bool occluded(const vec3& from, const vec3& to) const;
+  /// True if anything blocks the ray from `from` along `dir` to infinity.
+  bool occludedToInfinity(const vec3& from, const vec3& dir) const;
 
   const std::string& source() const { return source_; }
   const CameraDesc& camera() const { return camera_; }  ///< local coordinates
@@ -71,13 +74,14 @@ class Scene {
   const std::vector<TriangleMesh>& meshes() const { return meshes_; }
   const std::vector<Sphere>& spheres() const { return spheres_; }
   const std::vector<Light>& lights() const { return lights_; }
-  vec3 background() const { return background_; }
+  /// Radiance arriving from infinity (constant background plus map), or null when black.
+  const EnvironmentMap* environment() const { return env_.get(); }
+  /// Index of the environment in lights(), or -1.
+  int32_t environmentLight() const { return envLight_; }
+  /// Radius of the sphere bounding the geometry (around the local origin).
+  float boundingRadius() const { return 0.5f * glm::length(boundsMax_ - boundsMin_); }
   const std::vector<SettingField>& renderDefaults() const { return renderDefaults_; }
   const std::vector<std::string>& warnings() const { return warnings_; }
-
-  /// Light-pick distributions: by emitted power, and uniform.
-  const Distribution1D& powerDistribution() const { return powerDist_; }
-  const Distribution1D& uniformDistribution() const { return uniformDist_; }
 
   size_t triangleCount() const;
 
@@ -94,10 +98,10 @@ class Scene {
   std::vector<TriangleMesh> meshes_;
   std::vector<Sphere> spheres_;
   std::vector<Light> lights_;
-  vec3 background_{0.f};
+  std::unique_ptr<EnvironmentMap> env_;
+  int32_t envLight_ = -1;
   std::vector<SettingField> renderDefaults_;
   std::vector<std::string> warnings_;
-  Distribution1D powerDist_, uniformDist_;
 
   RTCDevice device_ = nullptr;
   RTCScene rtc_ = nullptr;

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,14 @@ struct CameraSpec {
   int height = 512;
 };
 
+/// An environment map, already loaded: non-negative linear RGB texels, equirectangular.
+struct EnvironmentDesc {
+  std::string file;
+  int width = 0, height = 0;
+  std::vector<vec3> texels;  ///< row-major from the top-left, radiance (scale applied)
+  float rotationDeg = 0.f;   ///< about +Y
+};
+
 struct SceneDesc {
   std::string source;  ///< file the scene came from ("<embedded>" for the default)
   CameraSpec camera;
@@ -73,9 +82,10 @@ struct SceneDesc {
   std::vector<MeshDesc> meshes;
   std::vector<SphereDesc> spheres;
   std::vector<PointLightDesc> pointLights;
-  vec3 background{0.f};
-  std::vector<SettingField> renderDefaults;  ///< the file's "render" object, applied in order
-  std::vector<std::string> warnings;         ///< non-fatal problems found while loading
+  vec3 background{0.f};                        ///< constant radiance of escaped rays
+  std::optional<EnvironmentDesc> environment;  ///< added to the background
+  std::vector<SettingField> renderDefaults;    ///< the file's "render" object, applied in order
+  std::vector<std::string> warnings;           ///< non-fatal problems found while loading
 };
 
 }  // namespace paprsek

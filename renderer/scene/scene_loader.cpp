@@ -9,6 +9,7 @@
 
 #include "io/atomic_file.h"
 #include "io/io_error.h"
+#include "io/rgb_image.h"
 #include "scene/scene_error.h"
 
 namespace paprsek {
@@ -381,6 +382,47 @@ void readShape(const Reader& r, const json& j, const std::string& path,
   scene.meshes.push_back(std::move(m));
 }
 
+void readEnvironment(const Reader& r, const json& j, SceneDesc& scene) {
+  const std::string path = "environment";
+  r.expectObject(j, path);
+  r.checkKeys(j, path, {"file", "scale", "rotation"});
+  EnvironmentDesc env;
+  const std::string fileField = Reader::key(path, "file");
+  env.file = r.resolve(r.string(r.require(j, path, "file"), fileField));
+  float scale = 1.f;
+  if (const json* s = r.optional(j, "scale"))
+    scale = float(r.number(*s, Reader::key(path, "scale"), 0.0, 1e30));
+  if (const json* rot = r.optional(j, "rotation"))
+    env.rotationDeg = float(r.number(*rot, Reader::key(path, "rotation"), -1e6, 1e6));
+  std::error_code ec;
+  if (!fs::is_regular_file(env.file, ec))
+    r.fail(fileField, "image '" + env.file + "' does not exist");
+  RgbImage img;
+  try {
+    img = loadRgbImage(env.file);
+  } catch (const IoError& e) {
+    r.fail(fileField, e.what());
+  }
+  if (img.width < 1 || img.height < 1 || size_t(img.width) * img.height > (size_t(1) << 27))
+    r.fail(fileField, "image '" + env.file + "' has an unsupported size");
+  size_t negative = 0;
+  for (size_t i = 0; i < img.pixels.size(); ++i) {
+    vec3& t = img.pixels[i];
+    if (!isFinite(t))
+      r.fail(fileField, "image '" + env.file + "': texel (" + std::to_string(i % img.width) + ", " +
+                            std::to_string(i / img.width) + ") is NaN or infinite");
+    if (t.x < 0.f || t.y < 0.f || t.z < 0.f) ++negative;
+    t = glm::max(t, vec3(0.f)) * scale;
+  }
+  if (negative)
+    scene.warnings.push_back(r.file() + ": environment.file: " + std::to_string(negative) +
+                             " negative texel(s) in '" + env.file + "' clamped to zero");
+  env.width = img.width;
+  env.height = img.height;
+  env.texels = std::move(img.pixels);
+  scene.environment = std::move(env);
+}
+
 }  // namespace
 
 SceneDesc parseScene(const std::string& text, const std::string& source,
@@ -409,13 +451,15 @@ SceneDesc parseScene(const std::string& text, const std::string& source,
 
   const Reader r(source, baseDir);
   r.expectObject(root, "(top level)");
-  r.checkKeys(root, "", {"camera", "background", "materials", "shapes", "lights", "render"});
+  r.checkKeys(root, "",
+              {"camera", "background", "environment", "materials", "shapes", "lights", "render"});
 
   SceneDesc scene;
   scene.source = source;
   readCamera(r, r.require(root, "", "camera"), scene.camera);
   if (const json* bg = r.optional(root, "background"))
     scene.background = r.color(*bg, "background", 0.0, 1e30);
+  if (const json* env = r.optional(root, "environment")) readEnvironment(r, *env, scene);
 
   std::map<std::string, uint32_t> byName;
   const json& mats = r.require(root, "", "materials");

@@ -44,8 +44,10 @@ struct RenderSession::Epoch {
   std::unique_ptr<std::atomic<int>[]> tileNextPass;
   std::atomic<uint64_t> samples{0}, rays{0}, invalid{0}, capped{0};
 
-  Epoch(uint64_t id_, const RenderSettings& s, const CameraDesc& c)
-      : id(id_), settings(s), cameraDesc(c), camera(c), film(c.width, c.height) {
+  PathTracer tracer;
+
+  Epoch(uint64_t id_, const Scene& scene, const RenderSettings& s, const CameraDesc& c)
+      : id(id_), settings(s), cameraDesc(c), camera(c), film(c.width, c.height), tracer(scene, s) {
     tileNextPass = std::make_unique<std::atomic<int>[]>(film.tileCount());
     for (int i = 0; i < film.tileCount(); ++i) tileNextPass[i] = 0;
   }
@@ -75,7 +77,7 @@ void RenderSession::beginEpoch(const RenderSettings& settings, const CameraDesc&
   if (settings.width > 0) c.width = settings.width;
   if (settings.height > 0) c.height = settings.height;
   const uint64_t id = epochId_.load() + 1;
-  auto ep = std::make_shared<Epoch>(id, settings, c);
+  auto ep = std::make_shared<Epoch>(id, *scene_, settings, c);
   ep->lastPassEnd = Clock::now();
   ep->setRunning(!paused_ && !workers_.empty(), Clock::now());
   epoch_ = std::move(ep);
@@ -226,7 +228,7 @@ void RenderSession::workerLoop(int) {
 
     const TileRect rect = ep->film.tile(item.tile);
     buf.reset(rect);
-    const PathTracer tracer(*scene_, ep->settings);
+    const PathTracer& tracer = ep->tracer;
     const Camera& cam = ep->camera;
     const uint64_t seed = ep->settings.seed;
     uint64_t rays = 0, capped = 0, invalid = 0, samples = 0;
