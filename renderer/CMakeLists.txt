@@ -27,6 +27,7 @@ add_library(paprsek_renderer STATIC
   sampling/distribution1d.cpp
   sampling/warp.cpp
   scene/camera.cpp
+  scene/json_parse.cpp
   scene/scene.cpp
   scene/scene_loader.cpp
   session/render_session.cpp

@@ -9,6 +9,7 @@
 
 #include "io/atomic_file.h"
 #include "io/io_error.h"
+#include "scene/json_parse.h"
 #include "scene/scene_error.h"
 
 namespace paprsek {
@@ -33,6 +34,18 @@ size_t editDistance(const std::string& a, const std::string& b) {
 }
 
 const char* typeName(const json& j) { return j.type_name(); }
+
+/// " (did you mean 'x'?)" for the candidate within two edits of `word`, else "".
+template <typename Names>
+std::string didYouMean(const std::string& word, const Names& candidates) {
+  std::string best;
+  size_t bestD = 3;
+  for (const auto& c : candidates) {
+    const size_t d = editDistance(word, c);
+    if (d < bestD) bestD = d, best = c;
+  }
+  return best.empty() ? "" : " (did you mean '" + best + "'?)";
+}
 
 /// Reads values out of the JSON tree, checking types, ranges and unknown keys; every failure
 /// throws a SceneError with the field's path.
@@ -66,17 +79,10 @@ class Reader {
       bool ok = false;
       for (const char* a : allowed) ok = ok || it.key() == a;
       if (ok) continue;
-      std::string best;
-      size_t bestD = 3;
       std::string list;
-      for (const char* a : allowed) {
-        const size_t d = editDistance(it.key(), a);
-        if (d < bestD) bestD = d, best = a;
-        (list += list.empty() ? "" : ", ") += a;
-      }
-      fail(key(path, it.key()), "unknown key" +
-                                    (best.empty() ? "" : " (did you mean '" + best + "'?)") +
-                                    "; allowed here: " + list);
+      for (const char* a : allowed) (list += list.empty() ? "" : ", ") += a;
+      fail(key(path, it.key()),
+           "unknown key" + didYouMean(it.key(), allowed) + "; allowed here: " + list);
     }
   }
 
@@ -238,6 +244,7 @@ void readInlineMesh(const Reader& r, const json& j, const std::string& path, Mes
   const json& tris = r.require(j, path, "triangles");
   const std::string tp = Reader::key(path, "triangles");
   r.expectArray(tris, tp);
+  if (m.positions.empty() && !tris.empty()) r.fail(vp, "is empty, but triangles use vertices");
   const long long maxIndex = (long long)m.positions.size() - 1;
   for (size_t i = 0; i < tris.size(); ++i) {
     const std::string ip = Reader::index(tp, i);
@@ -245,41 +252,66 @@ void readInlineMesh(const Reader& r, const json& j, const std::string& path, Mes
       r.fail(ip, "expected an array of 3 vertex indices");
     glm::uvec3 t;
     for (int k = 0; k < 3; ++k)
-      t[k] = uint32_t(r.integer(tris[i][k], Reader::index(ip, k), 0, std::max(maxIndex, 0ll)));
-    if (maxIndex < 0) r.fail(ip, "the mesh has no vertices");
+      t[k] = uint32_t(r.integer(tris[i][k], Reader::index(ip, k), 0, maxIndex));
     m.triangles.push_back(t);
   }
 }
 
-// tinyobjloader reads "nan" or "inf" coordinates as 0 without a word; catch them first.
-void checkObjVertices(const Reader& r, const std::string& path, const std::string& field) {
-  std::string text;
-  try {
-    text = readFile(path);
-  } catch (const IoError& e) {
-    r.fail(field, e.what());
-  }
+// Checks what tinyobjloader lets through silently: it reads "nan" and "inf" coordinates as 0,
+// drops polygons with an out-of-range vertex index and keeps triangles with one. Faces may
+// use an index only once the vertex exists (negative indices count back from the last one).
+void checkObjText(const Reader& r, const std::string& text, const std::string& path,
+                  const std::string& field) {
+  const auto failAt = [&](size_t line, const std::string& problem) {
+    r.fail(field, "OBJ '" + path + "' line " + std::to_string(line) + ": " + problem);
+  };
+  // Count every vertex first: a face may name a vertex defined after it (tinyobjloader
+  // resolves positive indices at the end).
+  long long vertices = 0;
+  struct Face {
+    size_t line;
+    std::string_view entries;
+    long long verticesBefore;
+  };
+  std::vector<Face> faces;
   size_t line = 1;
   for (size_t pos = 0; pos < text.size(); ++line) {
     size_t end = text.find('\n', pos);
     if (end == std::string::npos) end = text.size();
-    const std::string_view l(text.data() + pos, end - pos);
-    if (l.size() > 2 && l[0] == 'v' && (l[1] == ' ' || l[1] == '\t')) {
-      std::string tokens(l.substr(2));
-      char* cur = tokens.data();
-      for (int k = 0; k < 3; ++k) {
-        char* next = nullptr;
-        const double v = std::strtod(cur, &next);
-        if (next == cur)
-          r.fail(field, "OBJ '" + path + "' line " + std::to_string(line) +
-                            ": vertex has fewer than 3 coordinates");
-        if (!std::isfinite(v))
-          r.fail(field, "OBJ '" + path + "' line " + std::to_string(line) +
-                            ": vertex coordinate is not finite (NaN or Inf)");
-        cur = next;
-      }
-    }
+    std::string_view l(text.data() + pos, end - pos);
     pos = end + 1;
+    while (!l.empty() && (l.front() == ' ' || l.front() == '\t')) l.remove_prefix(1);
+    if (l.size() < 2 || (l[1] != ' ' && l[1] != '\t')) continue;
+    if (l[0] == 'f') faces.push_back({line, l.substr(2), vertices});
+    if (l[0] != 'v') continue;
+    ++vertices;
+    std::string tokens(l.substr(2));
+    char* cur = tokens.data();
+    for (int k = 0; k < 3; ++k) {
+      char* next = nullptr;
+      const double v = std::strtod(cur, &next);
+      if (next == cur) failAt(line, "vertex has fewer than 3 coordinates");
+      if (!std::isfinite(v)) failAt(line, "vertex coordinate is not finite (NaN or Inf)");
+      cur = next;
+    }
+  }
+  for (const Face& f : faces) {
+    const std::string tokens(f.entries);
+    const char* cur = tokens.c_str();
+    for (;;) {
+      while (*cur == ' ' || *cur == '\t' || *cur == '\r') ++cur;
+      if (!*cur || *cur == '#') break;
+      char* next = nullptr;
+      const long long idx = std::strtoll(cur, &next, 10);
+      if (next == cur) failAt(f.line, "face entry is not a vertex index");
+      if (idx == 0 || idx > vertices || idx < -f.verticesBefore)
+        failAt(f.line,
+               "face vertex index " + std::to_string(idx) + " is out of range (the file has " +
+                   std::to_string(vertices) + " vertices" +
+                   (idx < 0 ? ", " + std::to_string(f.verticesBefore) + " before it)" : ")"));
+      cur = next;
+      while (*cur && *cur != ' ' && *cur != '\t' && *cur != '\r') ++cur;  // skip /vt/vn
+    }
   }
 }
 
@@ -287,13 +319,19 @@ void readObj(const Reader& r, const std::string& file, const std::string& field,
   const std::string path = r.resolve(file);
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) r.fail(field, "OBJ file '" + path + "' does not exist");
-  checkObjVertices(r, path, field);
+  std::string text;
+  try {
+    text = readFile(path);
+  } catch (const IoError& e) {
+    r.fail(field, e.what());
+  }
+  checkObjText(r, text, path, field);
   tinyobj::ObjReaderConfig cfg;
   cfg.triangulate = true;
   cfg.vertex_color = false;
   cfg.mtl_search_path = "";  // materials come from the scene file
   tinyobj::ObjReader obj;
-  if (!obj.ParseFromFile(path, cfg))
+  if (!obj.ParseFromString(text, "", cfg))
     r.fail(field, "cannot read OBJ '" + path + "': " + obj.Error());
   const tinyobj::attrib_t& a = obj.GetAttrib();
   if (a.vertices.size() % 3 != 0) r.fail(field, "OBJ '" + path + "' has malformed vertices");
@@ -323,7 +361,7 @@ void readObj(const Reader& r, const std::string& file, const std::string& field,
         t[k] = uint32_t(vi);
         if (allNormals) {
           const int ni = idx[f + k].normal_index;
-          if (size_t(3 * ni + 2) >= a.normals.size())
+          if (ni < 0 || 3 * size_t(ni) + 2 >= a.normals.size())
             r.fail(field, "OBJ '" + path + "': normal index out of range");
           const vec3 n(a.normals[3 * ni], a.normals[3 * ni + 1], a.normals[3 * ni + 2]);
           if (!isFinite(n)) r.fail(field, "OBJ '" + path + "': a normal is not finite");
@@ -385,27 +423,7 @@ void readShape(const Reader& r, const json& j, const std::string& path,
 
 SceneDesc parseScene(const std::string& text, const std::string& source,
                      const std::string& baseDir) {
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    // Line and column of the byte nlohmann stopped at.
-    size_t line = 1, col = 1;
-    for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-      if (text[i] == '\n')
-        ++line, col = 1;
-      else
-        ++col;
-    }
-    std::string what = e.what();
-    const size_t colon = what.find(": ");
-    if (colon != std::string::npos) what = what.substr(colon + 2);
-    throw SceneError(source, "",
-                     "malformed JSON at line " + std::to_string(line) + ", column " +
-                         std::to_string(col) + ": " + what);
-  } catch (const json::exception& e) {
-    throw SceneError(source, "", std::string("malformed JSON: ") + e.what());
-  }
+  const json root = parseJson(text, source);
 
   const Reader r(source, baseDir);
   r.expectObject(root, "(top level)");
@@ -467,7 +485,12 @@ SceneDesc parseScene(const std::string& text, const std::string& source,
         value = it->dump();
       else
         r.fail(path, std::string("expected a string or a number, found ") + typeName(*it));
-      const std::string err = setField(probe, it.key(), value);
+      std::string err = setField(probe, it.key(), value);
+      if (!err.empty() && err.rfind("unknown setting", 0) == 0) {
+        std::vector<std::string> keys;
+        for (const SettingField& f : describe(probe)) keys.push_back(f.key);
+        err += didYouMean(it.key(), keys);
+      }
       if (!err.empty()) r.fail(path, err);
       scene.renderDefaults.push_back({it.key(), value});
     }
