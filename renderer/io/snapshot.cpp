@@ -22,11 +22,13 @@ ExrLayer rgbLayer(const std::string& name, const std::vector<vec3>& px) {
   return l;
 }
 
-std::vector<vec3> rgbPixels(const ExrLayer& l) {
-  std::vector<vec3> px(l.data.size() / size_t(l.channels));
+/// The pixels of a layer; empty when the layer does not have width x height pixels.
+std::vector<vec3> rgbPixels(const ExrLayer& l, size_t pixels) {
+  if (l.channels < 1 || l.data.size() != pixels * size_t(l.channels)) return {};
+  std::vector<vec3> px(pixels);
   for (size_t i = 0; i < px.size(); ++i)
     px[i] = l.channels == 3 ? vec3(l.data[3 * i], l.data[3 * i + 1], l.data[3 * i + 2])
-                            : vec3(l.data[i]);
+                            : vec3(l.data[i * size_t(l.channels)]);
   return px;
 }
 
@@ -79,22 +81,28 @@ ExrImage snapshotToExr(const FilmSnapshot& s, const Metadata& meta) {
 
 FilmSnapshot exrToSnapshot(const ExrImage& img) {
   FilmSnapshot s;
-  s.width = img.width;
-  s.height = img.height;
+  s.width = std::max(0, img.width);
+  s.height = std::max(0, img.height);
+  const size_t n = size_t(s.width) * size_t(s.height);
   if (const ExrLayer* l = img.layer(""))
-    s.mean = rgbPixels(*l);
+    s.mean = rgbPixels(*l, n);
   else if (!img.layers.empty())
-    s.mean = rgbPixels(img.layers.front());
-  if (const ExrLayer* l = img.layer("variance")) s.variance = rgbPixels(*l);
-  if (const ExrLayer* l = img.layer("spp")) {
-    s.spp.resize(l->data.size() / size_t(l->channels));
-    for (size_t i = 0; i < s.spp.size(); ++i)
-      s.spp[i] = uint32_t(std::max(0.f, l->data[i * size_t(l->channels)]));
+    s.mean = rgbPixels(img.layers.front(), n);
+  if (const ExrLayer* l = img.layer("variance")) s.variance = rgbPixels(*l, n);
+  if (const ExrLayer* l = img.layer("spp");
+      l && l->channels >= 1 && l->data.size() == n * size_t(l->channels)) {
+    // Counts from a file may be negative, fractional, NaN or beyond 32 bits: clamp, don't cast
+    // out of range (undefined behaviour).
+    s.spp.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      const float v = l->data[i * size_t(l->channels)];
+      s.spp[i] = !(v > 0.f) ? 0u : v >= 4294967295.f ? UINT32_MAX : uint32_t(v);
+    }
   }
   for (int p = 0; p < kPartCount; ++p)
-    if (const ExrLayer* l = img.layer(kPartNames[p])) s.parts[p] = rgbPixels(*l);
-  if (const ExrLayer* l = img.layer("albedo")) s.albedo = rgbPixels(*l);
-  if (const ExrLayer* l = img.layer("normal")) s.normal = rgbPixels(*l);
+    if (const ExrLayer* l = img.layer(kPartNames[p])) s.parts[p] = rgbPixels(*l, n);
+  if (const ExrLayer* l = img.layer("albedo")) s.albedo = rgbPixels(*l, n);
+  if (const ExrLayer* l = img.layer("normal")) s.normal = rgbPixels(*l, n);
   return s;
 }
 
