@@ -19,3 +19,11 @@ paprsek_add_test(sampling_test sampling_test.cpp)
 paprsek_add_test(bsdf_test bsdf_test.cpp)
 paprsek_add_test(light_test light_test.cpp)
 paprsek_add_test(render_test render_test.cpp)
+paprsek_add_test(io_test io_test.cpp)
+paprsek_add_test(scene_test scene_test.cpp)
+
+# Test-only dependencies: nlohmann builds bad scenes, stb_image decodes written PNGs.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TEST_STB REQUIRED IMPORTED_TARGET stb)
+target_link_libraries(io_test PRIVATE PkgConfig::TEST_STB)
+target_link_libraries(scene_test PRIVATE nlohmann_json::nlohmann_json)
