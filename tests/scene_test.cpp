@@ -293,6 +293,25 @@ TEST(SceneFormat, ValuesOutOfRange) {
   expectError(s, "lights[0].intensity[2]", "out of range");
 }
 
+TEST(SceneFormat, CoordinatesBeyondSinglePrecision) {
+  json s = validScene();
+  s["shapes"][2]["vertices"][1][0] = 1e300;
+  expectError(s, "shapes[2].vertices[1][0]", "too large");
+  s = validScene();
+  s["shapes"][1]["center"][2] = -1e20;
+  expectError(s, "shapes[1].center[2]", "too large");
+  s = validScene();
+  s["shapes"][1]["radius"] = 1e19;
+  expectError(s, "shapes[1].radius", "too large");
+  s = validScene();
+  s["camera"]["eye"][0] = 1e30;
+  expectError(s, "camera.eye[0]", "too large");
+  // Large but allowed: a scene far from the origin still loads (it is re-centred).
+  s = validScene();
+  for (auto& v : s["shapes"][0]["vertices"]) v[0] = v[0].get<double>() + 1e9;
+  EXPECT_NO_THROW(Scene::build(parseScene(s.dump(), kFile, "")));
+}
+
 TEST(SceneFormat, DuplicateMaterialNames) {
   json s = validScene();
   s["materials"][2]["name"] = "white";
@@ -415,6 +434,10 @@ TEST(SceneFormat, BadCameras) {
     s["camera"]["width"] = w;
     expectError(s, "camera.width", "out of range [1, 16384]");
   }
+  // Distinct in double, equal in the renderer's float.
+  s = validScene();
+  s["camera"]["look_at"] = {0, 0, 5 - 1e-12};
+  expectError(s, "camera.look_at", "too close to camera.eye");
   s = validScene();
   s["camera"]["height"] = 1u << 31;
   expectError(s, "camera.height", "out of range");
@@ -513,7 +536,8 @@ TEST(SceneFiles, MissingObjFile) {
 TEST(SceneFiles, ObjWithNonFiniteVertex) {
   for (const char* bad : {"nan", "inf", "-inf", "1e999"}) {
     test::TempDir dir;
-    dir.write("m.obj", std::string("v 0 0 0\nv 1 0 0\nv 0 ") + bad + " 0\nf 1 2 3\n");
+    // Leading blanks on the bad line: tinyobjloader skips them, so must the check.
+    dir.write("m.obj", std::string("v 0 0 0\nv 1 0 0\n  v 0 ") + bad + " 0\nf 1 2 3\n");
     const SceneError e = errorOf(objScene("m.obj").dump(), dir.path().string());
     EXPECT_EQ(e.field(), "shapes[2].file") << bad;
     EXPECT_NE(e.problem().find("line 3"), std::string::npos) << e.problem();
@@ -530,6 +554,15 @@ TEST(SceneFiles, ObjFaceIndexOutOfRange) {
     EXPECT_EQ(e.field(), "shapes[2].file") << face;
     EXPECT_NE(e.problem().find("index"), std::string::npos) << face << ": " << e.problem();
   }
+}
+
+TEST(SceneFiles, ObjVertexBeyondSinglePrecision) {
+  test::TempDir dir;
+  dir.write("m.obj", "v 0 0 0\nv 1e25 0 0\nv 0 1 0\nf 1 2 3\n");
+  const SceneError e = errorOf(objScene("m.obj").dump(), dir.path().string());
+  EXPECT_EQ(e.field(), "shapes[2].file");
+  EXPECT_NE(e.problem().find("line 2"), std::string::npos) << e.problem();
+  EXPECT_NE(e.problem().find("too large"), std::string::npos) << e.problem();
 }
 
 TEST(SceneFiles, ObjWithoutFacesOrWithTooFewCoordinates) {

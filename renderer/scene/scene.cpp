@@ -198,6 +198,13 @@ std::shared_ptr<const Scene> Scene::build(const SceneDesc& desc) {
   s->camera_.vfovDeg = desc.camera.vfovDeg;
   s->camera_.width = desc.camera.width;
   s->camera_.height = desc.camera.height;
+  // The loader checked the view in double; the camera works in float local coordinates.
+  const vec3 view = s->camera_.lookAt - s->camera_.eye;
+  if (!(glm::length(view) > 0.f) || !isFinite(view))
+    throw SceneError(desc.source, "camera.look_at",
+                     "is too close to camera.eye for single precision");
+  if (!(glm::length(glm::cross(glm::normalize(view), glm::normalize(s->camera_.up))) > 1e-6f))
+    throw SceneError(desc.source, "camera.up", "is parallel to the viewing direction");
 
   s->buildLights();
   s->buildEmbree();

@@ -35,6 +35,10 @@ size_t editDistance(const std::string& a, const std::string& b) {
 
 const char* typeName(const json& j) { return j.type_name(); }
 
+// Scene coordinates (after re-centring) are rounded to float and multiplied in pairs by the
+// intersectors, so their magnitude must stay well below sqrt(FLT_MAX) ~ 1.8e19.
+constexpr double kMaxCoordinate = 1e18;
+
 /// " (did you mean 'x'?)" for the candidate within two edits of `word`, else "".
 template <typename Names>
 std::string didYouMean(const std::string& word, const Names& candidates) {
@@ -139,6 +143,21 @@ class Reader {
     return dvec3(number(j[0], index(path, 0)), number(j[1], index(path, 1)),
                  number(j[2], index(path, 2)));
   }
+  /// A point or direction: every coordinate within +-kMaxCoordinate.
+  dvec3 position(const json& j, const std::string& path) const {
+    const dvec3 v = vec3d(j, path);
+    for (int c = 0; c < 3; ++c)
+      if (std::abs(v[c]) > kMaxCoordinate) fail(index(path, c), tooLarge(v[c]));
+    return v;
+  }
+  static std::string tooLarge(double v) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "%.9g is too large: coordinates must be within +-1e18 (products of two "
+                  "coordinates must fit in single precision)",
+                  v);
+    return buf;
+  }
   /// An RGB colour with every component in [lo, hi].
   vec3 color(const json& j, const std::string& path, double lo, double hi) const {
     const dvec3 v = vec3d(j, path);
@@ -163,9 +182,9 @@ void readCamera(const Reader& r, const json& j, CameraSpec& cam) {
   const std::string path = "camera";
   r.expectObject(j, path);
   r.checkKeys(j, path, {"eye", "look_at", "up", "vfov", "width", "height"});
-  cam.eye = r.vec3d(r.require(j, path, "eye"), "camera.eye");
-  cam.lookAt = r.vec3d(r.require(j, path, "look_at"), "camera.look_at");
-  if (const json* up = r.optional(j, "up")) cam.up = vec3(r.vec3d(*up, "camera.up"));
+  cam.eye = r.position(r.require(j, path, "eye"), "camera.eye");
+  cam.lookAt = r.position(r.require(j, path, "look_at"), "camera.look_at");
+  if (const json* up = r.optional(j, "up")) cam.up = vec3(r.position(*up, "camera.up"));
   cam.vfovDeg = float(r.number(r.require(j, path, "vfov"), "camera.vfov", 1e-3, 179.0));
   cam.width = r.integer(r.require(j, path, "width"), "camera.width", 1, 16384);
   cam.height = r.integer(r.require(j, path, "height"), "camera.height", 1, 16384);
@@ -231,7 +250,7 @@ void readInlineMesh(const Reader& r, const json& j, const std::string& path, Mes
   const std::string vp = Reader::key(path, "vertices");
   r.expectArray(verts, vp);
   for (size_t i = 0; i < verts.size(); ++i)
-    m.positions.push_back(r.vec3d(verts[i], Reader::index(vp, i)));
+    m.positions.push_back(r.position(verts[i], Reader::index(vp, i)));
   if (const json* normals = r.optional(j, "normals")) {
     const std::string np = Reader::key(path, "normals");
     r.expectArray(*normals, np);
@@ -292,6 +311,7 @@ void checkObjText(const Reader& r, const std::string& text, const std::string& p
       const double v = std::strtod(cur, &next);
       if (next == cur) failAt(line, "vertex has fewer than 3 coordinates");
       if (!std::isfinite(v)) failAt(line, "vertex coordinate is not finite (NaN or Inf)");
+      if (std::abs(v) > kMaxCoordinate) failAt(line, Reader::tooLarge(v));
       cur = next;
     }
   }
@@ -386,8 +406,9 @@ void readShape(const Reader& r, const json& j, const std::string& path,
     s.name = name;
     s.field = path;
     s.material = materialRef(r, j, path, materials);
-    s.center = r.vec3d(r.require(j, path, "center"), Reader::key(path, "center"));
+    s.center = r.position(r.require(j, path, "center"), Reader::key(path, "center"));
     s.radius = r.number(r.require(j, path, "radius"), Reader::key(path, "radius"));
+    if (s.radius > kMaxCoordinate) r.fail(Reader::key(path, "radius"), Reader::tooLarge(s.radius));
     if (!(s.radius > 0.0)) r.fail(Reader::key(path, "radius"), "must be greater than zero");
     scene.spheres.push_back(s);
     return;
@@ -405,7 +426,7 @@ void readShape(const Reader& r, const json& j, const std::string& path,
     const json& v = r.require(j, path, "vertices");
     const std::string vp = Reader::key(path, "vertices");
     if (!v.is_array() || v.size() != 4) r.fail(vp, "a quad needs exactly 4 vertices");
-    for (size_t i = 0; i < 4; ++i) m.positions.push_back(r.vec3d(v[i], Reader::index(vp, i)));
+    for (size_t i = 0; i < 4; ++i) m.positions.push_back(r.position(v[i], Reader::index(vp, i)));
     m.triangles = {{0, 1, 2}, {0, 2, 3}};
   } else if (type == "obj") {
     r.checkKeys(j, path, {"type", "name", "material", "file"});
@@ -464,7 +485,7 @@ SceneDesc parseScene(const std::string& text, const std::string& source,
       PointLightDesc p;
       p.name = path;
       if (const json* n = r.optional(l, "name")) p.name = r.string(*n, Reader::key(path, "name"));
-      p.position = r.vec3d(r.require(l, path, "position"), Reader::key(path, "position"));
+      p.position = r.position(r.require(l, path, "position"), Reader::key(path, "position"));
       p.intensity =
           r.color(r.require(l, path, "intensity"), Reader::key(path, "intensity"), 0.0, 1e30);
       scene.pointLights.push_back(p);
