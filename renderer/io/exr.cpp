@@ -113,7 +113,10 @@ ExrImage readExr(const std::string& path) {
     }
     const size_t n = size_t(img.width) * img.height;
     Imf::FrameBuffer fb;
-    for (const auto& [layerName, chans] : groups) {
+    for (const auto& group : groups) {
+      // (No structured binding: clang 14 cannot capture one in the lambda below.)
+      const std::string& layerName = group.first;
+      const std::vector<std::string>& chans = group.second;
       const auto has = [&](const char* suffix) {
         const std::string full = layerName.empty() ? suffix : layerName + "." + suffix;
         for (const auto& c : chans)
