@@ -3,6 +3,7 @@
 #include <pmmintrin.h>
 #include <xmmintrin.h>
 
+#include <algorithm>
 #include <chrono>
 
 #include "core/rng.h"
@@ -31,6 +32,7 @@ struct RenderSession::Epoch {
   int nextPass = 0, nextTile = 0, passFirstSample = 0;
   bool stopIssuing = false;
   int inFlight = 0;
+  std::vector<RenderSession::Item> retry;  // dropped by stop(): issued again first on start()
   std::vector<int> mergedPerPass;
   int completedSpp = 0;
   double lastPassSeconds = 0.0;
@@ -82,25 +84,44 @@ void RenderSession::beginEpoch(const RenderSettings& settings, const CameraDesc&
   epochId_.store(id);
 }
 
+// Lifecycle calls (start, stop, restart) hold control_ throughout, so that calls from
+// different threads cannot interleave (e.g. a start() reviving workers a stop() is joining);
+// lock order: control_, then mutex_.
 void RenderSession::start() {
+  std::lock_guard control(control_);
+  startLocked();
+}
+
+void RenderSession::startLocked() {
   std::lock_guard lock(mutex_);
   if (!workers_.empty()) return;
   quit_ = false;
   const int n = resolveThreads(epoch_->settings.threads);
-  epoch_->setRunning(!paused_, Clock::now());
+  epoch_->setRunning(!paused_ && !epoch_->finished, Clock::now());
   for (int i = 0; i < n; ++i) workers_.emplace_back([this, i] { workerLoop(i); });
 }
 
 void RenderSession::stop() {
+  std::lock_guard control(control_);
+  stopLocked();
+}
+
+void RenderSession::stopLocked() {
+  std::vector<std::thread> threads;
   {
     std::lock_guard lock(mutex_);
     quit_ = true;
     if (epoch_) epoch_->setRunning(false, Clock::now());
+    threads.swap(workers_);  // workers_ only changes under mutex_
   }
   wake_.notify_all();
   finished_.notify_all();
-  for (std::thread& t : workers_) t.join();
-  workers_.clear();
+  for (std::thread& t : threads) t.join();
+}
+
+int RenderSession::threadCount() const {
+  std::lock_guard lock(mutex_);
+  return int(workers_.size());
 }
 
 void RenderSession::wait() {
@@ -118,17 +139,18 @@ void RenderSession::setPaused(bool paused) {
 }
 
 void RenderSession::restart(const RenderSettings& settings, const CameraDesc& camera) {
+  std::lock_guard control(control_);
   const bool respawn = [&] {
     std::lock_guard lock(mutex_);
     return !workers_.empty() && resolveThreads(settings.threads) != int(workers_.size());
   }();
-  if (respawn) stop();
+  if (respawn) stopLocked();
   {
     std::lock_guard lock(mutex_);
     epoch_->setRunning(false, Clock::now());
     beginEpoch(settings, camera);
   }
-  if (respawn) start();
+  if (respawn) startLocked();
   wake_.notify_all();
 }
 
@@ -179,6 +201,18 @@ bool RenderSession::nextItem(std::unique_lock<std::mutex>& lock, Item& item,
   for (;;) {
     if (quit_) return false;
     Epoch& ep = *epoch_;
+    if (!paused_ && !ep.finished && !ep.retry.empty()) {
+      // Work a stop() cancelled, before anything new and lowest pass first: a tile's passes
+      // merge in order, so a later pass of that tile waits for the earlier one.
+      const auto first =
+          std::min_element(ep.retry.begin(), ep.retry.end(),
+                           [](const Item& a, const Item& b) { return a.pass < b.pass; });
+      item = *first;
+      ep.retry.erase(first);
+      ++ep.inFlight;
+      out = epoch_;
+      return true;
+    }
     if (!paused_ && !ep.finished && !ep.stopIssuing) {
       const RenderSettings& s = ep.settings;
       if (ep.nextTile == 0) {
@@ -264,6 +298,7 @@ void RenderSession::workerLoop(int) {
 
     lock.lock();
     --ep->inFlight;
+    if (!merged && quit_ && ep == epoch_) ep->retry.push_back(item);  // stopped, not restarted
     if (merged) {
       ep->tileNextPass[item.tile].fetch_add(1);
       ep->samples += samples;
@@ -276,7 +311,7 @@ void RenderSession::workerLoop(int) {
         ep->lastPassSeconds = std::chrono::duration<double>(now - ep->lastPassEnd).count();
         ep->lastPassEnd = now;
         const bool sppDone = ep->settings.spp > 0 && ep->completedSpp >= ep->settings.spp;
-        if (sppDone || (ep->stopIssuing && ep->inFlight == 0)) {
+        if (sppDone || (ep->stopIssuing && ep->inFlight == 0 && ep->retry.empty())) {
           ep->finished = true;
           ep->setRunning(false, now);
           finished_.notify_all();
@@ -289,7 +324,8 @@ void RenderSession::workerLoop(int) {
         }
       }
     }
-    if (ep->stopIssuing && ep->inFlight == 0 && !ep->finished && ep == epoch_) {
+    if (ep->stopIssuing && ep->inFlight == 0 && ep->retry.empty() && !ep->finished &&
+        ep == epoch_) {
       ep->finished = true;
       ep->setRunning(false, Clock::now());
       finished_.notify_all();

@@ -49,8 +49,10 @@ class RenderSession {
   RenderSession(const RenderSession&) = delete;
   RenderSession& operator=(const RenderSession&) = delete;
 
-  void start();  ///< spawns the workers; returns at once
-  void stop();   ///< cancels (in-flight tiles are dropped) and joins the workers
+  /// Lifecycle: start, stop and restart may be called from any thread (not from the progress
+  /// callback); the other calls too, at any time.
+  void start();  ///< spawns the workers (resuming the accumulation after a stop); returns at once
+  void stop();   ///< cancels in-flight tiles (start() renders them again) and joins the workers
   void wait();   ///< blocks until the target is reached or stop() is called
   void setPaused(bool paused);
   /// New settings and/or camera: clears the film and restarts accumulation.
@@ -64,7 +66,7 @@ class RenderSession {
   CameraDesc camera() const;
   const Scene& scene() const { return *scene_; }
   std::shared_ptr<const Scene> scenePtr() const { return scene_; }
-  int threadCount() const { return int(workers_.size()); }
+  int threadCount() const;
 
   static int sppOfPass(int pass) { return pass < 4 ? 1 << (pass / 2) : 4; }
 
@@ -78,17 +80,20 @@ class RenderSession {
   };
   struct Epoch;  // one accumulation: settings, camera, film, pass bookkeeping
 
+  void startLocked();  // with control_ held
+  void stopLocked();
   void workerLoop(int index);
   bool nextItem(std::unique_lock<std::mutex>& lock, Item& item, std::shared_ptr<Epoch>& ep);
   void beginEpoch(const RenderSettings& settings, const CameraDesc& camera);
 
   std::shared_ptr<const Scene> scene_;
+  std::mutex control_;  // serialises start, stop and restart
   mutable std::mutex mutex_;
   std::condition_variable wake_;      // workers: work available / quit
   std::condition_variable finished_;  // wait(): epoch finished
   std::shared_ptr<Epoch> epoch_;
   std::atomic<uint64_t> epochId_{0};
-  bool quit_ = false;
+  std::atomic<bool> quit_{false};  // read by workers between samples without the lock
   bool paused_ = false;
   ProgressCallback progress_;
   std::vector<std::thread> workers_;
