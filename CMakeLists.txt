@@ -13,11 +13,23 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(PAPRSEK_BUILD_VIEWER "Build the GLFW + ImGui viewer into the paprsek executable" ON)
 option(PAPRSEK_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(PAPRSEK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
-set(PAPRSEK_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address,undefined' or 'thread'")
+set(PAPRSEK_SANITIZE "" CACHE STRING
+    "Sanitizers for every target: empty, 'address,undefined' or 'thread' (see CMakePresets.json)")
+option(PAPRSEK_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; implies coverage \
+instrumentation of every target)" OFF)
 
 if(PAPRSEK_SANITIZE)
-  add_compile_options(-fsanitize=${PAPRSEK_SANITIZE} -fno-omit-frame-pointer -g)
+  # Abort at the first report of any check, so that a test with undefined behaviour fails.
+  add_compile_options(-fsanitize=${PAPRSEK_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=${PAPRSEK_SANITIZE})
+  add_compile_definitions(PAPRSEK_SANITIZED=1)
+endif()
+if(PAPRSEK_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PAPRSEK_FUZZ needs clang (configure with CC=clang CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(embree 3.13 REQUIRED)

@@ -3,15 +3,28 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# paprsek_add_test(NAME source...): a gtest binary linked against the renderer.
+# Sanitizer builds: default options and suppressions compiled into every test binary, so a
+# test behaves the same under ctest, scripts/test.sh or run by hand.
+if(PAPRSEK_SANITIZE)
+  set(PAPRSEK_TEST_SANITIZER_DEFAULTS ${CMAKE_CURRENT_SOURCE_DIR}/sanitizer_defaults.cpp)
+endif()
+
+# paprsek_add_test(NAME source... [LABELS label...]): a gtest binary linked against the
+# renderer. Label `concurrency` marks the suites that scripts/test.sh also runs under
+# ThreadSanitizer.
 function(paprsek_add_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(ARG "" "" "LABELS" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS} ${PAPRSEK_TEST_SANITIZER_DEFAULTS})
   target_compile_options(${name} PRIVATE ${PAPRSEK_WARNINGS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE paprsek_renderer GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     PAPRSEK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PAPRSEK_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  set(props TIMEOUT 900)
+  if(ARG_LABELS)
+    list(APPEND props LABELS ${ARG_LABELS})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
 endfunction()
 
 # Suites (one line each; keep sorted).
@@ -21,6 +34,7 @@ paprsek_add_test(light_test light_test.cpp)
 paprsek_add_test(render_test render_test.cpp)
 paprsek_add_test(io_test io_test.cpp)
 paprsek_add_test(scene_test scene_test.cpp)
+paprsek_add_test(session_test session_test.cpp LABELS concurrency)
 
 # Test-only dependencies: nlohmann builds bad scenes, stb_image decodes written PNGs.
 find_package(PkgConfig REQUIRED)
