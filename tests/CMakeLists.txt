@@ -29,6 +29,7 @@ endfunction()
 
 # Suites (one line each; keep sorted).
 paprsek_add_test(sampling_test sampling_test.cpp)
+paprsek_add_test(accumulation_test accumulation_test.cpp)
 paprsek_add_test(bsdf_test bsdf_test.cpp)
 paprsek_add_test(light_test light_test.cpp)
 paprsek_add_test(render_test render_test.cpp)

@@ -178,12 +178,24 @@ TEST(SessionStress, ControlsHammeredFromOtherThreadsWhileRendering) {
       CameraDesc cam = scene->camera();
       cam.eye.y += 0.02f * float(rng.nextUint() % 5);
       switch (op) {
-        case 0: session.restart(other, session.camera()); break;
-        case 1: session.restart(session.settings(), cam); break;
-        case 2: session.setPaused(rng.nextUint() % 2 == 0); break;
-        case 3: session.stop(); break;
-        case 4: session.start(); break;
-        default: (void)session.snapshot(); break;
+        case 0:
+          session.restart(other, session.camera());
+          break;
+        case 1:
+          session.restart(session.settings(), cam);
+          break;
+        case 2:
+          session.setPaused(rng.nextUint() % 2 == 0);
+          break;
+        case 3:
+          session.stop();
+          break;
+        case 4:
+          session.start();
+          break;
+        default:
+          (void)session.snapshot();
+          break;
       }
       std::this_thread::sleep_for(std::chrono::microseconds(rng.nextUint() % 2000));
     }
