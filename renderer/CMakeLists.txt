@@ -18,6 +18,7 @@ add_library(paprsek_renderer STATIC
   integrator/settings.cpp
   io/atomic_file.cpp
   io/exr.cpp
+  io/exr_header_check.cpp
   io/png.cpp
   io/snapshot.cpp
   lights/light.cpp

@@ -393,6 +393,55 @@ TEST(ExrRead, TruncatedFilesFailCleanly) {
   EXPECT_GT(cuts, 600);
 }
 
+/// Replaces the 4-byte little-endian integers at `offset` of `bytes`.
+void patchInts(std::string& bytes, size_t offset, std::initializer_list<int32_t> values) {
+  for (int32_t v : values) {
+    for (int i = 0; i < 4; ++i) bytes[offset++] = char((uint32_t(v) >> (8 * i)) & 0xff);
+  }
+}
+
+TEST(ExrRead, HeadersThatClaimMoreThanTheFileHolds) {
+  test::TempDir dir;
+  writeExr(dir.file("good.exr"), testImage(4, 4));
+  const std::string good = test::readAll(dir.file("good.exr"));
+
+  // A string attribute whose size field claims 1.7 GB (found by the fuzzer: OpenEXR 3.1
+  // allocated and cleared it before noticing the file was 1.4 KB).
+  std::string bad = good;
+  const std::string attr = std::string("paprsek.version") + '\0' + "string" + '\0';
+  const size_t at = bad.find(attr);
+  ASSERT_NE(at, std::string::npos);
+  patchInts(bad, at + attr.size(), {1744830469});
+  const std::string p1 = dir.write("huge-attribute.exr", bad);
+  try {
+    readExr(p1);
+    FAIL() << "no error";
+  } catch (const IoError& e) {
+    EXPECT_EQ(e.path(), p1);
+    EXPECT_NE(std::string(e.what()).find("claims 1744830469 bytes"), std::string::npos) << e.what();
+  }
+
+  // A data window of 65536 x 16 pixels (still one block of scanlines) in a file of a few
+  // hundred bytes: 42 MB of floats to allocate before reading would find out.
+  bad = good;
+  const std::string dw = std::string("dataWindow") + '\0' + "box2i" + '\0';
+  const size_t w = bad.find(dw);
+  ASSERT_NE(w, std::string::npos);
+  patchInts(bad, w + dw.size() + 4, {0, 0, 65535, 15});
+  const std::string p2 = dir.write("huge-window.exr", bad);
+  try {
+    readExr(p2);
+    FAIL() << "no error";
+  } catch (const IoError& e) {
+    EXPECT_EQ(e.path(), p2);
+    EXPECT_NE(std::string(e.what()).find("65536 x 16 pixels"), std::string::npos) << e.what();
+  }
+
+  // The regression input of the fuzzer itself.
+  expectReadError(std::string(PAPRSEK_SOURCE_DIR) +
+                  "/tests/fuzz/regressions/exr/string-attribute-claims-1.7GB.exr");
+}
+
 TEST(ExrRead, CorruptedBytesNeverCrash) {
   // Flipped bytes may still decode (then the image has the right shape) or fail with IoError.
   test::TempDir dir;
@@ -405,7 +454,7 @@ TEST(ExrRead, CorruptedBytesNeverCrash) {
     std::string bad = bytes;
     const int flips = 1 + int(rng.next1D() * 4);
     for (int f = 0; f < flips; ++f)
-      bad[size_t(rng.next1D() * float(bad.size())) % bad.size()] ^= char(1 + rng.next1D() * 254);
+      bad[rng.nextUint() % bad.size()] ^= char(1 + rng.nextUint() % 255);
     const std::string path = dir.write("bad.exr", bad);
     try {
       const ExrImage img = readExr(path);

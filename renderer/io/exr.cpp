@@ -8,10 +8,14 @@
 #include <ImfOutputFile.h>
 #include <ImfStringAttribute.h>
 
+#include <algorithm>
 #include <cstring>
+#include <filesystem>
 #include <map>
+#include <stdexcept>
 
 #include "io/atomic_file.h"
+#include "io/exr_header_check.h"
 #include "io/io_error.h"
 
 namespace paprsek {
@@ -33,6 +37,43 @@ class MemoryOStream : public Imf::OStream {
   std::string buf_;
   size_t pos_ = 0;
 };
+
+/// Reads from bytes in memory: the file is read once, checked, then handed to OpenEXR.
+class MemoryIStream : public Imf::IStream {
+ public:
+  explicit MemoryIStream(const std::string& bytes) : Imf::IStream("<memory>"), b_(bytes) {}
+  bool read(char c[], int n) override {
+    if (n < 0 || size_t(n) > b_.size() - pos_)
+      throw std::runtime_error("early end of file (truncated?)");
+    std::memcpy(c, b_.data() + pos_, size_t(n));
+    pos_ += size_t(n);
+    return pos_ < b_.size();
+  }
+  uint64_t tellg() override { return pos_; }
+  void seekg(uint64_t pos) override { pos_ = size_t(std::min<uint64_t>(pos, b_.size())); }
+  void clear() override {}
+
+ private:
+  const std::string& b_;
+  size_t pos_ = 0;
+};
+
+// Images may not claim more pixels than this, nor decode to more float data than the file
+// could plausibly hold: deflate's ratio is at most about 1032:1 and a float is at most twice
+// the size of the stored half; DWA stores one DC value per 8 x 8 block before deflate, so it
+// gets 64 times more.
+constexpr long long kMaxSide = 65536, kMaxPixels = 1ll << 28;
+constexpr double kMaxExpansion = 4096.0, kMaxExpansionDwa = 64 * 4096.0;
+constexpr size_t kAlwaysAllowedBytes = size_t(16) << 20;
+
+void setOpenExrLimits() {
+  static const bool once = [] {
+    Imf::Header::setMaxImageSize(int(kMaxSide), int(kMaxSide));
+    Imf::Header::setMaxTileSize(8192, 8192);
+    return true;
+  }();
+  (void)once;
+}
 
 const char* const kRgb[3] = {"R", "G", "B"};
 
@@ -89,13 +130,19 @@ void writeExr(const std::string& path, const ExrImage& img) {
 
 ExrImage readExr(const std::string& path) {
   ExrImage img;
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw IoError(path, "is a folder, not an image");
+  const std::string bytes = readFile(path);  // throws IoError
+  checkExrHeaders(bytes, path);
+  setOpenExrLimits();
   try {
-    Imf::InputFile file(path.c_str());
+    MemoryIStream stream(bytes);
+    Imf::InputFile file(stream);
     const Imf::Header& h = file.header();
     const Imath::Box2i dw = h.dataWindow();
     const long long w = (long long)dw.max.x - dw.min.x + 1;
     const long long hgt = (long long)dw.max.y - dw.min.y + 1;
-    if (w <= 0 || hgt <= 0 || w > 65536 || hgt > 65536 || w * hgt > (1ll << 28))
+    if (w <= 0 || hgt <= 0 || w > kMaxSide || hgt > kMaxSide || w * hgt > kMaxPixels)
       throw IoError(path,
                     "unsupported data window " + std::to_string(w) + " x " + std::to_string(hgt));
     img.width = int(w);
@@ -112,6 +159,24 @@ ExrImage readExr(const std::string& path) {
       groups[dot == std::string::npos ? "" : name.substr(0, dot)].push_back(name);
     }
     const size_t n = size_t(img.width) * img.height;
+    size_t floats = 0;
+    for (const auto& group : groups) {
+      bool rgb = false;
+      for (const auto& c : group.second) {
+        const std::string base = c.substr(c.rfind('.') == std::string::npos ? 0 : c.rfind('.') + 1);
+        rgb = rgb || base == "R" || base == "G" || base == "B";
+      }
+      floats += n * (rgb ? 3 : 1);
+    }
+    const bool dwa =
+        h.compression() == Imf::DWAA_COMPRESSION || h.compression() == Imf::DWAB_COMPRESSION;
+    if (double(floats) * sizeof(float) >
+        std::max(double(kAlwaysAllowedBytes),
+                 (dwa ? kMaxExpansionDwa : kMaxExpansion) * double(bytes.size())))
+      throw IoError(path, "claims " + std::to_string(w) + " x " + std::to_string(hgt) +
+                              " pixels in " + std::to_string(groups.size()) +
+                              " layers, far more than a file of " + std::to_string(bytes.size()) +
+                              " bytes can hold (truncated or corrupt?)");
     Imf::FrameBuffer fb;
     for (const auto& group : groups) {
       // (No structured binding: clang 14 cannot capture one in the lambda below.)
