@@ -1,0 +1,121 @@
+#include "fuzz_targets.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/rng.h"
+#include "integrator/path_tracer.h"
+#include "io/exr.h"
+#include "io/io_error.h"
+#include "io/snapshot.h"
+#include "scene/scene.h"
+#include "scene/scene_error.h"
+#include "scene/scene_loader.h"
+
+namespace paprsek::fuzz {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A private folder for the files the targets write, removed at exit. It holds `m.obj` so
+/// that fuzzed scenes can reference a valid OBJ by that name.
+const std::string& workDir() {
+  // Never destroyed: the exit handler below still needs it.
+  static const std::string* const dir = [] {
+    std::string tmpl = (fs::temp_directory_path() / "paprsek-fuzz-XXXXXX").string();
+    if (!::mkdtemp(tmpl.data())) std::abort();
+    std::ofstream(tmpl + "/m.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn 0 0 1\n"
+                                      "f 1//1 2//1 3//1\nf 2//1 4//1 3//1\n";
+    return new std::string(tmpl);
+  }();
+  static const bool cleanup = [] {
+    std::atexit([] {
+      std::error_code ec;
+      fs::remove_all(*dir, ec);
+    });
+    return true;
+  }();
+  (void)cleanup;
+  return *dir;
+}
+
+std::string writeInput(const char* name, const uint8_t* data, size_t size) {
+  const std::string path = workDir() + "/" + name;
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(data), std::streamsize(size));
+  return path;
+}
+
+/// Builds the scene and traces a handful of camera paths (corners and centre of the image),
+/// with the scene's own render defaults but a short depth cap so a closed white box cannot
+/// turn one input into a hang.
+void buildAndTrace(const SceneDesc& desc) {
+  size_t triangles = 0;
+  for (const MeshDesc& m : desc.meshes) triangles += m.triangles.size();
+  if (triangles > 100000) return;  // valid but slow to build: not what we are looking for
+  const auto scene = Scene::build(desc);
+  RenderSettings settings;
+  for (const SettingField& f : scene->renderDefaults()) setField(settings, f.key, f.value);
+  settings.maxDepth = std::min(settings.maxDepth, 8);
+  const PathTracer tracer(*scene, settings);
+  const Camera camera(scene->camera());
+  const float w = float(camera.width()), h = float(camera.height());
+  const float xs[3] = {0.f, 0.5f * w, w - 0.5f}, ys[3] = {0.f, 0.5f * h, h - 0.5f};
+  uint32_t index = 0;
+  for (float y : ys)
+    for (float x : xs) {
+      Pcg32 rng = makeSampleRng(index++, 0, settings.seed);
+      (void)tracer.Li(camera.generateRay(x, y), rng);
+    }
+}
+
+}  // namespace
+
+void sceneJson(const uint8_t* data, size_t size) {
+  try {
+    const std::string text(reinterpret_cast<const char*>(data), size);
+    buildAndTrace(parseScene(text, "fuzz.json", workDir()));
+  } catch (const SceneError&) {
+  } catch (const IoError&) {
+  }
+}
+
+void objFile(const uint8_t* data, size_t size) {
+  static const char* const kScene = R"({
+    "camera": {"eye": [0.5, 0.5, 3], "look_at": [0.5, 0.5, 0], "vfov": 60, "width": 8,
+               "height": 8},
+    "background": [1, 1, 1],
+    "materials": [{"name": "m", "type": "lambert", "albedo": [0.5, 0.5, 0.5],
+                   "emission": [1, 1, 1]}],
+    "shapes": [{"type": "obj", "material": "m", "file": "fuzz.obj"}]
+  })";
+  writeInput("fuzz.obj", data, size);
+  try {
+    buildAndTrace(parseScene(kScene, "fuzz-obj.json", workDir()));
+  } catch (const SceneError&) {
+  }
+}
+
+void exrFile(const uint8_t* data, size_t size) {
+  const std::string path = writeInput("fuzz.exr", data, size);
+  try {
+    const ExrImage img = readExr(path);
+    const FilmSnapshot snap = exrToSnapshot(img);
+    std::string problem;
+    (void)settingsFromMetadata(img.attributes, &problem);
+    // Touch every pixel that was read.
+    double sum = 0;
+    for (const vec3& m : snap.mean) sum += double(m.x);
+    for (const uint32_t n : snap.spp) sum += n;
+    if (sum == -1.0) std::puts("");  // keep the loop
+  } catch (const IoError&) {
+  }
+}
+
+}  // namespace paprsek::fuzz
