@@ -17,6 +17,7 @@ add_library(paprsek_renderer STATIC
   integrator/settings.cpp
   io/atomic_file.cpp
   io/exr.cpp
+  io/exr_header_check.cpp
   io/png.cpp
   io/rgb_image.cpp
   io/snapshot.cpp
@@ -29,6 +30,7 @@ add_library(paprsek_renderer STATIC
   sampling/distribution2d.cpp
   sampling/warp.cpp
   scene/camera.cpp
+  scene/json_parse.cpp
   scene/scene.cpp
   scene/scene_loader.cpp
   session/render_session.cpp

@@ -10,6 +10,7 @@
 #include "io/atomic_file.h"
 #include "io/io_error.h"
 #include "io/rgb_image.h"
+#include "scene/json_parse.h"
 #include "scene/scene_error.h"
 
 namespace paprsek {
@@ -34,6 +35,22 @@ size_t editDistance(const std::string& a, const std::string& b) {
 }
 
 const char* typeName(const json& j) { return j.type_name(); }
+
+// Scene coordinates (after re-centring) are rounded to float and multiplied in pairs by the
+// intersectors, so their magnitude must stay well below sqrt(FLT_MAX) ~ 1.8e19.
+constexpr double kMaxCoordinate = 1e18;
+
+/// " (did you mean 'x'?)" for the candidate within two edits of `word`, else "".
+template <typename Names>
+std::string didYouMean(const std::string& word, const Names& candidates) {
+  std::string best;
+  size_t bestD = 3;
+  for (const auto& c : candidates) {
+    const size_t d = editDistance(word, c);
+    if (d < bestD) bestD = d, best = c;
+  }
+  return best.empty() ? "" : " (did you mean '" + best + "'?)";
+}
 
 /// Reads values out of the JSON tree, checking types, ranges and unknown keys; every failure
 /// throws a SceneError with the field's path.
@@ -67,17 +84,10 @@ class Reader {
       bool ok = false;
       for (const char* a : allowed) ok = ok || it.key() == a;
       if (ok) continue;
-      std::string best;
-      size_t bestD = 3;
       std::string list;
-      for (const char* a : allowed) {
-        const size_t d = editDistance(it.key(), a);
-        if (d < bestD) bestD = d, best = a;
-        (list += list.empty() ? "" : ", ") += a;
-      }
-      fail(key(path, it.key()), "unknown key" +
-                                    (best.empty() ? "" : " (did you mean '" + best + "'?)") +
-                                    "; allowed here: " + list);
+      for (const char* a : allowed) (list += list.empty() ? "" : ", ") += a;
+      fail(key(path, it.key()),
+           "unknown key" + didYouMean(it.key(), allowed) + "; allowed here: " + list);
     }
   }
 
@@ -134,6 +144,21 @@ class Reader {
     return dvec3(number(j[0], index(path, 0)), number(j[1], index(path, 1)),
                  number(j[2], index(path, 2)));
   }
+  /// A point or direction: every coordinate within +-kMaxCoordinate.
+  dvec3 position(const json& j, const std::string& path) const {
+    const dvec3 v = vec3d(j, path);
+    for (int c = 0; c < 3; ++c)
+      if (std::abs(v[c]) > kMaxCoordinate) fail(index(path, c), tooLarge(v[c]));
+    return v;
+  }
+  static std::string tooLarge(double v) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "%.9g is too large: coordinates must be within +-1e18 (products of two "
+                  "coordinates must fit in single precision)",
+                  v);
+    return buf;
+  }
   /// An RGB colour with every component in [lo, hi].
   vec3 color(const json& j, const std::string& path, double lo, double hi) const {
     const dvec3 v = vec3d(j, path);
@@ -158,9 +183,9 @@ void readCamera(const Reader& r, const json& j, CameraSpec& cam) {
   const std::string path = "camera";
   r.expectObject(j, path);
   r.checkKeys(j, path, {"eye", "look_at", "up", "vfov", "width", "height"});
-  cam.eye = r.vec3d(r.require(j, path, "eye"), "camera.eye");
-  cam.lookAt = r.vec3d(r.require(j, path, "look_at"), "camera.look_at");
-  if (const json* up = r.optional(j, "up")) cam.up = vec3(r.vec3d(*up, "camera.up"));
+  cam.eye = r.position(r.require(j, path, "eye"), "camera.eye");
+  cam.lookAt = r.position(r.require(j, path, "look_at"), "camera.look_at");
+  if (const json* up = r.optional(j, "up")) cam.up = vec3(r.position(*up, "camera.up"));
   cam.vfovDeg = float(r.number(r.require(j, path, "vfov"), "camera.vfov", 1e-3, 179.0));
   cam.width = r.integer(r.require(j, path, "width"), "camera.width", 1, 16384);
   cam.height = r.integer(r.require(j, path, "height"), "camera.height", 1, 16384);
@@ -226,7 +251,7 @@ void readInlineMesh(const Reader& r, const json& j, const std::string& path, Mes
   const std::string vp = Reader::key(path, "vertices");
   r.expectArray(verts, vp);
   for (size_t i = 0; i < verts.size(); ++i)
-    m.positions.push_back(r.vec3d(verts[i], Reader::index(vp, i)));
+    m.positions.push_back(r.position(verts[i], Reader::index(vp, i)));
   if (const json* normals = r.optional(j, "normals")) {
     const std::string np = Reader::key(path, "normals");
     r.expectArray(*normals, np);
@@ -239,6 +264,7 @@ void readInlineMesh(const Reader& r, const json& j, const std::string& path, Mes
   const json& tris = r.require(j, path, "triangles");
   const std::string tp = Reader::key(path, "triangles");
   r.expectArray(tris, tp);
+  if (m.positions.empty() && !tris.empty()) r.fail(vp, "is empty, but triangles use vertices");
   const long long maxIndex = (long long)m.positions.size() - 1;
   for (size_t i = 0; i < tris.size(); ++i) {
     const std::string ip = Reader::index(tp, i);
@@ -246,41 +272,67 @@ void readInlineMesh(const Reader& r, const json& j, const std::string& path, Mes
       r.fail(ip, "expected an array of 3 vertex indices");
     glm::uvec3 t;
     for (int k = 0; k < 3; ++k)
-      t[k] = uint32_t(r.integer(tris[i][k], Reader::index(ip, k), 0, std::max(maxIndex, 0ll)));
-    if (maxIndex < 0) r.fail(ip, "the mesh has no vertices");
+      t[k] = uint32_t(r.integer(tris[i][k], Reader::index(ip, k), 0, maxIndex));
     m.triangles.push_back(t);
   }
 }
 
-// tinyobjloader reads "nan" or "inf" coordinates as 0 without a word; catch them first.
-void checkObjVertices(const Reader& r, const std::string& path, const std::string& field) {
-  std::string text;
-  try {
-    text = readFile(path);
-  } catch (const IoError& e) {
-    r.fail(field, e.what());
-  }
+// Checks what tinyobjloader lets through silently: it reads "nan" and "inf" coordinates as 0,
+// drops polygons with an out-of-range vertex index and keeps triangles with one. Faces may
+// use an index only once the vertex exists (negative indices count back from the last one).
+void checkObjText(const Reader& r, const std::string& text, const std::string& path,
+                  const std::string& field) {
+  const auto failAt = [&](size_t line, const std::string& problem) {
+    r.fail(field, "OBJ '" + path + "' line " + std::to_string(line) + ": " + problem);
+  };
+  // Count every vertex first: a face may name a vertex defined after it (tinyobjloader
+  // resolves positive indices at the end).
+  long long vertices = 0;
+  struct Face {
+    size_t line;
+    std::string_view entries;
+    long long verticesBefore;
+  };
+  std::vector<Face> faces;
   size_t line = 1;
   for (size_t pos = 0; pos < text.size(); ++line) {
     size_t end = text.find('\n', pos);
     if (end == std::string::npos) end = text.size();
-    const std::string_view l(text.data() + pos, end - pos);
-    if (l.size() > 2 && l[0] == 'v' && (l[1] == ' ' || l[1] == '\t')) {
-      std::string tokens(l.substr(2));
-      char* cur = tokens.data();
-      for (int k = 0; k < 3; ++k) {
-        char* next = nullptr;
-        const double v = std::strtod(cur, &next);
-        if (next == cur)
-          r.fail(field, "OBJ '" + path + "' line " + std::to_string(line) +
-                            ": vertex has fewer than 3 coordinates");
-        if (!std::isfinite(v))
-          r.fail(field, "OBJ '" + path + "' line " + std::to_string(line) +
-                            ": vertex coordinate is not finite (NaN or Inf)");
-        cur = next;
-      }
-    }
+    std::string_view l(text.data() + pos, end - pos);
     pos = end + 1;
+    while (!l.empty() && (l.front() == ' ' || l.front() == '\t')) l.remove_prefix(1);
+    if (l.size() < 2 || (l[1] != ' ' && l[1] != '\t')) continue;
+    if (l[0] == 'f') faces.push_back({line, l.substr(2), vertices});
+    if (l[0] != 'v') continue;
+    ++vertices;
+    std::string tokens(l.substr(2));
+    char* cur = tokens.data();
+    for (int k = 0; k < 3; ++k) {
+      char* next = nullptr;
+      const double v = std::strtod(cur, &next);
+      if (next == cur) failAt(line, "vertex has fewer than 3 coordinates");
+      if (!std::isfinite(v)) failAt(line, "vertex coordinate is not finite (NaN or Inf)");
+      if (std::abs(v) > kMaxCoordinate) failAt(line, Reader::tooLarge(v));
+      cur = next;
+    }
+  }
+  for (const Face& f : faces) {
+    const std::string tokens(f.entries);
+    const char* cur = tokens.c_str();
+    for (;;) {
+      while (*cur == ' ' || *cur == '\t' || *cur == '\r') ++cur;
+      if (!*cur || *cur == '#') break;
+      char* next = nullptr;
+      const long long idx = std::strtoll(cur, &next, 10);
+      if (next == cur) failAt(f.line, "face entry is not a vertex index");
+      if (idx == 0 || idx > vertices || idx < -f.verticesBefore)
+        failAt(f.line,
+               "face vertex index " + std::to_string(idx) + " is out of range (the file has " +
+                   std::to_string(vertices) + " vertices" +
+                   (idx < 0 ? ", " + std::to_string(f.verticesBefore) + " before it)" : ")"));
+      cur = next;
+      while (*cur && *cur != ' ' && *cur != '\t' && *cur != '\r') ++cur;  // skip /vt/vn
+    }
   }
 }
 
@@ -288,13 +340,19 @@ void readObj(const Reader& r, const std::string& file, const std::string& field,
   const std::string path = r.resolve(file);
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) r.fail(field, "OBJ file '" + path + "' does not exist");
-  checkObjVertices(r, path, field);
+  std::string text;
+  try {
+    text = readFile(path);
+  } catch (const IoError& e) {
+    r.fail(field, e.what());
+  }
+  checkObjText(r, text, path, field);
   tinyobj::ObjReaderConfig cfg;
   cfg.triangulate = true;
   cfg.vertex_color = false;
   cfg.mtl_search_path = "";  // materials come from the scene file
   tinyobj::ObjReader obj;
-  if (!obj.ParseFromFile(path, cfg))
+  if (!obj.ParseFromString(text, "", cfg))
     r.fail(field, "cannot read OBJ '" + path + "': " + obj.Error());
   const tinyobj::attrib_t& a = obj.GetAttrib();
   if (a.vertices.size() % 3 != 0) r.fail(field, "OBJ '" + path + "' has malformed vertices");
@@ -324,7 +382,7 @@ void readObj(const Reader& r, const std::string& file, const std::string& field,
         t[k] = uint32_t(vi);
         if (allNormals) {
           const int ni = idx[f + k].normal_index;
-          if (size_t(3 * ni + 2) >= a.normals.size())
+          if (ni < 0 || 3 * size_t(ni) + 2 >= a.normals.size())
             r.fail(field, "OBJ '" + path + "': normal index out of range");
           const vec3 n(a.normals[3 * ni], a.normals[3 * ni + 1], a.normals[3 * ni + 2]);
           if (!isFinite(n)) r.fail(field, "OBJ '" + path + "': a normal is not finite");
@@ -349,8 +407,9 @@ void readShape(const Reader& r, const json& j, const std::string& path,
     s.name = name;
     s.field = path;
     s.material = materialRef(r, j, path, materials);
-    s.center = r.vec3d(r.require(j, path, "center"), Reader::key(path, "center"));
+    s.center = r.position(r.require(j, path, "center"), Reader::key(path, "center"));
     s.radius = r.number(r.require(j, path, "radius"), Reader::key(path, "radius"));
+    if (s.radius > kMaxCoordinate) r.fail(Reader::key(path, "radius"), Reader::tooLarge(s.radius));
     if (!(s.radius > 0.0)) r.fail(Reader::key(path, "radius"), "must be greater than zero");
     scene.spheres.push_back(s);
     return;
@@ -368,7 +427,7 @@ void readShape(const Reader& r, const json& j, const std::string& path,
     const json& v = r.require(j, path, "vertices");
     const std::string vp = Reader::key(path, "vertices");
     if (!v.is_array() || v.size() != 4) r.fail(vp, "a quad needs exactly 4 vertices");
-    for (size_t i = 0; i < 4; ++i) m.positions.push_back(r.vec3d(v[i], Reader::index(vp, i)));
+    for (size_t i = 0; i < 4; ++i) m.positions.push_back(r.position(v[i], Reader::index(vp, i)));
     m.triangles = {{0, 1, 2}, {0, 2, 3}};
   } else if (type == "obj") {
     r.checkKeys(j, path, {"type", "name", "material", "file"});
@@ -427,27 +486,7 @@ void readEnvironment(const Reader& r, const json& j, SceneDesc& scene) {
 
 SceneDesc parseScene(const std::string& text, const std::string& source,
                      const std::string& baseDir) {
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    // Line and column of the byte nlohmann stopped at.
-    size_t line = 1, col = 1;
-    for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-      if (text[i] == '\n')
-        ++line, col = 1;
-      else
-        ++col;
-    }
-    std::string what = e.what();
-    const size_t colon = what.find(": ");
-    if (colon != std::string::npos) what = what.substr(colon + 2);
-    throw SceneError(source, "",
-                     "malformed JSON at line " + std::to_string(line) + ", column " +
-                         std::to_string(col) + ": " + what);
-  } catch (const json::exception& e) {
-    throw SceneError(source, "", std::string("malformed JSON: ") + e.what());
-  }
+  const json root = parseJson(text, source);
 
   const Reader r(source, baseDir);
   r.expectObject(root, "(top level)");
@@ -490,7 +529,7 @@ SceneDesc parseScene(const std::string& text, const std::string& source,
       PointLightDesc p;
       p.name = path;
       if (const json* n = r.optional(l, "name")) p.name = r.string(*n, Reader::key(path, "name"));
-      p.position = r.vec3d(r.require(l, path, "position"), Reader::key(path, "position"));
+      p.position = r.position(r.require(l, path, "position"), Reader::key(path, "position"));
       p.intensity =
           r.color(r.require(l, path, "intensity"), Reader::key(path, "intensity"), 0.0, 1e30);
       scene.pointLights.push_back(p);
@@ -511,7 +550,12 @@ SceneDesc parseScene(const std::string& text, const std::string& source,
         value = it->dump();
       else
         r.fail(path, std::string("expected a string or a number, found ") + typeName(*it));
-      const std::string err = setField(probe, it.key(), value);
+      std::string err = setField(probe, it.key(), value);
+      if (!err.empty() && err.rfind("unknown setting", 0) == 0) {
+        std::vector<std::string> keys;
+        for (const SettingField& f : describe(probe)) keys.push_back(f.key);
+        err += didYouMean(it.key(), keys);
+      }
       if (!err.empty()) r.fail(path, err);
       scene.renderDefaults.push_back({it.key(), value});
     }
