@@ -15,3 +15,4 @@ function(paprsek_add_test name)
 endfunction()
 
 # Suites (one line each; keep sorted).
+paprsek_add_test(session_preview_test session/session_preview_test.cpp)

@@ -1,7 +1,7 @@
 #include "session/render_session.h"
 
-#include <xmmintrin.h>
 #include <pmmintrin.h>
+#include <xmmintrin.h>
 
 #include <chrono>
 
@@ -43,12 +43,25 @@ struct RenderSession::Epoch {
   // Per tile: the next pass allowed to merge (keeps a tile's sums in sample order).
   std::unique_ptr<std::atomic<int>[]> tileNextPass;
   std::atomic<uint64_t> samples{0}, rays{0}, invalid{0}, capped{0};
+  // Preview (optional): one sample per previewBlock^2 pixels, issued before pass 0.
+  int previewBlock = 0;
+  std::unique_ptr<Film> preview;
+  int previewNextTile = 0, previewMerged = 0;
 
-  Epoch(uint64_t id_, const RenderSettings& s, const CameraDesc& c)
-      : id(id_), settings(s), cameraDesc(c), camera(c), film(c.width, c.height) {
+  Epoch(const RenderSettings& s, const CameraDesc& c)
+      : settings(s), cameraDesc(c), camera(c), film(c.width, c.height) {
     tileNextPass = std::make_unique<std::atomic<int>[]>(film.tileCount());
     for (int i = 0; i < film.tileCount(); ++i) tileNextPass[i] = 0;
   }
+  void setPreview(int block) {
+    previewBlock = block > 1 ? block : 0;
+    preview.reset();
+    if (previewBlock)
+      preview = std::make_unique<Film>((film.width() + previewBlock - 1) / previewBlock,
+                                       (film.height() + previewBlock - 1) / previewBlock);
+  }
+  bool issuedNothing() const { return nextPass == 0 && nextTile == 0 && previewNextTile == 0; }
+  bool previewReady() const { return preview && previewMerged == preview->tileCount(); }
   double seconds(Clock::time_point now) const {
     return activeSeconds +
            (running ? std::chrono::duration<double>(now - runningSince).count() : 0.0);
@@ -64,21 +77,32 @@ struct RenderSession::Epoch {
 RenderSession::RenderSession(std::shared_ptr<const Scene> scene, const RenderSettings& settings,
                              const CameraDesc& camera)
     : scene_(std::move(scene)) {
+  std::shared_ptr<Epoch> ep = makeEpoch(settings, camera, 0);
   std::lock_guard lock(mutex_);
-  beginEpoch(settings, camera);
+  installEpoch(ep);
 }
 
 RenderSession::~RenderSession() { stop(); }
 
-void RenderSession::beginEpoch(const RenderSettings& settings, const CameraDesc& camera) {
+// Allocating a film (and clearing it) takes milliseconds for large images: done outside the
+// lock so that the workers and stats() never wait for it.
+std::shared_ptr<RenderSession::Epoch> RenderSession::makeEpoch(const RenderSettings& settings,
+                                                               const CameraDesc& camera,
+                                                               int previewBlock) const {
   CameraDesc c = camera;
   if (settings.width > 0) c.width = settings.width;
   if (settings.height > 0) c.height = settings.height;
+  auto ep = std::make_shared<Epoch>(settings, c);
+  ep->setPreview(previewBlock);
+  return ep;
+}
+
+void RenderSession::installEpoch(std::shared_ptr<Epoch>& ep) {
   const uint64_t id = epochId_.load() + 1;
-  auto ep = std::make_shared<Epoch>(id, settings, c);
+  ep->id = id;
   ep->lastPassEnd = Clock::now();
   ep->setRunning(!paused_ && !workers_.empty(), Clock::now());
-  epoch_ = std::move(ep);
+  std::swap(epoch_, ep);
   epochId_.store(id);
 }
 
@@ -123,13 +147,26 @@ void RenderSession::restart(const RenderSettings& settings, const CameraDesc& ca
     return !workers_.empty() && resolveThreads(settings.threads) != int(workers_.size());
   }();
   if (respawn) stop();
+  int block;
+  {
+    std::lock_guard lock(mutex_);
+    block = previewBlock_;
+  }
+  std::shared_ptr<Epoch> ep = makeEpoch(settings, camera, block);
   {
     std::lock_guard lock(mutex_);
     epoch_->setRunning(false, Clock::now());
-    beginEpoch(settings, camera);
+    installEpoch(ep);  // `ep` now holds the old epoch: freed below, outside the lock
   }
+  ep.reset();
   if (respawn) start();
   wake_.notify_all();
+}
+
+void RenderSession::setPreview(int block) {
+  std::lock_guard lock(mutex_);
+  previewBlock_ = block > 1 ? block : 0;
+  if (epoch_->issuedNothing()) epoch_->setPreview(previewBlock_);
 }
 
 void RenderSession::setProgressCallback(ProgressCallback cb) {
@@ -149,6 +186,10 @@ CameraDesc RenderSession::camera() const {
 
 SessionStats RenderSession::stats() const {
   std::lock_guard lock(mutex_);
+  return statsLocked();
+}
+
+SessionStats RenderSession::statsLocked() const {
   const Epoch& ep = *epoch_;
   SessionStats s;
   s.epoch = ep.id;
@@ -162,6 +203,8 @@ SessionStats RenderSession::stats() const {
   s.lastPassSeconds = ep.lastPassSeconds;
   s.finished = ep.finished;
   s.paused = paused_;
+  s.previewReady = ep.previewReady();
+  s.previewBlock = ep.previewBlock;
   return s;
 }
 
@@ -174,11 +217,38 @@ FilmSnapshot RenderSession::snapshot(unsigned layers) const {
   return ep->film.snapshot(layers);
 }
 
+SessionCapture RenderSession::capture(CaptureSource source, unsigned layers) const {
+  SessionCapture c;
+  std::shared_ptr<Epoch> ep;
+  bool previewReady = false;
+  {
+    std::lock_guard lock(mutex_);
+    ep = epoch_;
+    c.stats = statsLocked();
+    c.settings = ep->settings;
+    c.camera = ep->cameraDesc;
+    previewReady = ep->previewReady();
+  }
+  // The copy happens outside the session lock (tile by tile, under the tile locks).
+  if (source == CaptureSource::Film)
+    c.image = ep->film.snapshot(layers);
+  else if (previewReady)
+    c.image = ep->preview->snapshot(layers);
+  return c;
+}
+
 bool RenderSession::nextItem(std::unique_lock<std::mutex>& lock, Item& item,
                              std::shared_ptr<Epoch>& out) {
   for (;;) {
     if (quit_) return false;
     Epoch& ep = *epoch_;
+    if (!paused_ && !ep.finished && !ep.stopIssuing && ep.preview &&
+        ep.previewNextTile < ep.preview->tileCount()) {
+      item = Item{ep.id, -1, ep.previewNextTile++, 0, 1};
+      ++ep.inFlight;
+      out = epoch_;
+      return true;
+    }
     if (!paused_ && !ep.finished && !ep.stopIssuing) {
       const RenderSettings& s = ep.settings;
       if (ep.nextTile == 0) {
@@ -211,6 +281,29 @@ bool RenderSession::nextItem(std::unique_lock<std::mutex>& lock, Item& item,
   }
 }
 
+// A preview pixel (px, py) is one path through the centre of the full-resolution block
+// [px*k, px*k+k) x [py*k, py*k+k) (clamped to the image), traced with the full camera; its
+// generators use their own seed so they never repeat a full-resolution sample's.
+bool RenderSession::renderPreviewTile(Epoch& ep, const Item& item, TileBuffer& buf) {
+  Film& film = *ep.preview;
+  const TileRect rect = film.tile(item.tile);
+  buf.reset(rect);
+  const PathTracer tracer(*scene_, ep.settings);
+  const Camera& cam = ep.camera;
+  const int k = ep.previewBlock;
+  const uint64_t seed = mix64(ep.settings.seed ^ 0x5052455649455721ull);  // "PREVIEW!"
+  for (int y = rect.y0; y < rect.y1; ++y) {
+    for (int x = rect.x0; x < rect.x1; ++x) {
+      const float cx = 0.5f * float(x * k + std::min((x + 1) * k, cam.width()));
+      const float cy = 0.5f * float(y * k + std::min((y + 1) * k, cam.height()));
+      Pcg32 rng = makeSampleRng(uint32_t(y) * uint32_t(film.width()) + uint32_t(x), 0, seed);
+      buf.at(x, y).add(tracer.Li(cam.generateRay(cx, cy), rng));
+    }
+    if (epochId_.load(std::memory_order_relaxed) != item.epoch || quit_) return false;
+  }
+  return film.merge(item.tile, buf, [&] { return epochId_.load() == item.epoch; });
+}
+
 void RenderSession::workerLoop(int) {
   // Flush denormals to zero in this thread (Embree's recommendation, and our shading's).
   _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
@@ -223,6 +316,18 @@ void RenderSession::workerLoop(int) {
     std::shared_ptr<Epoch> ep;
     if (!nextItem(lock, item, ep)) return;
     lock.unlock();
+    if (item.pass < 0) {
+      const bool merged = renderPreviewTile(*ep, item, buf);
+      lock.lock();
+      --ep->inFlight;
+      if (merged && ++ep->previewMerged == ep->preview->tileCount() && progress_ && ep == epoch_) {
+        ProgressCallback cb = progress_;
+        lock.unlock();
+        cb(stats());
+        lock.lock();
+      }
+      continue;
+    }
 
     const TileRect rect = ep->film.tile(item.tile);
     buf.reset(rect);
@@ -241,8 +346,10 @@ void RenderSession::workerLoop(int) {
           const PathSample ps = tracer.Li(cam.generateRay(float(x) + j.x, float(y) + j.y), rng);
           rays += ps.rays;
           capped += ps.capped;
-          if (acc.add(ps)) ++samples;
-          else ++invalid;
+          if (acc.add(ps))
+            ++samples;
+          else
+            ++invalid;
         }
       }
       stale = epochId_.load(std::memory_order_relaxed) != item.epoch || quit_;

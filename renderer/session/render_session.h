@@ -7,6 +7,11 @@
 // generator (pixel, sample index, seed), so the film at a given spp is bit-identical whatever
 // the thread count. A restart bumps the epoch: in-flight tiles of the old epoch are dropped at
 // merge time, the film is cleared, and the next pass starts at once.
+//
+// Preview (off by default; the viewer turns it on): every epoch first renders one sample per
+// block x block pixels into a separate low-resolution film, so a new camera shows an image
+// after about 1/block^2 of a pass. The preview film never touches the full-resolution film,
+// which stays bit-identical to a render without preview.
 #pragma once
 
 #include <atomic>
@@ -25,16 +30,31 @@ namespace paprsek {
 
 struct SessionStats {
   uint64_t epoch = 0;
-  int spp = 0;                 ///< samples per pixel of every completed pass
-  int targetSpp = 0;           ///< 0: unbounded
-  uint64_t samples = 0;        ///< camera samples merged into the film (this epoch)
-  uint64_t rays = 0;           ///< rays traced for them (primary, bounce and shadow)
-  uint64_t invalidSamples = 0; ///< NaN/Inf samples dropped
-  uint64_t cappedPaths = 0;    ///< paths of an unbiased strategy stopped by the depth cap
-  double seconds = 0.0;        ///< rendering time of this epoch (pauses excluded)
+  int spp = 0;                  ///< samples per pixel of every completed pass
+  int targetSpp = 0;            ///< 0: unbounded
+  uint64_t samples = 0;         ///< camera samples merged into the film (this epoch)
+  uint64_t rays = 0;            ///< rays traced for them (primary, bounce and shadow)
+  uint64_t invalidSamples = 0;  ///< NaN/Inf samples dropped
+  uint64_t cappedPaths = 0;     ///< paths of an unbiased strategy stopped by the depth cap
+  double seconds = 0.0;         ///< rendering time of this epoch (pauses excluded)
   double lastPassSeconds = 0.0;
-  bool finished = false;       ///< target spp or time reached
+  bool finished = false;  ///< target spp or time reached
   bool paused = false;
+  bool previewReady = false;  ///< the preview film of this epoch is complete
+  int previewBlock = 0;       ///< this epoch's preview block size (0: no preview)
+};
+
+/// Which film capture() copies.
+enum class CaptureSource { Film, Preview };
+
+/// One epoch seen consistently: its statistics, settings and camera, and a copy of its film
+/// (or of its preview film, empty until the preview is complete). Pixels of the film copy may
+/// hold more samples than stats.spp (a pass in progress), never fewer.
+struct SessionCapture {
+  SessionStats stats;
+  RenderSettings settings;
+  CameraDesc camera;  ///< the resolved camera (settings' resolution applied)
+  FilmSnapshot image;
 };
 
 class RenderSession {
@@ -58,8 +78,13 @@ class RenderSession {
   /// Called from a worker after every completed pass (keep it short).
   void setProgressCallback(ProgressCallback cb);
 
+  /// Preview block size for the epochs that follow (and the current one, if it has issued no
+  /// work yet); 0 or 1 turns the preview off.
+  void setPreview(int block);
+
   SessionStats stats() const;
   FilmSnapshot snapshot(unsigned layers = kLayerAll) const;
+  SessionCapture capture(CaptureSource source, unsigned layers = kLayerAll) const;
   RenderSettings settings() const;
   CameraDesc camera() const;
   const Scene& scene() const { return *scene_; }
@@ -71,7 +96,7 @@ class RenderSession {
  private:
   struct Item {
     uint64_t epoch;
-    int pass;
+    int pass;  ///< -1: a preview tile
     int tile;
     int firstSample;
     int spp;
@@ -80,7 +105,11 @@ class RenderSession {
 
   void workerLoop(int index);
   bool nextItem(std::unique_lock<std::mutex>& lock, Item& item, std::shared_ptr<Epoch>& ep);
-  void beginEpoch(const RenderSettings& settings, const CameraDesc& camera);
+  std::shared_ptr<Epoch> makeEpoch(const RenderSettings& settings, const CameraDesc& camera,
+                                   int previewBlock) const;
+  void installEpoch(std::shared_ptr<Epoch>& ep);  // under the lock; returns the old one in `ep`
+  bool renderPreviewTile(Epoch& ep, const Item& item, TileBuffer& buf);
+  SessionStats statsLocked() const;
 
   std::shared_ptr<const Scene> scene_;
   mutable std::mutex mutex_;
@@ -90,6 +119,7 @@ class RenderSession {
   std::atomic<uint64_t> epochId_{0};
   bool quit_ = false;
   bool paused_ = false;
+  int previewBlock_ = 0;
   ProgressCallback progress_;
   std::vector<std::thread> workers_;
 };
