@@ -16,3 +16,18 @@ endfunction()
 
 # Suites (one line each; keep sorted).
 paprsek_add_test(session_preview_test session/session_preview_test.cpp)
+
+if(PAPRSEK_BUILD_VIEWER)
+  # The viewer's logic without a window (no display needed).
+  paprsek_add_test(viewer_logic_test
+    viewer/keymap_test.cpp
+    viewer/orbit_camera_test.cpp
+    viewer/reference_test.cpp
+    viewer/restart_logic_test.cpp
+    viewer/script_test.cpp
+    viewer/snapshot_writer_test.cpp
+    viewer/views_test.cpp)
+  target_link_libraries(viewer_logic_test PRIVATE paprsek_viewer_core)
+  target_compile_definitions(viewer_logic_test PRIVATE
+    PAPRSEK_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/viewer-out")
+endif()

@@ -1,0 +1,42 @@
+// Which image the viewer shows, and when it fetches a new one from the session. After a
+// restart it keeps the old image until the new epoch has something to show (the preview, or
+// full-resolution samples), then shows the preview until the first full-resolution pass is
+// complete, then the film, refetched whenever samples were merged (at most every
+// `minInterval` seconds: a copy and an upload cost milliseconds). An image of an older epoch,
+// or the preview after the film was shown, is never shown. GL-free.
+#pragma once
+
+#include <cstdint>
+
+#include "session/render_session.h"
+
+namespace paprsek::viewer {
+
+enum class Fetch { None, Preview, Film };
+
+class DisplayPolicy {
+ public:
+  explicit DisplayPolicy(double minInterval = 0.1) : minInterval_(minInterval) {}
+
+  /// What to fetch now, given the session's statistics.
+  Fetch decide(const SessionStats& st, double now) const;
+  /// Records a fetched image (the statistics capture() returned with it). False when it must
+  /// not be shown: empty, of an older epoch, or a preview after this epoch's film.
+  bool accept(Fetch what, const SessionStats& captured, bool empty, double now);
+  /// The shown image must be refetched (the view needs other layers).
+  void invalidate() { stale_ = true; }
+
+  uint64_t shownEpoch() const { return epoch_; }
+  Fetch shownSource() const { return source_; }
+
+ private:
+  double minInterval_;
+  uint64_t epoch_ = 0;
+  Fetch source_ = Fetch::None;
+  uint64_t samples_ = 0;
+  bool finished_ = false;
+  bool stale_ = false;
+  double lastFetch_ = -1e30;
+};
+
+}  // namespace paprsek::viewer

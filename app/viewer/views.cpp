@@ -1,0 +1,144 @@
+#include "viewer/views.h"
+
+#include <cmath>
+#include <limits>
+
+#include "metrics/error_metrics.h"
+
+namespace paprsek::viewer {
+
+std::optional<View> parseView(std::string_view name) {
+  for (size_t i = 0; i < kViewNames.size(); ++i)
+    if (name == kViewNames[i]) return View(i);
+  return std::nullopt;
+}
+
+bool needsReference(View v) {
+  return v == View::Reference || v == View::Difference || v == View::RelSquaredError;
+}
+
+unsigned layersFor(View v) {
+  switch (v) {
+    case View::RelStdError:
+      return kLayerVariance;
+    case View::DirectLight:
+    case View::DirectBsdf:
+    case View::Indirect:
+    case View::Emitted:
+      return kLayerParts;
+    case View::Albedo:
+    case View::Normal:
+      return kLayerAovs;
+    default:
+      return 0;
+  }
+}
+
+View cycleView(View v, int step, bool haveReference) {
+  int i = int(v);
+  for (int tries = 0; tries < kViewCount; ++tries) {
+    i = ((i + step) % kViewCount + kViewCount) % kViewCount;
+    if (haveReference || !needsReference(View(i))) return View(i);
+  }
+  return v;
+}
+
+float relativeStandardError(const vec3& mean, const vec3& variance, uint32_t n) {
+  if (n < 2) return std::numeric_limits<float>::quiet_NaN();
+  double sum = 0.0;
+  for (int c = 0; c < 3; ++c) sum += double(variance[c]) / n / (double(mean[c]) * mean[c] + 0.01);
+  return float(std::sqrt(sum / 3.0));
+}
+
+namespace {
+
+ViewImage radiance(const FilmSnapshot& s, const std::vector<vec3>& px,
+                   Encoding e = Encoding::Radiance) {
+  ViewImage v;
+  if (px.size() != size_t(s.width) * s.height) return v;
+  v.width = s.width;
+  v.height = s.height;
+  v.encoding = e;
+  v.pixels = px;
+  return v;
+}
+
+int partIndex(View v) {
+  switch (v) {
+    case View::Emitted:
+      return 0;
+    case View::DirectLight:
+      return 1;
+    case View::DirectBsdf:
+      return 2;
+    default:
+      return 3;
+  }
+}
+
+}  // namespace
+
+ViewImage makeViewImage(View view, const FilmSnapshot& s, const std::vector<vec3>* ref) {
+  const size_t n = size_t(s.width) * s.height;
+  if (needsReference(view) && (!ref || ref->size() != n || s.mean.size() != n)) return {};
+  ViewImage v;
+  v.width = s.width;
+  v.height = s.height;
+  switch (view) {
+    case View::Colour:
+      return radiance(s, s.mean);
+    case View::DirectLight:
+    case View::DirectBsdf:
+    case View::Indirect:
+    case View::Emitted:
+      return radiance(s, s.parts[partIndex(view)]);
+    case View::Albedo:
+      return radiance(s, s.albedo, Encoding::Direct);
+    case View::Normal: {
+      v = radiance(s, s.normal, Encoding::Direct);
+      for (vec3& p : v.pixels) p = p * 0.5f + 0.5f;
+      return v;
+    }
+    case View::Reference:
+      return radiance(s, *ref);
+    case View::RelStdError:
+      if (s.variance.size() != n) return {};
+      v.encoding = Encoding::LogScalar;
+      v.pixels.resize(n);
+      for (size_t i = 0; i < n; ++i)
+        v.pixels[i] = vec3(relativeStandardError(s.mean[i], s.variance[i], s.spp[i]));
+      return v;
+    case View::Difference:
+      v.encoding = Encoding::Signed;
+      v.pixels.resize(n);
+      for (size_t i = 0; i < n; ++i) v.pixels[i] = s.mean[i] - (*ref)[i];
+      return v;
+    case View::RelSquaredError: {
+      v.encoding = Encoding::LogScalar;
+      const std::vector<float> e = relativeSquaredErrorImage(s.mean, *ref);
+      v.pixels.resize(n);
+      for (size_t i = 0; i < n; ++i) v.pixels[i] = vec3(e[i]);
+      return v;
+    }
+  }
+  return {};
+}
+
+FilmSnapshot expandPreview(const FilmSnapshot& p, int block, int width, int height) {
+  FilmSnapshot s;
+  s.width = width;
+  s.height = height;
+  s.mean.resize(size_t(width) * height);
+  s.spp.assign(size_t(width) * height, 0);
+  if (p.empty() || block < 1) return s;
+  for (int y = 0; y < height; ++y) {
+    const int py = std::min(y / block, p.height - 1);
+    for (int x = 0; x < width; ++x) {
+      const int px = std::min(x / block, p.width - 1);
+      s.mean[size_t(y) * width + x] = p.mean[size_t(py) * p.width + px];
+    }
+  }
+  return s;
+}
+
+}  // namespace paprsek::viewer

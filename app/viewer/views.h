@@ -1,0 +1,86 @@
+// The viewer's views: what the display shows of the film, and how. Each view turns a film
+// snapshot (and the reference, for the comparison views) into one image plus the way the
+// display shader must draw it (exposure and tone curve, a log-scale false colour, or a signed
+// difference). GL-free: the shader (shaders/display.frag) only maps these values to colours.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "film/film.h"
+
+namespace paprsek::viewer {
+
+enum class View {
+  Colour,           ///< the mean
+  RelStdError,      ///< relative standard error of the mean (false colour, log scale)
+  DirectLight,      ///< light-sampled direct light at the first hit (MIS-weighted)
+  DirectBsdf,       ///< BSDF-sampled direct light at the first hit (MIS-weighted)
+  Indirect,         ///< light that bounced more than once
+  Emitted,          ///< emitters seen directly
+  Albedo,           ///< first-hit reflectance
+  Normal,           ///< first-hit shading normal, mapped n * 0.5 + 0.5
+  Reference,        ///< the reference image
+  Difference,       ///< image - reference, signed
+  RelSquaredError,  ///< tev's relative squared error (false colour, log scale)
+};
+inline constexpr int kViewCount = 11;
+inline constexpr std::array kViewNames = {
+    "colour", "rel-std-error", "direct-light", "direct-bsdf", "indirect",          "emitted",
+    "albedo", "normal",        "reference",    "difference",  "rel-squared-error",
+};
+inline constexpr std::array kViewLabels = {
+    "Colour",
+    "Relative standard error",
+    "Direct: light-sampled",
+    "Direct: BSDF-sampled",
+    "Indirect",
+    "Emitted (seen directly)",
+    "Albedo",
+    "Normal",
+    "Reference",
+    "Difference (image - ref)",
+    "Relative squared error",
+};
+
+std::optional<View> parseView(std::string_view name);
+/// Views that compare with a reference.
+bool needsReference(View v);
+/// The film layers (SnapshotLayer bits) a view needs.
+unsigned layersFor(View v);
+/// The next (or previous) view, skipping the comparison views when there is no reference.
+View cycleView(View v, int step, bool haveReference);
+
+/// How the display shader draws a view image.
+enum class Encoding {
+  Radiance,   ///< linear RGB: exposure, optional filmic curve, sRGB
+  Direct,     ///< already in [0, 1] (normals): sRGB only
+  LogScalar,  ///< one value per pixel (in .r), false colour on a log10 scale; NaN: no data
+  Signed,     ///< signed RGB, shown as a diverging map of its channel mean (exposure applies)
+};
+/// The shader's `uEncoding` values (keep in sync with shaders/display.frag).
+inline constexpr int encodingIndex(Encoding e) { return static_cast<int>(e); }
+
+struct ViewImage {
+  int width = 0, height = 0;
+  Encoding encoding = Encoding::Radiance;
+  std::vector<vec3> pixels;
+};
+
+/// The image of `view` for a snapshot; `reference` (may be null) is the reference's mean, the
+/// snapshot's size. Missing data (no reference, layer absent) gives an empty image.
+ViewImage makeViewImage(View view, const FilmSnapshot& snap, const std::vector<vec3>* reference);
+
+/// Relative standard error of one pixel's mean: sqrt(mean over channels of
+/// (variance / n) / (mean^2 + 0.01)). Its square is the expected tev relative squared error of
+/// the pixel against the exact value, so its image predicts relMSE without a reference.
+/// NaN when n < 2 (no variance estimate).
+float relativeStandardError(const vec3& mean, const vec3& variance, uint32_t n);
+
+/// Nearest-neighbour upscale of a preview film (one pixel per block x block) to the full
+/// resolution, for display: only the mean (the preview has one sample, so no variance).
+FilmSnapshot expandPreview(const FilmSnapshot& preview, int block, int width, int height);
+
+}  // namespace paprsek::viewer
