@@ -15,7 +15,8 @@ function(paprsek_add_test name)
 endfunction()
 
 # Suites (one line each; keep sorted).
-paprsek_add_test(session_preview_test session/session_preview_test.cpp)
+paprsek_add_test(film_test film/film_generation_test.cpp)
+paprsek_add_test(session_test session/session_preview_test.cpp session/session_restart_test.cpp)
 
 if(PAPRSEK_BUILD_VIEWER)
   # The viewer's logic without a window (no display needed).
@@ -25,6 +26,7 @@ if(PAPRSEK_BUILD_VIEWER)
     viewer/reference_test.cpp
     viewer/restart_logic_test.cpp
     viewer/script_test.cpp
+    viewer/setting_choices_test.cpp
     viewer/snapshot_writer_test.cpp
     viewer/views_test.cpp)
   target_link_libraries(viewer_logic_test PRIVATE paprsek_viewer_core)

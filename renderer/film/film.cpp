@@ -35,18 +35,29 @@ Film::Film(int width, int height, int tileSize)
     for (int x = 0; x < width; x += tileSize)
       tiles_.push_back({x, y, std::min(x + tileSize, width), std::min(y + tileSize, height)});
   locks_ = std::make_unique<std::mutex[]>(tiles_.size());
+  tileGeneration_ = std::make_unique<uint64_t[]>(tiles_.size());
+  for (size_t t = 0; t < tiles_.size(); ++t) tileGeneration_[t] = 0;
+}
+
+void Film::clearTileLocked(int t) {
+  const TileRect& r = tiles_[t];
+  for (int y = r.y0; y < r.y1; ++y)
+    for (int x = r.x0; x < r.x1; ++x) pixel(x, y) = PixelAccum{};
 }
 
 void Film::clear() {
   for (size_t t = 0; t < tiles_.size(); ++t) {
     std::lock_guard lock(locks_[t]);
-    const TileRect& r = tiles_[t];
-    for (int y = r.y0; y < r.y1; ++y)
-      for (int x = r.x0; x < r.x1; ++x) pixel(x, y) = PixelAccum{};
+    clearTileLocked(int(t));
+    tileGeneration_[t] = generation_.load();
   }
 }
 
-void Film::mergeLocked(const TileBuffer& buf) {
+void Film::mergeLocked(int tileIndex, const TileBuffer& buf, uint64_t generation) {
+  if (tileGeneration_[tileIndex] != generation) {  // first merge of a new accumulation
+    clearTileLocked(tileIndex);
+    tileGeneration_[tileIndex] = generation;
+  }
   const TileRect& r = buf.rect;
   for (int y = r.y0; y < r.y1; ++y) {
     const PixelAccum* src = &buf.px[size_t(y - r.y0) * r.width()];
@@ -75,7 +86,9 @@ void resolvePixel(const PixelAccum& a, size_t i, unsigned layers, FilmSnapshot& 
   out.totalSamples += a.count + a.invalid;
 }
 
-FilmSnapshot Film::snapshot(unsigned layers) const {
+FilmSnapshot Film::snapshot(unsigned layers) const { return snapshot(layers, generation_.load()); }
+
+FilmSnapshot Film::snapshot(unsigned layers, uint64_t generation) const {
   FilmSnapshot s;
   s.width = width_;
   s.height = height_;
@@ -89,10 +102,12 @@ FilmSnapshot Film::snapshot(unsigned layers) const {
   for (size_t t = 0; t < tiles_.size(); ++t) {
     std::lock_guard lock(locks_[t]);
     const TileRect& r = tiles_[t];
+    const bool current = tileGeneration_[t] == generation;  // else: not yet (or no longer) ours
+    const PixelAccum empty;
     for (int y = r.y0; y < r.y1; ++y)
       for (int x = r.x0; x < r.x1; ++x) {
         const size_t i = size_t(y) * width_ + x;
-        resolvePixel(px_[i], i, layers, s);
+        resolvePixel(current ? px_[i] : empty, i, layers, s);
       }
   }
   return s;

@@ -2,6 +2,11 @@
 // contribution part, plus first-hit AOVs and the sample count. Non-finite samples are counted
 // per pixel and dropped, never averaged in. Workers accumulate a tile into a TileBuffer and
 // merge it under the tile's lock; readers copy a consistent snapshot tile by tile.
+//
+// Generations make a restart O(1): beginGeneration() only bumps a counter; a tile still
+// holding an older generation reads as empty and is cleared when it is next merged into. So a
+// session reuses one film across restarts instead of allocating (and page-faulting) tens of
+// megabytes for each.
 #pragma once
 
 #include <atomic>
@@ -78,27 +83,45 @@ class Film {
   const TileRect& tile(int i) const { return tiles_[i]; }
 
   void clear();
+  /// Starts a new accumulation: from now on every tile reads as empty until merged into.
+  void beginGeneration(uint64_t generation) { generation_.store(generation); }
+  uint64_t generation() const { return generation_.load(); }
+
   /// Adds a tile's samples (under the tile lock). `accept` is evaluated under that lock: when
   /// it returns false the buffer is dropped (a stale render epoch).
   template <typename Accept>
   bool merge(int tileIndex, const TileBuffer& buf, Accept&& accept) {
     std::lock_guard lock(locks_[tileIndex]);
     if (!accept()) return false;
-    mergeLocked(buf);
+    mergeLocked(tileIndex, buf, generation_.load());
     return true;
   }
+  /// As above, but only into `generation`: the buffer is dropped when the film has moved on.
+  template <typename Accept>
+  bool merge(int tileIndex, const TileBuffer& buf, uint64_t generation, Accept&& accept) {
+    std::lock_guard lock(locks_[tileIndex]);
+    if (generation_.load() != generation || !accept()) return false;
+    mergeLocked(tileIndex, buf, generation);
+    return true;
+  }
+  /// The current generation's pixels.
   FilmSnapshot snapshot(unsigned layers = kLayerAll) const;
-  /// Direct access for tests and tools that fill a film synchronously.
+  /// The pixels of `generation`; tiles already in a later generation read as empty.
+  FilmSnapshot snapshot(unsigned layers, uint64_t generation) const;
+  /// Direct access for tests and tools that fill a film synchronously (generation 0).
   PixelAccum& pixel(int x, int y) { return px_[size_t(y) * width_ + x]; }
   const PixelAccum& pixel(int x, int y) const { return px_[size_t(y) * width_ + x]; }
 
  private:
-  void mergeLocked(const TileBuffer& buf);
+  void mergeLocked(int tileIndex, const TileBuffer& buf, uint64_t generation);
+  void clearTileLocked(int tileIndex);
 
   int width_, height_;
   std::vector<TileRect> tiles_;
   std::vector<PixelAccum> px_;
   mutable std::unique_ptr<std::mutex[]> locks_;
+  std::atomic<uint64_t> generation_{0};
+  std::unique_ptr<uint64_t[]> tileGeneration_;  ///< per tile, under its lock
 };
 
 /// Fills a snapshot's float images from accumulated pixels (used by Film and by tools that

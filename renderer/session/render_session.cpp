@@ -26,7 +26,7 @@ struct RenderSession::Epoch {
   RenderSettings settings;
   CameraDesc cameraDesc;
   Camera camera;
-  Film film;
+  std::shared_ptr<Film> film;  // shared with the next epoch when the resolution is the same
   // Scheduling, guarded by the session mutex.
   int nextPass = 0, nextTile = 0, passFirstSample = 0;
   bool stopIssuing = false;
@@ -45,20 +45,25 @@ struct RenderSession::Epoch {
   std::atomic<uint64_t> samples{0}, rays{0}, invalid{0}, capped{0};
   // Preview (optional): one sample per previewBlock^2 pixels, issued before pass 0.
   int previewBlock = 0;
-  std::unique_ptr<Film> preview;
+  std::shared_ptr<Film> preview;
   int previewNextTile = 0, previewMerged = 0;
 
-  Epoch(const RenderSettings& s, const CameraDesc& c)
-      : settings(s), cameraDesc(c), camera(c), film(c.width, c.height) {
-    tileNextPass = std::make_unique<std::atomic<int>[]>(film.tileCount());
-    for (int i = 0; i < film.tileCount(); ++i) tileNextPass[i] = 0;
+  // Reuses `reuse` (the previous epoch's film) when it has the right size.
+  Epoch(const RenderSettings& s, const CameraDesc& c, std::shared_ptr<Film> reuse)
+      : settings(s), cameraDesc(c), camera(c), film(std::move(reuse)) {
+    if (!film || film->width() != c.width || film->height() != c.height)
+      film = std::make_shared<Film>(c.width, c.height);
+    tileNextPass = std::make_unique<std::atomic<int>[]>(film->tileCount());
+    for (int i = 0; i < film->tileCount(); ++i) tileNextPass[i] = 0;
   }
-  void setPreview(int block) {
+  void setPreview(int block, std::shared_ptr<Film> reuse = nullptr) {
     previewBlock = block > 1 ? block : 0;
     preview.reset();
-    if (previewBlock)
-      preview = std::make_unique<Film>((film.width() + previewBlock - 1) / previewBlock,
-                                       (film.height() + previewBlock - 1) / previewBlock);
+    if (!previewBlock) return;
+    const int w = (film->width() + previewBlock - 1) / previewBlock;
+    const int h = (film->height() + previewBlock - 1) / previewBlock;
+    preview = reuse && reuse->width() == w && reuse->height() == h ? std::move(reuse)
+                                                                   : std::make_shared<Film>(w, h);
   }
   bool issuedNothing() const { return nextPass == 0 && nextTile == 0 && previewNextTile == 0; }
   bool previewReady() const { return preview && previewMerged == preview->tileCount(); }
@@ -77,29 +82,33 @@ struct RenderSession::Epoch {
 RenderSession::RenderSession(std::shared_ptr<const Scene> scene, const RenderSettings& settings,
                              const CameraDesc& camera)
     : scene_(std::move(scene)) {
-  std::shared_ptr<Epoch> ep = makeEpoch(settings, camera, 0);
+  std::shared_ptr<Epoch> ep = makeEpoch(settings, camera, 0, nullptr);
   std::lock_guard lock(mutex_);
   installEpoch(ep);
 }
 
 RenderSession::~RenderSession() { stop(); }
 
-// Allocating a film (and clearing it) takes milliseconds for large images: done outside the
-// lock so that the workers and stats() never wait for it.
+// A new epoch reuses the previous one's films (a generation bump clears them lazily, see
+// film.h); allocating a new one, when the resolution changed, happens outside the lock so that
+// the workers and stats() never wait for it (a fresh 512 x 512 film is 46 MB of page faults).
 std::shared_ptr<RenderSession::Epoch> RenderSession::makeEpoch(const RenderSettings& settings,
                                                                const CameraDesc& camera,
-                                                               int previewBlock) const {
+                                                               int previewBlock,
+                                                               const Epoch* previous) const {
   CameraDesc c = camera;
   if (settings.width > 0) c.width = settings.width;
   if (settings.height > 0) c.height = settings.height;
-  auto ep = std::make_shared<Epoch>(settings, c);
-  ep->setPreview(previewBlock);
+  auto ep = std::make_shared<Epoch>(settings, c, previous ? previous->film : nullptr);
+  ep->setPreview(previewBlock, previous ? previous->preview : nullptr);
   return ep;
 }
 
 void RenderSession::installEpoch(std::shared_ptr<Epoch>& ep) {
   const uint64_t id = epochId_.load() + 1;
   ep->id = id;
+  ep->film->beginGeneration(id);
+  if (ep->preview) ep->preview->beginGeneration(id);
   ep->lastPassEnd = Clock::now();
   ep->setRunning(!paused_ && !workers_.empty(), Clock::now());
   std::swap(epoch_, ep);
@@ -148,11 +157,14 @@ void RenderSession::restart(const RenderSettings& settings, const CameraDesc& ca
   }();
   if (respawn) stop();
   int block;
+  std::shared_ptr<Epoch> previous;
   {
     std::lock_guard lock(mutex_);
     block = previewBlock_;
+    previous = epoch_;
   }
-  std::shared_ptr<Epoch> ep = makeEpoch(settings, camera, block);
+  std::shared_ptr<Epoch> ep = makeEpoch(settings, camera, block, previous.get());
+  previous.reset();
   {
     std::lock_guard lock(mutex_);
     epoch_->setRunning(false, Clock::now());
@@ -166,7 +178,9 @@ void RenderSession::restart(const RenderSettings& settings, const CameraDesc& ca
 void RenderSession::setPreview(int block) {
   std::lock_guard lock(mutex_);
   previewBlock_ = block > 1 ? block : 0;
-  if (epoch_->issuedNothing()) epoch_->setPreview(previewBlock_);
+  if (!epoch_->issuedNothing()) return;
+  epoch_->setPreview(previewBlock_);
+  if (epoch_->preview) epoch_->preview->beginGeneration(epoch_->id);
 }
 
 void RenderSession::setProgressCallback(ProgressCallback cb) {
@@ -214,7 +228,7 @@ FilmSnapshot RenderSession::snapshot(unsigned layers) const {
     std::lock_guard lock(mutex_);
     ep = epoch_;
   }
-  return ep->film.snapshot(layers);
+  return ep->film->snapshot(layers, ep->id);
 }
 
 SessionCapture RenderSession::capture(CaptureSource source, unsigned layers) const {
@@ -231,9 +245,9 @@ SessionCapture RenderSession::capture(CaptureSource source, unsigned layers) con
   }
   // The copy happens outside the session lock (tile by tile, under the tile locks).
   if (source == CaptureSource::Film)
-    c.image = ep->film.snapshot(layers);
+    c.image = ep->film->snapshot(layers, ep->id);
   else if (previewReady)
-    c.image = ep->preview->snapshot(layers);
+    c.image = ep->preview->snapshot(layers, ep->id);
   return c;
 }
 
@@ -262,7 +276,7 @@ bool RenderSession::nextItem(std::unique_lock<std::mutex>& lock, Item& item,
         if (s.spp > 0) spp = std::min(spp, s.spp - ep.passFirstSample);
         item = Item{ep.id, ep.nextPass, ep.nextTile, ep.passFirstSample, spp};
         if (ep.nextTile == 0) ep.mergedPerPass.push_back(0);  // a new pass begins
-        if (++ep.nextTile == ep.film.tileCount()) {
+        if (++ep.nextTile == ep.film->tileCount()) {
           ep.nextTile = 0;
           ep.passFirstSample += spp;
           ++ep.nextPass;
@@ -301,7 +315,7 @@ bool RenderSession::renderPreviewTile(Epoch& ep, const Item& item, TileBuffer& b
     }
     if (epochId_.load(std::memory_order_relaxed) != item.epoch || quit_) return false;
   }
-  return film.merge(item.tile, buf, [&] { return epochId_.load() == item.epoch; });
+  return film.merge(item.tile, buf, item.epoch, [] { return true; });
 }
 
 void RenderSession::workerLoop(int) {
@@ -329,7 +343,7 @@ void RenderSession::workerLoop(int) {
       continue;
     }
 
-    const TileRect rect = ep->film.tile(item.tile);
+    const TileRect rect = ep->film->tile(item.tile);
     buf.reset(rect);
     const PathTracer tracer(*scene_, ep->settings);
     const Camera& cam = ep->camera;
@@ -362,7 +376,7 @@ void RenderSession::workerLoop(int) {
         if (epochId_.load() != item.epoch || quit_) break;
         std::this_thread::yield();
       }
-      merged = ep->film.merge(item.tile, buf, [&] {
+      merged = ep->film->merge(item.tile, buf, item.epoch, [&] {
         return epochId_.load() == item.epoch && ep->tileNextPass[item.tile].load() == item.pass;
       });
     }
@@ -375,7 +389,7 @@ void RenderSession::workerLoop(int) {
       ep->rays += rays;
       ep->capped += capped;
       ep->invalid += invalid;
-      if (++ep->mergedPerPass[item.pass] == ep->film.tileCount()) {
+      if (++ep->mergedPerPass[item.pass] == ep->film->tileCount()) {
         ep->completedSpp += item.spp;
         const auto now = Clock::now();
         ep->lastPassSeconds = std::chrono::duration<double>(now - ep->lastPassEnd).count();

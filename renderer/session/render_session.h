@@ -106,7 +106,7 @@ class RenderSession {
   void workerLoop(int index);
   bool nextItem(std::unique_lock<std::mutex>& lock, Item& item, std::shared_ptr<Epoch>& ep);
   std::shared_ptr<Epoch> makeEpoch(const RenderSettings& settings, const CameraDesc& camera,
-                                   int previewBlock) const;
+                                   int previewBlock, const Epoch* previous) const;
   void installEpoch(std::shared_ptr<Epoch>& ep);  // under the lock; returns the old one in `ep`
   bool renderPreviewTile(Epoch& ep, const Item& item, TileBuffer& buf);
   SessionStats statsLocked() const;

@@ -1,0 +1,39 @@
+// The settings panel is generated from describe(): every field with named values must have a
+// choice list (so it gets a combo box), and every listed name must be accepted by setField.
+#include <gtest/gtest.h>
+
+#include "viewer/setting_choices.h"
+
+namespace paprsek::viewer {
+namespace {
+
+TEST(SettingChoices, EveryNamedFieldHasItsChoices) {
+  RenderSettings s;
+  for (const SettingField& f : describe(s)) {
+    RenderSettings probe;
+    const bool named =
+        setField(probe, f.key, "no-such-value").find("is not one of") != std::string::npos;
+    const auto choices = settingChoices(f.key);
+    EXPECT_EQ(named, !choices.empty()) << f.key;
+    for (const char* c : choices) EXPECT_EQ(setField(probe, f.key, c), "") << f.key << " " << c;
+    bool currentListed = choices.empty();
+    for (const char* c : choices) currentListed = currentListed || f.value == c;
+    EXPECT_TRUE(currentListed) << f.key;
+  }
+}
+
+TEST(SettingChoices, ParametersMatterOnlyForTheirStrategy) {
+  RenderSettings s;
+  s.survival = Survival::RrAlbedo;
+  EXPECT_FALSE(settingMatters(s, "threshold"));
+  EXPECT_TRUE(settingMatters(s, "rr-start"));
+  s.survival = Survival::Threshold;
+  EXPECT_TRUE(settingMatters(s, "threshold"));
+  EXPECT_FALSE(settingMatters(s, "rr-start"));
+  s.direct = DirectTechnique::Bsdf;
+  EXPECT_FALSE(settingMatters(s, "heuristic"));
+  EXPECT_TRUE(settingMatters(s, "max-depth"));
+}
+
+}  // namespace
+}  // namespace paprsek::viewer
