@@ -14,9 +14,22 @@ namespace {
 const char* kUsage = R"(paprsek — an interactive, progressive CPU path tracer
 
 usage:
+  paprsek                            the viewer on the embedded Cornell box (no display:
+                                     a headless render of it instead)
+  paprsek view [SCENE] [options]     the interactive viewer (paprsek SCENE.json too)
   paprsek render [SCENE] [options]   headless render to EXR + PNG (default scene: the
                                      embedded Cornell box)
   paprsek --help | --version
+
+view options (keys: press H in the viewer):
+  --ref REF.exr           a reference: live error metrics, difference views, error plot
+  --snapshots DIR         where S saves EXR + PNG snapshots (default: snapshots)
+  --exposure E            display exposure in stops (default 0)
+  --window WxH            window size (default: fit the image beside the panel)
+  --preview-block K       preview 1 sample per KxK pixels after each change (0: off)
+  --max-fps F             frame-rate cap (default 30)
+  --script "CMD; CMD"     scripted input, or a file of commands (see app/viewer/script.h)
+  --log                   machine-readable "[viewer] ..." lines on stdout
 
 render options:
   -o, --output FILE.exr   output (default: <scene name>.exr); a PNG is written beside it
@@ -57,10 +70,21 @@ int main(int argc, char** argv) {
       cli::Args args(argc, argv, 2);
       return cli::renderCommand(args);
     }
-    if (cmd.empty()) {
-      // Until the viewer opens here: render the default scene headlessly.
-      cli::Args args(argc, argv, 2);
+    // `paprsek`, `paprsek --flags` and `paprsek SCENE.json` open the viewer too.
+    const bool sceneFile = cmd.size() > 5 && cmd.compare(cmd.size() - 5, 5, ".json") == 0;
+    const bool bare = cmd.empty() || cmd[0] == '-';
+    if (bare || cmd == "view" || sceneFile) {
+#ifdef PAPRSEK_HAVE_VIEWER
+      cli::Args args(argc, argv, bare || sceneFile ? 1 : 2);
+      return cli::viewCommand(args, cmd.empty() || (bare && !sceneFile));
+#else
+      std::fprintf(stderr,
+                   "paprsek: this build has no viewer (PAPRSEK_BUILD_VIEWER=OFF); for a "
+                   "headless render use: paprsek render [SCENE] --spp N -o out.exr\n");
+      if (!bare) return 1;
+      cli::Args args(argc, argv, 1);
       return cli::renderCommand(args);
+#endif
     }
     std::fprintf(stderr, "paprsek: unknown command '%s' (see paprsek --help)\n", cmd.c_str());
     return 2;

@@ -7,5 +7,8 @@ namespace paprsek::cli {
 class Args;
 
 int renderCommand(Args& args);
+/// The interactive viewer (app/viewer). Without a display it prints a message pointing to
+/// `paprsek render`; with `renderWithoutDisplay` it then renders headlessly instead.
+int viewCommand(Args& args, bool renderWithoutDisplay);
 
 }  // namespace paprsek::cli

@@ -11,6 +11,7 @@ add_library(paprsek_viewer_core STATIC
   pixel_inspector.cpp
   reference.cpp
   restart_logic.cpp
+  setting_choices.cpp
   script.cpp
   snapshot_writer.cpp
   views.cpp
@@ -18,3 +19,48 @@ add_library(paprsek_viewer_core STATIC
 target_include_directories(paprsek_viewer_core PUBLIC ${PROJECT_SOURCE_DIR}/app)
 target_compile_options(paprsek_viewer_core PRIVATE ${PAPRSEK_WARNINGS})
 target_link_libraries(paprsek_viewer_core PUBLIC paprsek_renderer)
+
+# --- The windowed part -------------------------------------------------------------------------
+find_package(glfw3 3.3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+find_program(GLAD_EXECUTABLE glad REQUIRED)
+
+# An OpenGL 3.3 core loader, generated from the Khronos registry bundled with glad (offline).
+set(GLAD_DIR ${CMAKE_CURRENT_BINARY_DIR}/glad)
+add_custom_command(
+  OUTPUT ${GLAD_DIR}/src/gl.c ${GLAD_DIR}/include/glad/gl.h
+  COMMAND ${GLAD_EXECUTABLE} --api gl:core=3.3 --reproducible --quiet --out-path ${GLAD_DIR} c
+  COMMENT "Generating the OpenGL 3.3 core loader (glad)")
+add_library(paprsek_glad STATIC ${GLAD_DIR}/src/gl.c)
+target_include_directories(paprsek_glad SYSTEM PUBLIC ${GLAD_DIR}/include)
+target_link_libraries(paprsek_glad PUBLIC ${CMAKE_DL_LIBS})
+
+# The display shaders, compiled into the binary.
+set(SHADER_DIR ${PROJECT_SOURCE_DIR}/shaders)
+set(SHADERS_CPP ${CMAKE_CURRENT_BINARY_DIR}/display_shaders.cpp)
+add_custom_command(
+  OUTPUT ${SHADERS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DVERTEX=${SHADER_DIR}/display.vert
+          -DFRAGMENT=${SHADER_DIR}/display.frag -DOUTPUT=${SHADERS_CPP}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_shaders.cmake
+  DEPENDS ${SHADER_DIR}/display.vert ${SHADER_DIR}/display.frag
+          ${CMAKE_CURRENT_SOURCE_DIR}/embed_shaders.cmake
+  COMMENT "Embedding the display shaders")
+
+add_library(paprsek_viewer STATIC
+  convergence_plot.cpp
+  display.cpp
+  overlays.cpp
+  panels.cpp
+  settings_panel.cpp
+  view_command.cpp
+  viewer_app.cpp
+  viewer_input.cpp
+  window.cpp
+  ${SHADERS_CPP}
+)
+target_compile_options(paprsek_viewer PRIVATE ${PAPRSEK_WARNINGS})
+target_link_libraries(paprsek_viewer
+  PUBLIC paprsek_viewer_core paprsek_cli
+  PRIVATE paprsek_glad glfw PkgConfig::IMGUI)

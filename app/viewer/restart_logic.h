@@ -25,6 +25,10 @@ class RestartLogic {
   /// What the session renders.
   const RenderSettings& activeSettings() const { return active_.settings; }
 
+  /// The wanted state differs from what the session renders.
+  bool pending() const {
+    return !(wanted_.camera == active_.camera) || !(wanted_.settings == active_.settings);
+  }
   /// The cause of a needed restart ("camera", "settings" or "camera+settings"), or "" when the
   /// session already renders what is wanted. Marks the wanted state as active.
   std::string takeRestart();

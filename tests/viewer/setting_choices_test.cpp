@@ -35,5 +35,24 @@ TEST(SettingChoices, ParametersMatterOnlyForTheirStrategy) {
   EXPECT_TRUE(settingMatters(s, "max-depth"));
 }
 
+TEST(SettingChoices, DisplayValuesAreShortAndExact) {
+  RenderSettings s;
+  s.threshold = 0.01f;
+  s.timeLimit = 2.5;
+  for (const SettingField& f : describe(s)) {
+    const std::string shown = settingDisplayValue(s, f);
+    RenderSettings probe = s;
+    EXPECT_EQ(setField(probe, f.key, shown), "") << f.key;
+    EXPECT_TRUE(probe == s) << f.key << ": '" << shown << "' sets another value";
+    if (f.key == "threshold") {
+      EXPECT_EQ(shown, "0.01");
+    } else if (f.key == "time") {
+      EXPECT_EQ(shown, "2.5");
+    } else if (f.key == "seed") {
+      EXPECT_EQ(shown, f.value);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace paprsek::viewer

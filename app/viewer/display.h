@@ -1,0 +1,46 @@
+// The display: the current view image as a floating-point texture, drawn through the display
+// shader (shaders/display.frag) into a rectangle of the window, or into an offscreen buffer at
+// the image's own size for the PNG of a snapshot (exactly what the screen shows, without the
+// panels). Uploads happen only when the app hands over a new image. Needs a current GL context.
+#pragma once
+
+#include <vector>
+
+#include "viewer/views.h"
+
+namespace paprsek::viewer {
+
+struct DisplayParams {
+  float exposure = 0.f;  ///< stops
+  bool filmic = false;
+  float logLo = 1e-3f, logHi = 1.f;  ///< false-colour range
+};
+
+class Display {
+ public:
+  Display();  ///< compiles the shaders; throws std::runtime_error with the GLSL log
+  ~Display();
+  Display(const Display&) = delete;
+  Display& operator=(const Display&) = delete;
+
+  void upload(const ViewImage& image);
+  bool hasImage() const { return width_ > 0; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  Encoding encoding() const { return encoding_; }
+
+  /// Draws into the framebuffer rectangle (x, y, w, h), origin bottom-left (GL convention).
+  void draw(int x, int y, int w, int h, const DisplayParams& p) const;
+  /// The image as displayed, 8-bit sRGB RGB at the image's size, top row first.
+  std::vector<unsigned char> renderRgb8(const DisplayParams& p) const;
+  /// The current framebuffer (w x h pixels), 8-bit RGB, top row first.
+  static std::vector<unsigned char> readFramebuffer(int w, int h);
+
+ private:
+  unsigned program_ = 0, vao_ = 0, texture_ = 0;
+  int width_ = 0, height_ = 0;
+  Encoding encoding_ = Encoding::Radiance;
+  int uEncoding_ = -1, uExposure_ = -1, uFilmic_ = -1, uLogRange_ = -1;
+};
+
+}  // namespace paprsek::viewer

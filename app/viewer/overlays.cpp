@@ -1,0 +1,131 @@
+// Overlays on the image: the help (H), the pixel inspector under the cursor, the false-colour
+// legend and the preview / paused badges.
+#include <cstdio>
+
+#include "imgui.h"
+#include "viewer/colormap.h"
+#include "viewer/pixel_inspector.h"
+#include "viewer/viewer_app.h"
+
+namespace paprsek::viewer {
+namespace {
+
+constexpr ImGuiWindowFlags kOverlay =
+    ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+    ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav;
+
+ImU32 colour(const vec3& c) {
+  return IM_COL32(int(c.x * 255.f + 0.5f), int(c.y * 255.f + 0.5f), int(c.z * 255.f + 0.5f), 255);
+}
+
+}  // namespace
+
+void ViewerApp::drawHelp() {
+  const glm::ivec2 ws = window_->size();
+  ImGui::SetNextWindowPos(ImVec2(0.5f * float(ws.x), 0.5f * float(ws.y)), ImGuiCond_Always,
+                          ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowBgAlpha(0.92f);
+  if (!ImGui::Begin("Keys and mouse", &showHelp_,
+                    ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse)) {
+    ImGui::End();
+    return;
+  }
+  if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg)) {
+    for (const KeyBinding& b : keyBindings()) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(chordLabel(b.chord).c_str());
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(b.description);
+    }
+    for (const MouseBinding& m : mouseBindings()) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(m.gesture);
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(m.description);
+    }
+    ImGui::EndTable();
+  }
+  ImGui::End();
+}
+
+void ViewerApp::drawInspector() {
+  if (!showInspector_ || dragButton_ >= 0 || shown_.empty() || ImGui::GetIO().WantCaptureMouse)
+    return;
+  const Rect r = imageRect();
+  const vec2 c = window_->cursor();
+  const auto px = pixelAt(c.x, c.y, r.x, r.y, r.w, r.h, shown_.width, shown_.height);
+  if (!px) return;
+  const auto info =
+      inspectPixel(shown_, reference_.empty() ? nullptr : &reference_.mean, px->x, px->y);
+  if (!info) return;
+  ImGui::BeginTooltip();
+  ImGui::Text("pixel %d, %d%s", info->x, info->y,
+              shownSource_ == Fetch::Preview ? "  (preview)" : "");
+  ImGui::Text("value     %.5g  %.5g  %.5g", info->mean.x, info->mean.y, info->mean.z);
+  if (info->spp >= 2) {
+    ImGui::Text("std error %.3g  %.3g  %.3g", info->standardError.x, info->standardError.y,
+                info->standardError.z);
+    ImGui::Text("rel. std error %.3g", info->relStdError);
+  }
+  ImGui::Text("spp       %u", info->spp);
+  if (info->reference) {
+    const vec3 ref = *info->reference, d = info->mean - ref;
+    ImGui::Text("reference %.5g  %.5g  %.5g", ref.x, ref.y, ref.z);
+    ImGui::Text("difference %.3g  %.3g  %.3g", d.x, d.y, d.z);
+  }
+  ImGui::EndTooltip();
+}
+
+void ViewerApp::drawLegend() {
+  const Encoding e = display_->encoding();
+  if (!display_->hasImage() || (e != Encoding::LogScalar && e != Encoding::Signed)) return;
+  const Rect r = imageRect();
+  ImGui::SetNextWindowPos(ImVec2(r.x + 10.f, r.y + r.h - 10.f), ImGuiCond_Always, ImVec2(0.f, 1.f));
+  ImGui::SetNextWindowBgAlpha(0.75f);
+  ImGui::Begin("legend", nullptr, kOverlay);
+  ImGui::TextUnformatted(kViewLabels[int(view_)]);
+  const float w = 260.f, h = 14.f;
+  const ImVec2 p = ImGui::GetCursorScreenPos();
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  if (e == Encoding::LogScalar) {
+    const int steps = 64;
+    for (int i = 0; i < steps; ++i) {
+      const float t0 = float(i) / steps, t1 = float(i + 1) / steps;
+      dl->AddRectFilledMultiColor(ImVec2(p.x + t0 * w, p.y), ImVec2(p.x + t1 * w, p.y + h),
+                                  colour(falseColour(t0)), colour(falseColour(t1)),
+                                  colour(falseColour(t1)), colour(falseColour(t0)));
+    }
+    ImGui::Dummy(ImVec2(w, h + 16.f));
+    char label[32];
+    for (float tick : decadeTicks(params_.logLo, params_.logHi)) {
+      const float x = p.x + logScalePosition(tick, params_.logLo, params_.logHi) * w;
+      dl->AddLine(ImVec2(x, p.y + h), ImVec2(x, p.y + h + 4.f), IM_COL32(230, 230, 230, 255));
+      std::snprintf(label, sizeof label, "%g", tick);
+      dl->AddText(ImVec2(x - 8.f, p.y + h + 3.f), IM_COL32(230, 230, 230, 255), label);
+    }
+    ImGui::TextDisabled("grey: no estimate (fewer than 2 samples)");
+  } else {
+    ImGui::TextColored(ImVec4(0.45f, 0.6f, 1.f, 1.f), "blue: darker than the reference");
+    ImGui::TextColored(ImVec4(1.f, 0.5f, 0.35f, 1.f), "red: brighter than the reference");
+    ImGui::TextDisabled("channel mean x 2^exposure, d / (1 + |d|)");
+  }
+  ImGui::End();
+}
+
+void ViewerApp::drawBadges() {
+  const bool preview = shownSource_ == Fetch::Preview;
+  const bool paused = session_ && session_->stats().paused;
+  if (!preview && !paused && !loading_.valid()) return;
+  const Rect r = imageRect();
+  ImGui::SetNextWindowPos(ImVec2(r.x + 10.f, r.y + 10.f));
+  ImGui::SetNextWindowBgAlpha(0.6f);
+  ImGui::Begin("badges", nullptr, kOverlay);
+  if (preview) ImGui::Text("preview (1 sample per %dx%d block)", previewBlock_, previewBlock_);
+  if (paused) ImGui::TextColored(ImVec4(1.f, 0.8f, 0.3f, 1.f), "paused");
+  if (loading_.valid()) ImGui::Text("loading %s ...", loadingPath_.c_str());
+  ImGui::End();
+}
+
+}  // namespace paprsek::viewer

@@ -1,0 +1,189 @@
+// The side panel: render settings and pause, statistics, view, camera, reference, snapshots,
+// scene. Every edit goes through the same paths as keys and scripts.
+#include <cstdio>
+
+#include "imgui.h"
+#include "viewer/convergence_plot.h"
+#include "viewer/viewer_app.h"
+
+namespace paprsek::viewer {
+namespace {
+
+constexpr float kPanelWidth = 360.f;
+
+bool inputPath(const char* label, std::string& value) {
+  char buf[1024];
+  std::snprintf(buf, sizeof buf, "%s", value.c_str());
+  const bool enter = ImGui::InputText(label, buf, sizeof buf, ImGuiInputTextFlags_EnterReturnsTrue);
+  value = buf;
+  return enter;
+}
+
+void row(const char* label, const char* fmt, ...) IM_FMTARGS(2);
+void row(const char* label, const char* fmt, ...) {
+  ImGui::TextUnformatted(label);
+  ImGui::SameLine(150.f);
+  va_list args;
+  va_start(args, fmt);
+  ImGui::TextV(fmt, args);
+  va_end(args);
+}
+
+}  // namespace
+
+void ViewerApp::drawPanel() {
+  const glm::ivec2 ws = window_->size();
+  ImGui::SetNextWindowPos(ImVec2(float(ws.x) - kPanelWidth, 0.f));
+  ImGui::SetNextWindowSize(ImVec2(kPanelWidth, float(ws.y)));
+  ImGui::Begin("paprsek", nullptr,
+               ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                   ImGuiWindowFlags_NoTitleBar);
+  ImGui::Text("paprsek  %s", scene_.name.c_str());
+  ImGui::SameLine(kPanelWidth - 70.f);
+  if (ImGui::SmallButton("help (H)")) showHelp_ = !showHelp_;
+  if (!status_.empty())
+    ImGui::TextColored(
+        statusError_ ? ImVec4(1.f, 0.45f, 0.35f, 1.f) : ImVec4(0.6f, 0.9f, 0.6f, 1.f), "%s",
+        status_.c_str());
+  drawRenderSection();
+  drawStatsSection();
+  drawViewSection();
+  drawCameraSection();
+  drawReferenceSection();
+  drawSnapshotSection();
+  drawSceneSection();
+  ImGui::End();
+}
+
+void ViewerApp::drawRenderSection() {
+  if (!ImGui::CollapsingHeader("Render", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  const bool paused = session_ && session_->stats().paused;
+  if (ImGui::Button(paused ? "Resume (Space)" : "Pause (Space)")) apply(Action::TogglePause);
+  ImGui::SameLine();
+  ImGui::TextDisabled("every change restarts accumulation");
+  RenderSettings s = restart_.settings();
+  if (settingsEditor_.draw(s)) changeSettings(s);
+}
+
+void ViewerApp::drawStatsSection() {
+  if (!ImGui::CollapsingHeader("Statistics", ImGuiTreeNodeFlags_DefaultOpen) || !session_) return;
+  const SessionStats st = session_->stats();
+  char target[32] = "";
+  if (st.targetSpp > 0) std::snprintf(target, sizeof target, " / %d", st.targetSpp);
+  row("spp", "%d%s%s", st.spp, target, st.finished ? "  (done)" : st.paused ? "  (paused)" : "");
+  const double sps = st.seconds > 0 ? double(st.samples) / st.seconds : 0.0;
+  const double rps = st.seconds > 0 ? double(st.rays) / st.seconds : 0.0;
+  row("samples/s", "%.3f M", sps * 1e-6);
+  row("rays/s", "%.3f M", rps * 1e-6);
+  row("elapsed", "%s", cli::formatSeconds(st.seconds).c_str());
+  row("last pass", "%.1f ms", st.lastPassSeconds * 1e3);
+  row("NaN/Inf samples", "%llu", static_cast<unsigned long long>(st.invalidSamples));
+  row("capped paths", "%llu", static_cast<unsigned long long>(st.cappedPaths));
+  row("epoch", "%llu  (%d threads)", static_cast<unsigned long long>(st.epoch),
+      session_->threadCount());
+  row("showing", "%s",
+      shownSource_ == Fetch::Preview ? "preview"
+      : shownSource_ == Fetch::Film  ? "film"
+                                     : "-");
+  row("UI frame", "%.1f ms", lastFrameMs_);
+  row("last restart", "%.2f ms", restartMs_);
+}
+
+void ViewerApp::drawViewSection() {
+  if (!ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ImGui::PushItemWidth(-110.f);
+  if (ImGui::BeginCombo("view (V)", kViewLabels[int(view_)])) {
+    for (int i = 0; i < kViewCount; ++i) {
+      const bool usable = !needsReference(View(i)) || !reference_.empty();
+      if (ImGui::Selectable(kViewLabels[i], int(view_) == i,
+                            usable ? 0 : ImGuiSelectableFlags_Disabled))
+        changeView(View(i));
+    }
+    ImGui::EndCombo();
+  }
+  ImGui::SliderFloat("exposure (E)", &params_.exposure, -10.f, 10.f, "%.1f stops");
+  ImGui::Checkbox("filmic curve (T)", &params_.filmic);
+  if (display_->encoding() == Encoding::LogScalar) {
+    float lo = std::log10(params_.logLo), hi = std::log10(params_.logHi);
+    if (ImGui::DragFloatRange2("log10 range", &lo, &hi, 0.05f, -8.f, 4.f, "%.1f", "%.1f")) {
+      params_.logLo = std::pow(10.f, lo);
+      params_.logHi = std::pow(10.f, std::max(hi, lo + 0.1f));
+    }
+  }
+  ImGui::Checkbox("pixel inspector (I)", &showInspector_);
+  ImGui::PopItemWidth();
+}
+
+void ViewerApp::drawCameraSection() {
+  if (!ImGui::CollapsingHeader("Camera")) return;
+  if (ImGui::Button("Reset (R)")) apply(Action::ResetCamera);
+  ImGui::SameLine();
+  if (ImGui::Button("Frame scene (F)")) apply(Action::FrameScene);
+  const CameraDesc c = restart_.camera();
+  const dvec3 o = scene_.scene ? scene_.scene->origin() : dvec3(0.0);
+  const dvec3 eye = dvec3(c.eye) + o, target = dvec3(orbit_.target()) + o;
+  row("eye", "%.3g %.3g %.3g", eye.x, eye.y, eye.z);
+  row("target", "%.3g %.3g %.3g", target.x, target.y, target.z);
+  row("distance", "%.4g", orbit_.distance());
+  row("yaw / pitch", "%.1f / %.1f deg", glm::degrees(orbit_.yaw()), glm::degrees(orbit_.pitch()));
+  ImGui::TextDisabled("left drag orbit, middle/right drag pan, wheel dolly");
+}
+
+void ViewerApp::drawReferenceSection() {
+  if (!ImGui::CollapsingHeader("Reference", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  ImGui::PushItemWidth(-60.f);
+  const bool enter = inputPath("##ref", referenceField_);
+  ImGui::PopItemWidth();
+  ImGui::SameLine();
+  if ((ImGui::Button("Load") || enter) && !referenceField_.empty()) loadReference(referenceField_);
+  if (reference_.empty()) {
+    ImGui::TextDisabled("an EXR path, a dropped .exr, or --ref");
+    return;
+  }
+  if (!haveMetrics_) {
+    ImGui::TextDisabled("waiting for the first full-resolution pass");
+    return;
+  }
+  row("MSE", "%.4g", metrics_.mse);
+  row("relMSE", "%.4g", metrics_.relMse);
+  row("relative AE", "%.4g", metrics_.relAe);
+  row("efficiency", "%.4g  1/(relMSE s)", convergence_.efficiency());
+  const double slope = convergence_.slope();
+  if (std::isfinite(slope)) row("slope", "%.2f  (unbiased: -1)", slope);
+  if (metrics_.nonFinite) row("non-finite px", "%llu", (unsigned long long)metrics_.nonFinite);
+  drawConvergencePlot(convergence_, ImGui::GetContentRegionAvail().x, 150.f);
+}
+
+void ViewerApp::drawSnapshotSection() {
+  if (!ImGui::CollapsingHeader("Snapshot", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  if (ImGui::Button("Save EXR + PNG (S)")) snapshot();
+  if (const int n = writer_.pending()) {
+    ImGui::SameLine();
+    ImGui::Text("writing %d...", n);
+  }
+  ImGui::PushItemWidth(-60.f);
+  inputPath("folder", snapshotFolder_);
+  ImGui::PopItemWidth();
+  if (!lastExr_.empty()) {
+    ImGui::TextWrapped("%s", lastExr_.c_str());
+    ImGui::TextWrapped("%s", lastPng_.c_str());
+  }
+}
+
+void ViewerApp::drawSceneSection() {
+  if (!ImGui::CollapsingHeader("Scene")) return;
+  ImGui::PushItemWidth(-60.f);
+  const bool enter = inputPath("##scene", sceneField_);
+  ImGui::PopItemWidth();
+  ImGui::SameLine();
+  if ((ImGui::Button("Open") || enter) && !sceneField_.empty()) open(sceneField_);
+  if (loading_.valid()) ImGui::Text("loading %s ...", loadingPath_.c_str());
+  if (!scene_.scene) return;
+  row("source", "%s", scene_.scene->source().c_str());
+  row("triangles", "%zu", scene_.scene->triangleCount());
+  row("spheres", "%zu", scene_.scene->spheres().size());
+  row("lights", "%zu", scene_.scene->lights().size());
+  ImGui::TextDisabled("or drop a .json on the window");
+}
+
+}  // namespace paprsek::viewer

@@ -1,0 +1,68 @@
+#include "viewer/setting_choices.h"
+
+#include <cstdio>
+#include <cstdlib>
+
+namespace paprsek::viewer {
+namespace {
+
+template <size_t N>
+std::vector<const char*> names(const std::array<const char*, N>& table) {
+  return {table.begin(), table.end()};
+}
+
+}  // namespace
+
+// One line per choice field of RenderSettings (tests/viewer/setting_choices_test.cpp fails when
+// a field with named values has none).
+std::vector<const char*> settingChoices(const std::string& key) {
+  if (key == "direct") return names(kDirectTechniqueNames);
+  if (key == "heuristic") return names(kMisHeuristicNames);
+  if (key == "lights") return names(kLightSelectionNames);
+  if (key == "survival") return names(kSurvivalNames);
+  if (key == "env-sampling") return names(kEnvSamplingNames);
+  return {};
+}
+
+bool settingMatters(const RenderSettings& s, const std::string& key) {
+  if (key == "heuristic") return s.direct == DirectTechnique::Mis;
+  if (key == "threshold") return s.survival == Survival::Threshold;
+  if (key == "rr-start")
+    return s.survival == Survival::RrAlbedo || s.survival == Survival::RrRatio ||
+           s.survival == Survival::RrThroughput;
+  return true;
+}
+
+std::string settingDisplayValue(const RenderSettings& s, const SettingField& f) {
+  char* end = nullptr;
+  const double v = std::strtod(f.value.c_str(), &end);
+  if (f.value.empty() || *end || f.value.find_first_of(".eE") == std::string::npos) return f.value;
+  for (int digits = 3; digits <= 9; ++digits) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    RenderSettings probe = s;
+    if (setField(probe, f.key, buf).empty() && probe == s) return buf;
+  }
+  return f.value;
+}
+
+const char* settingHelp(const std::string& key) {
+  if (key == "direct")
+    return "direct light: MIS of both techniques, BSDF sampling or light sampling";
+  if (key == "heuristic") return "MIS weights: balance or power (exponent 2) heuristic";
+  if (key == "lights") return "which lights get a shadow ray at a vertex";
+  if (key == "survival") return "how paths end (the rr-* strategies are unbiased)";
+  if (key == "env-sampling") return "how the environment is sampled";
+  if (key == "max-depth")
+    return "scattering vertices per path (a safety cap for unbiased strategies)";
+  if (key == "rr-start") return "first vertex where Russian roulette may end a path";
+  if (key == "threshold") return "throughput cut-off of the threshold strategy";
+  if (key == "width" || key == "height") return "film resolution (0: the scene camera's)";
+  if (key == "seed") return "random seed";
+  if (key == "spp") return "target samples per pixel (0: until stopped)";
+  if (key == "time") return "time limit in seconds (0: none)";
+  if (key == "threads") return "worker threads (0: all cores)";
+  return "";
+}
+
+}  // namespace paprsek::viewer

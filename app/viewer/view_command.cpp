@@ -1,0 +1,74 @@
+// `paprsek view [SCENE] [options]` and `paprsek` alone: the interactive viewer. Without a
+// display it says so and points to `paprsek render`; `paprsek` alone then renders the default
+// scene headlessly, so the README's first command does something useful anywhere.
+#include <cstdio>
+#include <filesystem>
+
+#include "cli/args.h"
+#include "cli/commands.h"
+#include "io/atomic_file.h"
+#include "io/io_error.h"
+#include "viewer/script.h"
+#include "viewer/viewer_app.h"
+
+namespace paprsek::cli {
+
+int viewCommand(Args& args, bool renderWithoutDisplay) {
+  viewer::ViewerOptions o;
+  o.referencePath = args.take("--ref").value_or("");
+  if (auto s = args.take("--script")) {
+    std::error_code ec;
+    o.script = std::filesystem::is_regular_file(*s, ec) ? readFile(*s) : *s;
+  }
+  o.snapshotFolder = args.take("--snapshots").value_or("snapshots");
+  o.exposure = parseFloat(args.take("--exposure").value_or("0"), "--exposure");
+  if (auto w = args.take("--window")) {
+    if (std::sscanf(w->c_str(), "%dx%d", &o.windowWidth, &o.windowHeight) != 2 ||
+        o.windowWidth < 64 || o.windowHeight < 64 || o.windowWidth > 16384 ||
+        o.windowHeight > 16384)
+      throw UsageError("--window: '" + *w + "' is not WIDTHxHEIGHT (e.g. 1280x800)");
+  }
+  if (auto k = args.take("--preview-block")) {
+    const float v = parseFloat(*k, "--preview-block");
+    if (v < 0 || v > 64 || v != float(int(v)))
+      throw UsageError("--preview-block: '" + *k + "' is not a whole number in [0, 64]");
+    o.previewBlock = int(v);
+  }
+  if (auto f = args.take("--max-fps")) {
+    o.maxFps = parseFloat(*f, "--max-fps");
+    if (o.maxFps < 1 || o.maxFps > 1000) throw UsageError("--max-fps: must be in [1, 1000]");
+  }
+  o.log = args.takeFlag("--log");
+  const std::vector<SettingField> flags = args.takeSettingFlags();
+  const std::vector<std::string> pos = args.positionals();
+  if (pos.size() > 1)
+    throw UsageError("view takes one scene file, got " + std::to_string(pos.size()));
+  o.scenePath = pos.empty() ? "" : pos[0];
+  o.flags = flags;
+  // Check the script before opening a window, so a typo fails fast and clearly.
+  if (!o.script.empty()) try {
+      viewer::parseScript(o.script);
+    } catch (const viewer::ScriptError& e) {
+      throw UsageError(std::string("--script: ") + e.what());
+    }
+
+  try {
+    viewer::ViewerApp app(o);
+    return app.run();
+  } catch (const viewer::NoDisplayError& e) {
+    std::fprintf(stderr,
+                 "paprsek: cannot open the viewer: %s.\n"
+                 "  For a headless render use: paprsek render [SCENE] --spp N -o out.exr\n",
+                 e.what());
+    if (!renderWithoutDisplay) return 1;
+    std::fprintf(stderr, "  Rendering the default scene headlessly now.\n");
+    std::vector<std::string> argv = {"paprsek", "render"};
+    for (const SettingField& f : flags) argv.push_back("--" + f.key), argv.push_back(f.value);
+    std::vector<char*> ptrs;
+    for (std::string& a : argv) ptrs.push_back(a.data());
+    Args renderArgs(int(ptrs.size()), ptrs.data(), 2);
+    return renderCommand(renderArgs);
+  }
+}
+
+}  // namespace paprsek::cli

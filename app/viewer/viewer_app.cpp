@@ -1,0 +1,494 @@
+#include "viewer/viewer_app.h"
+
+#include <glad/gl.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+
+#include "imgui.h"
+#include "io/io_error.h"
+#include "io/png.h"
+#include "metrics/error_metrics.h"
+#include "scene/scene_error.h"
+
+namespace paprsek::viewer {
+
+double nowSeconds() {
+  using namespace std::chrono;
+  return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+namespace {
+
+constexpr float kPanelWidth = 360.f;
+
+// Preview blocks so the preview has about 128 x 128 pixels: 1/16 of a 512 x 512 pass.
+int autoPreviewBlock(int width, int height) {
+  const double k = std::sqrt(double(width) * height / (128.0 * 128.0));
+  return std::clamp(int(std::lround(k)), 2, 32);
+}
+
+CameraDesc resolved(CameraDesc c, const RenderSettings& s) {
+  if (s.width > 0) c.width = s.width;
+  if (s.height > 0) c.height = s.height;
+  return c;
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+}  // namespace
+
+ViewerApp::ViewerApp(const ViewerOptions& options)
+    : options_(options), pacer_(options.maxFps), snapshotFolder_(options.snapshotFolder) {
+  if (!options_.script.empty())
+    script_ = std::make_unique<ScriptRunner>(parseScript(options_.script));
+  logging_ = options_.log || script_ != nullptr;
+  params_.exposure = options_.exposure;
+  startTime_ = nowSeconds();
+
+  cli::LoadedScene loaded = cli::loadScene(options_.scenePath);
+  const RenderSettings s = cli::settingsFor(*loaded.scene, options_.flags);
+  const CameraDesc cam = resolved(loaded.scene->camera(), s);
+  int w = options_.windowWidth, h = options_.windowHeight;
+  if (w <= 0 || h <= 0) {
+    // Fit the image at 1:1 where it fits a common screen, beside the panel.
+    const float scale = std::min({1.f, 1400.f / float(cam.width), 900.f / float(cam.height)});
+    w = int(float(cam.width) * scale + kPanelWidth);
+    h = std::max(int(float(cam.height) * scale), 600);
+  }
+  window_ = std::make_unique<Window>("paprsek", w, h);
+  display_ = std::make_unique<Display>();
+  writer_.setNotify([] { Window::wake(); });
+  installScene(std::move(loaded), options_.scenePath);
+  if (!options_.referencePath.empty()) {
+    const std::string err = loadReference(options_.referencePath);
+    if (!err.empty()) std::fprintf(stderr, "paprsek: %s\n", err.c_str());
+  }
+  log("start renderer=\"" + window_->glRenderer() + "\" window=" + std::to_string(w) + "x" +
+      std::to_string(h));
+}
+
+ViewerApp::~ViewerApp() {
+  // Order matters: the workers and the writer may wake the window, so they stop first.
+  if (session_) session_->stop();
+  session_.reset();
+  writer_.waitIdle();
+  for (const SnapshotResult& r : writer_.takeResults())
+    if (!r.ok) std::fprintf(stderr, "paprsek: snapshot failed: %s\n", r.error.c_str());
+}
+
+// --- Scene and session ------------------------------------------------------------------------
+
+void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
+  if (session_) session_->stop();
+  session_.reset();
+  scene_ = std::move(loaded);
+  scenePath_ = path;
+  sceneField_ = path;
+  const RenderSettings s = cli::settingsFor(*scene_.scene, options_.flags);
+  const CameraDesc cam = resolved(scene_.scene->camera(), s);
+  orbit_ = OrbitCamera(cam, orbitTarget(cam, scene_.scene->boundsMin(), scene_.scene->boundsMax()));
+  restart_ = RestartLogic(s, orbit_.desc());
+  policy_ = DisplayPolicy();
+  previewBlock_ =
+      options_.previewBlock >= 0 ? options_.previewBlock : autoPreviewBlock(cam.width, cam.height);
+  session_ = std::make_unique<RenderSession>(scene_.scene, s, orbit_.desc());
+  session_->setPreview(previewBlock_);
+  session_->setProgressCallback([](const SessionStats&) { Window::wake(); });
+  session_->start();
+  restartTime_ = nowSeconds();
+  firstImageEpoch_ = firstFilmEpoch_ = session_->stats().epoch;
+  convergence_.clear();
+  haveMetrics_ = false;
+  window_->setTitle("paprsek - " + scene_.name);
+  log("scene name=" + scene_.name + " resolution=" + std::to_string(cam.width) + "x" +
+      std::to_string(cam.height) + " threads=" + std::to_string(session_->threadCount()) +
+      " preview_block=" + std::to_string(previewBlock_));
+  pacer_.request(2);
+}
+
+std::string ViewerApp::open(const std::string& path) {
+  if (loading_.valid()) return "a scene is already loading";
+  loadingPath_ = path;
+  loading_ = std::async(std::launch::async, [path] { return cli::loadScene(path); });
+  setStatus("loading " + path + " ...", false);
+  return "";
+}
+
+void ViewerApp::pollSceneLoad() {
+  if (!loading_.valid() || loading_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
+    return;
+  try {
+    installScene(loading_.get(), loadingPath_);
+    setStatus("opened " + loadingPath_, false);
+  } catch (const SceneError& e) {
+    setStatus(std::string("scene error: ") + e.what(), true);
+    log("scene-error what=\"" + std::string(e.what()) + "\"");
+  } catch (const std::exception& e) {
+    setStatus(loadingPath_ + ": " + e.what(), true);
+  }
+  loading_ = {};
+}
+
+void ViewerApp::changeSettings(const RenderSettings& s) {
+  if (const std::string err = validate(s); !err.empty()) {
+    setStatus(err, true);
+    return;
+  }
+  restart_.setSettings(s);
+}
+
+void ViewerApp::applyRestart(double now) {
+  if (!session_ || !restart_.pending()) return;
+  // At most one restart per frame interval: mouse motion arrives faster than frames are drawn,
+  // and an epoch nobody sees costs a film allocation.
+  if (now - restartTime_ < pacer_.interval()) {
+    pacer_.request(1);
+    return;
+  }
+  const std::string cause = restart_.takeRestart();
+  if (cause.empty()) return;
+  const double t0 = nowSeconds();
+  session_->restart(restart_.settings(), restart_.camera());
+  restartMs_ = (nowSeconds() - t0) * 1e3;
+  restartTime_ = now;
+  const SessionStats st = session_->stats();
+  firstImageEpoch_ = firstFilmEpoch_ = st.epoch;
+  log("restart epoch=" + std::to_string(st.epoch) + " cause=" + cause +
+      " restart_ms=" + fmt("%.2f", restartMs_) + " direct=" + name(restart_.settings().direct));
+}
+
+// --- Images -----------------------------------------------------------------------------------
+
+void ViewerApp::updateImage(double now) {
+  if (!session_) return;
+  const SessionStats st = session_->stats();
+  const Fetch what = policy_.decide(st, now);
+  if (what == Fetch::None) {
+    // The statistics panel shows time and rate: refresh it now and then while rendering.
+    if (!st.finished && !st.paused && now - statsTime_ > 0.5) {
+      statsTime_ = now;
+      pacer_.request(1);
+    }
+    return;
+  }
+  unsigned layers = kLayerVariance | layersFor(view_);
+  SessionCapture cap =
+      session_->capture(what == Fetch::Film ? CaptureSource::Film : CaptureSource::Preview, layers);
+  acceptCapture(what, cap, now);
+}
+
+bool ViewerApp::acceptCapture(Fetch what, SessionCapture& cap, double now) {
+  if (!policy_.accept(what, cap.stats, cap.image.empty(), now)) return false;
+  if (what == Fetch::Preview)
+    shown_ = expandPreview(cap.image, cap.stats.previewBlock, cap.camera.width, cap.camera.height);
+  else
+    shown_ = std::move(cap.image);
+  shownStats_ = cap.stats;
+  statsTime_ = now;
+  shownSource_ = what;
+  if (what == Fetch::Film && !reference_.empty() &&
+      referenceMismatch(reference_, shown_.width, shown_.height).empty()) {
+    metrics_ = computeErrorMetrics(shown_.mean, reference_.mean);
+    haveMetrics_ = true;
+    convergence_.add(cap.stats.epoch, cap.stats.seconds, cap.stats.spp, metrics_);
+  } else if (what == Fetch::Film) {
+    haveMetrics_ = false;
+  }
+  uploadView();
+  pacer_.request(1);
+  return true;
+}
+
+void ViewerApp::uploadView() {
+  const std::vector<vec3>* ref = reference_.empty() ? nullptr : &reference_.mean;
+  ViewImage img = makeViewImage(view_, shown_, ref);
+  if (img.pixels.empty()) img = makeViewImage(View::Colour, shown_, nullptr);  // e.g. a preview
+  display_->upload(img);
+}
+
+void ViewerApp::changeView(View v) {
+  if (needsReference(v) && reference_.empty()) {
+    setStatus(std::string(kViewLabels[int(v)]) + " needs a reference (load one below)", true);
+    return;
+  }
+  view_ = v;
+  policy_.invalidate();  // refetch with the layers this view needs
+  pacer_.request(2);
+}
+
+std::string ViewerApp::loadReference(const std::string& path) {
+  try {
+    ReferenceImage r = viewer::loadReference(path);
+    const CameraDesc c = restart_.camera();
+    const RenderSettings& s = restart_.settings();
+    const std::string mismatch =
+        referenceMismatch(r, s.width ? s.width : c.width, s.height ? s.height : c.height);
+    if (!mismatch.empty()) {
+      setStatus(mismatch, true);
+      log("reference-error what=\"" + mismatch + "\"");
+      return mismatch;
+    }
+    reference_ = std::move(r);
+    referenceField_ = path;
+    convergence_.clear();
+    policy_.invalidate();
+    setStatus("reference " + path, false);
+    log("reference path=" + path);
+    return "";
+  } catch (const IoError& e) {
+    setStatus(e.what(), true);
+    log("reference-error what=\"" + std::string(e.what()) + "\"");
+    return e.what();
+  }
+}
+
+// --- Snapshots and screenshots ----------------------------------------------------------------
+
+void ViewerApp::snapshot() {
+  if (!session_) return;
+  SessionCapture cap = session_->capture(CaptureSource::Film, kLayerAll);
+  if (cap.stats.spp == 0) {
+    setStatus("nothing to save yet: the first full-resolution pass is not complete", true);
+    log("snapshot-error what=\"no full-resolution pass yet\"");
+    return;
+  }
+  const SessionStats st = cap.stats;
+  const RenderSettings settings = cap.settings;
+  const CameraDesc camera = cap.camera;
+  SnapshotJob job;
+  job.film = cap.image;  // a copy: the screen shows it too
+  // Show exactly what is saved, so the PNG is the screen's image of this film.
+  if (!acceptCapture(Fetch::Film, cap, nowSeconds())) {
+    shown_ = job.film;
+    uploadView();
+  }
+  job.pngRgb = display_->renderRgb8(params_);
+  job.pngWidth = display_->width();
+  job.pngHeight = display_->height();
+  job.metadata = renderMetadata(*scene_.scene, settings, camera, st);
+  job.metadata.emplace_back("paprsek.viewer.view", kViewNames[int(view_)]);
+  job.metadata.emplace_back("paprsek.viewer.exposure", fmt("%.9g", params_.exposure));
+  job.metadata.emplace_back("paprsek.viewer.filmic", params_.filmic ? "1" : "0");
+  if (!reference_.empty()) {
+    job.metadata.emplace_back("paprsek.reference", reference_.path);
+    if (haveMetrics_) {
+      job.metadata.emplace_back("paprsek.error.mse", fmt("%.9g", metrics_.mse));
+      job.metadata.emplace_back("paprsek.error.relmse", fmt("%.9g", metrics_.relMse));
+      job.metadata.emplace_back("paprsek.error.relae", fmt("%.9g", metrics_.relAe));
+    }
+  }
+  const std::string stem = writer_.reserveStem(
+      snapshotFolder_, snapshotStem(scene_.name, settings, st.spp, std::time(nullptr)),
+      {".exr", ".png"});
+  job.exrPath = stem + ".exr";
+  job.pngPath = stem + ".png";
+  setStatus("saving " + job.exrPath + " ...", false);
+  writer_.enqueue(std::move(job));
+}
+
+void ViewerApp::pollSnapshots() {
+  for (const SnapshotResult& r : writer_.takeResults()) {
+    if (r.ok) {
+      lastExr_ = r.exrPath;
+      lastPng_ = r.pngPath;
+      setStatus("saved " + r.exrPath + " and " + r.pngPath, false);
+      log("snapshot exr=" + r.exrPath + " png=" + r.pngPath);
+    } else {
+      setStatus("snapshot failed: " + r.error, true);
+      log("snapshot-error what=\"" + r.error + "\"");
+    }
+  }
+}
+
+void ViewerApp::screenshot(const std::string& path) {
+  screenshots_.push_back(path);
+  pacer_.request(1);
+}
+
+void ViewerApp::takeScreenshots() {
+  if (screenshots_.empty()) return;
+  const glm::ivec2 fb = window_->framebufferSize();
+  const std::vector<unsigned char> px = Display::readFramebuffer(fb.x, fb.y);
+  for (const std::string& path : screenshots_) {
+    try {
+      const auto parent = std::filesystem::path(path).parent_path();
+      if (!parent.empty()) std::filesystem::create_directories(parent);
+      writePngRgb8(path, fb.x, fb.y, px);
+      log("screenshot path=" + path + " size=" + std::to_string(fb.x) + "x" + std::to_string(fb.y));
+    } catch (const std::exception& e) {
+      setStatus(e.what(), true);
+      log("screenshot-error what=\"" + std::string(e.what()) + "\"");
+    }
+  }
+  screenshots_.clear();
+}
+
+// --- Small things -----------------------------------------------------------------------------
+
+void ViewerApp::setStatus(const std::string& text, bool error) {
+  status_ = text;
+  statusError_ = error;
+  if (error) std::fprintf(stderr, "paprsek: %s\n", text.c_str());
+  pacer_.request(1);
+}
+
+void ViewerApp::log(const std::string& line) {
+  if (!logging_) return;
+  std::printf("[viewer] t=%.3f %s\n", nowSeconds() - startTime_, line.c_str());
+  std::fflush(stdout);
+}
+
+void ViewerApp::quit(int exitCode) {
+  quit_ = true;
+  exitCode_ = exitCode;
+}
+
+SessionStats ViewerApp::stats() { return session_ ? session_->stats() : SessionStats{}; }
+
+// While a change waits for its restart, nothing on screen counts as current.
+int ViewerApp::shownSpp() {
+  if (!session_ || shownSource_ != Fetch::Film || restart_.pending()) return -1;
+  if (shownStats_.epoch != session_->stats().epoch) return -1;
+  return shownStats_.spp;
+}
+
+bool ViewerApp::showsCurrentEpoch() {
+  return session_ && shownSource_ != Fetch::None && !restart_.pending() &&
+         shownStats_.epoch == session_->stats().epoch;
+}
+
+std::string ViewerApp::set(const std::string& key, const std::string& value) {
+  RenderSettings s = restart_.settings();
+  const std::string err = setField(s, key, value);
+  if (err.empty()) changeSettings(s);
+  return err;
+}
+
+std::string ViewerApp::view(const std::string& name) {
+  const auto v = parseView(name);
+  if (!v) return "unknown view '" + name + "'";
+  if (needsReference(*v) && reference_.empty()) return "view " + name + " needs a reference";
+  changeView(*v);
+  return "";
+}
+
+void ViewerApp::exposure(float stops) {
+  params_.exposure = stops;
+  pacer_.request(1);
+}
+
+ViewerApp::Rect ViewerApp::imageRect() const {
+  const glm::ivec2 ws = window_->size();
+  const float areaW = float(ws.x) - (showPanel_ ? kPanelWidth : 0.f), areaH = float(ws.y);
+  const int iw = display_->hasImage() ? display_->width() : restart_.camera().width;
+  const int ih = display_->hasImage() ? display_->height() : restart_.camera().height;
+  if (areaW <= 1 || areaH <= 1 || iw <= 0 || ih <= 0) return {};
+  const float scale = std::min(areaW / float(iw), areaH / float(ih));
+  Rect r;
+  r.w = float(iw) * scale;
+  r.h = float(ih) * scale;
+  r.x = 0.5f * (areaW - r.w);
+  r.y = 0.5f * (areaH - r.h);
+  return r;
+}
+
+double ViewerApp::idleWait() const {
+  if (script_ && !script_->done()) return 0.01;
+  if (loading_.valid()) return 0.05;
+  if (!session_) return -1;
+  const SessionStats st = session_->stats();
+  if (st.finished || st.paused) return writer_.pending() ? 0.1 : -1.0;
+  return policy_.shownEpoch() == st.epoch ? 0.1 : 0.02;
+}
+
+// --- The loop ---------------------------------------------------------------------------------
+
+int ViewerApp::run() {
+  while (!quit_) {
+    window_->waitEvents(pacer_.waitSeconds(nowSeconds(), idleWait()));
+    if (window_->shouldClose()) break;
+    const double now = nowSeconds();
+    handleEvents();
+    pollSceneLoad();
+    if (script_) script_->step(*this, now);
+    applyRestart(now);
+    updateImage(now);
+    pollSnapshots();
+    if (pacer_.shouldDraw(nowSeconds())) drawFrame(nowSeconds());
+  }
+  // Statistics of this run (for the README's figures and the tests).
+  if (session_ && logging_) {
+    const SessionStats st = session_->stats();
+    std::vector<double> ms = frameMs_;
+    std::sort(ms.begin(), ms.end());
+    double mean = 0;
+    for (double m : ms) mean += m;
+    mean = ms.empty() ? 0 : mean / double(ms.size());
+    const double p95 = ms.empty() ? 0 : ms[size_t(0.95 * double(ms.size() - 1))];
+    log("stats epoch=" + std::to_string(st.epoch) + " spp=" + std::to_string(st.spp) +
+        " seconds=" + fmt("%.3f", st.seconds) +
+        " samples_per_s=" + fmt("%.0f", st.seconds > 0 ? double(st.samples) / st.seconds : 0) +
+        " mrays_per_s=" + fmt("%.3f", st.seconds > 0 ? double(st.rays) / st.seconds * 1e-6 : 0) +
+        " frames=" + std::to_string(frames_) + " frame_ms_mean=" + fmt("%.2f", mean) +
+        " frame_ms_p95=" + fmt("%.2f", p95) +
+        " frame_ms_max=" + fmt("%.2f", ms.empty() ? 0.0 : ms.back()));
+  }
+  log("quit code=" + std::to_string(exitCode_));
+  return exitCode_;
+}
+
+void ViewerApp::drawFrame(double now) {
+  const double t0 = nowSeconds();
+  window_->beginFrame();
+  if (showPanel_) drawPanel();
+  drawBadges();
+  drawLegend();
+  drawInspector();
+  if (showHelp_) drawHelp();
+
+  const glm::ivec2 fb = window_->framebufferSize();
+  const glm::ivec2 ws = window_->size();
+  glViewport(0, 0, fb.x, fb.y);
+  glClearColor(0.08f, 0.08f, 0.09f, 1.f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  const Rect r = imageRect();
+  const float sx = float(fb.x) / float(std::max(ws.x, 1)),
+              sy = float(fb.y) / float(std::max(ws.y, 1));
+  display_->draw(int(std::lround(r.x * sx)), int(std::lround(float(fb.y) - (r.y + r.h) * sy)),
+                 int(std::lround(r.w * sx)), int(std::lround(r.h * sy)), params_);
+  glViewport(0, 0, fb.x, fb.y);
+  window_->endFrame();
+  takeScreenshots();
+  window_->swap();
+  ++frames_;
+  pacer_.drew(now);
+  lastFrameMs_ = (nowSeconds() - t0) * 1e3;
+  frameMs_.push_back(lastFrameMs_);
+
+  // The first frames that show an image (any, then the film) of the latest epoch: how long
+  // after the restart.
+  const auto latency = [&](const char* what) {
+    log(std::string(what) + " epoch=" + std::to_string(shownStats_.epoch) +
+        " source=" + (shownSource_ == Fetch::Film ? "film" : "preview") +
+        " latency_ms=" + fmt("%.1f", (nowSeconds() - restartTime_) * 1e3) +
+        " frame_ms=" + fmt("%.2f", lastFrameMs_));
+  };
+  if (firstImageEpoch_ && shownStats_.epoch == firstImageEpoch_) {
+    latency("first-image");
+    firstImageEpoch_ = 0;
+  }
+  if (firstFilmEpoch_ && shownStats_.epoch == firstFilmEpoch_ && shownSource_ == Fetch::Film) {
+    latency("first-film");
+    firstFilmEpoch_ = 0;
+  }
+}
+
+}  // namespace paprsek::viewer

@@ -1,0 +1,175 @@
+// The interactive viewer: a window showing the session's film as it converges, an orbit camera,
+// panels for every setting, views, a reference, snapshots and scripted input. The UI thread
+// owns GL and the window; the session's workers render in the background and never wait for
+// the UI (they only wake it when a pass completes); snapshots are written by their own thread.
+//
+// One loop iteration: wait for input (or the next poll), apply input and the script, restart
+// the session if the wanted camera or settings changed, fetch a new image if the display
+// policy says so, and draw a frame if something changed and the frame-rate cap allows.
+#pragma once
+
+#include <future>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/args.h"
+#include "session/render_session.h"
+#include "viewer/display.h"
+#include "viewer/display_policy.h"
+#include "viewer/frame_pacer.h"
+#include "viewer/orbit_camera.h"
+#include "viewer/reference.h"
+#include "viewer/restart_logic.h"
+#include "viewer/script.h"
+#include "viewer/settings_panel.h"
+#include "viewer/snapshot_writer.h"
+#include "viewer/window.h"
+
+namespace paprsek::viewer {
+
+struct ViewerOptions {
+  std::string scenePath;  ///< "" for the embedded Cornell box
+  std::vector<SettingField> flags;
+  std::string referencePath;
+  std::string script;  ///< script text ("" for none)
+  std::string snapshotFolder = "snapshots";
+  float exposure = 0.f;
+  int windowWidth = 0, windowHeight = 0;  ///< 0: fit the image
+  int previewBlock = -1;                  ///< -1: chosen from the resolution; 0: off
+  double maxFps = 30.0;
+  bool log = false;  ///< machine-readable "[viewer] ..." lines on stdout (on with a script)
+};
+
+class ViewerApp final : public ScriptHost {
+ public:
+  /// Opens the window and loads the scene; throws NoDisplayError, SceneError, UsageError.
+  explicit ViewerApp(const ViewerOptions& options);
+  ~ViewerApp() override;
+  /// The loop; returns the exit code.
+  int run();
+
+  // ScriptHost: the script drives the same paths as the mouse and the keys.
+  SessionStats stats() override;
+  int shownSpp() override;
+  bool showsCurrentEpoch() override;
+  bool busy() override { return loading_.valid(); }
+  uint64_t framesDrawn() override { return frames_; }
+  int pendingSnapshots() override { return writer_.pending(); }
+  int pendingScreenshots() override { return int(screenshots_.size()); }
+  void orbit(float dx, float dy) override;
+  void pan(float dx, float dy) override;
+  void dolly(float steps) override;
+  void press(const KeyChord& chord) override;
+  std::string set(const std::string& key, const std::string& value) override;
+  std::string view(const std::string& name) override;
+  void exposure(float stops) override;
+  std::string loadReference(const std::string& path) override;
+  std::string open(const std::string& path) override;
+  void snapshot() override;
+  void screenshot(const std::string& path) override;
+  void log(const std::string& line) override;
+  void quit(int exitCode) override;
+
+ private:
+  struct Rect {
+    float x = 0, y = 0, w = 0, h = 0;
+  };
+
+  // viewer_app.cpp: scene, session, images, snapshots, the loop.
+  void installScene(cli::LoadedScene loaded, const std::string& path);
+  void pollSceneLoad();
+  void applyRestart(double now);
+  void updateImage(double now);
+  bool acceptCapture(Fetch what, SessionCapture& cap, double now);
+  void uploadView();
+  void pollSnapshots();
+  void drawFrame(double now);
+  void takeScreenshots();
+  void setStatus(const std::string& text, bool error);
+  double idleWait() const;
+  Rect imageRect() const;
+  void changeSettings(const RenderSettings& s);
+  void changeView(View v);
+
+  // viewer_input.cpp: events, keys, drags, drops.
+  void handleEvents();
+  void apply(Action a);
+  void drop(const std::vector<std::string>& paths);
+
+  // panels.cpp and overlays.cpp: ImGui.
+  void drawPanel();
+  void drawRenderSection();
+  void drawStatsSection();
+  void drawViewSection();
+  void drawCameraSection();
+  void drawReferenceSection();
+  void drawSnapshotSection();
+  void drawSceneSection();
+  void drawHelp();
+  void drawInspector();
+  void drawLegend();
+  void drawBadges();
+
+  ViewerOptions options_;
+  std::unique_ptr<Window> window_;
+  std::unique_ptr<Display> display_;
+  SnapshotWriter writer_;
+
+  cli::LoadedScene scene_;
+  std::string scenePath_;
+  std::unique_ptr<RenderSession> session_;
+  OrbitCamera orbit_;
+  RestartLogic restart_;
+  DisplayPolicy policy_;
+  FramePacer pacer_;
+  SettingsEditor settingsEditor_;
+  int previewBlock_ = 0;
+
+  // What the screen shows.
+  FilmSnapshot shown_;  ///< film (or expanded preview) of the shown image
+  SessionStats shownStats_;
+  Fetch shownSource_ = Fetch::None;
+  View view_ = View::Colour;
+  DisplayParams params_;
+  bool showHelp_ = false, showInspector_ = true, showPanel_ = true;
+
+  // Reference.
+  ReferenceImage reference_;
+  ConvergenceLog convergence_;
+  ErrorMetrics metrics_;
+  bool haveMetrics_ = false;
+  std::string referenceField_, sceneField_, snapshotFolder_;
+
+  // Background work and messages.
+  std::future<cli::LoadedScene> loading_;
+  std::string loadingPath_;
+  std::string status_;
+  bool statusError_ = false;
+  std::string lastExr_, lastPng_;
+  std::vector<std::string> screenshots_;
+
+  // Input.
+  int dragButton_ = -1;
+  vec2 lastCursor_{0.f};
+
+  // Script and exit.
+  std::unique_ptr<ScriptRunner> script_;
+  bool logging_ = false;
+  bool quit_ = false;
+  int exitCode_ = 0;
+
+  // Measurements: frames, restarts, latency from a restart to its first image on screen.
+  uint64_t frames_ = 0;
+  std::vector<double> frameMs_;
+  double lastFrameMs_ = 0;
+  double restartTime_ = 0, restartMs_ = 0;
+  uint64_t firstImageEpoch_ = 0, firstFilmEpoch_ = 0;  ///< awaited on screen (0: none)
+  double startTime_ = 0;
+  double statsTime_ = 0;  ///< when the panel's statistics were last redrawn
+};
+
+/// Seconds on a steady clock.
+double nowSeconds();
+
+}  // namespace paprsek::viewer
