@@ -33,3 +33,14 @@ if(PAPRSEK_BUILD_VIEWER)
   target_compile_definitions(viewer_logic_test PRIVATE
     PAPRSEK_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/viewer-out")
 endif()
+
+if(PAPRSEK_BUILD_VIEWER)
+  # The viewer under Xvfb + Mesa (skipped only when Xvfb is not installed).
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(TEST_STB REQUIRED IMPORTED_TARGET stb)
+  paprsek_add_test(viewer_smoke_test viewer/viewer_smoke_test.cpp)
+  target_link_libraries(viewer_smoke_test PRIVATE PkgConfig::TEST_STB)
+  add_dependencies(viewer_smoke_test paprsek)
+  target_compile_definitions(viewer_smoke_test PRIVATE PAPRSEK_EXE="$<TARGET_FILE:paprsek>"
+    PAPRSEK_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/viewer-out")
+endif()

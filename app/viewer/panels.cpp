@@ -41,10 +41,12 @@ void ViewerApp::drawPanel() {
   ImGui::Text("paprsek  %s", scene_.name.c_str());
   ImGui::SameLine(kPanelWidth - 70.f);
   if (ImGui::SmallButton("help (H)")) showHelp_ = !showHelp_;
-  if (!status_.empty())
-    ImGui::TextColored(
-        statusError_ ? ImVec4(1.f, 0.45f, 0.35f, 1.f) : ImVec4(0.6f, 0.9f, 0.6f, 1.f), "%s",
-        status_.c_str());
+  if (!status_.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, statusError_ ? ImVec4(1.f, 0.45f, 0.35f, 1.f)
+                                                      : ImVec4(0.6f, 0.9f, 0.6f, 1.f));
+    ImGui::TextWrapped("%s", status_.c_str());
+    ImGui::PopStyleColor();
+  }
   drawRenderSection();
   drawStatsSection();
   drawViewSection();

@@ -15,15 +15,13 @@ struct Signature {
 };
 
 constexpr Signature kCommands[] = {
-    {"wait-spp", 1, 1, "N"},      {"wait-preview", 0, 0, ""},
-    {"wait-frames", 1, 1, "N"},   {"wait-snapshots", 0, 0, ""},
-    {"sleep", 1, 1, "SECONDS"},   {"orbit", 2, 2, "DX DY"},
-    {"pan", 2, 2, "DX DY"},       {"dolly", 1, 1, "STEPS"},
-    {"key", 1, 0, "CHORD"},       {"set", 2, 0, "KEY VALUE"},
-    {"view", 1, 0, "NAME"},       {"exposure", 1, 1, "STOPS"},
-    {"ref", -1, 0, "FILE.exr"},   {"open", -1, 0, "SCENE.json"},
-    {"snapshot", 0, 0, ""},       {"screenshot", -1, 0, "FILE.png"},
-    {"timeout", 1, 1, "SECONDS"}, {"quit", 0, 0, ""},
+    {"wait-spp", 1, 1, "N"},       {"wait-epoch", 1, 1, "N"},   {"wait-setting", 2, 0, "KEY VALUE"},
+    {"wait-preview", 0, 0, ""},    {"wait-frames", 1, 1, "N"},  {"wait-snapshots", 0, 0, ""},
+    {"sleep", 1, 1, "SECONDS"},    {"orbit", 2, 2, "DX DY"},    {"pan", 2, 2, "DX DY"},
+    {"dolly", 1, 1, "STEPS"},      {"key", 1, 0, "CHORD"},      {"set", 2, 0, "KEY VALUE"},
+    {"view", 1, 0, "NAME"},        {"exposure", 1, 1, "STOPS"}, {"ref", -1, 0, "FILE.exr"},
+    {"open", -1, 0, "SCENE.json"}, {"snapshot", 0, 0, ""},      {"screenshot", -1, 0, "FILE.png"},
+    {"timeout", 1, 1, "SECONDS"},  {"quit", 0, 0, ""},
 };
 
 bool isNumber(const std::string& s) {
@@ -135,6 +133,8 @@ bool ScriptRunner::run(const ScriptCommand& c, ScriptHost& host, double now) {
     const int shown = host.shownSpp();
     return shown >= 0 && (shown >= want || (st.finished && shown >= st.spp));
   }
+  if (n == "wait-epoch") return !host.busy() && host.stats().epoch >= uint64_t(num(c, 0));
+  if (n == "wait-setting") return !host.busy() && host.renderedSetting(c.args[0]) == c.args[1];
   if (n == "wait-preview") return !host.busy() && host.showsCurrentEpoch();
   if (n == "wait-frames") return host.framesDrawn() >= startFrame_ + uint64_t(num(c, 0));
   if (n == "wait-snapshots") return host.pendingSnapshots() == 0;

@@ -3,6 +3,8 @@
 // the same paths as the mouse and keyboard, and wait for the renderer where asked:
 //   wait-spp N          until the current epoch has N spp on screen (or its target is reached)
 //   wait-preview        until an image of the current epoch is on screen
+//   wait-epoch N        until the session has restarted to epoch N (e.g. by real input)
+//   wait-setting K V    until the session renders with setting K = V (e.g. after a key)
 //   wait-frames N       until N more frames were drawn
 //   wait-snapshots      until every snapshot is written
 //   sleep S             seconds
@@ -54,6 +56,8 @@ class ScriptHost {
   /// An image (preview or film) of the current epoch is on screen.
   virtual bool showsCurrentEpoch() = 0;
   virtual bool busy() = 0;  ///< a scene is loading
+  /// The value of a RenderSettings field (describe()'s text) the session renders with.
+  virtual std::string renderedSetting(const std::string& key) = 0;
   virtual uint64_t framesDrawn() = 0;
   virtual int pendingSnapshots() = 0;
   virtual int pendingScreenshots() = 0;

@@ -309,15 +309,22 @@ void ViewerApp::pollSnapshots() {
 }
 
 void ViewerApp::screenshot(const std::string& path) {
-  screenshots_.push_back(path);
-  pacer_.request(1);
+  screenshots_.push_back({path});
+  pacer_.request(3);
 }
 
 void ViewerApp::takeScreenshots() {
-  if (screenshots_.empty()) return;
+  std::vector<std::string> due;
+  for (PendingScreenshot& s : screenshots_)
+    if (--s.frames <= 0) due.push_back(s.path);
+  if (due.empty()) {
+    if (!screenshots_.empty()) pacer_.request(1);
+    return;
+  }
+  std::erase_if(screenshots_, [](const PendingScreenshot& s) { return s.frames <= 0; });
   const glm::ivec2 fb = window_->framebufferSize();
   const std::vector<unsigned char> px = Display::readFramebuffer(fb.x, fb.y);
-  for (const std::string& path : screenshots_) {
+  for (const std::string& path : due) {
     try {
       const auto parent = std::filesystem::path(path).parent_path();
       if (!parent.empty()) std::filesystem::create_directories(parent);
@@ -328,7 +335,6 @@ void ViewerApp::takeScreenshots() {
       log("screenshot-error what=\"" + std::string(e.what()) + "\"");
     }
   }
-  screenshots_.clear();
 }
 
 // --- Small things -----------------------------------------------------------------------------
@@ -363,6 +369,13 @@ int ViewerApp::shownSpp() {
 bool ViewerApp::showsCurrentEpoch() {
   return session_ && shownSource_ != Fetch::None && !restart_.pending() &&
          shownStats_.epoch == session_->stats().epoch;
+}
+
+std::string ViewerApp::renderedSetting(const std::string& key) {
+  if (!session_) return "";
+  for (const SettingField& f : describe(session_->settings()))
+    if (f.key == key) return f.value;
+  return "";
 }
 
 std::string ViewerApp::set(const std::string& key, const std::string& value) {

@@ -54,6 +54,7 @@ class ViewerApp final : public ScriptHost {
   int shownSpp() override;
   bool showsCurrentEpoch() override;
   bool busy() override { return loading_.valid(); }
+  std::string renderedSetting(const std::string& key) override;
   uint64_t framesDrawn() override { return frames_; }
   int pendingSnapshots() override { return writer_.pending(); }
   int pendingScreenshots() override { return int(screenshots_.size()); }
@@ -147,7 +148,11 @@ class ViewerApp final : public ScriptHost {
   std::string status_;
   bool statusError_ = false;
   std::string lastExr_, lastPng_;
-  std::vector<std::string> screenshots_;
+  struct PendingScreenshot {
+    std::string path;
+    int frames = 3;  ///< taken on the 3rd frame from now: ImGui windows appear after one
+  };
+  std::vector<PendingScreenshot> screenshots_;
 
   // Input.
   int dragButton_ = -1;

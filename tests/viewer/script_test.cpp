@@ -47,6 +47,8 @@ struct FakeHost : ScriptHost {
   int shownSpp() override { return shown; }
   bool showsCurrentEpoch() override { return shown >= 0; }
   bool busy() override { return false; }
+  std::string direct = "mis";
+  std::string renderedSetting(const std::string& k) override { return k == "direct" ? direct : ""; }
   uint64_t framesDrawn() override { return frames; }
   int pendingSnapshots() override { return snapshots; }
   int pendingScreenshots() override { return screenshots; }
@@ -112,6 +114,16 @@ TEST(Script, WaitSppAcceptsAFinishedRenderBelowTheTarget) {
   r.step(h, 0.0);
   EXPECT_EQ(h.exitCode, -1);
   h.st.finished = true;
+  r.step(h, 0.1);
+  EXPECT_EQ(h.exitCode, 0);
+}
+
+TEST(Script, WaitSettingWaitsForTheSessionToRenderIt) {
+  ScriptRunner r(parseScript("wait-setting direct light; quit"));
+  FakeHost h;
+  r.step(h, 0.0);
+  EXPECT_EQ(h.exitCode, -1);
+  h.direct = "light";
   r.step(h, 0.1);
   EXPECT_EQ(h.exitCode, 0);
 }

@@ -1,0 +1,174 @@
+// The viewer under a virtual display (Xvfb + Mesa's software OpenGL): it starts, is driven
+// (scripted input; and real X input through xdotool), restarts accumulation on an orbit and on
+// a technique switch, saves a snapshot with the right metadata, and keeps screenshots in
+// <build>/tests/viewer-out/smoke for people to look at. Skipped only when Xvfb is missing
+// (scripts/install-deps.sh installs it, so CI runs it).
+#include <gtest/gtest.h>
+#include <stb_image.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "io/exr.h"
+
+namespace paprsek {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool onPath(const std::string& program) {
+  return std::system(("command -v " + program + " > /dev/null 2>&1").c_str()) == 0;
+}
+
+std::string readText(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct ViewerRun {
+  int exitCode = -1;
+  std::string log, errors;
+};
+
+// Runs `inner` (a shell command line) under xvfb-run, with the log and stderr captured.
+ViewerRun underXvfb(const fs::path& dir, const std::string& inner) {
+  const std::string cmd = "xvfb-run -a -s '-screen 0 1024x700x24' sh -c '" + inner + "' > " +
+                          (dir / "log.txt").string() + " 2> " + (dir / "stderr.txt").string();
+  ViewerRun r;
+  const int status = std::system(cmd.c_str());
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.log = readText(dir / "log.txt");
+  r.errors = readText(dir / "stderr.txt");
+  return r;
+}
+
+fs::path freshDir(const char* name) {
+  const fs::path dir = fs::path(PAPRSEK_TEST_OUTPUT) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string viewerCommand(const fs::path& dir, const std::string& script) {
+  return std::string(PAPRSEK_EXE) +
+         " view --width 96 --height 96 --spp 0 --window 900x560 --snapshots " +
+         (dir / "snapshots").string() + " --script \"" + script + "\"";
+}
+
+struct Png {
+  int w = 0, h = 0;
+  std::vector<unsigned char> rgb;
+};
+Png readPng(const fs::path& p) {
+  Png out;
+  int n = 0;
+  unsigned char* data = stbi_load(p.c_str(), &out.w, &out.h, &n, 3);
+  if (data) out.rgb.assign(data, data + size_t(out.w) * out.h * 3);
+  stbi_image_free(data);
+  return out;
+}
+size_t distinctColours(const Png& p, int x0, int y0, int x1, int y1) {
+  std::set<uint32_t> seen;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      const unsigned char* c = &p.rgb[(size_t(y) * p.w + x) * 3];
+      seen.insert(uint32_t(c[0]) << 16 | uint32_t(c[1]) << 8 | c[2]);
+    }
+  return seen.size();
+}
+
+#define REQUIRE_XVFB()                                                                     \
+  if (!onPath("xvfb-run") || !onPath("Xvfb"))                                              \
+  GTEST_SKIP() << "Xvfb is not installed (apt-get install xvfb xauth libgl1-mesa-dri, or " \
+                  "scripts/install-deps.sh): the viewer test needs a virtual display"
+
+TEST(ViewerSmoke, ScriptedOrbitTechniqueSwitchAndSnapshot) {
+  REQUIRE_XVFB();
+  const fs::path dir = freshDir("smoke");
+  const std::string script =
+      "timeout 60; wait-spp 4; screenshot " + (dir / "start.png").string() +
+      "; orbit 60 -20; wait-preview; wait-spp 2; key 2; wait-spp 4; snapshot; wait-snapshots; "
+      "key H; wait-frames 2; screenshot " +
+      (dir / "help.png").string() + "; key H; view rel-std-error; wait-spp 8; screenshot " +
+      (dir / "viewer.png").string() + "; quit";
+  const ViewerRun run = underXvfb(dir, viewerCommand(dir, script));
+  ASSERT_EQ(run.exitCode, 0) << run.log << run.errors;
+
+  // Accumulation restarted on the orbit and on the technique switch, in that order.
+  const std::regex camera(R"(restart epoch=2 cause=camera )");
+  const std::regex settings(R"(restart epoch=3 cause=settings .*direct=bsdf)");
+  std::smatch m1, m2;
+  ASSERT_TRUE(std::regex_search(run.log, m1, camera)) << run.log;
+  ASSERT_TRUE(std::regex_search(run.log, m2, settings)) << run.log;
+  EXPECT_LT(m1.position(), m2.position());
+  EXPECT_NE(run.log.find("first-image epoch=2"), std::string::npos) << run.log;
+  EXPECT_NE(run.log.find("first-film epoch=3"), std::string::npos) << run.log;
+
+  // The snapshot: EXR with every layer and the settings of epoch 3, PNG as displayed.
+  std::smatch snap;
+  ASSERT_TRUE(std::regex_search(run.log, snap, std::regex(R"(snapshot exr=(\S+) png=(\S+))")))
+      << run.log;
+  const std::string exrPath = snap[1], pngPath = snap[2];
+  EXPECT_NE(exrPath.find("_bsdf-"), std::string::npos) << "the name carries the settings";
+  const ExrImage exr = readExr(exrPath);
+  EXPECT_EQ(exr.width, 96);
+  EXPECT_EQ(exr.height, 96);
+  for (const char* layer : {"", "variance", "spp", "emitted", "direct_light", "direct_bsdf",
+                            "indirect", "albedo", "normal"})
+    EXPECT_NE(exr.layer(layer), nullptr) << "layer '" << layer << "'";
+  ASSERT_NE(exr.attribute("paprsek.setting.direct"), nullptr);
+  EXPECT_EQ(*exr.attribute("paprsek.setting.direct"), "bsdf");
+  ASSERT_NE(exr.attribute("paprsek.spp"), nullptr);
+  EXPECT_GE(std::stoi(*exr.attribute("paprsek.spp")), 4);
+  ASSERT_NE(exr.attribute("paprsek.camera.eye"), nullptr);
+  EXPECT_EQ(exr.attribute("paprsek.camera.eye")->find("278 273 -800"), std::string::npos)
+      << "the orbit moved the camera: " << *exr.attribute("paprsek.camera.eye");
+  ASSERT_NE(exr.attribute("paprsek.viewer.view"), nullptr);
+  EXPECT_EQ(*exr.attribute("paprsek.viewer.view"), "colour");
+  const ExrLayer* spp = exr.layer("spp");
+  ASSERT_NE(spp, nullptr);
+  for (float n : spp->data) ASSERT_GE(n, 4.f);
+  const Png png = readPng(pngPath);
+  EXPECT_EQ(png.w, 96);
+  EXPECT_EQ(png.h, 96);
+  EXPECT_GT(distinctColours(png, 0, 0, png.w, png.h), 50u);
+
+  // Screenshots of the whole window: image and panel are drawn.
+  for (const char* name : {"start.png", "help.png", "viewer.png"}) {
+    const Png shot = readPng(dir / name);
+    ASSERT_EQ(shot.w, 900) << name;
+    ASSERT_EQ(shot.h, 560) << name;
+    EXPECT_GT(distinctColours(shot, 0, 0, 500, 560), 100u) << name << ": the image area";
+    EXPECT_GT(distinctColours(shot, 560, 0, 900, 560), 4u) << name << ": the panel";
+  }
+}
+
+// Real X events (xdotool): a left drag over the image orbits, the key 3 switches to light
+// sampling, through GLFW's callbacks rather than the script's shortcuts.
+TEST(ViewerSmoke, RealMouseAndKeyboardInput) {
+  REQUIRE_XVFB();
+  if (!onPath("xdotool")) GTEST_SKIP() << "xdotool is not installed (scripts/install-deps.sh)";
+  const fs::path dir = freshDir("smoke-xdotool");
+  const std::string viewer = viewerCommand(
+      dir, "timeout 60; wait-spp 2; wait-setting direct light; wait-spp 2; screenshot " +
+               (dir / "after-input.png").string() + "; quit");
+  const std::string input =
+      "xdotool search --sync --name paprsek > /dev/null; sleep 2; "
+      "xdotool mousemove 250 280 mousedown 1 sleep 0.3 mousemove 300 290 sleep 0.3 "
+      "mousemove 330 300 sleep 0.3 mouseup 1; sleep 1; xdotool key 3";
+  const ViewerRun run = underXvfb(dir, viewer + " & pid=$!; " + input + "; wait $pid");
+  ASSERT_EQ(run.exitCode, 0) << run.log << run.errors;
+  EXPECT_TRUE(std::regex_search(run.log, std::regex(R"(restart epoch=2 cause=camera )")))
+      << run.log;
+  EXPECT_TRUE(std::regex_search(run.log, std::regex(R"(cause=settings .*direct=light)")))
+      << run.log;
+}
+
+}  // namespace
+}  // namespace paprsek
