@@ -31,6 +31,7 @@ endfunction()
 paprsek_add_test(accumulation_test accumulation_test.cpp)
 paprsek_add_test(bsdf_test bsdf_test.cpp)
 paprsek_add_test(env_test env_test.cpp)
+paprsek_add_test(film_test film/film_generation_test.cpp)
 paprsek_add_test(io_test io_test.cpp)
 paprsek_add_test(light_test light_test.cpp)
 paprsek_add_test(ray_offset_test ray_offset_test.cpp)
@@ -38,8 +39,34 @@ paprsek_add_test(render_test render_test.cpp)
 paprsek_add_test(sampling_test sampling_test.cpp)
 paprsek_add_test(scene_test scene_test.cpp)
 paprsek_add_test(session_test session_test.cpp LABELS concurrency)
+paprsek_add_test(session_restart_test session/session_preview_test.cpp session/session_restart_test.cpp
+  LABELS concurrency)
 paprsek_add_test(technique_test technique_test.cpp)
 
 # Test-only dependency: nlohmann builds bad scenes.
 target_link_libraries(scene_test PRIVATE nlohmann_json::nlohmann_json)
 add_subdirectory(fuzz)
+
+if(PAPRSEK_BUILD_VIEWER)
+  # The viewer's logic without a window (no display needed).
+  paprsek_add_test(viewer_logic_test
+    viewer/keymap_test.cpp
+    viewer/orbit_camera_test.cpp
+    viewer/reference_test.cpp
+    viewer/restart_logic_test.cpp
+    viewer/script_test.cpp
+    viewer/setting_choices_test.cpp
+    viewer/snapshot_writer_test.cpp
+    viewer/views_test.cpp)
+  target_link_libraries(viewer_logic_test PRIVATE paprsek_viewer_core)
+  target_compile_definitions(viewer_logic_test PRIVATE
+    PAPRSEK_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/viewer-out")
+endif()
+
+if(PAPRSEK_BUILD_VIEWER)
+  # The viewer under Xvfb + Mesa (skipped only when Xvfb is not installed).
+  paprsek_add_test(viewer_smoke_test viewer/viewer_smoke_test.cpp)
+  add_dependencies(viewer_smoke_test paprsek)
+  target_compile_definitions(viewer_smoke_test PRIVATE PAPRSEK_EXE="$<TARGET_FILE:paprsek>"
+    PAPRSEK_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/viewer-out")
+endif()

@@ -27,7 +27,7 @@ struct RenderSession::Epoch {
   RenderSettings settings;
   CameraDesc cameraDesc;
   Camera camera;
-  Film film;
+  std::shared_ptr<Film> film;  // shared with the next epoch when the resolution is the same
   // Scheduling, guarded by the session mutex.
   int nextPass = 0, nextTile = 0, passFirstSample = 0;
   bool stopIssuing = false;
@@ -45,14 +45,32 @@ struct RenderSession::Epoch {
   // Per tile: the next pass allowed to merge (keeps a tile's sums in sample order).
   std::unique_ptr<std::atomic<int>[]> tileNextPass;
   std::atomic<uint64_t> samples{0}, rays{0}, invalid{0}, capped{0};
+  // Preview (optional): one sample per previewBlock^2 pixels, issued before pass 0.
+  int previewBlock = 0;
+  std::shared_ptr<Film> preview;
+  int previewNextTile = 0, previewMerged = 0;
+  PathTracer tracer;  // built once per epoch (its light-selection distributions)
 
-  PathTracer tracer;
-
-  Epoch(uint64_t id_, const Scene& scene, const RenderSettings& s, const CameraDesc& c)
-      : id(id_), settings(s), cameraDesc(c), camera(c), film(c.width, c.height), tracer(scene, s) {
-    tileNextPass = std::make_unique<std::atomic<int>[]>(film.tileCount());
-    for (int i = 0; i < film.tileCount(); ++i) tileNextPass[i] = 0;
+  // Reuses `reuse` (the previous epoch's film) when it has the right size.
+  Epoch(const Scene& scene, const RenderSettings& s, const CameraDesc& c,
+        std::shared_ptr<Film> reuse)
+      : settings(s), cameraDesc(c), camera(c), film(std::move(reuse)), tracer(scene, s) {
+    if (!film || film->width() != c.width || film->height() != c.height)
+      film = std::make_shared<Film>(c.width, c.height);
+    tileNextPass = std::make_unique<std::atomic<int>[]>(film->tileCount());
+    for (int i = 0; i < film->tileCount(); ++i) tileNextPass[i] = 0;
   }
+  void setPreview(int block, std::shared_ptr<Film> reuse = nullptr) {
+    previewBlock = block > 1 ? block : 0;
+    preview.reset();
+    if (!previewBlock) return;
+    const int w = (film->width() + previewBlock - 1) / previewBlock;
+    const int h = (film->height() + previewBlock - 1) / previewBlock;
+    preview = reuse && reuse->width() == w && reuse->height() == h ? std::move(reuse)
+                                                                   : std::make_shared<Film>(w, h);
+  }
+  bool issuedNothing() const { return nextPass == 0 && nextTile == 0 && previewNextTile == 0; }
+  bool previewReady() const { return preview && previewMerged == preview->tileCount(); }
   double seconds(Clock::time_point now) const {
     return activeSeconds +
            (running ? std::chrono::duration<double>(now - runningSince).count() : 0.0);
@@ -68,21 +86,36 @@ struct RenderSession::Epoch {
 RenderSession::RenderSession(std::shared_ptr<const Scene> scene, const RenderSettings& settings,
                              const CameraDesc& camera)
     : scene_(std::move(scene)) {
+  std::shared_ptr<Epoch> ep = makeEpoch(settings, camera, 0, nullptr);
   std::lock_guard lock(mutex_);
-  beginEpoch(settings, camera);
+  installEpoch(ep);
 }
 
 RenderSession::~RenderSession() { stop(); }
 
-void RenderSession::beginEpoch(const RenderSettings& settings, const CameraDesc& camera) {
+// A new epoch reuses the previous one's films (a generation bump clears them lazily, see
+// film.h); allocating a new one, when the resolution changed, happens outside the lock so that
+// the workers and stats() never wait for it (a fresh 512 x 512 film is 46 MB of page faults).
+std::shared_ptr<RenderSession::Epoch> RenderSession::makeEpoch(const RenderSettings& settings,
+                                                               const CameraDesc& camera,
+                                                               int previewBlock,
+                                                               const Epoch* previous) const {
   CameraDesc c = camera;
   if (settings.width > 0) c.width = settings.width;
   if (settings.height > 0) c.height = settings.height;
+  auto ep = std::make_shared<Epoch>(*scene_, settings, c, previous ? previous->film : nullptr);
+  ep->setPreview(previewBlock, previous ? previous->preview : nullptr);
+  return ep;
+}
+
+void RenderSession::installEpoch(std::shared_ptr<Epoch>& ep) {
   const uint64_t id = epochId_.load() + 1;
-  auto ep = std::make_shared<Epoch>(id, *scene_, settings, c);
+  ep->id = id;
+  ep->film->beginGeneration(id);
+  if (ep->preview) ep->preview->beginGeneration(id);
   ep->lastPassEnd = Clock::now();
   ep->setRunning(!paused_ && !workers_.empty(), Clock::now());
-  epoch_ = std::move(ep);
+  std::swap(epoch_, ep);
   epochId_.store(id);
 }
 
@@ -147,13 +180,31 @@ void RenderSession::restart(const RenderSettings& settings, const CameraDesc& ca
     return !workers_.empty() && resolveThreads(settings.threads) != int(workers_.size());
   }();
   if (respawn) stopLocked();
+  int block;
+  std::shared_ptr<Epoch> previous;
+  {
+    std::lock_guard lock(mutex_);
+    block = previewBlock_;
+    previous = epoch_;
+  }
+  std::shared_ptr<Epoch> ep = makeEpoch(settings, camera, block, previous.get());
+  previous.reset();
   {
     std::lock_guard lock(mutex_);
     epoch_->setRunning(false, Clock::now());
-    beginEpoch(settings, camera);
+    installEpoch(ep);  // `ep` now holds the old epoch: freed below, outside the lock
   }
+  ep.reset();
   if (respawn) startLocked();
   wake_.notify_all();
+}
+
+void RenderSession::setPreview(int block) {
+  std::lock_guard lock(mutex_);
+  previewBlock_ = block > 1 ? block : 0;
+  if (!epoch_->issuedNothing()) return;
+  epoch_->setPreview(previewBlock_);
+  if (epoch_->preview) epoch_->preview->beginGeneration(epoch_->id);
 }
 
 void RenderSession::setProgressCallback(ProgressCallback cb) {
@@ -173,6 +224,10 @@ CameraDesc RenderSession::camera() const {
 
 SessionStats RenderSession::stats() const {
   std::lock_guard lock(mutex_);
+  return statsLocked();
+}
+
+SessionStats RenderSession::statsLocked() const {
   const Epoch& ep = *epoch_;
   SessionStats s;
   s.epoch = ep.id;
@@ -186,6 +241,8 @@ SessionStats RenderSession::stats() const {
   s.lastPassSeconds = ep.lastPassSeconds;
   s.finished = ep.finished;
   s.paused = paused_;
+  s.previewReady = ep.previewReady();
+  s.previewBlock = ep.previewBlock;
   return s;
 }
 
@@ -195,7 +252,27 @@ FilmSnapshot RenderSession::snapshot(unsigned layers) const {
     std::lock_guard lock(mutex_);
     ep = epoch_;
   }
-  return ep->film.snapshot(layers);
+  return ep->film->snapshot(layers, ep->id);
+}
+
+SessionCapture RenderSession::capture(CaptureSource source, unsigned layers) const {
+  SessionCapture c;
+  std::shared_ptr<Epoch> ep;
+  bool previewReady = false;
+  {
+    std::lock_guard lock(mutex_);
+    ep = epoch_;
+    c.stats = statsLocked();
+    c.settings = ep->settings;
+    c.camera = ep->cameraDesc;
+    previewReady = ep->previewReady();
+  }
+  // The copy happens outside the session lock (tile by tile, under the tile locks).
+  if (source == CaptureSource::Film)
+    c.image = ep->film->snapshot(layers, ep->id);
+  else if (previewReady)
+    c.image = ep->preview->snapshot(layers, ep->id);
+  return c;
 }
 
 bool RenderSession::nextItem(std::unique_lock<std::mutex>& lock, Item& item,
@@ -204,13 +281,20 @@ bool RenderSession::nextItem(std::unique_lock<std::mutex>& lock, Item& item,
     if (quit_) return false;
     Epoch& ep = *epoch_;
     if (!paused_ && !ep.finished && !ep.retry.empty()) {
-      // Work a stop() cancelled, before anything new and lowest pass first: a tile's passes
-      // merge in order, so a later pass of that tile waits for the earlier one.
+      // Work a stop() cancelled, before anything new and lowest pass first (preview tiles are
+      // pass -1): a tile's passes merge in order, so a later pass waits for the earlier one.
       const auto first =
           std::min_element(ep.retry.begin(), ep.retry.end(),
                            [](const Item& a, const Item& b) { return a.pass < b.pass; });
       item = *first;
       ep.retry.erase(first);
+      ++ep.inFlight;
+      out = epoch_;
+      return true;
+    }
+    if (!paused_ && !ep.finished && !ep.stopIssuing && ep.preview &&
+        ep.previewNextTile < ep.preview->tileCount()) {
+      item = Item{ep.id, -1, ep.previewNextTile++, 0, 1};
       ++ep.inFlight;
       out = epoch_;
       return true;
@@ -228,7 +312,7 @@ bool RenderSession::nextItem(std::unique_lock<std::mutex>& lock, Item& item,
         if (s.spp > 0) spp = std::min(spp, s.spp - ep.passFirstSample);
         item = Item{ep.id, ep.nextPass, ep.nextTile, ep.passFirstSample, spp};
         if (ep.nextTile == 0) ep.mergedPerPass.push_back(0);  // a new pass begins
-        if (++ep.nextTile == ep.film.tileCount()) {
+        if (++ep.nextTile == ep.film->tileCount()) {
           ep.nextTile = 0;
           ep.passFirstSample += spp;
           ++ep.nextPass;
@@ -237,7 +321,7 @@ bool RenderSession::nextItem(std::unique_lock<std::mutex>& lock, Item& item,
         out = epoch_;
         return true;
       }
-      if (ep.inFlight == 0 && !ep.finished) {
+      if (ep.inFlight == 0 && ep.retry.empty() && !ep.finished) {
         ep.finished = true;
         ep.setRunning(false, Clock::now());
         finished_.notify_all();
@@ -245,6 +329,29 @@ bool RenderSession::nextItem(std::unique_lock<std::mutex>& lock, Item& item,
     }
     wake_.wait(lock);
   }
+}
+
+// A preview pixel (px, py) is one path through the centre of the full-resolution block
+// [px*k, px*k+k) x [py*k, py*k+k) (clamped to the image), traced with the full camera; its
+// generators use their own seed so they never repeat a full-resolution sample's.
+bool RenderSession::renderPreviewTile(Epoch& ep, const Item& item, TileBuffer& buf) {
+  Film& film = *ep.preview;
+  const TileRect rect = film.tile(item.tile);
+  buf.reset(rect);
+  const PathTracer& tracer = ep.tracer;
+  const Camera& cam = ep.camera;
+  const int k = ep.previewBlock;
+  const uint64_t seed = mix64(ep.settings.seed ^ 0x5052455649455721ull);  // "PREVIEW!"
+  for (int y = rect.y0; y < rect.y1; ++y) {
+    for (int x = rect.x0; x < rect.x1; ++x) {
+      const float cx = 0.5f * float(x * k + std::min((x + 1) * k, cam.width()));
+      const float cy = 0.5f * float(y * k + std::min((y + 1) * k, cam.height()));
+      Pcg32 rng = makeSampleRng(uint32_t(y) * uint32_t(film.width()) + uint32_t(x), 0, seed);
+      buf.at(x, y).add(tracer.Li(cam.generateRay(cx, cy), rng));
+    }
+    if (epochId_.load(std::memory_order_relaxed) != item.epoch || quit_) return false;
+  }
+  return film.merge(item.tile, buf, item.epoch, [] { return true; });
 }
 
 void RenderSession::workerLoop(int) {
@@ -259,8 +366,21 @@ void RenderSession::workerLoop(int) {
     std::shared_ptr<Epoch> ep;
     if (!nextItem(lock, item, ep)) return;
     lock.unlock();
+    if (item.pass < 0) {
+      const bool merged = renderPreviewTile(*ep, item, buf);
+      lock.lock();
+      --ep->inFlight;
+      if (!merged && quit_ && ep == epoch_) ep->retry.push_back(item);  // stopped, not restarted
+      if (merged && ++ep->previewMerged == ep->preview->tileCount() && progress_ && ep == epoch_) {
+        ProgressCallback cb = progress_;
+        lock.unlock();
+        cb(stats());
+        lock.lock();
+      }
+      continue;
+    }
 
-    const TileRect rect = ep->film.tile(item.tile);
+    const TileRect rect = ep->film->tile(item.tile);
     buf.reset(rect);
     const PathTracer& tracer = ep->tracer;
     const Camera& cam = ep->camera;
@@ -293,7 +413,7 @@ void RenderSession::workerLoop(int) {
         if (epochId_.load() != item.epoch || quit_) break;
         std::this_thread::yield();
       }
-      merged = ep->film.merge(item.tile, buf, [&] {
+      merged = ep->film->merge(item.tile, buf, item.epoch, [&] {
         return epochId_.load() == item.epoch && ep->tileNextPass[item.tile].load() == item.pass;
       });
     }
@@ -307,7 +427,7 @@ void RenderSession::workerLoop(int) {
       ep->rays += rays;
       ep->capped += capped;
       ep->invalid += invalid;
-      if (++ep->mergedPerPass[item.pass] == ep->film.tileCount()) {
+      if (++ep->mergedPerPass[item.pass] == ep->film->tileCount()) {
         ep->completedSpp += item.spp;
         const auto now = Clock::now();
         ep->lastPassSeconds = std::chrono::duration<double>(now - ep->lastPassEnd).count();

@@ -7,6 +7,11 @@
 // generator (pixel, sample index, seed), so the film at a given spp is bit-identical whatever
 // the thread count. A restart bumps the epoch: in-flight tiles of the old epoch are dropped at
 // merge time, the film is cleared, and the next pass starts at once.
+//
+// Preview (off by default; the viewer turns it on): every epoch first renders one sample per
+// block x block pixels into a separate low-resolution film, so a new camera shows an image
+// after about 1/block^2 of a pass. The preview film never touches the full-resolution film,
+// which stays bit-identical to a render without preview.
 #pragma once
 
 #include <atomic>
@@ -35,6 +40,21 @@ struct SessionStats {
   double lastPassSeconds = 0.0;
   bool finished = false;  ///< target spp or time reached
   bool paused = false;
+  bool previewReady = false;  ///< the preview film of this epoch is complete
+  int previewBlock = 0;       ///< this epoch's preview block size (0: no preview)
+};
+
+/// Which film capture() copies.
+enum class CaptureSource { Film, Preview };
+
+/// One epoch seen consistently: its statistics, settings and camera, and a copy of its film
+/// (or of its preview film, empty until the preview is complete). Pixels of the film copy may
+/// hold more samples than stats.spp (a pass in progress), never fewer.
+struct SessionCapture {
+  SessionStats stats;
+  RenderSettings settings;
+  CameraDesc camera;  ///< the resolved camera (settings' resolution applied)
+  FilmSnapshot image;
 };
 
 class RenderSession {
@@ -60,8 +80,13 @@ class RenderSession {
   /// Called from a worker after every completed pass (keep it short).
   void setProgressCallback(ProgressCallback cb);
 
+  /// Preview block size for the epochs that follow (and the current one, if it has issued no
+  /// work yet); 0 or 1 turns the preview off.
+  void setPreview(int block);
+
   SessionStats stats() const;
   FilmSnapshot snapshot(unsigned layers = kLayerAll) const;
+  SessionCapture capture(CaptureSource source, unsigned layers = kLayerAll) const;
   RenderSettings settings() const;
   CameraDesc camera() const;
   const Scene& scene() const { return *scene_; }
@@ -73,7 +98,7 @@ class RenderSession {
  private:
   struct Item {
     uint64_t epoch;
-    int pass;
+    int pass;  ///< -1: a preview tile
     int tile;
     int firstSample;
     int spp;
@@ -84,7 +109,11 @@ class RenderSession {
   void stopLocked();
   void workerLoop(int index);
   bool nextItem(std::unique_lock<std::mutex>& lock, Item& item, std::shared_ptr<Epoch>& ep);
-  void beginEpoch(const RenderSettings& settings, const CameraDesc& camera);
+  std::shared_ptr<Epoch> makeEpoch(const RenderSettings& settings, const CameraDesc& camera,
+                                   int previewBlock, const Epoch* previous) const;
+  void installEpoch(std::shared_ptr<Epoch>& ep);  // under the lock; returns the old one in `ep`
+  bool renderPreviewTile(Epoch& ep, const Item& item, TileBuffer& buf);
+  SessionStats statsLocked() const;
 
   std::shared_ptr<const Scene> scene_;
   std::mutex control_;  // serialises start, stop and restart
@@ -95,6 +124,7 @@ class RenderSession {
   std::atomic<uint64_t> epochId_{0};
   std::atomic<bool> quit_{false};  // read by workers between samples without the lock
   bool paused_ = false;
+  int previewBlock_ = 0;
   ProgressCallback progress_;
   std::vector<std::thread> workers_;
 };
