@@ -1,5 +1,6 @@
 #include "viewer/convergence_plot.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -38,7 +39,9 @@ void drawConvergencePlot(const ConvergenceLog& log, float width, float height) {
     const ImVec2 q = map(x, y0);
     dl->AddLine(ImVec2(q.x, a.y), ImVec2(q.x, b.y), IM_COL32(50, 50, 58, 255));
     std::snprintf(label, sizeof label, "1e%+.0f", x);
-    dl->AddText(ImVec2(q.x - 12.f, b.y + 1.f), IM_COL32(150, 150, 150, 255), label);
+    const float tw = ImGui::CalcTextSize(label).x;
+    dl->AddText(ImVec2(std::clamp(q.x - 0.5f * tw, p0.x, b.x - tw), b.y + 1.f),
+                IM_COL32(150, 150, 150, 255), label);
   }
   for (double y = y0; y <= y1 + 1e-9; y += 1) {
     const ImVec2 q = map(x0, y);
@@ -57,6 +60,8 @@ void drawConvergencePlot(const ConvergenceLog& log, float width, float height) {
   dl->AddPolyline(line.data(), int(line.size()), IM_COL32(90, 190, 255, 255), 0, 1.5f);
   dl->PopClipRect();
   dl->AddText(ImVec2(a.x + 6.f, a.y + 4.f), IM_COL32(200, 200, 90, 255), "slope -1");
+  dl->AddText(ImVec2(b.x - ImGui::CalcTextSize("relMSE vs seconds").x - 6.f, a.y + 4.f),
+              IM_COL32(90, 190, 255, 255), "relMSE vs seconds");
 }
 
 }  // namespace paprsek::viewer

@@ -69,14 +69,22 @@ Display::Display() {
   glGenVertexArrays(1, &vao_);
   glGenTextures(1, &texture_);
   glBindTexture(GL_TEXTURE_2D, texture_);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);  // pixels stay pixels
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);  // read 1:1 by the shader
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glBindTexture(GL_TEXTURE_2D, 0);
+  glGenFramebuffers(1, &cacheFbo_);
+  glGenTextures(1, &cacheTexture_);
+  glBindTexture(GL_TEXTURE_2D, cacheTexture_);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   glBindTexture(GL_TEXTURE_2D, 0);
 }
 
 Display::~Display() {
+  glDeleteFramebuffers(1, &cacheFbo_);
+  glDeleteTextures(1, &cacheTexture_);
   glDeleteTextures(1, &texture_);
   glDeleteVertexArrays(1, &vao_);
   glDeleteProgram(program_);
@@ -84,23 +92,39 @@ Display::~Display() {
 
 void Display::upload(const ViewImage& img) {
   if (img.pixels.size() != size_t(img.width) * img.height || img.pixels.empty()) return;
+  const bool resized = img.width != width_ || img.height != height_;
   glBindTexture(GL_TEXTURE_2D, texture_);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  if (img.width != width_ || img.height != height_)
+  if (resized)
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB32F, img.width, img.height, 0, GL_RGB, GL_FLOAT,
                  img.pixels.data());
   else
     glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, img.width, img.height, GL_RGB, GL_FLOAT,
                     img.pixels.data());
+  if (resized) {
+    glBindTexture(GL_TEXTURE_2D, cacheTexture_);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, img.width, img.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                 nullptr);
+    glBindFramebuffer(GL_FRAMEBUFFER, cacheFbo_);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, cacheTexture_, 0);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw std::runtime_error("the display's offscreen buffer is incomplete");
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  }
   glBindTexture(GL_TEXTURE_2D, 0);
   width_ = img.width;
   height_ = img.height;
   encoding_ = img.encoding;
+  cacheValid_ = false;
 }
 
-void Display::draw(int x, int y, int w, int h, const DisplayParams& p) const {
-  if (!hasImage()) return;
-  glViewport(x, y, w, h);
+// The display shader, run once per image pixel into the offscreen buffer.
+void Display::updateCache(const DisplayParams& p) {
+  if (cacheValid_ && p == cacheParams_) return;
+  GLint previous = 0;
+  glGetIntegerv(GL_FRAMEBUFFER_BINDING, &previous);
+  glBindFramebuffer(GL_FRAMEBUFFER, cacheFbo_);
+  glViewport(0, 0, width_, height_);
   glDisable(GL_BLEND);
   glDisable(GL_SCISSOR_TEST);
   glDisable(GL_DEPTH_TEST);
@@ -116,27 +140,32 @@ void Display::draw(int x, int y, int w, int h, const DisplayParams& p) const {
   glBindVertexArray(0);
   glBindTexture(GL_TEXTURE_2D, 0);
   glUseProgram(0);
+  glBindFramebuffer(GL_FRAMEBUFFER, GLuint(previous));
+  cacheValid_ = true;
+  cacheParams_ = p;
 }
 
-std::vector<unsigned char> Display::renderRgb8(const DisplayParams& p) const {
+void Display::draw(int x, int y, int w, int h, const DisplayParams& p) {
+  if (!hasImage() || w <= 0 || h <= 0) return;
+  updateCache(p);
+  GLint target = 0;
+  glGetIntegerv(GL_FRAMEBUFFER_BINDING, &target);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, cacheFbo_);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(target));
+  // Pixels stay pixels when enlarged; shrinking averages.
+  glBlitFramebuffer(0, 0, width_, height_, x, y, x + w, y + h, GL_COLOR_BUFFER_BIT,
+                    w >= width_ ? GL_NEAREST : GL_LINEAR);
+  glBindFramebuffer(GL_FRAMEBUFFER, GLuint(target));
+}
+
+std::vector<unsigned char> Display::renderRgb8(const DisplayParams& p) {
   if (!hasImage()) return {};
+  updateCache(p);
   GLint previous = 0;
   glGetIntegerv(GL_FRAMEBUFFER_BINDING, &previous);
-  GLuint fbo = 0, colour = 0;
-  glGenFramebuffers(1, &fbo);
-  glGenTextures(1, &colour);
-  glBindTexture(GL_TEXTURE_2D, colour);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width_, height_, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, colour, 0);
-  std::vector<unsigned char> px;
-  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE) {
-    draw(0, 0, width_, height_, p);
-    px = readFramebuffer(width_, height_);
-  }
+  glBindFramebuffer(GL_FRAMEBUFFER, cacheFbo_);
+  std::vector<unsigned char> px = readFramebuffer(width_, height_);
   glBindFramebuffer(GL_FRAMEBUFFER, GLuint(previous));
-  glDeleteFramebuffers(1, &fbo);
-  glDeleteTextures(1, &colour);
   return px;
 }
 

@@ -1,7 +1,10 @@
-// The display: the current view image as a floating-point texture, drawn through the display
-// shader (shaders/display.frag) into a rectangle of the window, or into an offscreen buffer at
-// the image's own size for the PNG of a snapshot (exactly what the screen shows, without the
-// panels). Uploads happen only when the app hands over a new image. Needs a current GL context.
+// The display: the current view image as a floating-point texture, turned into display colours
+// by the display shader (shaders/display.frag) at the image's own resolution into an 8-bit
+// offscreen buffer, which each frame then scales into its rectangle of the window. The shader
+// runs only when the image or the display parameters change (software OpenGL pays per
+// fragment), and the PNG of a snapshot is that same buffer: exactly what the screen shows,
+// without the panels. Uploads happen only when the app hands over a new image. Needs a current
+// GL context.
 #pragma once
 
 #include <vector>
@@ -14,6 +17,7 @@ struct DisplayParams {
   float exposure = 0.f;  ///< stops
   bool filmic = false;
   float logLo = 1e-3f, logHi = 1.f;  ///< false-colour range
+  bool operator==(const DisplayParams&) const = default;
 };
 
 class Display {
@@ -30,14 +34,19 @@ class Display {
   Encoding encoding() const { return encoding_; }
 
   /// Draws into the framebuffer rectangle (x, y, w, h), origin bottom-left (GL convention).
-  void draw(int x, int y, int w, int h, const DisplayParams& p) const;
+  void draw(int x, int y, int w, int h, const DisplayParams& p);
   /// The image as displayed, 8-bit sRGB RGB at the image's size, top row first.
-  std::vector<unsigned char> renderRgb8(const DisplayParams& p) const;
+  std::vector<unsigned char> renderRgb8(const DisplayParams& p);
   /// The current framebuffer (w x h pixels), 8-bit RGB, top row first.
   static std::vector<unsigned char> readFramebuffer(int w, int h);
 
  private:
+  void updateCache(const DisplayParams& p);
+
   unsigned program_ = 0, vao_ = 0, texture_ = 0;
+  unsigned cacheFbo_ = 0, cacheTexture_ = 0;  ///< the shader's output at the image's size
+  bool cacheValid_ = false;
+  DisplayParams cacheParams_;
   int width_ = 0, height_ = 0;
   Encoding encoding_ = Encoding::Radiance;
   int uEncoding_ = -1, uExposure_ = -1, uFilmic_ = -1, uLogRange_ = -1;

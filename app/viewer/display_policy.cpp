@@ -13,7 +13,7 @@ Fetch DisplayPolicy::decide(const SessionStats& st, double now) const {
     return stale_ ? Fetch::Preview : Fetch::None;
   }
   const bool changed = st.samples != samples_ || st.finished != finished_;
-  if (stale_ || (changed && now - lastFetch_ >= minInterval_)) return Fetch::Film;
+  if (stale_ || (changed && now - lastFetch_ >= refreshInterval(st.seconds))) return Fetch::Film;
   return Fetch::None;
 }
 

@@ -1,11 +1,14 @@
 // Which image the viewer shows, and when it fetches a new one from the session. After a
 // restart it keeps the old image until the new epoch has something to show (the preview, or
 // full-resolution samples), then shows the preview until the first full-resolution pass is
-// complete, then the film, refetched whenever samples were merged (at most every
-// `minInterval` seconds: a copy and an upload cost milliseconds). An image of an older epoch,
-// or the preview after the film was shown, is never shown. GL-free.
+// complete, then the film, refetched whenever samples were merged, but not more often than
+// refreshInterval(): every 0.1 s at first, slowing down as the render converges (to 1 s after
+// 18 s), since a copy, an upload and a frame cost a software-GL machine more than the late,
+// invisible changes are worth. An image of an older epoch, or the preview after the film was
+// shown, is never shown. GL-free.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 
 #include "session/render_session.h"
@@ -16,7 +19,13 @@ enum class Fetch { None, Preview, Film };
 
 class DisplayPolicy {
  public:
-  explicit DisplayPolicy(double minInterval = 0.1) : minInterval_(minInterval) {}
+  explicit DisplayPolicy(double minInterval = 0.1, double maxInterval = 1.0)
+      : minInterval_(minInterval), maxInterval_(maxInterval) {}
+
+  /// Seconds between refetches of a film rendered for `seconds`.
+  double refreshInterval(double seconds) const {
+    return std::clamp(minInterval_ + 0.05 * seconds, minInterval_, maxInterval_);
+  }
 
   /// What to fetch now, given the session's statistics.
   Fetch decide(const SessionStats& st, double now) const;
@@ -30,7 +39,7 @@ class DisplayPolicy {
   Fetch shownSource() const { return source_; }
 
  private:
-  double minInterval_;
+  double minInterval_, maxInterval_;
   uint64_t epoch_ = 0;
   Fetch source_ = Fetch::None;
   uint64_t samples_ = 0;

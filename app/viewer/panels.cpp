@@ -19,6 +19,12 @@ bool inputPath(const char* label, std::string& value) {
   return enter;
 }
 
+void heading(const char* text) {
+  ImGui::Spacing();
+  ImGui::TextUnformatted(text);
+  ImGui::Separator();
+}
+
 void row(const char* label, const char* fmt, ...) IM_FMTARGS(2);
 void row(const char* label, const char* fmt, ...) {
   ImGui::TextUnformatted(label);
@@ -47,18 +53,32 @@ void ViewerApp::drawPanel() {
     ImGui::TextWrapped("%s", status_.c_str());
     ImGui::PopStyleColor();
   }
-  drawRenderSection();
   drawStatsSection();
-  drawViewSection();
-  drawCameraSection();
-  drawReferenceSection();
-  drawSnapshotSection();
-  drawSceneSection();
+  if (ImGui::BeginTabBar("sections")) {
+    auto tab = [&](const char* name, bool select, auto&& body) {
+      if (ImGui::BeginTabItem(name, nullptr, select ? ImGuiTabItemFlags_SetSelected : 0)) {
+        body();
+        ImGui::EndTabItem();
+      }
+    };
+    const bool showReference = selectReferenceTab_;
+    selectReferenceTab_ = false;
+    tab("Render", false, [&] { drawRenderSection(); });
+    tab("View", false, [&] {
+      drawViewSection();
+      drawCameraSection();
+    });
+    tab("Reference", showReference, [&] { drawReferenceSection(); });
+    tab("Files", false, [&] {
+      drawSnapshotSection();
+      drawSceneSection();
+    });
+    ImGui::EndTabBar();
+  }
   ImGui::End();
 }
 
 void ViewerApp::drawRenderSection() {
-  if (!ImGui::CollapsingHeader("Render", ImGuiTreeNodeFlags_DefaultOpen)) return;
   const bool paused = session_ && session_->stats().paused;
   if (ImGui::Button(paused ? "Resume (Space)" : "Pause (Space)")) apply(Action::TogglePause);
   ImGui::SameLine();
@@ -68,31 +88,41 @@ void ViewerApp::drawRenderSection() {
 }
 
 void ViewerApp::drawStatsSection() {
-  if (!ImGui::CollapsingHeader("Statistics", ImGuiTreeNodeFlags_DefaultOpen) || !session_) return;
+  if (!session_) return;
   const SessionStats st = session_->stats();
-  char target[32] = "";
-  if (st.targetSpp > 0) std::snprintf(target, sizeof target, " / %d", st.targetSpp);
-  row("spp", "%d%s%s", st.spp, target, st.finished ? "  (done)" : st.paused ? "  (paused)" : "");
   const double sps = st.seconds > 0 ? double(st.samples) / st.seconds : 0.0;
   const double rps = st.seconds > 0 ? double(st.rays) / st.seconds : 0.0;
-  row("samples/s", "%.3f M", sps * 1e-6);
-  row("rays/s", "%.3f M", rps * 1e-6);
-  row("elapsed", "%s", cli::formatSeconds(st.seconds).c_str());
-  row("last pass", "%.1f ms", st.lastPassSeconds * 1e3);
-  row("NaN/Inf samples", "%llu", static_cast<unsigned long long>(st.invalidSamples));
-  row("capped paths", "%llu", static_cast<unsigned long long>(st.cappedPaths));
-  row("epoch", "%llu  (%d threads)", static_cast<unsigned long long>(st.epoch),
-      session_->threadCount());
-  row("showing", "%s",
-      shownSource_ == Fetch::Preview ? "preview"
-      : shownSource_ == Fetch::Film  ? "film"
-                                     : "-");
-  row("UI frame", "%.1f ms", lastFrameMs_);
-  row("last restart", "%.2f ms", restartMs_);
+  if (!ImGui::BeginTable("stats", 4, ImGuiTableFlags_SizingStretchProp)) return;
+  auto cell = [](const char* label, const char* fmt, auto... v) {
+    ImGui::TableNextColumn();
+    ImGui::TextDisabled("%s", label);
+    ImGui::TableNextColumn();
+    ImGui::Text(fmt, v...);
+  };
+  char spp[48];
+  if (st.targetSpp > 0)
+    std::snprintf(spp, sizeof spp, "%d / %d", st.spp, st.targetSpp);
+  else
+    std::snprintf(spp, sizeof spp, "%d", st.spp);
+  cell("spp", "%s%s", spp, st.finished ? " done" : st.paused ? " paused" : "");
+  cell("elapsed", "%s", cli::formatSeconds(st.seconds).c_str());
+  cell("samples/s", "%.3f M", sps * 1e-6);
+  cell("rays/s", "%.3f M", rps * 1e-6);
+  cell("per pass", "%.0f ms", st.lastPassSeconds * 1e3);
+  cell("NaN/Inf", "%llu", static_cast<unsigned long long>(st.invalidSamples));
+  cell("epoch", "%llu", static_cast<unsigned long long>(st.epoch));
+  cell("threads", "%d", session_->threadCount());
+  cell("showing", "%s",
+       shownSource_ == Fetch::Preview ? "preview"
+       : shownSource_ == Fetch::Film  ? "film"
+                                      : "-");
+  cell("capped", "%llu", static_cast<unsigned long long>(st.cappedPaths));
+  cell("UI frame", "%.1f ms", lastFrameMs_);
+  cell("restart", "%.2f ms", restartMs_);
+  ImGui::EndTable();
 }
 
 void ViewerApp::drawViewSection() {
-  if (!ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ImGui::PushItemWidth(-110.f);
   if (ImGui::BeginCombo("view (V)", kViewLabels[int(view_)])) {
     for (int i = 0; i < kViewCount; ++i) {
@@ -117,7 +147,7 @@ void ViewerApp::drawViewSection() {
 }
 
 void ViewerApp::drawCameraSection() {
-  if (!ImGui::CollapsingHeader("Camera")) return;
+  heading("Camera");
   if (ImGui::Button("Reset (R)")) apply(Action::ResetCamera);
   ImGui::SameLine();
   if (ImGui::Button("Frame scene (F)")) apply(Action::FrameScene);
@@ -132,7 +162,6 @@ void ViewerApp::drawCameraSection() {
 }
 
 void ViewerApp::drawReferenceSection() {
-  if (!ImGui::CollapsingHeader("Reference", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ImGui::PushItemWidth(-60.f);
   const bool enter = inputPath("##ref", referenceField_);
   ImGui::PopItemWidth();
@@ -157,7 +186,7 @@ void ViewerApp::drawReferenceSection() {
 }
 
 void ViewerApp::drawSnapshotSection() {
-  if (!ImGui::CollapsingHeader("Snapshot", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  heading("Snapshot");
   if (ImGui::Button("Save EXR + PNG (S)")) snapshot();
   if (const int n = writer_.pending()) {
     ImGui::SameLine();
@@ -173,7 +202,7 @@ void ViewerApp::drawSnapshotSection() {
 }
 
 void ViewerApp::drawSceneSection() {
-  if (!ImGui::CollapsingHeader("Scene")) return;
+  heading("Scene");
   ImGui::PushItemWidth(-60.f);
   const bool enter = inputPath("##scene", sceneField_);
   ImGui::PopItemWidth();

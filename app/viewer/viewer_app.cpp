@@ -107,6 +107,11 @@ void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
   firstImageEpoch_ = firstFilmEpoch_ = session_->stats().epoch;
   convergence_.clear();
   haveMetrics_ = false;
+  if (!reference_.empty() && !path.empty() && path != options_.scenePath) {
+    reference_ = {};  // a reference belongs to the scene it was rendered from
+    log("reference cleared=1");
+  }
+  if (needsReference(view_) && reference_.empty()) view_ = View::Colour;
   window_->setTitle("paprsek - " + scene_.name);
   log("scene name=" + scene_.name + " resolution=" + std::to_string(cam.width) + "x" +
       std::to_string(cam.height) + " threads=" + std::to_string(session_->threadCount()) +
@@ -238,6 +243,7 @@ std::string ViewerApp::loadReference(const std::string& path) {
     }
     reference_ = std::move(r);
     referenceField_ = path;
+    selectReferenceTab_ = true;
     convergence_.clear();
     policy_.invalidate();
     setStatus("reference " + path, false);
@@ -452,7 +458,11 @@ int ViewerApp::run() {
         " mrays_per_s=" + fmt("%.3f", st.seconds > 0 ? double(st.rays) / st.seconds * 1e-6 : 0) +
         " frames=" + std::to_string(frames_) + " frame_ms_mean=" + fmt("%.2f", mean) +
         " frame_ms_p95=" + fmt("%.2f", p95) +
-        " frame_ms_max=" + fmt("%.2f", ms.empty() ? 0.0 : ms.back()));
+        " frame_ms_max=" + fmt("%.2f", ms.empty() ? 0.0 : ms.back()) +
+        (haveMetrics_ ? " mse=" + fmt("%.6g", metrics_.mse) + " relmse=" +
+                            fmt("%.6g", metrics_.relMse) + " relae=" + fmt("%.6g", metrics_.relAe) +
+                            " efficiency=" + fmt("%.6g", convergence_.efficiency())
+                      : std::string()));
   }
   log("quit code=" + std::to_string(exitCode_));
   return exitCode_;

@@ -134,6 +134,7 @@ class ViewerApp final : public ScriptHost {
   View view_ = View::Colour;
   DisplayParams params_;
   bool showHelp_ = false, showInspector_ = true, showPanel_ = true;
+  bool selectReferenceTab_ = false;  ///< once, when a reference was loaded
 
   // Reference.
   ReferenceImage reference_;

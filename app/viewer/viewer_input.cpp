@@ -51,17 +51,20 @@ void ViewerApp::handleEvents() {
 void ViewerApp::orbit(float dx, float dy) {
   orbit_.orbit(dx, dy);
   restart_.setCamera(orbit_.desc());
+  pacer_.request(1);
 }
 
 void ViewerApp::pan(float dx, float dy) {
   const Rect r = imageRect();
   orbit_.pan(dx, dy, r.h > 0 ? r.h : float(restart_.camera().height));
   restart_.setCamera(orbit_.desc());
+  pacer_.request(1);
 }
 
 void ViewerApp::dolly(float steps) {
   orbit_.dolly(steps);
   restart_.setCamera(orbit_.desc());
+  pacer_.request(1);
 }
 
 void ViewerApp::press(const KeyChord& chord) {

@@ -82,6 +82,19 @@ TEST(DisplayPolicy, RefetchesNewSamplesAtMostEveryInterval) {
   EXPECT_EQ(p.decide(stats(1, 1, 1000, true), 1.01), Fetch::Film) << "the view changed";
 }
 
+TEST(DisplayPolicy, RefreshesLessOftenAsTheRenderConverges) {
+  DisplayPolicy p(0.1, 1.0);
+  EXPECT_DOUBLE_EQ(p.refreshInterval(0.0), 0.1);
+  EXPECT_DOUBLE_EQ(p.refreshInterval(10.0), 0.6);
+  EXPECT_DOUBLE_EQ(p.refreshInterval(100.0), 1.0);
+  SessionStats late = stats(1, 64, 64000, true);
+  late.seconds = 30.0;
+  ASSERT_TRUE(p.accept(Fetch::Film, late, false, 100.0));
+  late.samples += 1000;
+  EXPECT_EQ(p.decide(late, 100.5), Fetch::None);
+  EXPECT_EQ(p.decide(late, 101.0), Fetch::Film);
+}
+
 TEST(DisplayPolicy, ANewEpochKeepsTheOldImageUntilItHasOne) {
   DisplayPolicy p(0.1);
   ASSERT_TRUE(p.accept(Fetch::Film, stats(1, 8, 8000, true), false, 1.0));

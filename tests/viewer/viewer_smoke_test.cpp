@@ -149,6 +149,56 @@ TEST(ViewerSmoke, ScriptedOrbitTechniqueSwitchAndSnapshot) {
   }
 }
 
+// A reference (rendered headlessly first): live metrics, the comparison views; then a second
+// scene opened from the script (the path a dropped .json takes).
+TEST(ViewerSmoke, ReferenceMetricsAndOpeningAScene) {
+  REQUIRE_XVFB();
+  const fs::path dir = freshDir("smoke-reference");
+  const std::string ref = (dir / "ref.exr").string();
+  ASSERT_EQ(std::system((std::string(PAPRSEK_EXE) +
+                         " render --width 96 --height 96 --spp 32 --seed 7 --quiet -o " + ref)
+                            .c_str()),
+            0);
+  const std::string script =
+      "timeout 60; wait-spp 4; view difference; wait-spp 8; screenshot " +
+      (dir / "difference.png").string() + "; view rel-squared-error; wait-frames 3; screenshot " +
+      (dir / "rel-squared-error.png").string() + "; open " + PAPRSEK_SOURCE_DIR +
+      "/assets/scenes/veach-mis.json; wait-spp 2; screenshot " + (dir / "veach.png").string() +
+      "; quit";
+  const ViewerRun run = underXvfb(dir, viewerCommand(dir, script) + " --ref " + ref);
+  ASSERT_EQ(run.exitCode, 0) << run.log << run.errors;
+  EXPECT_NE(run.log.find("reference path=" + ref), std::string::npos) << run.log;
+  EXPECT_NE(run.log.find("scene name=veach-mis"), std::string::npos) << run.log;
+  for (const char* name : {"difference.png", "rel-squared-error.png", "veach.png"})
+    EXPECT_GT(distinctColours(readPng(dir / name), 0, 0, 500, 560), 20u) << name;
+}
+
+// A reference of the same scene: the stats line carries its metrics, and a render at more spp
+// has a smaller relMSE than one at fewer (the error falls as the render converges).
+TEST(ViewerSmoke, MetricsFallAsTheRenderConverges) {
+  REQUIRE_XVFB();
+  const fs::path dir = freshDir("smoke-metrics");
+  const std::string ref = (dir / "ref.exr").string();
+  ASSERT_EQ(std::system((std::string(PAPRSEK_EXE) +
+                         " render --width 48 --height 48 --spp 256 --seed 9 --quiet -o " + ref)
+                            .c_str()),
+            0);
+  auto relMse = [&](int spp) {
+    const std::string cmd = std::string(PAPRSEK_EXE) +
+                            " view --width 48 --height 48 --window 600x400 --spp " +
+                            std::to_string(spp) + " --ref " + ref +
+                            " --script \"timeout 60; wait-spp " + std::to_string(spp) + "; quit\"";
+    const ViewerRun run = underXvfb(dir, cmd);
+    std::smatch m;
+    EXPECT_TRUE(std::regex_search(run.log, m, std::regex(R"(relmse=(\S+))"))) << run.log;
+    return m.size() > 1 ? std::stod(m[1]) : -1.0;
+  };
+  const double coarse = relMse(2), fine = relMse(32);
+  EXPECT_GT(coarse, 0.0);
+  EXPECT_GT(fine, 0.0);
+  EXPECT_LT(fine, coarse);
+}
+
 // Real X events (xdotool): a left drag over the image orbits, the key 3 switches to light
 // sampling, through GLFW's callbacks rather than the script's shortcuts.
 TEST(ViewerSmoke, RealMouseAndKeyboardInput) {
