@@ -1,6 +1,8 @@
 #include "viewer/viewer_app.h"
 
 #include <glad/gl.h>
+#include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -41,6 +43,20 @@ std::string fmt(const char* f, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
+}
+
+// CPU time of the whole process (workers, UI, the software rasteriser's threads) and of the UI
+// thread alone: the viewer's cost measured independently of what else the machine runs.
+double processCpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
 }  // namespace
@@ -457,8 +473,10 @@ int ViewerApp::run() {
         " samples_per_s=" + fmt("%.0f", st.seconds > 0 ? double(st.samples) / st.seconds : 0) +
         " mrays_per_s=" + fmt("%.3f", st.seconds > 0 ? double(st.rays) / st.seconds * 1e-6 : 0) +
         " frames=" + std::to_string(frames_) + " frame_ms_mean=" + fmt("%.2f", mean) +
-        " frame_ms_p95=" + fmt("%.2f", p95) +
-        " frame_ms_max=" + fmt("%.2f", ms.empty() ? 0.0 : ms.back()) +
+        " frame_ms_median=" + fmt("%.2f", ms.empty() ? 0.0 : ms[ms.size() / 2]) + " frame_ms_p95=" +
+        fmt("%.2f", p95) + " frame_ms_max=" + fmt("%.2f", ms.empty() ? 0.0 : ms.back()) +
+        " cpu_s=" + fmt("%.3f", processCpuSeconds()) +
+        " ui_thread_cpu_s=" + fmt("%.3f", threadCpuSeconds()) +
         (haveMetrics_ ? " mse=" + fmt("%.6g", metrics_.mse) + " relmse=" +
                             fmt("%.6g", metrics_.relMse) + " relae=" + fmt("%.6g", metrics_.relAe) +
                             " efficiency=" + fmt("%.6g", convergence_.efficiency())
