@@ -12,8 +12,9 @@ Fetch DisplayPolicy::decide(const SessionStats& st, double now) const {
     if (st.spp > 0) return Fetch::Film;
     return stale_ ? Fetch::Preview : Fetch::None;
   }
-  const bool changed = st.samples != samples_ || st.finished != finished_;
-  if (stale_ || (changed && now - lastFetch_ >= refreshInterval(st.seconds))) return Fetch::Film;
+  if (stale_ || (st.finished && !finished_)) return Fetch::Film;  // the final image: at once
+  const bool changed = st.samples != samples_;
+  if (changed && now - lastFetch_ >= refreshInterval(st.seconds)) return Fetch::Film;
   return Fetch::None;
 }
 

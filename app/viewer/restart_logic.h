@@ -24,6 +24,7 @@ class RestartLogic {
   const CameraDesc& camera() const { return wanted_.camera; }
   /// What the session renders.
   const RenderSettings& activeSettings() const { return active_.settings; }
+  const CameraDesc& activeCamera() const { return active_.camera; }
 
   /// The wanted state differs from what the session renders.
   bool pending() const {

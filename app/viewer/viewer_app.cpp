@@ -174,10 +174,22 @@ void ViewerApp::applyRestart(double now) {
     pacer_.request(1);
     return;
   }
+  const RestartLogic before = restart_;
   const std::string cause = restart_.takeRestart();
   if (cause.empty()) return;
   const double t0 = nowSeconds();
-  session_->restart(restart_.settings(), restart_.camera());
+  try {
+    session_->restart(restart_.settings(), restart_.camera());
+  } catch (const std::bad_alloc&) {
+    // E.g. a resolution too large for memory: keep rendering what was rendered.
+    const CameraDesc wanted = resolved(restart_.camera(), restart_.settings());
+    restart_ = RestartLogic(before.activeSettings(), before.activeCamera());
+    session_->start();  // in case the restart stopped the workers to change their number
+    setStatus("not enough memory for a " + std::to_string(wanted.width) + "x" +
+                  std::to_string(wanted.height) + " film",
+              true);
+    return;
+  }
   restartMs_ = (nowSeconds() - t0) * 1e3;
   restartTime_ = now;
   const SessionStats st = session_->stats();

@@ -95,6 +95,16 @@ TEST(DisplayPolicy, RefreshesLessOftenAsTheRenderConverges) {
   EXPECT_EQ(p.decide(late, 101.0), Fetch::Film);
 }
 
+TEST(DisplayPolicy, TheFinalImageIsFetchedAtOnce) {
+  DisplayPolicy p(0.1);
+  ASSERT_TRUE(p.accept(Fetch::Film, stats(1, 60, 6000, true), false, 1.0));
+  SessionStats done = stats(1, 64, 6400, true);
+  done.finished = true;
+  EXPECT_EQ(p.decide(done, 1.01), Fetch::Film) << "the viewer sleeps after the last pass";
+  ASSERT_TRUE(p.accept(Fetch::Film, done, false, 1.01));
+  EXPECT_EQ(p.decide(done, 5.0), Fetch::None);
+}
+
 TEST(DisplayPolicy, ANewEpochKeepsTheOldImageUntilItHasOne) {
   DisplayPolicy p(0.1);
   ASSERT_TRUE(p.accept(Fetch::Film, stats(1, 8, 8000, true), false, 1.0));
