@@ -113,6 +113,8 @@ void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
   orbit_ = OrbitCamera(cam, orbitTarget(cam, scene_.scene->boundsMin(), scene_.scene->boundsMax()));
   restart_ = RestartLogic(s, orbit_.desc());
   policy_ = DisplayPolicy();
+  shownSource_ = Fetch::None;  // epochs count from 1 again: the old image is of no epoch
+  shownStats_ = {};
   previewBlock_ =
       options_.previewBlock >= 0 ? options_.previewBlock : autoPreviewBlock(cam.width, cam.height);
   session_ = std::make_unique<RenderSession>(scene_.scene, s, orbit_.desc());
@@ -169,7 +171,7 @@ void ViewerApp::changeSettings(const RenderSettings& s) {
 void ViewerApp::applyRestart(double now) {
   if (!session_ || !restart_.pending()) return;
   // At most one restart per frame interval: mouse motion arrives faster than frames are drawn,
-  // and an epoch nobody sees costs a film allocation.
+  // and the preview of an epoch nobody sees is wasted work.
   if (now - restartTime_ < pacer_.interval()) {
     pacer_.request(1);
     return;
@@ -249,7 +251,9 @@ void ViewerApp::uploadView() {
 
 void ViewerApp::changeView(View v) {
   if (needsReference(v) && reference_.empty()) {
-    setStatus(std::string(kViewLabels[int(v)]) + " needs a reference (load one below)", true);
+    setStatus(
+        std::string(kViewLabels[int(v)]) + " needs a reference (load one in the Reference tab)",
+        true);
     return;
   }
   view_ = v;

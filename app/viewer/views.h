@@ -74,9 +74,9 @@ struct ViewImage {
 ViewImage makeViewImage(View view, const FilmSnapshot& snap, const std::vector<vec3>* reference);
 
 /// Relative standard error of one pixel's mean: sqrt(mean over channels of
-/// (variance / n) / (mean^2 + 0.01)). Its square is the expected tev relative squared error of
-/// the pixel against the exact value, so its image predicts relMSE without a reference.
-/// NaN when n < 2 (no variance estimate).
+/// (variance / n) / (mean^2 + 0.01)). Its square estimates the pixel's expected tev relative
+/// squared error against the exact value (the mean standing in for the reference), so its image
+/// predicts relMSE without a reference. NaN when n < 2 (no variance estimate).
 float relativeStandardError(const vec3& mean, const vec3& variance, uint32_t n);
 
 /// Nearest-neighbour upscale of a preview film (one pixel per block x block) to the full
