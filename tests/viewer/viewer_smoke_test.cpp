@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 #include <stb_image.h>
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -38,7 +40,10 @@ struct ViewerRun {
 
 // Runs `inner` (a shell command line) under xvfb-run, with the log and stderr captured.
 ViewerRun underXvfb(const fs::path& dir, const std::string& inner) {
-  const std::string cmd = "xvfb-run -a -s '-screen 0 1024x700x24' sh -c '" + inner + "' > " +
+  // -a picks a free display, searching from -n: tests that ctest runs in parallel start their
+  // search at different numbers, so two cannot race for the same one.
+  const std::string cmd = "xvfb-run -a -n " + std::to_string(100 + ::getpid() % 800) +
+                          " -s '-screen 0 1024x700x24' sh -c '" + inner + "' > " +
                           (dir / "log.txt").string() + " 2> " + (dir / "stderr.txt").string();
   ViewerRun r;
   const int status = std::system(cmd.c_str());
