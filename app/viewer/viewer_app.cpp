@@ -1,6 +1,8 @@
 #include "viewer/viewer_app.h"
 
 #include <glad/gl.h>
+#include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -41,6 +43,20 @@ std::string fmt(const char* f, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
+}
+
+// CPU time of the whole process (workers, UI, the software rasteriser's threads) and of the UI
+// thread alone: the viewer's cost measured independently of what else the machine runs.
+double processCpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
 }  // namespace
@@ -97,6 +113,8 @@ void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
   orbit_ = OrbitCamera(cam, orbitTarget(cam, scene_.scene->boundsMin(), scene_.scene->boundsMax()));
   restart_ = RestartLogic(s, orbit_.desc());
   policy_ = DisplayPolicy();
+  shownSource_ = Fetch::None;  // epochs count from 1 again: the old image is of no epoch
+  shownStats_ = {};
   previewBlock_ =
       options_.previewBlock >= 0 ? options_.previewBlock : autoPreviewBlock(cam.width, cam.height);
   session_ = std::make_unique<RenderSession>(scene_.scene, s, orbit_.desc());
@@ -107,6 +125,11 @@ void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
   firstImageEpoch_ = firstFilmEpoch_ = session_->stats().epoch;
   convergence_.clear();
   haveMetrics_ = false;
+  if (!reference_.empty() && !path.empty() && path != options_.scenePath) {
+    reference_ = {};  // a reference belongs to the scene it was rendered from
+    log("reference cleared=1");
+  }
+  if (needsReference(view_) && reference_.empty()) view_ = View::Colour;
   window_->setTitle("paprsek - " + scene_.name);
   log("scene name=" + scene_.name + " resolution=" + std::to_string(cam.width) + "x" +
       std::to_string(cam.height) + " threads=" + std::to_string(session_->threadCount()) +
@@ -148,15 +171,27 @@ void ViewerApp::changeSettings(const RenderSettings& s) {
 void ViewerApp::applyRestart(double now) {
   if (!session_ || !restart_.pending()) return;
   // At most one restart per frame interval: mouse motion arrives faster than frames are drawn,
-  // and an epoch nobody sees costs a film allocation.
+  // and the preview of an epoch nobody sees is wasted work.
   if (now - restartTime_ < pacer_.interval()) {
     pacer_.request(1);
     return;
   }
+  const RestartLogic before = restart_;
   const std::string cause = restart_.takeRestart();
   if (cause.empty()) return;
   const double t0 = nowSeconds();
-  session_->restart(restart_.settings(), restart_.camera());
+  try {
+    session_->restart(restart_.settings(), restart_.camera());
+  } catch (const std::bad_alloc&) {
+    // E.g. a resolution too large for memory: keep rendering what was rendered.
+    const CameraDesc wanted = resolved(restart_.camera(), restart_.settings());
+    restart_ = RestartLogic(before.activeSettings(), before.activeCamera());
+    session_->start();  // in case the restart stopped the workers to change their number
+    setStatus("not enough memory for a " + std::to_string(wanted.width) + "x" +
+                  std::to_string(wanted.height) + " film",
+              true);
+    return;
+  }
   restartMs_ = (nowSeconds() - t0) * 1e3;
   restartTime_ = now;
   const SessionStats st = session_->stats();
@@ -216,7 +251,9 @@ void ViewerApp::uploadView() {
 
 void ViewerApp::changeView(View v) {
   if (needsReference(v) && reference_.empty()) {
-    setStatus(std::string(kViewLabels[int(v)]) + " needs a reference (load one below)", true);
+    setStatus(
+        std::string(kViewLabels[int(v)]) + " needs a reference (load one in the Reference tab)",
+        true);
     return;
   }
   view_ = v;
@@ -238,6 +275,7 @@ std::string ViewerApp::loadReference(const std::string& path) {
     }
     reference_ = std::move(r);
     referenceField_ = path;
+    selectReferenceTab_ = true;
     convergence_.clear();
     policy_.invalidate();
     setStatus("reference " + path, false);
@@ -451,8 +489,14 @@ int ViewerApp::run() {
         " samples_per_s=" + fmt("%.0f", st.seconds > 0 ? double(st.samples) / st.seconds : 0) +
         " mrays_per_s=" + fmt("%.3f", st.seconds > 0 ? double(st.rays) / st.seconds * 1e-6 : 0) +
         " frames=" + std::to_string(frames_) + " frame_ms_mean=" + fmt("%.2f", mean) +
-        " frame_ms_p95=" + fmt("%.2f", p95) +
-        " frame_ms_max=" + fmt("%.2f", ms.empty() ? 0.0 : ms.back()));
+        " frame_ms_median=" + fmt("%.2f", ms.empty() ? 0.0 : ms[ms.size() / 2]) + " frame_ms_p95=" +
+        fmt("%.2f", p95) + " frame_ms_max=" + fmt("%.2f", ms.empty() ? 0.0 : ms.back()) +
+        " cpu_s=" + fmt("%.3f", processCpuSeconds()) +
+        " ui_thread_cpu_s=" + fmt("%.3f", threadCpuSeconds()) +
+        (haveMetrics_ ? " mse=" + fmt("%.6g", metrics_.mse) + " relmse=" +
+                            fmt("%.6g", metrics_.relMse) + " relae=" + fmt("%.6g", metrics_.relAe) +
+                            " efficiency=" + fmt("%.6g", convergence_.efficiency())
+                      : std::string()));
   }
   log("quit code=" + std::to_string(exitCode_));
   return exitCode_;
