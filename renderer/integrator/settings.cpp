@@ -45,10 +45,12 @@ std::string setNumber(T& field, std::string_view value, T lo, T hi) {
   return {};
 }
 
-std::string formatFloat(double v) {
+// Shortest text that reads back as the same value (0.01f prints "0.01", not "0.00999999978").
+template <typename T>
+std::string formatShortest(T v) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 }  // namespace
@@ -70,12 +72,12 @@ std::vector<SettingField> describe(const RenderSettings& s) {
       {"env-sampling", name(s.envSampling)},
       {"max-depth", std::to_string(s.maxDepth)},
       {"rr-start", std::to_string(s.rrStartDepth)},
-      {"threshold", formatFloat(s.threshold)},
+      {"threshold", formatShortest(s.threshold)},
       {"width", std::to_string(s.width)},
       {"height", std::to_string(s.height)},
       {"seed", std::to_string(s.seed)},
       {"spp", std::to_string(s.spp)},
-      {"time", formatFloat(s.timeLimit)},
+      {"time", formatShortest(s.timeLimit)},
       {"threads", std::to_string(s.threads)},
   };
 }
