@@ -437,9 +437,41 @@ TEST(ExrRead, HeadersThatClaimMoreThanTheFileHolds) {
     EXPECT_NE(std::string(e.what()).find("65536 x 16 pixels"), std::string::npos) << e.what();
   }
 
-  // The regression input of the fuzzer itself.
-  expectReadError(std::string(PAPRSEK_SOURCE_DIR) +
-                  "/tests/fuzz/regressions/exr/string-attribute-claims-1.7GB.exr");
+  // The regression inputs of the fuzzer: the first claims 1.7 GB outright; the second has a
+  // channel list shorter than its size field, so OpenEXR (which reads a channel list by its
+  // structure) read the next attribute from another offset and found a 1.8 GB string there.
+  for (const char* name : {"string-attribute-claims-1.7GB.exr", "chlist-shorter-than-its-size.exr"})
+    expectReadError(std::string(PAPRSEK_SOURCE_DIR) + "/tests/fuzz/regressions/exr/" + name);
+}
+
+TEST(ExrRead, ForeignFilesOfEveryKindRead) {
+  // The fuzz seeds: written by OpenEXR's own API as half RGBA with an offset data window (PIZ),
+  // tiled (ZIP), and float/half/uint channels in layers (PXR24, RLE, B44).
+  const std::string dir = std::string(PAPRSEK_SOURCE_DIR) + "/tests/fuzz/seeds/exr/";
+  const ExrImage window = readExr(dir + "half-rgba-window.exr");
+  EXPECT_EQ(window.width, 5);
+  EXPECT_EQ(window.height, 3);
+  ASSERT_NE(window.layer(""), nullptr);
+  EXPECT_EQ(window.layer("")->data[0], 0.5f);
+  EXPECT_EQ(window.layer("")->data[2], 2.f);
+  const ExrImage tiled = readExr(dir + "tiled.exr");
+  EXPECT_EQ(tiled.width, 9);
+  EXPECT_EQ(tiled.height, 7);
+  EXPECT_EQ(tiled.layer("")->data.back(), 0.5f);
+  for (const char* name : {"channels-pxr24.exr", "channels-rle.exr", "channels-b44.exr"}) {
+    SCOPED_TRACE(name);
+    const ExrImage img = readExr(dir + name);
+    EXPECT_EQ(img.width, 4);
+    EXPECT_EQ(img.height, 3);
+    ASSERT_NE(img.layer(""), nullptr);
+    EXPECT_EQ(img.layer("")->channels, 1);  // Y
+    ASSERT_NE(img.layer("layer"), nullptr);
+    EXPECT_EQ(img.layer("layer")->channels, 3);  // R, G and a missing B read as 0
+    EXPECT_EQ(img.layer("layer")->data[2], 0.f);
+    ASSERT_NE(img.attribute("note"), nullptr);
+    EXPECT_EQ(*img.attribute("note"), "seed");
+  }
+  EXPECT_EQ(readExr(dir + "snapshot.exr").layers.size(), 9u);
 }
 
 TEST(ExrRead, CorruptedBytesNeverCrash) {
