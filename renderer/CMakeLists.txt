@@ -19,6 +19,7 @@ add_library(paprsek_renderer STATIC
   io/exr.cpp
   io/exr_header_check.cpp
   io/png.cpp
+  io/radiance_hdr.cpp
   io/rgb_image.cpp
   io/snapshot.cpp
   lights/environment.cpp

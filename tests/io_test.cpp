@@ -17,6 +17,7 @@
 #include "io/exr.h"
 #include "io/io_error.h"
 #include "io/png.h"
+#include "io/rgb_image.h"
 #include "io/snapshot.h"
 #include "temp_dir.h"
 #include "test_util.h"
@@ -261,6 +262,53 @@ TEST(Png, WrongSizeIsAnErrorAndWritesNothing) {
   EXPECT_THROW(writePng(path, 3, 3, std::vector<vec3>(8), 0.f), IoError);
   EXPECT_THROW(writePng(path, 0, 0, {}, 0.f), IoError);
   EXPECT_TRUE(dir.list().empty());
+}
+
+// ---- Radiance HDR --------------------------------------------------------------------------
+
+TEST(RadianceHdr, DecodesFlatAndRunLengthFilesAsStbImageDoes) {
+  const std::string dir = std::string(PAPRSEK_SOURCE_DIR) + "/tests/fuzz/seeds/hdr/";
+  for (const char* name : {"flat.hdr", "rle.hdr"}) {  // 5 x 3 flat, 40 x 6 run-length coded
+    SCOPED_TRACE(name);
+    const RgbImage img = loadRgbImage(dir + name);
+    int w = 0, h = 0, c = 0;
+    float* ref = stbi_loadf((dir + name).c_str(), &w, &h, &c, 3);
+    ASSERT_NE(ref, nullptr);
+    ASSERT_EQ(img.width, w);
+    ASSERT_EQ(img.height, h);
+    for (size_t i = 0; i < img.pixels.size(); ++i)
+      for (int k = 0; k < 3; ++k) ASSERT_EQ(img.pixels[i][k], ref[3 * i + k]) << "pixel " << i;
+    stbi_image_free(ref);
+  }
+}
+
+TEST(RadianceHdr, CorruptFilesFailCleanly) {
+  test::TempDir dir;
+  const std::string rle =
+      test::readAll(std::string(PAPRSEK_SOURCE_DIR) + "/tests/fuzz/seeds/hdr/rle.hdr");
+  // The fuzzer's input: a run of length zero (stb_image's Debian build loops forever on it).
+  const std::string hang = std::string(PAPRSEK_SOURCE_DIR) +
+                           "/tests/fuzz/regressions/hdr/rle-run-of-length-zero-hangs-stb.hdr";
+  EXPECT_THROW(loadRgbImage(hang), IoError);
+  // Every truncation of a valid file.
+  for (size_t len = 0; len < rle.size(); ++len) {
+    const std::string path = dir.write("cut.hdr", rle.substr(0, len));
+    EXPECT_THROW(loadRgbImage(path), IoError) << "truncated to " << len;
+  }
+  // A header claiming 100000 x 100000 pixels over a few bytes; other orientations; XYZE.
+  const std::string header = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n";
+  for (const std::string& bad :
+       {header + "-Y 100000 +X 100000\n" + std::string(64, '\x01'), header + "+Y 2 +X 2\n",
+        std::string("#?RADIANCE\nFORMAT=32-bit_rle_xyze\n\n-Y 1 +X 1\n\x01\x01\x01\x01"),
+        std::string("P6\n2 2\n255\n")}) {
+    const std::string path = dir.write("bad.hdr", bad);
+    try {
+      loadRgbImage(path);
+      ADD_FAILURE() << "no error for " << bad.substr(0, 40);
+    } catch (const IoError& e) {
+      EXPECT_EQ(e.path(), path);
+    }
+  }
 }
 
 // ---- failed writes -----------------------------------------------------------------------

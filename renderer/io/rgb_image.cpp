@@ -1,12 +1,12 @@
 #include "io/rgb_image.h"
 
-#include <stb_image.h>
-
 #include <algorithm>
 #include <cctype>
 
+#include "io/atomic_file.h"
 #include "io/exr.h"
 #include "io/io_error.h"
+#include "io/radiance_hdr.h"
 
 namespace paprsek {
 
@@ -15,19 +15,7 @@ RgbImage loadRgbImage(const std::string& path) {
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return char(std::tolower(c)); });
   RgbImage img;
-  if (ext == ".hdr") {
-    int w = 0, h = 0, c = 0;
-    float* data = stbi_loadf(path.c_str(), &w, &h, &c, 3);
-    if (!data)
-      throw IoError(path, std::string("cannot read Radiance HDR: ") + stbi_failure_reason());
-    img.width = w;
-    img.height = h;
-    img.pixels.resize(size_t(w) * h);
-    for (size_t i = 0; i < img.pixels.size(); ++i)
-      img.pixels[i] = vec3(data[3 * i], data[3 * i + 1], data[3 * i + 2]);
-    stbi_image_free(data);
-    return img;
-  }
+  if (ext == ".hdr") return decodeRadianceHdr(readFile(path), path);
   if (ext != ".exr") throw IoError(path, "unsupported image type (use .exr or .hdr)");
   const ExrImage exr = readExr(path);
   const ExrLayer* l = exr.layer("");

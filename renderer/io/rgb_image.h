@@ -1,5 +1,5 @@
 // Loading a linear RGB float image for use as an environment map: OpenEXR (.exr) or Radiance
-// RGBE (.hdr, through stb_image).
+// RGBE (.hdr, io/radiance_hdr.h).
 #pragma once
 
 #include <string>

@@ -15,12 +15,14 @@ set(seeds_scene ${PROJECT_SOURCE_DIR}/assets/scenes ${PROJECT_SOURCE_DIR}/tests/
                 ${CMAKE_CURRENT_SOURCE_DIR}/seeds/scene ${CMAKE_CURRENT_SOURCE_DIR}/regressions/scene)
 set(seeds_obj ${PROJECT_SOURCE_DIR}/tests/data/meshes ${CMAKE_CURRENT_SOURCE_DIR}/seeds/obj
               ${CMAKE_CURRENT_SOURCE_DIR}/regressions/obj)
-set(seeds_exr ${CMAKE_CURRENT_SOURCE_DIR}/seeds/exr ${CMAKE_CURRENT_SOURCE_DIR}/regressions/exr)
+set(seeds_exr ${CMAKE_CURRENT_SOURCE_DIR}/seeds/exr ${CMAKE_CURRENT_SOURCE_DIR}/regressions/exr
+              ${PROJECT_SOURCE_DIR}/assets/envmaps)
+set(seeds_hdr ${CMAKE_CURRENT_SOURCE_DIR}/seeds/hdr ${CMAKE_CURRENT_SOURCE_DIR}/regressions/hdr)
 
-foreach(target scene obj exr)
+foreach(target scene obj exr hdr)
   add_executable(${target}_fuzz ${target}_fuzz.cpp fuzz_targets.cpp ${PAPRSEK_TEST_SANITIZER_DEFAULTS})
   target_compile_options(${target}_fuzz PRIVATE ${PAPRSEK_WARNINGS})
-  target_link_libraries(${target}_fuzz PRIVATE paprsek_renderer)
+  target_link_libraries(${target}_fuzz PRIVATE paprsek_renderer PkgConfig::STB)
   target_link_options(${target}_fuzz PRIVATE -fsanitize=fuzzer)
 
   # New inputs go to a scratch corpus in the build tree, never into the sources.
@@ -38,7 +40,7 @@ foreach(target scene obj exr)
   endforeach()
   add_test(NAME fuzz.${target}
            COMMAND ${target}_fuzz -runs=${PAPRSEK_FUZZ_RUNS} -max_total_time=${PAPRSEK_FUZZ_SECONDS}
-                   -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 -print_final_stats=1
+                   -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 -max_len=32768 -print_final_stats=1
                    ${dict} -artifact_prefix=${work}/ ${work}/corpus ${existing})
   set_tests_properties(fuzz.${target} PROPERTIES LABELS fuzz TIMEOUT 900)
 endforeach()

@@ -54,12 +54,17 @@ TEST(FuzzRegression, ExrFile) {
   EXPECT_GE(replay(fuzz::exrFile, {kFuzz + "/seeds/exr", kFuzz + "/regressions/exr"}), 2);
 }
 
+TEST(FuzzRegression, HdrFile) {
+  EXPECT_GE(replay(fuzz::hdrFile, {kFuzz + "/seeds/hdr", kFuzz + "/regressions/hdr"}), 2);
+}
+
 TEST(FuzzRegression, EmptyAndTinyInputs) {
   const uint8_t bytes[] = {'{', '}', 0, 0xff, 'v', ' ', '1', '\n'};
   for (size_t n = 0; n <= sizeof bytes; ++n) {
     fuzz::sceneJson(bytes, n);
     fuzz::objFile(bytes, n);
     fuzz::exrFile(bytes, n);
+    fuzz::hdrFile(bytes, n);
   }
   SUCCEED();
 }

@@ -1,5 +1,6 @@
 #include "fuzz_targets.h"
 
+#include <stb_image_write.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -8,11 +9,13 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "core/rng.h"
 #include "integrator/path_tracer.h"
 #include "io/exr.h"
 #include "io/io_error.h"
+#include "io/rgb_image.h"
 #include "io/snapshot.h"
 #include "scene/scene.h"
 #include "scene/scene_error.h"
@@ -23,8 +26,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// A private folder for the files the targets write, removed at exit. It holds `m.obj` so
-/// that fuzzed scenes can reference a valid OBJ by that name.
+/// A private folder for the files the targets write, removed at exit. It holds `m.obj`,
+/// `env.hdr` and `env.exr` so that fuzzed scenes can reference a valid OBJ and environment
+/// maps by those names.
 const std::string& workDir() {
   // Never destroyed: the exit handler below still needs it.
   static const std::string* const dir = [] {
@@ -32,6 +36,14 @@ const std::string& workDir() {
     if (!::mkdtemp(tmpl.data())) std::abort();
     std::ofstream(tmpl + "/m.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn 0 0 1\n"
                                       "f 1//1 2//1 3//1\nf 2//1 4//1 3//1\n";
+    std::vector<float> texels(8 * 4 * 3);
+    for (size_t i = 0; i < texels.size(); ++i) texels[i] = float(i % 7) * 0.5f;
+    stbi_write_hdr((tmpl + "/env.hdr").c_str(), 8, 4, 3, texels.data());
+    ExrImage exr;
+    exr.width = 8;
+    exr.height = 4;
+    exr.layers.push_back({"", 3, texels});
+    writeExr(tmpl + "/env.exr", exr);
     return new std::string(tmpl);
   }();
   static const bool cleanup = [] {
@@ -114,6 +126,17 @@ void exrFile(const uint8_t* data, size_t size) {
     for (const vec3& m : snap.mean) sum += double(m.x);
     for (const uint32_t n : snap.spp) sum += n;
     if (sum == -1.0) std::puts("");  // keep the loop
+  } catch (const IoError&) {
+  }
+}
+
+void hdrFile(const uint8_t* data, size_t size) {
+  const std::string path = writeInput("fuzz.hdr", data, size);
+  try {
+    const RgbImage img = loadRgbImage(path);
+    double sum = 0;
+    for (const vec3& p : img.pixels) sum += double(p.x + p.y + p.z);
+    if (sum == -1.0) std::puts("");
   } catch (const IoError&) {
   }
 }

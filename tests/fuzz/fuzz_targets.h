@@ -10,11 +10,14 @@
 
 namespace paprsek::fuzz {
 
-/// The bytes as a scene file: parse, build, trace a few camera paths.
+/// The bytes as a scene file: parse (with the images it references), build, trace a few
+/// camera paths.
 void sceneJson(const uint8_t* data, size_t size);
 /// The bytes as an OBJ file referenced by a fixed scene: parse, build, trace a few paths.
 void objFile(const uint8_t* data, size_t size);
 /// The bytes as an OpenEXR file: read, convert to a snapshot, parse the settings metadata.
 void exrFile(const uint8_t* data, size_t size);
+/// The bytes as a Radiance HDR environment map: load it as the scene loader does.
+void hdrFile(const uint8_t* data, size_t size);
 
 }  // namespace paprsek::fuzz
