@@ -388,6 +388,15 @@ TEST(AtomicWrite, InvalidImageWritesNothing) {
   EXPECT_TRUE(dir.list().empty());
 }
 
+TEST(AtomicWrite, LongestFileNameTheFileSystemAccepts) {
+  // The temporary name must not be longer than the destination's (255 bytes on Linux).
+  test::TempDir dir;
+  const std::string path = dir.file(std::string(251, 'n') + ".exr");
+  writeExr(path, testImage(2, 2));
+  EXPECT_EQ(readExr(path).width, 2);
+  EXPECT_EQ(dir.list().size(), 1u);
+}
+
 TEST(AtomicWrite, BytesRoundTrip) {
   test::TempDir dir;
   const std::string path = dir.file("f.bin");

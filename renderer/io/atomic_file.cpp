@@ -16,8 +16,13 @@ namespace paprsek {
 
 void writeFileAtomic(const std::string& path, std::string_view bytes) {
   static std::atomic<unsigned> counter{0};
-  const std::string tmp =
-      path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
+  // A hidden name in the same folder (rename must not cross file systems), short enough for
+  // any destination name the file system accepts.
+  const size_t slash = path.rfind('/');
+  const std::string dir = slash == std::string::npos ? "" : path.substr(0, slash + 1);
+  const std::string name = path.substr(dir.size()).substr(0, 200);
+  const std::string tmp = dir + "." + name + ".tmp." + std::to_string(::getpid()) + "." +
+                          std::to_string(counter.fetch_add(1));
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw IoError(path, std::string("cannot create file: ") + std::strerror(errno));
   const char* p = bytes.data();
