@@ -98,7 +98,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "paprsek: %s\n", e.what());
     return 1;
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "paprsek: out of memory\n");
+    std::fprintf(stderr,
+                 "paprsek: out of memory (the scene or the resolution is too large for the memory "
+                 "available)\n");
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "paprsek: error: %s\n", e.what());

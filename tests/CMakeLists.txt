@@ -30,6 +30,7 @@ endfunction()
 # Suites (one line each; keep sorted).
 paprsek_add_test(accumulation_test accumulation_test.cpp)
 paprsek_add_test(bsdf_test bsdf_test.cpp)
+paprsek_add_test(cli_test cli_test.cpp)
 paprsek_add_test(env_test env_test.cpp)
 paprsek_add_test(film_test film/film_generation_test.cpp)
 paprsek_add_test(io_test io_test.cpp)
@@ -43,6 +44,9 @@ paprsek_add_test(session_restart_test session/session_preview_test.cpp session/s
   LABELS concurrency)
 paprsek_add_test(technique_test technique_test.cpp)
 
+# cli_test runs the paprsek binary.
+target_compile_definitions(cli_test PRIVATE PAPRSEK_BINARY="$<TARGET_FILE:paprsek>")
+add_dependencies(cli_test paprsek)
 # Test-only dependency: nlohmann builds bad scenes.
 target_link_libraries(scene_test PRIVATE nlohmann_json::nlohmann_json)
 add_subdirectory(fuzz)

@@ -9,6 +9,7 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "film/film.h"
 #include "io/io_error.h"
 #include "io/png.h"
 #include "io/snapshot.h"
@@ -19,6 +20,23 @@ namespace {
 
 namespace fs = std::filesystem;
 
+/// Refuses a render whose film and outputs would not fit in this machine's memory (rather than
+/// letting the allocation succeed lazily and the system kill the process part-way).
+void checkMemory(int width, int height) {
+  // Film sums, the snapshot's float images, their copy in the EXR layers, and the PNG bytes.
+  const double perPixel = double(sizeof(PixelAccum)) + 2.0 * (9 * sizeof(vec3) + 4) + 3;
+  const double need = perPixel * double(width) * double(height);
+  const double have = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE));
+  if (have > 0 && need > 0.8 * have) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "a %d x %d render needs about %.1f GiB of memory; this machine has %.1f GiB "
+                  "(lower --width/--height)",
+                  width, height, need / double(1ull << 30), have / double(1ull << 30));
+    throw UsageError(buf);
+  }
+}
+
 void checkWritableFolder(const std::string& file) {
   const fs::path dir =
       fs::path(file).parent_path().empty() ? fs::path(".") : fs::path(file).parent_path();
@@ -27,6 +45,7 @@ void checkWritableFolder(const std::string& file) {
     throw UsageError("-o " + file + ": folder '" + dir.string() + "' does not exist");
   if (::access(dir.c_str(), W_OK) != 0)
     throw UsageError("-o " + file + ": folder '" + dir.string() + "' is not writable");
+  if (fs::is_directory(file, ec)) throw UsageError("-o " + file + ": is a folder");
 }
 
 void printProgress(const SessionStats& st, bool tty, bool final) {
@@ -62,6 +81,12 @@ int renderCommand(Args& args) {
   const std::string exrPath = out.empty() ? loaded.name + ".exr" : out;
   const std::string pngPath = fs::path(exrPath).replace_extension(".png").string();
   checkWritableFolder(exrPath);
+  if (fs::is_directory(pngPath)) throw UsageError(pngPath + " (the PNG beside -o) is a folder");
+  {
+    const CameraDesc cam = loaded.scene->camera();
+    checkMemory(settings.width > 0 ? settings.width : cam.width,
+                settings.height > 0 ? settings.height : cam.height);
+  }
 
   RenderSession session(loaded.scene, settings, loaded.scene->camera());
   const bool tty = ::isatty(STDERR_FILENO);
@@ -86,14 +111,27 @@ int renderCommand(Args& args) {
       snapshotToExr(snap, renderMetadata(*loaded.scene, settings, session.camera(), st));
   try {
     writeExr(exrPath, exr);
+  } catch (const IoError& e) {
+    // Never lose a finished render: fall back to the temporary folder, then the working one.
+    std::fprintf(stderr, "paprsek: %s\n", e.what());
+    const std::string name = loaded.name + "-" + std::to_string(::getpid()) + ".exr";
+    std::error_code ec;
+    const fs::path tmp = fs::temp_directory_path(ec);
+    for (const fs::path& fallback : {tmp.empty() ? fs::path(name) : tmp / name, fs::path(name)}) {
+      try {
+        writeExr(fallback.string(), exr);
+        std::fprintf(stderr, "paprsek: the render was saved to %s instead\n", fallback.c_str());
+        return 1;
+      } catch (const IoError& e2) {
+        std::fprintf(stderr, "paprsek: %s\n", e2.what());
+      }
+    }
+    throw IoError(exrPath, "the render could not be saved anywhere");
+  }
+  try {
     writePng(pngPath, snap.width, snap.height, snap.mean, exposure);
   } catch (const IoError& e) {
-    // Never lose a finished render: fall back to the temporary folder.
-    const fs::path fallback =
-        fs::temp_directory_path() / (loaded.name + "-" + std::to_string(::getpid()) + ".exr");
-    std::fprintf(stderr, "paprsek: %s\n", e.what());
-    writeExr(fallback.string(), exr);
-    std::fprintf(stderr, "paprsek: the render was saved to %s instead\n", fallback.c_str());
+    std::fprintf(stderr, "paprsek: %s (the EXR %s was written)\n", e.what(), exrPath.c_str());
     return 1;
   }
   if (!quiet) std::fprintf(stderr, "wrote %s and %s\n", exrPath.c_str(), pngPath.c_str());

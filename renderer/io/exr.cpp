@@ -64,7 +64,7 @@ class MemoryIStream : public Imf::IStream {
 // gets 64 times more.
 constexpr long long kMaxSide = 65536, kMaxPixels = 1ll << 28;
 constexpr double kMaxExpansion = 4096.0, kMaxExpansionDwa = 64 * 4096.0;
-constexpr size_t kAlwaysAllowedBytes = size_t(16) << 20;
+constexpr size_t kAlwaysAllowedBytes = size_t(4) << 20;
 
 void setOpenExrLimits() {
   static const bool once = [] {

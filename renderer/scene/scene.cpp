@@ -314,7 +314,9 @@ void Scene::buildEmbree() {
   const RTCError err = rtcGetDeviceError(device_);
   if (err != RTC_ERROR_NONE)
     throw SceneError(source_, "",
-                     "Embree failed to build the scene (error " + std::to_string(int(err)) + ")");
+                     err == RTC_ERROR_OUT_OF_MEMORY
+                         ? std::string("out of memory building the BVH")
+                         : "Embree failed to build the scene (error " + std::to_string(int(err)) + ")");
 }
 
 Scene::~Scene() {

@@ -1,0 +1,271 @@
+// `paprsek render` end to end at the limits: missing, read-only or full output folders, an
+// output path that is a folder, absurd resolutions, allocation failure and an enormous mesh.
+// Each must end with a clear message and exit code, no crash, no partial file, and a finished
+// render is never lost. The binary runs in a child process; where a test needs a full or
+// read-only file system it mounts a small tmpfs in a private mount namespace (root only; the
+// test is skipped elsewhere).
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sched.h>
+#include <sys/mount.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "io/exr.h"
+#include "temp_dir.h"
+
+namespace paprsek {
+namespace {
+
+struct RunResult {
+  int exitCode = -1;  ///< -1: killed by a signal (a crash)
+  std::string err;    ///< stderr
+};
+
+constexpr int kSkip = 77;  // from `before`: the set-up is not possible here
+
+/// Runs `paprsek args...` in a child. `before` runs in the child first (rlimits, mounts...) and
+/// may return kSkip; `after` runs in the same child once paprsek has exited (so it sees the
+/// child's mounts) and returns 0 if its checks pass.
+RunResult runPaprsek(const test::TempDir& dir, const std::vector<std::string>& args,
+                     const std::function<int()>& before = {},
+                     const std::function<int()>& after = {}) {
+  const std::string errFile = dir.file("stderr.txt"), codeFile = dir.file("code.txt");
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (before) {
+      const int r = before();
+      if (r != 0) ::_exit(r);
+    }
+    const pid_t inner = ::fork();
+    if (inner == 0) {
+      const int fd = ::open(errFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      ::dup2(fd, STDERR_FILENO);
+      std::vector<char*> argv = {const_cast<char*>(PAPRSEK_BINARY)};
+      for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      ::execv(PAPRSEK_BINARY, argv.data());
+      ::_exit(126);
+    }
+    int status = 0;
+    ::waitpid(inner, &status, 0);
+    std::ofstream(codeFile) << (WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+    ::_exit(after ? after() : 0);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  RunResult run;
+  const int childCode = WIFEXITED(status) ? WEXITSTATUS(status) : 99;
+  if (childCode == kSkip) {
+    run.exitCode = kSkip;
+    return run;
+  }
+  EXPECT_EQ(childCode, 0) << "the checks after the run failed";
+  std::ifstream(codeFile) >> run.exitCode;
+  run.err = test::readAll(errFile);
+  return run;
+}
+
+/// A small, quick render of the embedded Cornell box.
+std::vector<std::string> quickRender(const std::string& out, int size = 8) {
+  return {"render",
+          "--spp",
+          "2",
+          "--width",
+          std::to_string(size),
+          "--height",
+          std::to_string(size),
+          "--threads",
+          "2",
+          "--quiet",
+          "-o",
+          out};
+}
+
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+/// In a private mount namespace (undone when the child exits), mounts a tmpfs of `bytes` at
+/// `path`, optionally read-only after writing `existing` into it.
+int mountTmpfs(const std::string& path, size_t bytes, const std::string& existing = "",
+               bool readOnly = false) {
+  if (::unshare(CLONE_NEWNS) != 0) return kSkip;
+  if (::mount("none", "/", nullptr, MS_REC | MS_PRIVATE, nullptr) != 0) return kSkip;
+  const std::string opts = "size=" + std::to_string(bytes);
+  if (::mount("tmpfs", path.c_str(), "tmpfs", 0, opts.c_str()) != 0) return kSkip;
+  if (!existing.empty()) std::ofstream(path + "/" + existing) << "an earlier render";
+  if (readOnly && ::mount("tmpfs", path.c_str(), "tmpfs", MS_REMOUNT | MS_RDONLY, opts.c_str()))
+    return kSkip;
+  return 0;
+}
+
+/// Files in `path` whose name marks an unfinished atomic write.
+bool hasTemporaryFiles(const std::string& path) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(path, ec))
+    if (contains(e.path().filename().string(), ".tmp.")) return true;
+  return false;
+}
+
+TEST(CliLimits, TheBinaryRuns) {
+  test::TempDir dir;
+  const RunResult r = runPaprsek(dir, quickRender(dir.file("ok.exr")));
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(readExr(dir.file("ok.exr")).width, 8);
+  EXPECT_TRUE(std::filesystem::exists(dir.file("ok.png")));
+  EXPECT_FALSE(hasTemporaryFiles(dir.path().string()));
+}
+
+TEST(CliLimits, MissingOutputFolderIsRefusedBeforeRendering) {
+  test::TempDir dir;
+  const RunResult r = runPaprsek(dir, quickRender(dir.file("missing/sub/out.exr")));
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "does not exist")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("missing")));
+  EXPECT_FALSE(contains(r.err, "spp")) << "it rendered: " << r.err;
+}
+
+TEST(CliLimits, ReadOnlyOutputFolderIsRefusedAndTheOldFileKept) {
+  test::TempDir dir;
+  const std::string ro = dir.file("ro");
+  std::filesystem::create_directory(ro);
+  // Root ignores permission bits: a read-only file system refuses root too.
+  const bool root = ::geteuid() == 0;
+  if (!root) {
+    std::ofstream(ro + "/out.exr") << "an earlier render";
+    ::chmod(ro.c_str(), 0555);
+  }
+  const RunResult r = runPaprsek(
+      dir, quickRender(ro + "/out.exr"),
+      [&] { return root ? mountTmpfs(ro, 1 << 20, "out.exr", /*readOnly=*/true) : 0; },
+      [&] {
+        const bool kept = test::readAll(ro + "/out.exr") == "an earlier render";
+        return kept && !hasTemporaryFiles(ro) && !std::filesystem::exists(ro + "/out.png") ? 0 : 1;
+      });
+  if (r.exitCode == kSkip) GTEST_SKIP() << "cannot mount a read-only tmpfs here";
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "not writable")) << r.err;
+}
+
+TEST(CliLimits, OutputPathThatIsAFolderIsRefused) {
+  test::TempDir dir;
+  std::filesystem::create_directory(dir.file("taken.exr"));
+  RunResult r = runPaprsek(dir, quickRender(dir.file("taken.exr")));
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "is a folder")) << r.err;
+  std::filesystem::create_directory(dir.file("pic.png"));
+  r = runPaprsek(dir, quickRender(dir.file("pic.exr")));
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("pic.exr")));
+}
+
+TEST(CliLimits, FullDiskAtTheEndSavesTheRenderInTheTemporaryFolder) {
+  // The output folder passes the checks before rendering but has room for 32 KB only; the
+  // 64 x 64 EXR (noise compresses badly) does not fit. The finished render must land in
+  // $TMPDIR instead, and the full folder must hold no partial file.
+  test::TempDir dir;
+  const std::string full = dir.file("full"), fallback = dir.file("fallback");
+  std::filesystem::create_directory(full);
+  std::filesystem::create_directory(fallback);
+  const RunResult r = runPaprsek(
+      dir, quickRender(full + "/out.exr", 64),
+      [&] {
+        ::setenv("TMPDIR", fallback.c_str(), 1);
+        return ::geteuid() == 0 ? mountTmpfs(full, 32 << 10) : kSkip;
+      },
+      [&] {
+        return !std::filesystem::exists(full + "/out.exr") && !hasTemporaryFiles(full) ? 0 : 1;
+      });
+  if (r.exitCode == kSkip) GTEST_SKIP() << "needs root to mount a small tmpfs";
+  EXPECT_EQ(r.exitCode, 1) << r.err;
+  EXPECT_TRUE(contains(r.err, "No space left on device")) << r.err;
+  EXPECT_TRUE(contains(r.err, "the render was saved to " + fallback + "/cornell-box-")) << r.err;
+  int saved = 0;
+  for (const auto& e : std::filesystem::directory_iterator(fallback)) {
+    const ExrImage img = readExr(e.path().string());
+    EXPECT_EQ(img.width, 64);
+    ASSERT_NE(img.attribute("paprsek.spp"), nullptr);
+    EXPECT_EQ(*img.attribute("paprsek.spp"), "2");
+    ++saved;
+  }
+  EXPECT_EQ(saved, 1);
+}
+
+TEST(CliLimits, AbsurdResolutionsAreRefusedBeforeAllocating) {
+  test::TempDir dir;
+  std::vector<std::string> args = quickRender(dir.file("big.exr"));
+  args[4] = "100000";  // --width beyond the 16384 limit
+  RunResult r = runPaprsek(dir, args);
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "--width")) << r.err;
+  EXPECT_TRUE(contains(r.err, "out of range")) << r.err;
+  // Within the limit per side, but 16384^2 pixels need about 100 GiB.
+  args[4] = args[6] = "16384";
+  r = runPaprsek(dir, args);
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "16384 x 16384 render needs about")) << r.err;
+  EXPECT_TRUE(contains(r.err, "GiB of memory")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("big.exr")));
+}
+
+#ifndef PAPRSEK_SANITIZED  // sanitizers reserve terabytes of address space: no RLIMIT_AS there
+/// Limits the child's address space (and glibc's per-thread arenas, which reserve 64 MB each).
+int limitMemory(size_t bytes) {
+  ::setenv("MALLOC_ARENA_MAX", "2", 1);
+  const rlimit lim{bytes, bytes};
+  return ::setrlimit(RLIMIT_AS, &lim) == 0 ? 0 : kSkip;
+}
+
+TEST(CliLimits, AllocationFailureIsReportedNotACrash) {
+  // A 4096 x 4096 film needs about 3 GB; the process may have 2 GB.
+  test::TempDir dir;
+  std::vector<std::string> args = quickRender(dir.file("oom.exr"));
+  args[4] = args[6] = "4096";
+  const RunResult r = runPaprsek(dir, args, [] { return limitMemory(size_t(2) << 30); });
+  EXPECT_EQ(r.exitCode, 1) << r.err;
+  EXPECT_TRUE(contains(r.err, "out of memory")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("oom.exr")));
+}
+
+TEST(CliLimits, EnormousMeshIsReportedNotACrash) {
+  // 800k triangles in an OBJ under a 320 MB address-space limit.
+  test::TempDir dir;
+  {
+    std::ofstream obj(dir.file("big.obj"));
+    const int n = 633;  // (n+1)^2 vertices, 2 n^2 triangles
+    for (int y = 0; y <= n; ++y)
+      for (int x = 0; x <= n; ++x) obj << "v " << x << ' ' << y << " 0\n";
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        const int a = y * (n + 1) + x + 1, b = a + 1, c = a + n + 1, d = c + 1;
+        obj << "f " << a << ' ' << b << ' ' << d << "\nf " << a << ' ' << d << ' ' << c << '\n';
+      }
+  }
+  std::ofstream(dir.file("big.json")) << R"({
+    "camera": {"eye": [300, 300, 900], "look_at": [300, 300, 0], "vfov": 40, "width": 8,
+               "height": 8},
+    "background": [1, 1, 1],
+    "materials": [{"name": "m", "type": "lambert", "albedo": [0.5, 0.5, 0.5]}],
+    "shapes": [{"type": "obj", "material": "m", "file": "big.obj"}]})";
+  std::vector<std::string> args = quickRender(dir.file("mesh.exr"));
+  args.insert(args.begin() + 1, dir.file("big.json"));
+  const RunResult r = runPaprsek(dir, args, [] { return limitMemory(size_t(320) << 20); });
+  EXPECT_TRUE(r.exitCode == 1) << r.err;
+  EXPECT_TRUE(contains(r.err, "out of memory")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("mesh.exr")));
+  // Without the limit the same scene renders.
+  const RunResult ok = runPaprsek(dir, args);
+  EXPECT_EQ(ok.exitCode, 0) << ok.err;
+}
+#endif
+
+}  // namespace
+}  // namespace paprsek
