@@ -8,7 +8,13 @@ if(NOT PAPRSEK_FUZZ)
   return()
 endif()
 
-set(PAPRSEK_FUZZ_RUNS 40000 CACHE STRING "Executions per fuzz target in the `fuzz` CTest tests")
+# Executions per target (together well over 100000, sized for CI's time on two cores; the EXR
+# target is the slowest per input). PAPRSEK_FUZZ_RUNS, when set, overrides them all.
+set(PAPRSEK_FUZZ_RUNS "" CACHE STRING "Executions per fuzz target (empty: the defaults below)")
+set(runs_scene 40000)
+set(runs_obj 20000)
+set(runs_exr 25000)
+set(runs_hdr 25000)
 set(PAPRSEK_FUZZ_SECONDS 300 CACHE STRING "Time limit per fuzz target (seconds)")
 
 set(seeds_scene ${PROJECT_SOURCE_DIR}/assets/scenes ${PROJECT_SOURCE_DIR}/tests/data/scenes
@@ -38,8 +44,12 @@ foreach(target scene obj exr hdr)
       list(APPEND existing ${dir})
     endif()
   endforeach()
+  set(runs ${runs_${target}})
+  if(PAPRSEK_FUZZ_RUNS)
+    set(runs ${PAPRSEK_FUZZ_RUNS})
+  endif()
   add_test(NAME fuzz.${target}
-           COMMAND ${target}_fuzz -runs=${PAPRSEK_FUZZ_RUNS} -max_total_time=${PAPRSEK_FUZZ_SECONDS}
+           COMMAND ${target}_fuzz -runs=${runs} -max_total_time=${PAPRSEK_FUZZ_SECONDS}
                    -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 -max_len=32768 -print_final_stats=1
                    ${dict} -artifact_prefix=${work}/ ${work}/corpus ${existing})
   set_tests_properties(fuzz.${target} PROPERTIES LABELS fuzz TIMEOUT 900)
