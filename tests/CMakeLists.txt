@@ -61,7 +61,8 @@ if(PAPRSEK_BUILD_VIEWER)
     viewer/script_test.cpp
     viewer/setting_choices_test.cpp
     viewer/snapshot_writer_test.cpp
-    viewer/views_test.cpp)
+    viewer/views_test.cpp
+    LABELS concurrency)
   target_link_libraries(viewer_logic_test PRIVATE paprsek_viewer_core)
   target_compile_definitions(viewer_logic_test PRIVATE
     PAPRSEK_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/viewer-out")
