@@ -54,7 +54,7 @@ asan() {
 }
 tsan() {
   cmake --preset tsan
-  cmake --build build-tsan -j "$JOBS"
+  cmake --build build-tsan -j "$JOBS" --target concurrency_tests
   run_ctest --test-dir build-tsan -L concurrency
 }
 fuzz() {

@@ -9,11 +9,11 @@ if(PAPRSEK_SANITIZE)
   set(PAPRSEK_TEST_SANITIZER_DEFAULTS ${CMAKE_CURRENT_SOURCE_DIR}/sanitizer_defaults.cpp)
 endif()
 
-# paprsek_add_test(NAME source... [LABELS label...]): a gtest binary linked against the
-# renderer. Label `concurrency` marks the suites that scripts/test.sh also runs under
-# ThreadSanitizer.
+# paprsek_add_test(NAME source... [LABELS label...] [ENVIRONMENT VAR=value...]): a gtest
+# binary linked against the renderer. Label `concurrency` marks the suites that
+# scripts/test.sh also runs under ThreadSanitizer; target `concurrency_tests` builds them.
 function(paprsek_add_test name)
-  cmake_parse_arguments(ARG "" "" "LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "LABELS;ENVIRONMENT" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS} ${PAPRSEK_TEST_SANITIZER_DEFAULTS})
   target_compile_options(${name} PRIVATE ${PAPRSEK_WARNINGS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -23,6 +23,12 @@ function(paprsek_add_test name)
   set(props TIMEOUT 900)
   if(ARG_LABELS)
     list(APPEND props LABELS ${ARG_LABELS})
+  endif()
+  if(ARG_ENVIRONMENT)
+    list(APPEND props ENVIRONMENT ${ARG_ENVIRONMENT})
+  endif()
+  if("concurrency" IN_LIST ARG_LABELS)
+    set_property(GLOBAL APPEND PROPERTY PAPRSEK_CONCURRENCY_TESTS ${name})
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
 endfunction()
@@ -70,8 +76,19 @@ endif()
 
 if(PAPRSEK_BUILD_VIEWER)
   # The viewer under Xvfb + Mesa (skipped only when Xvfb is not installed).
-  paprsek_add_test(viewer_smoke_test viewer/viewer_smoke_test.cpp)
+  # Under AddressSanitizer, Mesa's software driver leaks a few hundred strdup'd strings and is
+  # unloaded before LeakSanitizer runs, so its frames show as <unknown module> and cannot be
+  # suppressed by name: leak checking is off for this test and the viewer it starts (the
+  # memory-error checks stay on; the viewer's logic is leak-checked in viewer_logic_test).
+  set(smoke_env)
+  if(PAPRSEK_SANITIZE MATCHES "address")
+    set(smoke_env ENVIRONMENT ASAN_OPTIONS=detect_leaks=0)
+  endif()
+  paprsek_add_test(viewer_smoke_test viewer/viewer_smoke_test.cpp ${smoke_env})
   add_dependencies(viewer_smoke_test paprsek)
   target_compile_definitions(viewer_smoke_test PRIVATE PAPRSEK_EXE="$<TARGET_FILE:paprsek>"
     PAPRSEK_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/viewer-out")
 endif()
+
+get_property(concurrency_tests GLOBAL PROPERTY PAPRSEK_CONCURRENCY_TESTS)
+add_custom_target(concurrency_tests DEPENDS ${concurrency_tests})
