@@ -17,6 +17,7 @@
 #include "io/exr.h"
 #include "io/io_error.h"
 #include "io/png.h"
+#include "io/rgb_image.h"
 #include "io/snapshot.h"
 #include "temp_dir.h"
 #include "test_util.h"
@@ -263,6 +264,53 @@ TEST(Png, WrongSizeIsAnErrorAndWritesNothing) {
   EXPECT_TRUE(dir.list().empty());
 }
 
+// ---- Radiance HDR --------------------------------------------------------------------------
+
+TEST(RadianceHdr, DecodesFlatAndRunLengthFilesAsStbImageDoes) {
+  const std::string dir = std::string(PAPRSEK_SOURCE_DIR) + "/tests/fuzz/seeds/hdr/";
+  for (const char* name : {"flat.hdr", "rle.hdr"}) {  // 5 x 3 flat, 40 x 6 run-length coded
+    SCOPED_TRACE(name);
+    const RgbImage img = loadRgbImage(dir + name);
+    int w = 0, h = 0, c = 0;
+    float* ref = stbi_loadf((dir + name).c_str(), &w, &h, &c, 3);
+    ASSERT_NE(ref, nullptr);
+    ASSERT_EQ(img.width, w);
+    ASSERT_EQ(img.height, h);
+    for (size_t i = 0; i < img.pixels.size(); ++i)
+      for (int k = 0; k < 3; ++k) ASSERT_EQ(img.pixels[i][k], ref[3 * i + k]) << "pixel " << i;
+    stbi_image_free(ref);
+  }
+}
+
+TEST(RadianceHdr, CorruptFilesFailCleanly) {
+  test::TempDir dir;
+  const std::string rle =
+      test::readAll(std::string(PAPRSEK_SOURCE_DIR) + "/tests/fuzz/seeds/hdr/rle.hdr");
+  // The fuzzer's input: a run of length zero (stb_image's Debian build loops forever on it).
+  const std::string hang = std::string(PAPRSEK_SOURCE_DIR) +
+                           "/tests/fuzz/regressions/hdr/rle-run-of-length-zero-hangs-stb.hdr";
+  EXPECT_THROW(loadRgbImage(hang), IoError);
+  // Every truncation of a valid file.
+  for (size_t len = 0; len < rle.size(); ++len) {
+    const std::string path = dir.write("cut.hdr", rle.substr(0, len));
+    EXPECT_THROW(loadRgbImage(path), IoError) << "truncated to " << len;
+  }
+  // A header claiming 100000 x 100000 pixels over a few bytes; other orientations; XYZE.
+  const std::string header = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n";
+  for (const std::string& bad :
+       {header + "-Y 100000 +X 100000\n" + std::string(64, '\x01'), header + "+Y 2 +X 2\n",
+        std::string("#?RADIANCE\nFORMAT=32-bit_rle_xyze\n\n-Y 1 +X 1\n\x01\x01\x01\x01"),
+        std::string("P6\n2 2\n255\n")}) {
+    const std::string path = dir.write("bad.hdr", bad);
+    try {
+      loadRgbImage(path);
+      ADD_FAILURE() << "no error for " << bad.substr(0, 40);
+    } catch (const IoError& e) {
+      EXPECT_EQ(e.path(), path);
+    }
+  }
+}
+
 // ---- failed writes -----------------------------------------------------------------------
 
 TEST(AtomicWrite, MissingFolder) {
@@ -338,6 +386,15 @@ TEST(AtomicWrite, InvalidImageWritesNothing) {
   ExrImage empty;
   EXPECT_THROW(writeExr(path, empty), IoError);
   EXPECT_TRUE(dir.list().empty());
+}
+
+TEST(AtomicWrite, LongestFileNameTheFileSystemAccepts) {
+  // The temporary name must not be longer than the destination's (255 bytes on Linux).
+  test::TempDir dir;
+  const std::string path = dir.file(std::string(251, 'n') + ".exr");
+  writeExr(path, testImage(2, 2));
+  EXPECT_EQ(readExr(path).width, 2);
+  EXPECT_EQ(dir.list().size(), 1u);
 }
 
 TEST(AtomicWrite, BytesRoundTrip) {
@@ -437,9 +494,41 @@ TEST(ExrRead, HeadersThatClaimMoreThanTheFileHolds) {
     EXPECT_NE(std::string(e.what()).find("65536 x 16 pixels"), std::string::npos) << e.what();
   }
 
-  // The regression input of the fuzzer itself.
-  expectReadError(std::string(PAPRSEK_SOURCE_DIR) +
-                  "/tests/fuzz/regressions/exr/string-attribute-claims-1.7GB.exr");
+  // The regression inputs of the fuzzer: the first claims 1.7 GB outright; the second has a
+  // channel list shorter than its size field, so OpenEXR (which reads a channel list by its
+  // structure) read the next attribute from another offset and found a 1.8 GB string there.
+  for (const char* name : {"string-attribute-claims-1.7GB.exr", "chlist-shorter-than-its-size.exr"})
+    expectReadError(std::string(PAPRSEK_SOURCE_DIR) + "/tests/fuzz/regressions/exr/" + name);
+}
+
+TEST(ExrRead, ForeignFilesOfEveryKindRead) {
+  // The fuzz seeds: written by OpenEXR's own API as half RGBA with an offset data window (PIZ),
+  // tiled (ZIP), and float/half/uint channels in layers (PXR24, RLE, B44).
+  const std::string dir = std::string(PAPRSEK_SOURCE_DIR) + "/tests/fuzz/seeds/exr/";
+  const ExrImage window = readExr(dir + "half-rgba-window.exr");
+  EXPECT_EQ(window.width, 5);
+  EXPECT_EQ(window.height, 3);
+  ASSERT_NE(window.layer(""), nullptr);
+  EXPECT_EQ(window.layer("")->data[0], 0.5f);
+  EXPECT_EQ(window.layer("")->data[2], 2.f);
+  const ExrImage tiled = readExr(dir + "tiled.exr");
+  EXPECT_EQ(tiled.width, 9);
+  EXPECT_EQ(tiled.height, 7);
+  EXPECT_EQ(tiled.layer("")->data.back(), 0.5f);
+  for (const char* name : {"channels-pxr24.exr", "channels-rle.exr", "channels-b44.exr"}) {
+    SCOPED_TRACE(name);
+    const ExrImage img = readExr(dir + name);
+    EXPECT_EQ(img.width, 4);
+    EXPECT_EQ(img.height, 3);
+    ASSERT_NE(img.layer(""), nullptr);
+    EXPECT_EQ(img.layer("")->channels, 1);  // Y
+    ASSERT_NE(img.layer("layer"), nullptr);
+    EXPECT_EQ(img.layer("layer")->channels, 3);  // R, G and a missing B read as 0
+    EXPECT_EQ(img.layer("layer")->data[2], 0.f);
+    ASSERT_NE(img.attribute("note"), nullptr);
+    EXPECT_EQ(*img.attribute("note"), "seed");
+  }
+  EXPECT_EQ(readExr(dir + "snapshot.exr").layers.size(), 9u);
 }
 
 TEST(ExrRead, CorruptedBytesNeverCrash) {

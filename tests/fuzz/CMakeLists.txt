@@ -8,19 +8,27 @@ if(NOT PAPRSEK_FUZZ)
   return()
 endif()
 
-set(PAPRSEK_FUZZ_RUNS 40000 CACHE STRING "Executions per fuzz target in the `fuzz` CTest tests")
+# Executions per target (together well over 100000, sized for CI's time on two cores; the EXR
+# target is the slowest per input). PAPRSEK_FUZZ_RUNS, when set, overrides them all.
+set(PAPRSEK_FUZZ_RUNS "" CACHE STRING "Executions per fuzz target (empty: the defaults below)")
+set(runs_scene 40000)
+set(runs_obj 20000)
+set(runs_exr 25000)
+set(runs_hdr 25000)
 set(PAPRSEK_FUZZ_SECONDS 300 CACHE STRING "Time limit per fuzz target (seconds)")
 
 set(seeds_scene ${PROJECT_SOURCE_DIR}/assets/scenes ${PROJECT_SOURCE_DIR}/tests/data/scenes
                 ${CMAKE_CURRENT_SOURCE_DIR}/seeds/scene ${CMAKE_CURRENT_SOURCE_DIR}/regressions/scene)
 set(seeds_obj ${PROJECT_SOURCE_DIR}/tests/data/meshes ${CMAKE_CURRENT_SOURCE_DIR}/seeds/obj
               ${CMAKE_CURRENT_SOURCE_DIR}/regressions/obj)
-set(seeds_exr ${CMAKE_CURRENT_SOURCE_DIR}/seeds/exr ${CMAKE_CURRENT_SOURCE_DIR}/regressions/exr)
+set(seeds_exr ${CMAKE_CURRENT_SOURCE_DIR}/seeds/exr ${CMAKE_CURRENT_SOURCE_DIR}/regressions/exr
+              ${PROJECT_SOURCE_DIR}/assets/envmaps)
+set(seeds_hdr ${CMAKE_CURRENT_SOURCE_DIR}/seeds/hdr ${CMAKE_CURRENT_SOURCE_DIR}/regressions/hdr)
 
-foreach(target scene obj exr)
+foreach(target scene obj exr hdr)
   add_executable(${target}_fuzz ${target}_fuzz.cpp fuzz_targets.cpp ${PAPRSEK_TEST_SANITIZER_DEFAULTS})
   target_compile_options(${target}_fuzz PRIVATE ${PAPRSEK_WARNINGS})
-  target_link_libraries(${target}_fuzz PRIVATE paprsek_renderer)
+  target_link_libraries(${target}_fuzz PRIVATE paprsek_renderer PkgConfig::STB)
   target_link_options(${target}_fuzz PRIVATE -fsanitize=fuzzer)
 
   # New inputs go to a scratch corpus in the build tree, never into the sources.
@@ -36,9 +44,13 @@ foreach(target scene obj exr)
       list(APPEND existing ${dir})
     endif()
   endforeach()
+  set(runs ${runs_${target}})
+  if(PAPRSEK_FUZZ_RUNS)
+    set(runs ${PAPRSEK_FUZZ_RUNS})
+  endif()
   add_test(NAME fuzz.${target}
-           COMMAND ${target}_fuzz -runs=${PAPRSEK_FUZZ_RUNS} -max_total_time=${PAPRSEK_FUZZ_SECONDS}
-                   -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 -print_final_stats=1
+           COMMAND ${target}_fuzz -runs=${runs} -max_total_time=${PAPRSEK_FUZZ_SECONDS}
+                   -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 -max_len=32768 -print_final_stats=1
                    ${dict} -artifact_prefix=${work}/ ${work}/corpus ${existing})
   set_tests_properties(fuzz.${target} PROPERTIES LABELS fuzz TIMEOUT 900)
 endforeach()
