@@ -115,6 +115,9 @@ void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
   policy_ = DisplayPolicy();
   shownSource_ = Fetch::None;  // epochs count from 1 again: the old image is of no epoch
   shownStats_ = {};
+  drawnEpoch_ = 0;
+  drawnSpp_ = -1;
+  drawnSource_ = Fetch::None;
   previewBlock_ =
       options_.previewBlock >= 0 ? options_.previewBlock : autoPreviewBlock(cam.width, cam.height);
   session_ = std::make_unique<RenderSession>(scene_.scene, s, orbit_.desc());
@@ -397,16 +400,18 @@ void ViewerApp::quit(int exitCode) {
 
 SessionStats ViewerApp::stats() { return session_ ? session_->stats() : SessionStats{}; }
 
-// While a change waits for its restart, nothing on screen counts as current.
+// While a change waits for its restart, nothing on screen counts as current; an image counts
+// once it has been drawn (fetched is not enough: the frame cap may delay its drawing past the
+// next script command).
 int ViewerApp::shownSpp() {
-  if (!session_ || shownSource_ != Fetch::Film || restart_.pending()) return -1;
-  if (shownStats_.epoch != session_->stats().epoch) return -1;
-  return shownStats_.spp;
+  if (!session_ || drawnSource_ != Fetch::Film || restart_.pending()) return -1;
+  if (drawnEpoch_ != session_->stats().epoch) return -1;
+  return drawnSpp_;
 }
 
 bool ViewerApp::showsCurrentEpoch() {
-  return session_ && shownSource_ != Fetch::None && !restart_.pending() &&
-         shownStats_.epoch == session_->stats().epoch;
+  return session_ && drawnSource_ != Fetch::None && !restart_.pending() &&
+         drawnEpoch_ == session_->stats().epoch;
 }
 
 std::string ViewerApp::renderedSetting(const std::string& key) {
@@ -525,6 +530,9 @@ void ViewerApp::drawFrame(double now) {
   window_->endFrame();
   takeScreenshots();
   window_->swap();
+  drawnEpoch_ = shownStats_.epoch;
+  drawnSpp_ = shownStats_.spp;
+  drawnSource_ = shownSource_;
   ++frames_;
   pacer_.drew(now);
   lastFrameMs_ = (nowSeconds() - t0) * 1e3;

@@ -129,8 +129,12 @@ class ViewerApp final : public ScriptHost {
 
   // What the screen shows.
   FilmSnapshot shown_;  ///< film (or expanded preview) of the shown image
-  SessionStats shownStats_;
+  SessionStats shownStats_;  // of the image fetched for display (maybe not yet drawn)
   Fetch shownSource_ = Fetch::None;
+  // Of the image last drawn on screen: what the script's waits see.
+  uint64_t drawnEpoch_ = 0;
+  int drawnSpp_ = -1;
+  Fetch drawnSource_ = Fetch::None;
   View view_ = View::Colour;
   DisplayParams params_;
   bool showHelp_ = false, showInspector_ = true, showPanel_ = true;

@@ -86,6 +86,10 @@ void sphereOccluded(const RTCOccludedFunctionNArguments* args) {
     ray->tfar = -std::numeric_limits<float>::infinity();
 }
 
+// Light powers feed the selection distribution: keep them finite in float (a huge emitter over
+// a huge area would overflow), so its cumulative sums stay well defined.
+float finitePower(double p) { return float(std::min(p, 1e30)); }
+
 std::string where(const std::string& field, const std::string& name) {
   if (!field.empty()) return field;
   return "'" + name + "'";
@@ -187,7 +191,7 @@ std::shared_ptr<const Scene> Scene::build(const SceneDesc& desc) {
     l.type = LightType::Point;
     l.position = local(pd.position);
     l.intensity = pd.intensity;
-    l.power = 4.f * kPi * luminance(pd.intensity);
+    l.power = finitePower(4.0 * M_PI * luminance(pd.intensity));
     s->lights_.push_back(l);
   }
 
@@ -244,7 +248,7 @@ void Scene::buildLights() {
     }
     l.triangles = Distribution1D(areas);
     l.area = float(total);
-    l.power = kPi * l.area * luminance(l.emission) * (l.twoSided ? 2.f : 1.f);
+    l.power = finitePower(M_PI * l.area * luminance(l.emission) * (l.twoSided ? 2.0 : 1.0));
     m.light = int32_t(lights_.size());
     lights_.push_back(std::move(l));
   }
@@ -258,7 +262,7 @@ void Scene::buildLights() {
     l.emission = mat.emission;
     l.twoSided = mat.twoSidedEmission;
     l.area = 4.f * kPi * sp.radius * sp.radius;
-    l.power = kPi * l.area * luminance(l.emission) * (l.twoSided ? 2.f : 1.f);
+    l.power = finitePower(M_PI * l.area * luminance(l.emission) * (l.twoSided ? 2.0 : 1.0));
     sp.light = int32_t(lights_.size());
     lights_.push_back(std::move(l));
   }
@@ -267,7 +271,7 @@ void Scene::buildLights() {
     Light l;
     l.type = LightType::Environment;
     const double r = std::max(double(boundingRadius()), 1e-6);
-    l.power = float(M_PI * r * r * env_->integratedLuminance());
+    l.power = finitePower(M_PI * r * r * env_->integratedLuminance());
     envLight_ = int32_t(lights_.size());
     lights_.push_back(std::move(l));
   }
