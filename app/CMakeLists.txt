@@ -1,6 +1,11 @@
 # The `paprsek` executable: command line tools and (optionally) the interactive viewer.
 add_library(paprsek_cli STATIC
   cli/args.cpp
+  cli/compare_command.cpp
+  cli/converge_command.cpp
+  cli/merge_command.cpp
+  cli/output.cpp
+  cli/reference_command.cpp
   cli/render_command.cpp
 )
 target_include_directories(paprsek_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -19,6 +19,15 @@ usage:
   paprsek view [SCENE] [options]     the interactive viewer (paprsek SCENE.json too)
   paprsek render [SCENE] [options]   headless render to EXR + PNG (default scene: the
                                      embedded Cornell box)
+  paprsek reference [SCENE] --spp N -o REF.exr [options]
+                                     a long render with checkpoints; split into jobs
+  paprsek merge A.exr B.exr ... -o OUT.exr
+                                     combine independent renders exactly
+  paprsek compare IMG.exr REF.exr [--error-png E.png]
+                                     MSE, relMSE, relative absolute error, NaN count
+  paprsek converge [SCENE] --ref REF.exr --time S --config 'k=v ...' [--config ...]
+                                     error against time per configuration: CSV, plot and
+                                     efficiency table
   paprsek --help | --version
 
 view options (keys: press H in the viewer):
@@ -36,11 +45,35 @@ render options:
   --exposure E            PNG exposure in stops (default 0)
   --quiet                 no progress bar
 
+reference options:
+  -o FILE.exr             output, rewritten at every checkpoint
+  --checkpoint C          write a checkpoint every C spp (default: spp / 16)
+  --job J --jobs K        render only job J's share (0 <= J < K) of the samples; merge the
+                          K outputs with paprsek merge
+  --resume                continue FILE.exr from its last checkpoint
+
+merge options:  -o OUT.exr (a PNG is written beside), --exposure E
+
+compare options:
+  --error-png FILE        false-colour relative squared error (log10; green = NaN/Inf)
+  --range LO:HI           its log10 range (default -6:0)
+
+converge options:
+  --ref REF.exr           the reference (a different seed is used for the configurations)
+  --time S                rendering seconds per configuration
+  --config 'k=v ...'      one configuration: settings keys as below without "--", e.g.
+                          'direct=mis survival=rr-albedo'; repeat for each (default direct=mis)
+  -o PREFIX               PREFIX.csv, PREFIX.md, PREFIX.gp, PREFIX.png (default <scene>-converge)
+  --spp N                 stop doubling at N spp
+  other settings flags apply to every configuration
+
 settings (any command that renders; the scene file's "render" object sets defaults):
   --spp N                 target samples per pixel (default 64)
   --time S                render for S seconds (without --spp: no spp target)
   --threads N             worker threads (default: all cores)
   --seed S                random seed (default 0)
+  --first-sample I        index of the first sample per pixel (default 0): renders of
+                          disjoint sample ranges are independent and merge exactly
   --width W --height H    override the camera's resolution
   --direct mis|bsdf|light                 direct-lighting technique (default mis)
   --heuristic balance|power               MIS heuristic (default balance)
@@ -70,6 +103,17 @@ int main(int argc, char** argv) {
       cli::Args args(argc, argv, 2);
       return cli::renderCommand(args);
     }
+    const std::pair<const char*, int (*)(cli::Args&)> tools[] = {
+        {"reference", cli::referenceCommand},
+        {"merge", cli::mergeCommand},
+        {"compare", cli::compareCommand},
+        {"converge", cli::convergeCommand},
+    };
+    for (const auto& [name, run] : tools)
+      if (cmd == name) {
+        cli::Args args(argc, argv, 2);
+        return run(args);
+      }
     // `paprsek`, `paprsek --flags` and `paprsek SCENE.json` open the viewer too.
     const bool sceneFile = cmd.size() > 5 && cmd.compare(cmd.size() - 5, 5, ".json") == 0;
     const bool bare = cmd.empty() || cmd[0] == '-';

@@ -13,6 +13,7 @@ add_custom_command(
 add_library(paprsek_renderer STATIC
   film/film.cpp
   integrator/light_selection.cpp
+  film/snapshot_merge.cpp
   integrator/path_tracer.cpp
   integrator/settings.cpp
   io/atomic_file.cpp
@@ -21,19 +22,26 @@ add_library(paprsek_renderer STATIC
   io/png.cpp
   io/radiance_hdr.cpp
   io/rgb_image.cpp
+  io/render_merge.cpp
+  io/sample_ranges.cpp
   io/snapshot.cpp
   lights/environment.cpp
   lights/light.cpp
   materials/bsdf.cpp
   materials/ggx.cpp
+  metrics/convergence.cpp
   metrics/error_metrics.cpp
+  metrics/false_colour.cpp
+  metrics/reference_noise.cpp
   sampling/distribution1d.cpp
   sampling/distribution2d.cpp
   sampling/warp.cpp
   scene/camera.cpp
   scene/json_parse.cpp
   scene/scene.cpp
+  scene/scene_fingerprint.cpp
   scene/scene_loader.cpp
+  session/convergence_run.cpp
   session/render_session.cpp
   ${EMBEDDED_CPP}
 )

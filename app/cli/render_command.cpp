@@ -10,6 +10,7 @@
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "film/film.h"
+#include "cli/output.h"
 #include "io/io_error.h"
 #include "io/png.h"
 #include "io/snapshot.h"
@@ -35,17 +36,6 @@ void checkMemory(int width, int height) {
                   width, height, need / double(1ull << 30), have / double(1ull << 30));
     throw UsageError(buf);
   }
-}
-
-void checkWritableFolder(const std::string& file) {
-  const fs::path dir =
-      fs::path(file).parent_path().empty() ? fs::path(".") : fs::path(file).parent_path();
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-    throw UsageError("-o " + file + ": folder '" + dir.string() + "' does not exist");
-  if (::access(dir.c_str(), W_OK) != 0)
-    throw UsageError("-o " + file + ": folder '" + dir.string() + "' is not writable");
-  if (fs::is_directory(file, ec)) throw UsageError("-o " + file + ": is a folder");
 }
 
 void printProgress(const SessionStats& st, bool tty, bool final) {

@@ -60,6 +60,7 @@ bool RenderSettings::sameEstimator(const RenderSettings& o) const {
   a.spp = b.spp = 0;
   a.timeLimit = b.timeLimit = 0;
   a.threads = b.threads = 0;
+  a.firstSample = b.firstSample = 0;
   return a == b;
 }
 
@@ -76,6 +77,7 @@ std::vector<SettingField> describe(const RenderSettings& s) {
       {"width", std::to_string(s.width)},
       {"height", std::to_string(s.height)},
       {"seed", std::to_string(s.seed)},
+      {"first-sample", std::to_string(s.firstSample)},
       {"spp", std::to_string(s.spp)},
       {"time", formatShortest(s.timeLimit)},
       {"threads", std::to_string(s.threads)},
@@ -97,6 +99,7 @@ std::string setField(RenderSettings& s, std::string_view key, std::string_view v
   if (key == "height") return setNumber(s.height, value, 0, 16384);
   if (key == "seed")
     return setNumber(s.seed, value, uint64_t(0), std::numeric_limits<uint64_t>::max());
+  if (key == "first-sample") return setNumber(s.firstSample, value, 0, 1 << 30);
   if (key == "spp") return setNumber(s.spp, value, 0, 1 << 30);
   if (key == "time") return setNumber(s.timeLimit, value, 0.0, 1e9);
   if (key == "threads") return setNumber(s.threads, value, 0, 1024);

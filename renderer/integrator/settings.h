@@ -57,12 +57,17 @@ struct RenderSettings {
   int width = 0;            ///< 0: the scene camera's resolution
   int height = 0;
   uint64_t seed = 0;
+  /// Index of the first sample per pixel. A render of samples [firstSample, firstSample + spp)
+  /// is independent of any other sample range with the same seed, so jobs that render
+  /// disjoint ranges merge into exactly the render of their union (see film/snapshot_merge.h).
+  int firstSample = 0;
   int spp = 64;            ///< target samples per pixel (0: until stopped or `timeLimit`)
   double timeLimit = 0.0;  ///< seconds, 0: none
   int threads = 0;         ///< worker threads, 0: all cores
 
   bool operator==(const RenderSettings&) const = default;
-  /// True for the settings that change the estimate (everything but spp, time and threads).
+  /// True for the settings that change the estimate (everything but spp, time, threads and
+  /// first-sample).
   bool sameEstimator(const RenderSettings& o) const;
 };
 

@@ -2,6 +2,9 @@
 
 #include <cstdio>
 
+#include "io/sample_ranges.h"
+#include "scene/scene_fingerprint.h"
+
 namespace paprsek {
 namespace {
 
@@ -54,6 +57,9 @@ Metadata renderMetadata(const Scene& scene, const RenderSettings& settings,
       {"paprsek.rays", std::to_string(stats.rays)},
       {"paprsek.invalid_samples", std::to_string(stats.invalidSamples)},
       {"paprsek.capped_paths", std::to_string(stats.cappedPaths)},
+      {"paprsek.scene_fingerprint", fingerprintHex(sceneFingerprint(scene))},
+      {"paprsek.sample_ranges",
+       formatSampleRanges({{settings.seed, uint64_t(settings.firstSample), uint64_t(stats.spp)}})},
   };
   for (const SettingField& f : describe(settings))
     m.emplace_back("paprsek.setting." + f.key, f.value);

@@ -29,7 +29,8 @@ struct RenderSession::Epoch {
   Camera camera;
   std::shared_ptr<Film> film;  // shared with the next epoch when the resolution is the same
   // Scheduling, guarded by the session mutex.
-  int nextPass = 0, nextTile = 0, passFirstSample = 0;
+  int nextPass = 0, nextTile = 0;
+  int passFirstSample;  // sample index of the next pass's first sample
   bool stopIssuing = false;
   int inFlight = 0;
   std::vector<RenderSession::Item> retry;  // dropped by stop(): issued again first on start()
@@ -54,7 +55,9 @@ struct RenderSession::Epoch {
   // Reuses `reuse` (the previous epoch's film) when it has the right size.
   Epoch(const Scene& scene, const RenderSettings& s, const CameraDesc& c,
         std::shared_ptr<Film> reuse)
-      : settings(s), cameraDesc(c), camera(c), film(std::move(reuse)), tracer(scene, s) {
+      : settings(s), cameraDesc(c), camera(c), film(std::move(reuse)),
+        passFirstSample(s.firstSample),
+        tracer(scene, s) {
     if (!film || film->width() != c.width || film->height() != c.height)
       film = std::make_shared<Film>(c.width, c.height);
     tileNextPass = std::make_unique<std::atomic<int>[]>(film->tileCount());
@@ -207,6 +210,23 @@ void RenderSession::setPreview(int block) {
   if (epoch_->preview) epoch_->preview->beginGeneration(epoch_->id);
 }
 
+bool RenderSession::continueTo(int targetSpp) {
+  {
+    std::lock_guard lock(mutex_);
+    Epoch& ep = *epoch_;
+    if (!ep.finished || ep.completedSpp >= targetSpp) return false;
+    const RenderSettings& s = ep.settings;
+    if (s.spp > 0 && ep.completedSpp < s.spp) return false;  // stopped by time, not by spp
+    if (s.timeLimit > 0 && ep.seconds(Clock::now()) >= s.timeLimit) return false;
+    ep.settings.spp = targetSpp;
+    ep.finished = false;
+    ep.stopIssuing = false;
+    ep.setRunning(!paused_ && !workers_.empty(), Clock::now());
+  }
+  wake_.notify_all();
+  return true;
+}
+
 void RenderSession::setProgressCallback(ProgressCallback cb) {
   std::lock_guard lock(mutex_);
   progress_ = std::move(cb);
@@ -301,15 +321,16 @@ bool RenderSession::nextItem(std::unique_lock<std::mutex>& lock, Item& item,
     }
     if (!paused_ && !ep.finished && !ep.stopIssuing) {
       const RenderSettings& s = ep.settings;
+      const int issued = ep.passFirstSample - s.firstSample;  // samples per pixel so far
       if (ep.nextTile == 0) {
         // About to start a pass: is another one wanted?
-        const bool sppDone = s.spp > 0 && ep.passFirstSample >= s.spp;
+        const bool sppDone = s.spp > 0 && issued >= s.spp;
         const bool timeDone = s.timeLimit > 0 && ep.seconds(Clock::now()) >= s.timeLimit;
         if (sppDone || timeDone) ep.stopIssuing = true;
       }
       if (!ep.stopIssuing) {
         int spp = sppOfPass(ep.nextPass);
-        if (s.spp > 0) spp = std::min(spp, s.spp - ep.passFirstSample);
+        if (s.spp > 0) spp = std::min(spp, s.spp - issued);
         item = Item{ep.id, ep.nextPass, ep.nextTile, ep.passFirstSample, spp};
         if (ep.nextTile == 0) ep.mergedPerPass.push_back(0);  // a new pass begins
         if (++ep.nextTile == ep.film->tileCount()) {

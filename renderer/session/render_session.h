@@ -77,6 +77,11 @@ class RenderSession {
   void setPaused(bool paused);
   /// New settings and/or camera: clears the film and restarts accumulation.
   void restart(const RenderSettings& settings, const CameraDesc& camera);
+  /// Raises the spp target of a finished accumulation and resumes it without clearing the
+  /// film: the samples added are exactly those a render with the higher target would have
+  /// drawn, and the time between finishing and continuing is not counted. Returns false (and
+  /// does nothing) unless the epoch finished by reaching its spp target before the time limit.
+  bool continueTo(int targetSpp);
   /// Called from a worker after every completed pass (keep it short).
   void setProgressCallback(ProgressCallback cb);
 

@@ -1,0 +1,50 @@
+// `paprsek merge A.exr B.exr ... -o OUT.exr`: combines independent renders of one scene and
+// settings (e.g. the jobs of `paprsek reference --job J --jobs K`) into the render of all their
+// samples: spp-weighted mean, pooled variance, summed statistics. Refuses renders of different
+// scenes, cameras or settings, and renders that share samples. Writes OUT.exr and a PNG beside.
+#include <cstdio>
+#include <filesystem>
+
+#include "cli/args.h"
+#include "cli/commands.h"
+#include "cli/output.h"
+#include "io/png.h"
+#include "io/render_merge.h"
+#include "io/snapshot.h"
+
+namespace paprsek::cli {
+
+int mergeCommand(Args& args) {
+  const std::optional<std::string> out = args.take("--output", "-o");
+  const float exposure = parseFloat(args.take("--exposure").value_or("0"), "--exposure");
+  const bool quiet = args.takeFlag("--quiet");
+  const std::vector<std::string> inputs = args.positionals();
+  if (!out) throw UsageError("merge needs -o OUT.exr");
+  if (inputs.size() < 2) throw UsageError("merge needs at least two renders");
+  checkWritableFolder(*out);
+
+  std::vector<RenderFile> files;
+  for (const std::string& path : inputs) files.push_back({path, readExr(path)});
+  MergedRender merged;
+  try {
+    merged = mergeRenders(files);
+  } catch (const MergeError& e) {
+    std::fprintf(stderr, "paprsek: cannot merge: %s\n", e.what());
+    return 1;
+  }
+  for (const std::string& w : merged.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  writeExr(*out, merged.image);
+  const FilmSnapshot snap = exrToSnapshot(merged.image);
+  const std::string png = std::filesystem::path(*out).replace_extension(".png").string();
+  writePng(png, snap.width, snap.height, snap.mean, exposure);
+  if (!quiet) {
+    const std::string* spp = merged.image.attribute("paprsek.spp");
+    const std::string* ranges = merged.image.attribute("paprsek.sample_ranges");
+    std::fprintf(stderr, "merged %zu renders: %s spp (samples %s) -> %s and %s\n", files.size(),
+                 spp ? spp->c_str() : "?", ranges ? ranges->c_str() : "?", out->c_str(),
+                 png.c_str());
+  }
+  return 0;
+}
+
+}  // namespace paprsek::cli

@@ -1,0 +1,118 @@
+// `paprsek reference [SCENE] --spp N -o ref.exr [--checkpoint C] [--job J --jobs K] [--resume]`:
+// a long render for error measurements, written as a checkpoint every C spp so that a crash
+// loses at most one checkpoint's work. The samples [first-sample, first-sample + N) can be
+// split into K jobs (a job array on many machines): job J renders its share of the range and
+// `paprsek merge` combines the parts exactly. --resume continues an interrupted reference from
+// its last checkpoint (same scene and settings, checked like merge does).
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "cli/args.h"
+#include "cli/commands.h"
+#include "cli/output.h"
+#include "io/io_error.h"
+#include "io/render_merge.h"
+#include "io/snapshot.h"
+#include "session/render_session.h"
+
+namespace paprsek::cli {
+namespace {
+
+int parseCount(const std::optional<std::string>& v, const std::string& flag, int fallback, int lo) {
+  if (!v) return fallback;
+  char* end = nullptr;
+  const long n = std::strtol(v->c_str(), &end, 10);
+  if (v->empty() || *end || n < lo || n > (1 << 30))
+    throw UsageError(flag + ": '" + *v + "' is not a whole number >= " + std::to_string(lo));
+  return int(n);
+}
+
+}  // namespace
+
+int referenceCommand(Args& args) {
+  const std::optional<std::string> out = args.take("--output", "-o");
+  const int checkpoint = parseCount(args.take("--checkpoint"), "--checkpoint", 0, 1);
+  const int jobs = parseCount(args.take("--jobs"), "--jobs", 1, 1);
+  const int job = parseCount(args.take("--job"), "--job", 0, 0);
+  const bool resume = args.takeFlag("--resume");
+  const bool quiet = args.takeFlag("--quiet");
+  const std::vector<SettingField> flags = args.takeSettingFlags();
+  const std::vector<std::string> pos = args.positionals();
+  if (pos.size() > 1)
+    throw UsageError("reference takes one scene file, got " + std::to_string(pos.size()));
+  if (!out) throw UsageError("reference needs -o FILE.exr");
+  if (job >= jobs)
+    throw UsageError("--job " + std::to_string(job) + " must be below --jobs " +
+                     std::to_string(jobs));
+  bool sppGiven = false;
+  for (const SettingField& f : flags) {
+    if (f.key == "time")
+      throw UsageError("reference renders a sample count: use --spp, not --time");
+    sppGiven = sppGiven || f.key == "spp";
+  }
+  if (!sppGiven) throw UsageError("reference needs --spp N (the total of all jobs)");
+  checkWritableFolder(*out);
+
+  const LoadedScene loaded = loadScene(pos.empty() ? "" : pos[0]);
+  RenderSettings settings = settingsFor(*loaded.scene, flags);
+  if (isBiased(settings.survival))
+    std::fprintf(stderr, "warning: --survival %s is biased: the reference will be too\n",
+                 name(settings.survival));
+  // This job's share of the samples [first, first + spp).
+  const int total = settings.spp;
+  const int jobFirst = settings.firstSample + int(int64_t(total) * job / jobs);
+  const int jobEnd = settings.firstSample + int(int64_t(total) * (job + 1) / jobs);
+
+  // Resume: the existing file must hold the beginning of this job's range.
+  std::optional<RenderFile> done;
+  int start = jobFirst;
+  if (resume && std::filesystem::exists(*out)) {
+    done = RenderFile{*out, readExr(*out)};
+    const auto ranges = sampleRangesOf(*done);
+    if (ranges.size() != 1 || ranges[0].seed != settings.seed ||
+        ranges[0].first != uint64_t(jobFirst) || ranges[0].end() > uint64_t(jobEnd))
+      throw UsageError("--resume: " + *out + " holds samples " + formatSampleRanges(ranges) +
+                       ", not the start of this job's range " + std::to_string(settings.seed) +
+                       ":" + std::to_string(jobFirst) + "+" + std::to_string(jobEnd - jobFirst));
+    start = int(ranges[0].end());
+    if (!quiet)
+      std::fprintf(stderr, "resuming %s at sample %d of %d..%d\n", out->c_str(), start, jobFirst,
+                   jobEnd);
+  }
+  if (start >= jobEnd) {
+    if (!quiet) std::fprintf(stderr, "%s is complete\n", out->c_str());
+    return 0;
+  }
+
+  settings.firstSample = start;
+  const int spp = jobEnd - start;
+  const int step = checkpoint > 0 ? checkpoint : std::max(1, spp / 16);
+  settings.spp = std::min(step, spp);
+  RenderSession session(loaded.scene, settings, loaded.scene->camera());
+  session.start();
+  for (;;) {
+    session.wait();
+    const SessionStats st = session.stats();
+    RenderFile part{"(this render)", snapshotToExr(session.snapshot(),
+                                                   renderMetadata(*loaded.scene, session.settings(),
+                                                                  session.camera(), st))};
+    const ExrImage image = done ? mergeRenders({*done, std::move(part)}).image : part.image;
+    writeExr(*out, image);
+    if (!quiet) {
+      const double eta = st.spp > 0 ? st.seconds * (double(spp) / st.spp - 1.0) : 0.0;
+      std::fprintf(stderr, "checkpoint %s: samples %d..%d | %.2f Mrays/s | %s | ETA %s\n",
+                   out->c_str(), jobFirst, start + st.spp - 1,
+                   st.seconds > 0 ? st.rays / st.seconds * 1e-6 : 0.0,
+                   formatSeconds(st.seconds).c_str(), formatSeconds(eta).c_str());
+    }
+    if (st.spp >= spp) break;
+    session.continueTo(std::min(spp, st.spp + step));
+  }
+  session.stop();
+  if (!quiet) std::fprintf(stderr, "wrote %s\n", out->c_str());
+  return 0;
+}
+
+}  // namespace paprsek::cli
