@@ -56,3 +56,7 @@ if(PAPRSEK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+if(PAPRSEK_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

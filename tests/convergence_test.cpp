@@ -76,7 +76,9 @@ TEST(Convergence, MeasuresAtDoublingSppAndStopsAtTheCap) {
   EXPECT_EQ(calls, 5);
   for (size_t i = 0; i < c.points.size(); ++i) {
     EXPECT_EQ(c.points[i].spp, 1 << i);
-    if (i) EXPECT_GE(c.points[i].seconds, c.points[i - 1].seconds);
+    if (i) {
+      EXPECT_GE(c.points[i].seconds, c.points[i - 1].seconds);
+    }
     EXPECT_GT(c.points[i].error.relMse, 0);
   }
   // An unbiased estimator's MSE falls like 1/spp (plus the reference's noise): from 1 to
@@ -95,7 +97,9 @@ TEST(Convergence, StopsWhenTheTimeRunsOut) {
   const ConvergencePoint& last = c.points.back();
   EXPECT_GE(last.seconds, 0.05);
   // Rendering stops at the first pass boundary after the limit; passes are at most 4 spp.
-  if (c.points.size() > 1) EXPECT_LE(last.spp, 2 * c.points[c.points.size() - 2].spp);
+  if (c.points.size() > 1) {
+    EXPECT_LE(last.spp, 2 * c.points[c.points.size() - 2].spp);
+  }
 }
 
 TEST(Convergence, ParsesConfigurations) {

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "core/ray_offset.h"
+#include "scene/ray_recorder.h"
 #include "scene/scene_error.h"
 
 namespace paprsek {
@@ -89,6 +90,8 @@ void sphereOccluded(const RTCOccludedFunctionNArguments* args) {
 // Light powers feed the selection distribution: keep them finite in float (a huge emitter over
 // a huge area would overflow), so its cumulative sums stay well defined.
 float finitePower(double p) { return float(std::min(p, 1e30)); }
+// The calling thread's ray recorder (benchmarks only); see ray_recorder.h.
+thread_local RayRecorder* tRecorder = nullptr;
 
 std::string where(const std::string& field, const std::string& name) {
   if (!field.empty()) return field;
@@ -323,6 +326,12 @@ void Scene::buildEmbree() {
                          : "Embree failed to build the scene (error " + std::to_string(int(err)) + ")");
 }
 
+RayRecorder* setThreadRayRecorder(RayRecorder* recorder) {
+  RayRecorder* old = tRecorder;
+  tRecorder = recorder;
+  return old;
+}
+
 Scene::~Scene() {
   if (rtc_) rtcReleaseScene(rtc_);
   if (device_) rtcReleaseDevice(device_);
@@ -351,6 +360,8 @@ bool Scene::intersect(const Ray& ray, Hit& hit, float tMax) const {
   rh.ray.flags = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  if (tRecorder) [[unlikely]]
+    tRecorder->rays.push_back({ray.o, ray.d, tMax, false});
   rtcIntersect1(rtc_, &ctx, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
 
@@ -399,6 +410,8 @@ bool occludedRay(RTCScene scene, const vec3& from, const vec3& d, float tfar) {
   r.mask = 0xffffffffu;
   r.time = 0.f;
   r.flags = 0;
+  if (tRecorder) [[unlikely]]
+    tRecorder->rays.push_back({from, d, r.tfar, true});
   rtcOccluded1(scene, &ctx, &r);
   return r.tfar < 0.f;
 }

@@ -84,6 +84,8 @@ class Scene {
   const std::vector<std::string>& warnings() const { return warnings_; }
 
   size_t triangleCount() const;
+  /// The Embree scene, for benchmarks that trace the same rays without the renderer around.
+  RTCScene embreeScene() const { return rtc_; }
 
  private:
   Scene() = default;

@@ -1,0 +1,21 @@
+# Google Benchmark programs for "Speed against error" (README): they print figures and never
+# assert on time. With the tests on, each gets a CTest smoke run (`--smoke`: tiny inputs, one
+# iteration) so the benchmarks keep building and running.
+find_package(benchmark REQUIRED)
+
+add_library(paprsek_bench_common STATIC bench_main.cpp bench_scenes.cpp ray_replay.cpp)
+target_compile_options(paprsek_bench_common PRIVATE ${PAPRSEK_WARNINGS})
+target_link_libraries(paprsek_bench_common PUBLIC paprsek_renderer benchmark::benchmark)
+target_compile_definitions(paprsek_bench_common PRIVATE PAPRSEK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+function(paprsek_add_benchmark name)
+  add_executable(${name} ${ARGN})
+  target_compile_options(${name} PRIVATE ${PAPRSEK_WARNINGS})
+  target_link_libraries(${name} PRIVATE paprsek_bench_common)
+  if(PAPRSEK_BUILD_TESTS)
+    add_test(NAME ${name}_smoke COMMAND ${name} --smoke)
+  endif()
+endfunction()
+
+paprsek_add_benchmark(bench_tracer_vs_embree tracer_vs_embree.cpp)
+paprsek_add_benchmark(bench_stage_costs stage_costs.cpp)
