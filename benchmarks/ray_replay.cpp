@@ -96,16 +96,20 @@ double replayRaw(RTCScene scene, const std::vector<RecordedRay>& rays, int threa
   return s;
 }
 
-SessionStats renderFrame(const BenchScene& b, int spp, int threads) {
+FrameRender renderFrame(const BenchScene& b, int spp, int threads) {
   RenderSettings s = b.settings;
   s.spp = spp;
   s.timeLimit = 0;
   s.threads = threads;
   RenderSession session(b.scene, s, b.scene->camera());
+  FrameRender out;
+  const double cpu0 = processCpuSeconds();
   session.start();
   session.wait();
+  out.cpuSeconds = processCpuSeconds() - cpu0;
   session.stop();
-  return session.stats();
+  out.stats = session.stats();
+  return out;
 }
 
 double processCpuSeconds() {

@@ -27,8 +27,14 @@ FrameRays recordFrame(const BenchScene& scene, int spp);
 double replayRaw(RTCScene scene, const std::vector<RecordedRay>& rays, int threads,
                  uint64_t* hits = nullptr);
 
-/// A RenderSession render of `spp` samples per pixel; its stats (seconds: the session's clock).
-SessionStats renderFrame(const BenchScene& scene, int spp, int threads);
+/// A RenderSession render of `spp` samples per pixel: its stats (seconds: the session's clock)
+/// and the process CPU seconds from start() to the end of wait() (the film's allocation and
+/// release are outside both).
+struct FrameRender {
+  SessionStats stats;
+  double cpuSeconds = 0;
+};
+FrameRender renderFrame(const BenchScene& scene, int spp, int threads);
 
 /// Process CPU seconds (all threads) so far.
 double processCpuSeconds();

@@ -197,7 +197,7 @@ void tracer(benchmark::State& state, const std::string& name) {
   const Work& w = work(name);
   double seconds = 0;
   for (auto _ : state) {
-    const double s = renderFrame(b, 1, 1).seconds;
+    const double s = renderFrame(b, 1, 1).stats.seconds;
     state.SetIterationTime(s);
     seconds += s;
   }

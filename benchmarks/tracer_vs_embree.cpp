@@ -29,18 +29,17 @@ const FrameRays& frameRays(const std::string& scene) {
 void tracer(benchmark::State& state, const std::string& name, int threads) {
   const BenchScene& b = benchScene(name);
   uint64_t rays = 0;
-  double seconds = 0, cpu0 = processCpuSeconds(), wall = 0;
+  double seconds = 0, cpu = 0;
   for (auto _ : state) {
-    const SessionStats st = renderFrame(b, kSpp, threads);
-    state.SetIterationTime(st.seconds);
-    rays += st.rays;
-    seconds += st.seconds;
-    wall += st.seconds;
+    const FrameRender f = renderFrame(b, kSpp, threads);
+    state.SetIterationTime(f.stats.seconds);
+    rays += f.stats.rays;
+    seconds += f.stats.seconds;
+    cpu += f.cpuSeconds;
   }
-  const double cpu = processCpuSeconds() - cpu0;
   state.counters["Mrays/s"] = double(rays) / seconds * 1e-6;
   state.counters["Mrays/cpu-s"] = double(rays) / cpu * 1e-6;
-  state.counters["cores"] = cpu / wall;
+  state.counters["cores"] = cpu / seconds;
   state.counters["rays"] = double(rays) / double(state.iterations());
 }
 
@@ -48,7 +47,7 @@ void embree(benchmark::State& state, const std::string& name, int threads) {
   const BenchScene& b = benchScene(name);
   const FrameRays& f = frameRays(name);
   // The recording must be the tracer's rays: same count as the session traces.
-  const uint64_t sessionRays = renderFrame(b, kSpp, threads).rays;
+  const uint64_t sessionRays = renderFrame(b, kSpp, threads).stats.rays;
   if (sessionRays != f.rays.size()) {
     state.SkipWithError("recorded rays differ from the session's");
     return;
