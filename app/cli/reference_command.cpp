@@ -13,6 +13,7 @@
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "io/io_error.h"
+#include "io/png.h"
 #include "io/render_merge.h"
 #include "io/snapshot.h"
 #include "session/render_session.h"
@@ -111,7 +112,10 @@ int referenceCommand(Args& args) {
     session.continueTo(std::min(spp, st.spp + step));
   }
   session.stop();
-  if (!quiet) std::fprintf(stderr, "wrote %s\n", out->c_str());
+  const std::string png = std::filesystem::path(*out).replace_extension(".png").string();
+  const FilmSnapshot final = exrToSnapshot(readExr(*out));
+  writePng(png, final.width, final.height, final.mean);
+  if (!quiet) std::fprintf(stderr, "wrote %s and %s\n", out->c_str(), png.c_str());
   return 0;
 }
 

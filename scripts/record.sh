@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# Produces the "Speed against error" record of README.md, from scratch or resumed:
+#   1. per scene, a reference render (paprsek reference, checkpointed; a rerun resumes it),
+#   2. per scene, paprsek converge over every direct technique x every unbiased survival
+#      strategy against that reference: CSV, efficiency table (markdown) and log-log plot,
+#   3. the benchmarks (tracer against raw Embree, thread scaling, stage costs),
+#   4. a description of the machine and its load while it ran.
+# Usage: scripts/record.sh [SCENE...]   scene names under assets/scenes (default: cornell-box,
+#        veach-mis and every scene whose file mentions an environment map)
+# Environment: BUILD_DIR (build), OUT (where the big files go: out/record), DOCS (where the
+#   small committed results go: docs/record), REF_SPP (4096), TIME (seconds per configuration:
+#   15), BENCH=0 to skip the benchmarks.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD_DIR=${BUILD_DIR:-build}
+OUT=${OUT:-out/record}
+DOCS=${DOCS:-docs/record}
+REF_SPP=${REF_SPP:-4096}
+TIME=${TIME:-15}
+BENCH=${BENCH:-1}
+P="$BUILD_DIR/app/paprsek"
+[ -x "$P" ] || { echo "record: build first ($P missing)" >&2; exit 1; }
+mkdir -p "$OUT" "$DOCS"
+
+scenes=("$@")
+if [ ${#scenes[@]} -eq 0 ]; then
+  scenes=(cornell-box veach-mis)
+  for f in assets/scenes/*.json; do
+    n=$(basename "$f" .json)
+    case " ${scenes[*]} " in *" $n "*) continue ;; esac
+    if grep -qiE '"(environment|env_map|envmap)' "$f"; then scenes+=("$n"); fi
+  done
+fi
+
+directs=(mis bsdf light)
+survivals=(rr-albedo rr-ratio rr-throughput)  # the unbiased strategies
+configs=()
+for d in "${directs[@]}"; do
+  for s in "${survivals[@]}"; do configs+=(--config "direct=$d survival=$s"); done
+done
+
+machine() {
+  echo "date: $(date -u +%Y-%m-%dT%H:%MZ)"
+  lscpu | grep -E "^(Model name|CPU\(s\)|Thread|Core|Socket|L2|L3)" | sed 's/  */ /g'
+  echo "memory: $(free -g | awk '/Mem:/ {print $2}') GiB"
+  echo "load average: $(cut -d' ' -f1-3 /proc/loadavg)"
+}
+machine > "$DOCS/machine.txt"
+
+for s in "${scenes[@]}"; do
+  scene="assets/scenes/$s.json"
+  [ -f "$scene" ] || { echo "record: no scene $scene" >&2; exit 1; }
+  echo "== $s: reference ($REF_SPP spp)"
+  # Seed 1000 for the reference; converge then draws its samples with another seed.
+  "$P" reference "$scene" --spp "$REF_SPP" --seed 1000 --resume -o "$OUT/$s-ref.exr"
+  echo "== $s: converge (${#directs[@]} x ${#survivals[@]} configurations, $TIME s each)"
+  "$P" converge "$scene" --ref "$OUT/$s-ref.exr" --time "$TIME" "${configs[@]}" -o "$OUT/$s" \
+    > /dev/null
+  cp "$OUT/$s.md" "$OUT/$s.csv" "$OUT/$s.png" "$DOCS/"
+  "$P" render "$scene" --spp 16 --seed 7 --quiet -o "$OUT/$s-16spp.exr"
+  "$P" compare "$OUT/$s-16spp.exr" "$OUT/$s-ref.exr" --error-png "$DOCS/$s-error-16spp.png" \
+    > "$OUT/$s-16spp.txt"
+  cp "$OUT/$s-ref.png" "$DOCS/$s-ref.png"
+done
+
+if [ "$BENCH" = 1 ]; then
+  echo "== benchmarks"
+  "$BUILD_DIR/benchmarks/bench_tracer_vs_embree" --benchmark_color=false \
+    > "$DOCS/bench_tracer_vs_embree.txt" 2>&1
+  "$BUILD_DIR/benchmarks/bench_stage_costs" --benchmark_color=false \
+    > "$DOCS/bench_stage_costs.txt" 2>&1
+fi
+echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$DOCS/machine.txt"
+echo "record: wrote $DOCS"
