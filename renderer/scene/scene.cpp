@@ -90,8 +90,15 @@ void sphereOccluded(const RTCOccludedFunctionNArguments* args) {
 // Light powers feed the selection distribution: keep them finite in float (a huge emitter over
 // a huge area would overflow), so its cumulative sums stay well defined.
 float finitePower(double p) { return float(std::min(p, 1e30)); }
-// The calling thread's ray recorder (benchmarks only); see ray_recorder.h.
+
+// The calling thread's ray recorder (benchmarks only); see ray_recorder.h. The append is out
+// of line and cold so the tracing functions pay only the load and the branch.
 thread_local RayRecorder* tRecorder = nullptr;
+
+[[gnu::noinline, gnu::cold]] void recordRay(const vec3& org, const vec3& dir, float tfar,
+                                            bool shadow) {
+  tRecorder->rays.push_back({org, dir, tfar, shadow});
+}
 
 std::string where(const std::string& field, const std::string& name) {
   if (!field.empty()) return field;
@@ -372,7 +379,7 @@ bool Scene::intersect(const Ray& ray, Hit& hit, float tMax) const {
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   if (tRecorder) [[unlikely]]
-    tRecorder->rays.push_back({ray.o, ray.d, tMax, false});
+    recordRay(ray.o, ray.d, tMax, false);
   rtcIntersect1(rtc_, &ctx, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
 
@@ -422,7 +429,7 @@ bool occludedRay(RTCScene scene, const vec3& from, const vec3& d, float tfar) {
   r.time = 0.f;
   r.flags = 0;
   if (tRecorder) [[unlikely]]
-    tRecorder->rays.push_back({from, d, r.tfar, true});
+    recordRay(from, d, r.tfar, true);
   rtcOccluded1(scene, &ctx, &r);
   return r.tfar < 0.f;
 }
