@@ -47,6 +47,7 @@ paprsek_add_test(merge_test merge_test.cpp)
 paprsek_add_test(ray_offset_test ray_offset_test.cpp)
 paprsek_add_test(render_test render_test.cpp)
 paprsek_add_test(sampling_test sampling_test.cpp)
+paprsek_add_test(scene_hit_test scene_hit_test.cpp)
 paprsek_add_test(scene_test scene_test.cpp)
 paprsek_add_test(session_test session_test.cpp LABELS concurrency)
 paprsek_add_test(session_restart_test session/session_preview_test.cpp session/session_restart_test.cpp

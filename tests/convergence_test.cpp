@@ -63,6 +63,27 @@ TEST(RenderSession, FirstSampleOffsetsTheSampleIndices) {
   EXPECT_GT(differ, a.mean.size() / 2) << "the offset render drew new samples";
 }
 
+TEST(RenderSession, OffsetAndContinuedRendersDoNotDependOnThreadCount) {
+  const auto scene = cornell();
+  const auto run = [&](int threads) {
+    RenderSettings s = small(2);
+    s.firstSample = 5;
+    s.threads = threads;
+    RenderSession session(scene, s, scene->camera());
+    session.start();
+    session.wait();
+    session.continueTo(5);
+    session.wait();
+    session.stop();
+    return session.snapshot();
+  };
+  const FilmSnapshot one = run(1), two = run(2);
+  for (size_t i = 0; i < one.mean.size(); ++i) {
+    ASSERT_EQ(one.mean[i], two.mean[i]) << "pixel " << i;
+    ASSERT_EQ(one.variance[i], two.variance[i]) << "pixel " << i;
+  }
+}
+
 TEST(Convergence, MeasuresAtDoublingSppAndStopsAtTheCap) {
   const auto scene = cornell();
   const FilmSnapshot ref = test::render(scene, small(64));
