@@ -124,7 +124,9 @@ void shadow(benchmark::State& state, const std::string& name) {
   const Work& w = work(name);
   perItem(state, w.shadowRaw.size(), [&] {
     uint32_t n = 0;
-    for (const RecordedRay& r : w.shadowRaw) n += b.scene->occluded(r.org, r.org + r.dir);
+    for (const RecordedRay& r : w.shadowRaw)
+      n += std::isinf(r.tfar) ? b.scene->occludedToInfinity(r.org, r.dir)
+                              : b.scene->occluded(r.org, r.org + r.dir);
     benchmark::DoNotOptimize(n);
   });
 }
@@ -157,14 +159,17 @@ void lights(benchmark::State& state, const std::string& name) {
   perItem(state, w.hits.size(), [&] {
     Pcg32 rng;
     float sum = 0.f;
-    const LightPicker picker(scene, b.settings.lights, true);
+    const LightSelector selector(scene, b.settings);
+    const LightPicker picker = selector.picker(true);
+    if (!selector.anySampled()) return;
     for (size_t i = 0; i < w.hits.size(); ++i) {
       const Hit& h = w.hits[i];
       const Bsdf bsdf(scene.materials()[h.material]);
       const Frame frame(glm::dot(h.ng, w.wo[i]) < 0.f ? -h.ns : h.ns);
       const vec3 wo = frame.toLocal(w.wo[i]);
       float pick = 1.f;
-      const uint32_t li = picker.all() ? 0 : picker.pick(rng.next1D(), &pick);
+      const uint32_t li =
+          picker.all() ? selector.sampledLights()[0] : picker.pick(rng.next1D(), &pick);
       const LightSample ls = sampleLight(scene, scene.lights()[li], h.p, rng.next2D());
       if (!(ls.pdf > 0.f)) continue;
       const vec3 wi = frame.toLocal(ls.wi);

@@ -32,7 +32,20 @@ uint64_t sceneFingerprint(const Scene& scene) {
   Hasher h;
   const dvec3 o = scene.origin();
   h.d(o.x), h.d(o.y), h.d(o.z);
-  h.v3(scene.background());
+  if (const EnvironmentMap* env = scene.environment()) {
+    // Its size, its integral and its radiance on a grid of directions: catches a different
+    // image or rotation without access to the texels.
+    h.u(uint64_t(env->width())), h.u(uint64_t(env->height()));
+    h.d(env->integratedLuminance());
+    for (int i = 0; i < 32; ++i)
+      for (int j = 0; j < 64; ++j) {
+        const float theta = kPi * (float(i) + 0.5f) / 32.f, phi = 2.f * kPi * float(j) / 64.f;
+        h.v3(env->eval(vec3(std::sin(theta) * std::cos(phi), std::cos(theta),
+                            std::sin(theta) * std::sin(phi))));
+      }
+  } else {
+    h.u(0);
+  }
   h.u(scene.materials().size());
   for (const MaterialDesc& m : scene.materials()) {
     h.u(uint64_t(m.type));
