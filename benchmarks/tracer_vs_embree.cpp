@@ -110,13 +110,19 @@ int main(int argc, char** argv) {
                           threads, t, e, 100 * t / e, r.get(tn, "cores"), r.get(en, "cores"),
                           ec > 0 ? 100 * tc / ec : 0.0);
           }
-        std::printf("\n%-12s %22s %22s\n", "scene", "tracer 2 / 1 threads", "Embree 2 / 1 threads");
+        std::printf(
+            "\n2 threads / 1 thread: wall-clock rays/s, and (cpu) rays per CPU-second x 2,\n"
+            "the scaling with two free cores if no time is lost waiting\n");
+        std::printf("%-12s %14s %14s %14s %14s\n", "scene", "tracer", "tracer (cpu)", "Embree",
+                    "Embree (cpu)");
         for (const std::string& scene : scenes) {
-          const auto ratio = [&](const char* kind) {
-            const double one = r.get(benchName(kind, scene, 1), "Mrays/s");
-            return one > 0 ? r.get(benchName(kind, scene, 2), "Mrays/s") / one : 0.0;
+          const auto ratio = [&](const char* kind, const char* counter, double k) {
+            const double one = r.get(benchName(kind, scene, 1), counter);
+            return one > 0 ? k * r.get(benchName(kind, scene, 2), counter) / one : 0.0;
           };
-          std::printf("%-12s %21.2fx %21.2fx\n", scene.c_str(), ratio("tracer"), ratio("embree"));
+          std::printf("%-12s %13.2fx %13.2fx %13.2fx %13.2fx\n", scene.c_str(),
+                      ratio("tracer", "Mrays/s", 1), ratio("tracer", "Mrays/cpu-s", 2),
+                      ratio("embree", "Mrays/s", 1), ratio("embree", "Mrays/cpu-s", 2));
         }
       });
 }

@@ -6,31 +6,24 @@
 #   3. the benchmarks (tracer against raw Embree, thread scaling, stage costs),
 #   4. a description of the machine and its load while it ran.
 # Usage: scripts/record.sh [SCENE...]   scene names under assets/scenes (default: cornell-box,
-#        veach-mis and every scene whose file mentions an environment map)
+#        veach-mis, env-courtyard); e.g. scripts/record.sh env-studio adds one more scene
 # Environment: BUILD_DIR (build), OUT (where the big files go: out/record), DOCS (where the
-#   small committed results go: docs/record), REF_SPP (4096), TIME (seconds per configuration:
-#   15), BENCH=0 to skip the benchmarks.
+#   small committed results go: docs/record), REF_SPP (2048), TIME (seconds per configuration:
+#   10), BENCH=0 to skip the benchmarks.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR=${BUILD_DIR:-build}
 OUT=${OUT:-out/record}
 DOCS=${DOCS:-docs/record}
-REF_SPP=${REF_SPP:-4096}
-TIME=${TIME:-15}
+REF_SPP=${REF_SPP:-2048}
+TIME=${TIME:-10}
 BENCH=${BENCH:-1}
 P="$BUILD_DIR/app/paprsek"
 [ -x "$P" ] || { echo "record: build first ($P missing)" >&2; exit 1; }
 mkdir -p "$OUT" "$DOCS"
 
 scenes=("$@")
-if [ ${#scenes[@]} -eq 0 ]; then
-  scenes=(cornell-box veach-mis)
-  for f in assets/scenes/*.json; do
-    n=$(basename "$f" .json)
-    case " ${scenes[*]} " in *" $n "*) continue ;; esac
-    if grep -qiE '"(environment|env_map|envmap)' "$f"; then scenes+=("$n"); fi
-  done
-fi
+[ ${#scenes[@]} -eq 0 ] && scenes=(cornell-box veach-mis env-courtyard)
 
 directs=(mis bsdf light)
 survivals=(rr-albedo rr-ratio rr-throughput)  # the unbiased strategies

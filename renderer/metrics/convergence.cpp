@@ -115,7 +115,7 @@ std::string gnuplotScript(const std::vector<ConvergenceCurve>& curves, const Con
          "\n";
   out += "set logscale xy\nset format x \"%g\"\nset format y \"%.0e\"\n";
   out += "set xlabel \"seconds\"\nset ylabel \"relMSE\"\nset grid\n";
-  out += "set key left bottom box opaque\n";
+  out += "set key top right box opaque\n";
   for (size_t i = 0; i < curves.size(); ++i) {
     out += "$c" + std::to_string(i) + " << EOD\n";
     for (const ConvergencePoint& p : curves[i].points)
@@ -127,8 +127,13 @@ std::string gnuplotScript(const std::vector<ConvergenceCurve>& curves, const Con
   for (size_t i = 0; i < curves.size(); ++i) {
     if (curves[i].points.empty()) continue;
     if (plot.size() > 5) plot += ", \\\n     ";
-    plot += "$c" + std::to_string(i) + " using 1:2 with linespoints lw 2 title " +
-            gnuplotString(curves[i].label);
+    // Twelve distinguishable colours, then dashes; a point shape per curve.
+    static const char* const kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728",
+                                           "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
+                                           "#bcbd22", "#17becf", "#000000", "#aec7e8"};
+    plot += "$c" + std::to_string(i) + " using 1:2 with linespoints lw 2 lc rgb \"" +
+            kColours[i % 12] + "\" dt " + std::to_string(1 + int(i / 12) % 5) + " pt " +
+            std::to_string(1 + int(i) % 13) + " title " + gnuplotString(curves[i].label);
   }
   if (info.referenceNoiseRelMse && *info.referenceNoiseRelMse > 0)
     plot += ", \\\n     " + num(*info.referenceNoiseRelMse, "%.6g") +
