@@ -310,19 +310,8 @@ void Scene::buildEmbree() {
     rtcCommitGeometry(g);
     const unsigned id = rtcAttachGeometry(rtc_, g);
     rtcReleaseGeometry(g);
-    if (firstRecordOfGeom_.size() <= id) firstRecordOfGeom_.resize(id + 1, UINT32_MAX);
-    firstRecordOfGeom_[id] = uint32_t(triangleRecords_.size());
-    for (size_t i = 0; i < m.triangles.size(); ++i) {
-      const glm::uvec3 t = m.triangles[i];
-      TriangleRecord r;
-      r.p0 = m.positions[t.x];
-      r.p1 = m.positions[t.y];
-      r.p2 = m.positions[t.z];
-      r.ng = glm::normalize(glm::cross(r.p1 - r.p0, r.p2 - r.p0));
-      r.mesh = uint32_t(mi);
-      r.index = uint32_t(i);
-      triangleRecords_.push_back(r);
-    }
+    if (meshOfGeom_.size() <= id) meshOfGeom_.resize(id + 1, UINT32_MAX);
+    meshOfGeom_[id] = uint32_t(mi);
   }
   if (!spheres_.empty()) {
     RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
@@ -394,15 +383,15 @@ bool Scene::intersect(const Ray& ray, Hit& hit, float tMax) const {
     hit.light = s.light;
     return true;
   }
-  const TriangleRecord& r = triangleRecords_[firstRecordOfGeom_[rh.hit.geomID] + rh.hit.primID];
-  const TriangleMesh& m = meshes_[r.mesh];
+  const TriangleMesh& m = meshes_[meshOfGeom_[rh.hit.geomID]];
+  const glm::uvec3 tri = m.triangles[rh.hit.primID];
+  const vec3 &p0 = m.positions[tri.x], &p1 = m.positions[tri.y], &p2 = m.positions[tri.z];
   const float u = rh.hit.u, v = rh.hit.v, w = 1.f - u - v;
-  hit.p = w * r.p0 + u * r.p1 + v * r.p2;
-  hit.error = triangleHitError(r.p0, r.p1, r.p2, w, u, v);
-  hit.ng = r.ng;
+  hit.p = w * p0 + u * p1 + v * p2;
+  hit.error = triangleHitError(p0, p1, p2, w, u, v);
+  hit.ng = glm::normalize(glm::cross(p1 - p0, p2 - p0));
   hit.ns = hit.ng;
   if (!m.normals.empty()) {
-    const glm::uvec3 tri = m.triangles[r.index];
     const vec3 n = w * m.normals[tri.x] + u * m.normals[tri.y] + v * m.normals[tri.z];
     const float len = glm::length(n);
     if (len > 0.f) hit.ns = glm::dot(n, hit.ng) < 0.f ? -n / len : n / len;

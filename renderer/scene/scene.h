@@ -105,21 +105,10 @@ class Scene {
   std::vector<SettingField> renderDefaults_;
   std::vector<std::string> warnings_;
 
-  /// Everything hit reconstruction reads about a triangle, in one cache line: after Embree
-  /// reports a hit, this is the only scene memory Scene::intersect touches (the triangle's
-  /// index triple and its vertices would be two to four more cache misses on a big mesh).
-  struct alignas(64) TriangleRecord {
-    vec3 p0, p1, p2;
-    vec3 ng;        ///< normalize(cross(p1 - p0, p2 - p0))
-    uint32_t mesh;  ///< index into meshes_
-    uint32_t index; ///< triangle index in the mesh (for its shading normals)
-  };
-  std::vector<TriangleRecord> triangleRecords_;
-  std::vector<uint32_t> firstRecordOfGeom_;  ///< geomID -> its first triangle record
-
   RTCDevice device_ = nullptr;
   RTCScene rtc_ = nullptr;
   unsigned sphereGeomId_ = RTC_INVALID_GEOMETRY_ID;
+  std::vector<uint32_t> meshOfGeom_;  ///< geomID -> mesh index
 };
 
 }  // namespace paprsek
