@@ -2,7 +2,8 @@
 # Produces the "Speed against error" record of README.md, from scratch or resumed:
 #   1. per scene, a reference render (paprsek reference, checkpointed; a rerun resumes it),
 #   2. per scene, paprsek converge over every direct technique x every unbiased survival
-#      strategy against that reference: CSV, efficiency table (markdown) and log-log plot,
+#      strategy (and, with an environment map, its bsdf and map sampling) against that
+#      reference: CSV, efficiency table (markdown) and log-log plot,
 #   3. the benchmarks (tracer against raw Embree, thread scaling, stage costs),
 #   4. a description of the machine and its load while it ran.
 # Usage: scripts/record.sh [SCENE...]   scene names under assets/scenes (default: cornell-box,
@@ -43,17 +44,22 @@ machine > "$DOCS/machine.txt"
 for s in "${scenes[@]}"; do
   scene="assets/scenes/$s.json"
   [ -f "$scene" ] || { echo "record: no scene $scene" >&2; exit 1; }
+  scene_configs=("${configs[@]}")
+  if grep -q '"environment"' "$scene"; then
+    # The environment's own techniques too (--direct governs the other lights only).
+    for e in bsdf map; do scene_configs+=(--config "direct=mis survival=rr-albedo env-sampling=$e"); done
+  fi
   echo "== $s: reference ($REF_SPP spp)"
   # Seed 1000 for the reference; converge then draws its samples with another seed.
   "$P" reference "$scene" --spp "$REF_SPP" --seed 1000 --resume -o "$OUT/$s-ref.exr"
-  echo "== $s: converge (${#directs[@]} x ${#survivals[@]} configurations, $TIME s each)"
-  "$P" converge "$scene" --ref "$OUT/$s-ref.exr" --time "$TIME" "${configs[@]}" -o "$OUT/$s" \
+  echo "== $s: converge ($((${#scene_configs[@]} / 2)) configurations, $TIME s each)"
+  "$P" converge "$scene" --ref "$OUT/$s-ref.exr" --time "$TIME" "${scene_configs[@]}" -o "$OUT/$s" \
     > /dev/null
   cp "$OUT/$s.md" "$OUT/$s.csv" "$OUT/$s.png" "$DOCS/"
+  # A 16 spp render against the reference, with its false-colour error (kept in $OUT: big).
   "$P" render "$scene" --spp 16 --seed 7 --quiet -o "$OUT/$s-16spp.exr"
-  "$P" compare "$OUT/$s-16spp.exr" "$OUT/$s-ref.exr" --error-png "$DOCS/$s-error-16spp.png" \
+  "$P" compare "$OUT/$s-16spp.exr" "$OUT/$s-ref.exr" --error-png "$OUT/$s-error-16spp.png" \
     > "$OUT/$s-16spp.txt"
-  cp "$OUT/$s-ref.png" "$DOCS/$s-ref.png"
 done
 
 if [ "$BENCH" = 1 ]; then

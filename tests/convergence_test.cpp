@@ -166,8 +166,8 @@ TEST(Convergence, EfficiencyTableRanksAndRatios) {
   ASSERT_NE(mis, std::string::npos) << md;
   ASSERT_NE(bsdf, std::string::npos) << md;
   EXPECT_LT(mis, bsdf) << "best first";
-  EXPECT_NE(md.find("| 20 | 1.000 |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| 5 | 0.250 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 0.1 | 20 | 1.000 |"), std::string::npos) << md;  // 0.025 x 4 spp
+  EXPECT_NE(md.find("| 0.4 | 5 | 0.250 |"), std::string::npos) << md;
   EXPECT_NE(md.find("4096 spp"), std::string::npos);
 }
 

@@ -88,16 +88,16 @@ std::string efficiencyMarkdown(const std::vector<ConvergenceCurve>& curves,
   if (info.referenceNoiseRelMse)
     out += "; the reference's own noise is relMSE " + num(*info.referenceNoiseRelMse, "%.2e");
   out += ".\n\n";
-  out +=
-      "| configuration | spp | seconds | relMSE | MSE | relAE | NaN/Inf | efficiency "
-      "1/(relMSE s) | vs best |\n";
-  out += "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  out += "| configuration | spp | seconds | relMSE | MSE | relAE | NaN/Inf | relMSE x spp | "
+         "efficiency 1/(relMSE s) | vs best |\n";
+  out += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const Row& r : rows) {
     const ConvergencePoint& p = *r.last;
     out += "| `" + r.curve->label + "` | " + std::to_string(p.spp) + " | " +
            num(p.seconds, "%.2f") + " | " + num(p.error.relMse, "%.3e") + " | " +
            num(p.error.mse, "%.3e") + " | " + num(p.error.relAe, "%.3e") + " | " +
-           std::to_string(p.error.nonFinite + p.invalidSamples) + " | " + num(r.eff, "%.4g") +
+           std::to_string(p.error.nonFinite + p.invalidSamples) + " | " +
+           num(p.error.relMse * p.spp, "%.3g") + " | " + num(r.eff, "%.4g") +
            " | " + (best > 0 ? num(r.eff / best, "%.3f") : std::string("-")) + " |\n";
   }
   return out;

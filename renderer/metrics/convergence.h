@@ -47,7 +47,9 @@ struct ConvergenceInfo {
 
 /// Columns: config, seconds, spp, mse, relmse, relae, ae, nonfinite_pixels, invalid_samples.
 std::string convergenceCsv(const std::vector<ConvergenceCurve>& curves);
-/// One row per configuration from its last (longest) point, best efficiency first.
+/// One row per configuration from its last (longest) point, best efficiency first. Besides
+/// the efficiency it shows relMSE x spp, the error per sample without the time: on a shared
+/// machine the seconds carry the other processes' load, the samples do not.
 std::string efficiencyMarkdown(const std::vector<ConvergenceCurve>& curves,
                                const ConvergenceInfo& info);
 /// A self-contained gnuplot script (data inline) that writes `pngPath`.
