@@ -11,7 +11,7 @@ namespace {
 
 class CollectingReporter : public benchmark::ConsoleReporter {
  public:
-  explicit CollectingReporter(Results& r) : results_(r) {}
+  CollectingReporter(Results& r, OutputOptions options) : ConsoleReporter(options), results_(r) {}
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& run : runs) {
@@ -84,7 +84,10 @@ int benchMain(int argc, char** argv,
   if (benchmark::ReportUnrecognizedArguments(cargc, cargs.data())) return 2;
   registerAll(scenes);
   Results results;
-  CollectingReporter reporter(results);
+  // Colour unless --benchmark_color=false (the flag only configures the default reporter).
+  const bool colour = !given("--benchmark_color=false") && !given("--benchmark_color=no");
+  CollectingReporter reporter(results, colour ? benchmark::ConsoleReporter::OO_ColorTabular
+                                              : benchmark::ConsoleReporter::OO_Tabular);
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   summary(results);
