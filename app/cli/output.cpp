@@ -17,6 +17,7 @@ void checkWritableFolder(const std::string& file, const std::string& flag) {
     throw UsageError(flag + " " + file + ": folder '" + dir.string() + "' does not exist");
   if (::access(dir.c_str(), W_OK) != 0)
     throw UsageError(flag + " " + file + ": folder '" + dir.string() + "' is not writable");
+  if (fs::is_directory(file, ec)) throw UsageError(flag + " " + file + ": is a folder");
 }
 
 }  // namespace paprsek::cli
