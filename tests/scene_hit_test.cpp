@@ -1,6 +1,6 @@
-// Hit reconstruction from the per-triangle records (Scene::intersect): the point lies on the
-// triangle's plane, the geometric normal is bit for bit the normalised cross product of the
-// triangle's edges, and material and emitter come from the right mesh.
+// Hit reconstruction (Scene::intersect): the point lies on the triangle's plane, the geometric
+// normal is bit for bit the normalised cross product of the triangle's edges, and material
+// and emitter come from the right mesh.
 #include <gtest/gtest.h>
 
 #include "core/rng.h"
