@@ -23,7 +23,7 @@ usage:
                                      a long render with checkpoints; split into jobs
   paprsek merge A.exr B.exr ... -o OUT.exr
                                      combine independent renders exactly
-  paprsek compare IMG.exr REF.exr [--error-png E.png]
+  paprsek compare IMG.exr REF.exr [--error-png E.png] [--regions R.json]
                                      MSE, relMSE, relative absolute error, NaN count
   paprsek converge [SCENE] --ref REF.exr --time S --config 'k=v ...' [--config ...]
                                      error against time per configuration: CSV, plot and
@@ -57,6 +57,8 @@ merge options:  -o OUT.exr (a PNG is written beside), --exposure E
 compare options:
   --error-png FILE        false-colour relative squared error (log10; green = NaN/Inf)
   --range LO:HI           its log10 range (default -6:0)
+  --regions FILE.json     metrics inside named regions ({"regions": [{"name", "box":
+                          [x0, y0, x1, y1]}]}, fractions of the image from its top-left)
 
 converge options:
   --ref REF.exr           the reference (a different seed is used for the configurations)

@@ -32,6 +32,7 @@ add_library(paprsek_renderer STATIC
   metrics/convergence.cpp
   metrics/error_metrics.cpp
   metrics/false_colour.cpp
+  metrics/image_regions.cpp
   metrics/reference_noise.cpp
   sampling/distribution1d.cpp
   sampling/distribution2d.cpp

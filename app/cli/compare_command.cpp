@@ -1,7 +1,8 @@
-// `paprsek compare IMG REF [--error-png FILE] [--range LO:HI]`: error metrics of an image
-// against a reference (tev's definitions, metrics/error_metrics.h), the part of them the
-// reference's own noise explains, and optionally a false-colour PNG of the per-pixel relative
-// squared error on a log10 scale.
+// `paprsek compare IMG REF [--error-png FILE] [--range LO:HI] [--regions FILE]`: error metrics
+// of an image against a reference (tev's definitions, metrics/error_metrics.h), the part of
+// them the reference's own noise explains, optionally a false-colour PNG of the per-pixel
+// relative squared error on a log10 scale, and the metrics inside named regions
+// (metrics/image_regions.h).
 #include <cstdio>
 
 #include "cli/args.h"
@@ -12,6 +13,7 @@
 #include "io/snapshot.h"
 #include "metrics/error_metrics.h"
 #include "metrics/false_colour.h"
+#include "metrics/image_regions.h"
 #include "metrics/reference_noise.h"
 
 namespace paprsek::cli {
@@ -27,6 +29,7 @@ std::string sppOf(const ExrImage& img) {
 int compareCommand(Args& args) {
   const std::optional<std::string> errorPng = args.take("--error-png");
   const std::string range = args.take("--range").value_or("-6:0");
+  const std::optional<std::string> regionsFile = args.take("--regions");
   const std::vector<std::string> pos = args.positionals();
   if (pos.size() != 2) throw UsageError("compare takes IMG and REF (two EXR files)");
   const size_t colon = range.find(':');
@@ -62,6 +65,14 @@ int compareCommand(Args& args) {
   if (const auto floor = referenceNoiseRelMse(ref)) {
     std::printf("reference noise: relMSE %.3e (%.1f%% of the measured)\n", *floor,
                 m.relMse > 0 ? 100.0 * *floor / m.relMse : 0.0);
+  }
+  if (regionsFile) {
+    std::printf("%-24s %8s %14s %14s %14s\n", "region", "pixels", "MSE", "relMSE", "relAE");
+    for (const ImageRegion& r : loadImageRegions(*regionsFile)) {
+      const ErrorMetrics rm = regionErrorMetrics(img.mean, ref.mean, img.width, img.height, r);
+      std::printf("%-24s %8llu %14.6e %14.6e %14.6e\n", r.name.c_str(),
+                  (unsigned long long)rm.pixels, rm.mse, rm.relMse, rm.relAe);
+    }
   }
   if (errorPng) {
     const std::vector<float> e = relativeSquaredErrorImage(img.mean, ref.mean);
