@@ -1,0 +1,239 @@
+#!/usr/bin/env python3
+"""Measures the lecture's claims about its techniques with paprsek's own commands and writes
+markdown tables to docs/measurements/:
+
+  veach-mis.md     relMSE of bsdf / light / mis in each plate x light region of Veach's scene
+                   (the lecture's figure 2) at equal spp and at equal time, and samples/s;
+  many-lights.md   light selection all / uniform / power / heuristic at equal time;
+  environment.md   relMSE of env-sampling bsdf / map / mis on each surface of the figure 5-8
+                   scenes at 300 spp, and samples/s.
+
+usage: scripts/measure_techniques.py [--quick] [veach] [lights] [env]
+Renders go to out/measure/ (not committed). Run on an otherwise idle machine: the equal-time
+comparisons and samples/s depend on it. --quick divides every sample count by 8 (a smoke run).
+"""
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+PAPRSEK = os.environ.get("PAPRSEK", os.path.join(ROOT, "build", "app", "paprsek"))
+OUT = os.path.join(ROOT, "out", "measure")
+DOCS = os.path.join(ROOT, "docs", "measurements")
+QUICK = "--quick" in sys.argv
+
+
+def spp(n):
+    return max(4, n // 8) if QUICK else n
+
+
+def run(args):
+    t0 = time.time()
+    p = subprocess.run([PAPRSEK] + args, cwd=ROOT, capture_output=True, text=True)
+    if p.returncode != 0:
+        raise SystemExit(f"paprsek {' '.join(args)} failed:\n{p.stderr}")
+    return p.stdout, p.stderr, time.time() - t0
+
+
+def render(scene, out, flags):
+    """Returns (seconds, Msamples/s) from the render's final progress line."""
+    _, err, _ = run(["render", scene, "-o", out] + flags)
+    line = [l for l in err.splitlines() if l.startswith("spp ")][-1]
+    m = re.search(r"\| ([0-9.]+) Msamples/s \| ([0-9.]+) Mrays/s \| (.*?)( \||$)", line)
+    secs = m.group(3).strip()
+    if secs.endswith(" s"):
+        seconds = float(secs[:-2])
+    else:
+        mm = re.match(r"(\d+)m (\d+)s", secs)
+        seconds = 60 * int(mm.group(1)) + int(mm.group(2))
+    return seconds, float(m.group(1)), float(m.group(2))
+
+
+def reference(scene, out, n, flags):
+    if not os.path.exists(out):
+        run(["reference", scene, "--spp", str(n), "--seed", "1000", "-o", out] + flags)
+
+
+def compare_regions(img, ref, regions):
+    out, _, _ = run(["compare", img, ref, "--regions", regions])
+    rows = {}
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) == 5 and parts[0] in REGION_NAMES:
+            rows[parts[0]] = float(parts[3])
+    total = float(re.search(r"relMSE\s+([0-9.e+-]+)", out).group(1))
+    return rows, total
+
+
+REGION_NAMES = set()
+
+
+def fmt(x):
+    return f"{x:.3g}"
+
+
+def best_marks(values):
+    b = min(values)
+    return [f"**{fmt(v)}**" if v == b else fmt(v) for v in values]
+
+
+def veach():
+    scene = "assets/scenes/veach-mis.json"
+    # Direct light only (max depth 1), as in the lecture's figure 2: the plates then reflect the
+    # lights alone, and what is measured is the direct-lighting estimator.
+    res = ["--width", "384", "--height", "256", "--max-depth", "1"]
+    ref = os.path.join(OUT, "veach-ref.exr")
+    reference(scene, ref, spp(8192), res)
+    regions = "assets/regions/veach-mis.json"
+    names = [r["name"] for r in json.load(open(os.path.join(ROOT, regions)))["regions"]]
+    REGION_NAMES.update(names)
+    n = spp(64)
+    modes = ["bsdf", "light", "mis"]
+    eq_spp, eq_time, speed = {}, {}, {}
+    for i, m in enumerate(modes):
+        img = os.path.join(OUT, f"veach-{m}-{n}spp.exr")
+        secs, msps, mrps = render(scene, img, res + ["--spp", str(n), "--direct", m, "--seed", str(i + 1)])
+        speed[m] = (secs, msps, mrps)
+        eq_spp[m] = compare_regions(img, ref, regions)
+    t = speed["mis"][0]
+    for i, m in enumerate(modes):
+        img = os.path.join(OUT, f"veach-{m}-{t:.1f}s.exr")
+        render(scene, img, res + ["--time", f"{t:.2f}", "--direct", m, "--seed", str(i + 11)])
+        eq_time[m] = compare_regions(img, ref, regions)
+    lines = [
+        "# Veach MIS: direct-lighting techniques per plate x light region",
+        "",
+        f"384 x 256, direct light only (`--max-depth 1`, as in the figure), reference {spp(8192)}",
+        f"spp (MIS); renders at {n} spp each and at the time",
+        f"MIS took for {n} spp ({t:.1f} s); relMSE (tev's definition) inside each of the 16",
+        "regions of `assets/regions/veach-mis.json` (plate 1 is the roughest, alpha 0.09; plate 4",
+        "the sharpest, alpha 0.0025; light 1 is the smallest, r = 0.033; light 4 the largest,",
+        "r = 0.9). Bold: the best of the three. Produced by `scripts/measure_techniques.py veach`.",
+        "",
+        "| region | bsdf (equal spp) | light | mis | bsdf (equal time) | light | mis |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in names:
+        a = best_marks([eq_spp[m][0][r] for m in modes])
+        b = best_marks([eq_time[m][0][r] for m in modes])
+        lines.append(f"| {r} | " + " | ".join(a + b) + " |")
+    a = best_marks([eq_spp[m][1] for m in modes])
+    b = best_marks([eq_time[m][1] for m in modes])
+    lines.append("| whole image | " + " | ".join(a + b) + " |")
+    lines += ["", "| mode | seconds for %d spp | Msamples/s | Mrays/s |" % n, "|---|---|---|---|"]
+    for m in modes:
+        s = speed[m]
+        lines.append(f"| {m} | {s[0]:.2f} | {s[1]:.2f} | {s[2]:.2f} |")
+    write("veach-mis.md", lines)
+
+
+def lights():
+    scene = "assets/scenes/many-lights.json"
+    res = ["--width", "320", "--height", "200"]
+    ref = os.path.join(OUT, "many-lights-ref.exr")
+    reference(scene, ref, spp(4096), res + ["--lights", "power"])
+    t = 20.0 if not QUICK else 3.0
+    rows = []
+    for i, ls in enumerate(["all", "uniform", "power", "heuristic"]):
+        img = os.path.join(OUT, f"many-lights-{ls}.exr")
+        secs, msps, mrps = render(scene, img, res + ["--time", str(t), "--lights", ls, "--seed", str(i + 1)])
+        out, _, _ = run(["compare", img, ref])
+        rel = float(re.search(r"relMSE\s+([0-9.e+-]+)", out).group(1))
+        got = int(re.search(r"\((\d+) spp\)", out).group(1))
+        rows.append((ls, got, msps, mrps, rel, 1.0 / (rel * secs)))
+    best = max(r[5] for r in rows)
+    lines = [
+        "# Many lights: light-selection strategies at equal time",
+        "",
+        f"`assets/scenes/many-lights.json` (72 lights whose powers span five orders of magnitude),",
+        f"320 x 200, MIS, {t:.0f} s each; reference {spp(4096)} spp. Efficiency = 1 / (relMSE x seconds).",
+        "Produced by `scripts/measure_techniques.py lights`.",
+        "",
+        "| lights | spp in the time | Msamples/s | Mrays/s | relMSE | efficiency | vs best |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(f"| {r[0]} | {r[1]} | {r[2]:.2f} | {r[3]:.2f} | {fmt(r[4])} | {fmt(r[5])} | {r[5] / best:.2f} |")
+    write("many-lights.md", lines)
+
+
+def env_regions():
+    """Boxes inscribed in the four spheres and a patch of ground, for the env scenes' camera."""
+    eye, look, vfov, w, h = [0, 2.4, 9.5], [0, 0.8, 0], 30.0, 640, 320
+    def sub(a, b): return [a[i] - b[i] for i in range(3)]
+    def dot(a, b): return sum(a[i] * b[i] for i in range(3))
+    def cross(a, b): return [a[1]*b[2] - a[2]*b[1], a[2]*b[0] - a[0]*b[2], a[0]*b[1] - a[1]*b[0]]
+    def norm(a):
+        n = math.sqrt(dot(a, a))
+        return [x / n for x in a]
+    f = norm(sub(look, eye)); r = norm(cross(f, [0, 1, 0])); u = cross(r, f)
+    th = math.tan(math.radians(vfov) / 2); tw = th * w / h
+    def proj(p):
+        d = sub(p, eye); z = dot(d, f)
+        return ((dot(d, r) / z / tw + 1) / 2, (1 - dot(d, u) / z / th) / 2)
+    regions = []
+    for i, name in enumerate(["diffuse", "glossy_rough", "glossy_medium", "glossy_sharp"]):
+        c = [-3.3 + 2.2 * i, 1.0, 0.0]
+        a = proj([c[j] - 0.6 * r[j] - 0.6 * u[j] for j in range(3)])
+        b = proj([c[j] + 0.6 * r[j] + 0.6 * u[j] for j in range(3)])
+        regions.append({"name": name, "box": [round(min(a[0], b[0]), 4), round(min(a[1], b[1]), 4),
+                                              round(max(a[0], b[0]), 4), round(max(a[1], b[1]), 4)]})
+    g0, g1 = proj([-2, 0, 3]), proj([2, 0, 1.8])
+    regions.append({"name": "ground", "box": [round(g0[0], 4), round(g1[1], 4), round(g1[0], 4), round(g0[1], 4)]})
+    path = os.path.join(OUT, "env-regions.json")
+    json.dump({"regions": regions}, open(path, "w"), indent=1)
+    REGION_NAMES.update(r["name"] for r in regions)
+    return path, [r["name"] for r in regions]
+
+
+def env():
+    regions, names = env_regions()
+    res = ["--width", "320", "--height", "160", "--max-depth", "1"]  # direct light, as in the figures
+    modes = ["bsdf", "map", "mis"]
+    lines = [
+        "# Environment maps: BSDF vs map importance sampling vs MIS (lecture figures 5-8)",
+        "",
+        f"The figure 5-8 scenes (`assets/scenes/env-*.json`: a diffuse sphere, GGX spheres of",
+        "alpha 0.3, 0.1 and 0.02, a diffuse ground) at 320 x 160, direct light only (`--max-depth 1`),",
+        "300 spp per technique, against a",
+        f"reference of {spp(4096)} spp (MIS); relMSE inside each surface's region. Bold: the best.",
+        "Produced by `scripts/measure_techniques.py env`.",
+        "",
+    ]
+    for e in ["studio", "courtyard", "city"]:
+        scene = f"assets/scenes/env-{e}.json"
+        ref = os.path.join(OUT, f"env-{e}-ref.exr")
+        reference(scene, ref, spp(4096), res)
+        results, speed = {}, {}
+        for i, m in enumerate(modes):
+            img = os.path.join(OUT, f"env-{e}-{m}.exr")
+            speed[m] = render(scene, img, res + ["--spp", str(spp(300)), "--env-sampling", m, "--seed", str(i + 1)])
+            results[m] = compare_regions(img, ref, regions)
+        lines += [f"## {e}", "", "| surface | bsdf | map | mis | mis / best |", "|---|---|---|---|---|"]
+        for r in names + ["whole image"]:
+            vals = [results[m][0][r] if r in results[m][0] else results[m][1] for m in modes]
+            lines.append(f"| {r} | " + " | ".join(best_marks(vals)) + f" | {vals[2] / min(vals):.2f} |")
+        lines += ["", "| technique | seconds | Msamples/s | Mrays/s |", "|---|---|---|---|"]
+        for m in modes:
+            s = speed[m]
+            lines.append(f"| {m} | {s[0]:.2f} | {s[1]:.2f} | {s[2]:.2f} |")
+        lines.append("")
+    write("environment.md", lines)
+
+
+def write(name, lines):
+    os.makedirs(DOCS, exist_ok=True)
+    with open(os.path.join(DOCS, name), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("wrote", os.path.join("docs", "measurements", name))
+
+
+if __name__ == "__main__":
+    os.makedirs(OUT, exist_ok=True)
+    which = [a for a in sys.argv[1:] if not a.startswith("--")] or ["veach", "lights", "env"]
+    for w in which:
+        {"veach": veach, "lights": lights, "env": env}[w]()
