@@ -7,32 +7,15 @@ box inside plate p's image trapezoid over the quarter of the plate (world x from
 usage: make_veach_regions.py REFERENCE_SCENE.json OUT.json
 """
 import json
-import math
 import sys
+
+from pinhole import Pinhole
 
 
 def main(src, dst):
     ref = json.load(open(src))
-    cam = ref["camera"]
-    eye, look_at, up = cam["eye"], cam["look_at"], [0.0, 1.0, 0.0]
-
-    def sub(a, b): return [a[i] - b[i] for i in range(3)]
-    def dot(a, b): return sum(a[i] * b[i] for i in range(3))
-    def cross(a, b): return [a[1]*b[2] - a[2]*b[1], a[2]*b[0] - a[0]*b[2], a[0]*b[1] - a[1]*b[0]]
-    def norm(a):
-        n = math.sqrt(dot(a, a))
-        return [x / n for x in a]
-
-    f = norm(sub(look_at, eye))
-    r = norm(cross(f, up))
-    u = cross(r, f)
-    th = math.tan(math.radians(cam["vfov_deg"]) / 2)
-    tw = th * cam["width"] / cam["height"]
-
-    def proj(p):
-        d = sub(p, eye)
-        z = dot(d, f)
-        return ((dot(d, r) / z / tw + 1) / 2, (1 - dot(d, u) / z / th) / 2)
+    c = ref["camera"]
+    proj = Pinhole(c["eye"], c["look_at"], c["vfov_deg"], c["width"], c["height"]).project
 
     regions = []
     for m in (m for m in ref["meshes"] if m["name"].startswith("plate")):

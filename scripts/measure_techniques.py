@@ -20,6 +20,8 @@ import subprocess
 import sys
 import time
 
+from pinhole import Pinhole
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PAPRSEK = os.environ.get("PAPRSEK", os.path.join(ROOT, "build", "app", "paprsek"))
 OUT = os.path.join(ROOT, "out", "measure")
@@ -163,18 +165,8 @@ def lights():
 
 def env_regions():
     """Boxes inscribed in the four spheres and a patch of ground, for the env scenes' camera."""
-    eye, look, vfov, w, h = [0, 2.4, 9.5], [0, 0.8, 0], 30.0, 640, 320
-    def sub(a, b): return [a[i] - b[i] for i in range(3)]
-    def dot(a, b): return sum(a[i] * b[i] for i in range(3))
-    def cross(a, b): return [a[1]*b[2] - a[2]*b[1], a[2]*b[0] - a[0]*b[2], a[0]*b[1] - a[1]*b[0]]
-    def norm(a):
-        n = math.sqrt(dot(a, a))
-        return [x / n for x in a]
-    f = norm(sub(look, eye)); r = norm(cross(f, [0, 1, 0])); u = cross(r, f)
-    th = math.tan(math.radians(vfov) / 2); tw = th * w / h
-    def proj(p):
-        d = sub(p, eye); z = dot(d, f)
-        return ((dot(d, r) / z / tw + 1) / 2, (1 - dot(d, u) / z / th) / 2)
+    cam = Pinhole([0, 2.4, 9.5], [0, 0.8, 0], 30.0, 640, 320)  # assets/scenes/env-*.json
+    proj, r, u = cam.project, cam.right, cam.up
     regions = []
     for i, name in enumerate(["diffuse", "glossy_rough", "glossy_medium", "glossy_sharp"]):
         c = [-3.3 + 2.2 * i, 1.0, 0.0]
