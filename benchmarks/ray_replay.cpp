@@ -12,6 +12,7 @@
 #include "core/rng.h"
 #include "film/film.h"
 #include "integrator/path_tracer.h"
+#include "session/tile_render.h"
 
 namespace paprsek::bench {
 
@@ -27,20 +28,16 @@ FrameRays recordFrame(const BenchScene& b, int spp) {
   RayRecorder rec;
   rec.rays.reserve(size_t(desc.width) * desc.height * spp * 6);
   RayRecorder* previous = setThreadRayRecorder(&rec);
+  TileBuffer buf;
+  TileCounts counts;
   for (int s = 0; s < spp; ++s) {  // passes 0 and 1 of a session have one sample each
     for (int t = 0; t < layout.tileCount(); ++t) {
-      const TileRect r = layout.tile(t);
-      for (int y = r.y0; y < r.y1; ++y)
-        for (int x = r.x0; x < r.x1; ++x) {
-          const uint32_t pixel = uint32_t(y) * uint32_t(desc.width) + uint32_t(x);
-          const int sample = b.settings.firstSample + s;
-          Pcg32 rng = makeSampleRng(pixel, uint32_t(sample), b.settings.seed);
-          const vec2 j = rng.next2D();
-          tracer.Li(cam.generateRay(float(x) + j.x, float(y) + j.y), rng);
-          ++out.samples;
-        }
+      buf.reset(layout.tile(t));
+      renderTile(tracer, cam, b.settings.firstSample + s, 1, b.settings.seed, buf, counts,
+                 [] { return false; });
     }
   }
+  out.samples = counts.samples + counts.invalid;
   setThreadRayRecorder(previous);
   out.rays = std::move(rec.rays);
   for (const RecordedRay& r : out.rays) out.shadowRays += r.shadow;

@@ -1,7 +1,8 @@
 // The two sides of the tracer-against-Embree ratio, on the very same rays: a frame traced by
 // the path tracer (recorded once on one thread, exactly as RenderSession's workers trace it:
-// same generators, passes and tile order) and the replay of those rays through raw
-// rtcIntersect1 / rtcOccluded1 on the same Embree scene.
+// renderTile with the same generators, passes and tile order) and the replay of those rays
+// through raw rtcIntersect1 / rtcOccluded1 on the same Embree scene (the tracer traces camera
+// rays and their first shadow rays as 16-wide packets; the replay traces every ray alone).
 #pragma once
 
 #include <cstdint>

@@ -43,6 +43,7 @@ add_library(paprsek_renderer STATIC
   scene/scene_loader.cpp
   session/convergence_run.cpp
   session/render_session.cpp
+  session/tile_render.cpp
   ${EMBEDDED_CPP}
 )
 target_include_directories(paprsek_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -24,31 +24,57 @@ float PathTracer::survival(int depth, const vec3& beta, const vec3& weight,
   return 1.f;
 }
 
-PathSample PathTracer::Li(Ray ray, Pcg32& rng) const {
-  PathSample out;
-  const auto& lights = scene_.lights();
-  const EnvironmentMap* env = scene_.environment();
+namespace {
 
-  // `vertex` is the scattering vertex that gathered a contribution: 0 = the camera.
-  const auto add = [&](int vertex, bool viaLightSample, const vec3& c) {
-    const Part part = vertex == 0   ? Part::Emitted
-                      : vertex == 1 ? (viaLightSample ? Part::DirectLight : Part::DirectBsdf)
-                                    : Part::Indirect;
-    out.parts[int(part)] += c;
-    out.L += c;
-  };
+// `vertex` is the scattering vertex that gathered a contribution: 0 = the camera.
+inline void addPart(PathSample& out, int vertex, bool viaLightSample, const vec3& c) {
+  const Part part = vertex == 0   ? Part::Emitted
+                    : vertex == 1 ? (viaLightSample ? Part::DirectLight : Part::DirectBsdf)
+                                  : Part::Indirect;
+  out.parts[int(part)] += c;
+  out.L += c;
+}
 
-  vec3 beta(1.f);
+}  // namespace
+
+// A path between two vertices.
+struct PathTracer::State {
+  Ray ray;
+  int depth = 1;  // index of the vertex `ray` finds
+  vec3 beta{1.f};
   bool afterNonGlossy = false;
   // The previous scattering vertex, for weighting emission found by its BSDF ray.
-  vec3 prevP(0.f);
+  vec3 prevP{0.f};
   float prevPdfBsdf = 0.f;  // q * p_bsdf: the density of the path actually continuing there
   bool prevDelta = true;    // the camera, or a delta lobe: no light sample competed
-  LightPicker prevPicker = selector_.picker(false);
+  LightPicker prevPicker;
+};
+
+// A light sample waiting for its shadow ray: `contribution` counts if the ray is not blocked.
+struct PathTracer::PendingShadow {
+  ShadowRay ray;
+  vec3 contribution;
+  int depth;
+};
+
+PathTracer::State PathTracer::start(const Ray& ray) const {
+  return State{ray, 1, vec3(1.f), false, vec3(0.f), 0.f, true, selector_.picker(false)};
+}
+
+void PathTracer::resolve(const PendingShadow& p, bool blocked, PathSample& out) {
+  if (!blocked) addPart(out, p.depth, true, p.contribution);
+}
+
+template <typename ShadowSink>
+bool PathTracer::vertex(State& st, const Hit* hitPtr, Pcg32& rng, PathSample& out,
+                        ShadowSink&& shadow) const {
+  const auto& lights = scene_.lights();
+  const int depth = st.depth;
+  const Ray& ray = st.ray;
   // MIS weight of emission from light `l` reached by the previous vertex's BSDF ray, given the
   // light-sampling density of that direction (without the pick probability).
   const auto emissionWeight = [&](int32_t l, auto&& pdfLight) -> float {
-    if (prevDelta) return 1.f;
+    if (st.prevDelta) return 1.f;
     switch (lightTechnique(lights[l], s_)) {
       case LightTechnique::BsdfOnly:
         return 1.f;
@@ -57,105 +83,169 @@ PathSample PathTracer::Li(Ray ray, Pcg32& rng) const {
       case LightTechnique::Mis:
         break;
     }
-    return misWeight(prevPdfBsdf, prevPicker.pmf(uint32_t(l)) * pdfLight(), s_.heuristic);
+    return misWeight(st.prevPdfBsdf, st.prevPicker.pmf(uint32_t(l)) * pdfLight(), s_.heuristic);
   };
 
-  for (int depth = 1;; ++depth) {  // depth: index of the vertex this ray finds
+  if (!hitPtr) {
+    if (const EnvironmentMap* env = scene_.environment()) {
+      const float w = emissionWeight(scene_.environmentLight(), [&] { return env->pdf(ray.d); });
+      if (w > 0.f) addPart(out, depth - 1, false, st.beta * env->eval(ray.d) * w);
+    }
+    return false;
+  }
+  const Hit& hit = *hitPtr;
+
+  if (hit.light >= 0) {
+    const Light& light = lights[hit.light];
+    const vec3 Le = emittedRadiance(light, hit.ng, -ray.d);
+    if (!isBlack(Le)) {
+      const float w = emissionWeight(
+          hit.light, [&] { return lightPdf(scene_, light, st.prevP, ray.d, hit.p, hit.ng); });
+      if (w > 0.f) addPart(out, depth - 1, false, st.beta * Le * w);
+    }
+  }
+
+  if (depth > s_.maxDepth) {
+    out.capped = !isBiased(s_.survival);
+    return false;
+  }
+  const MaterialDesc& mat = scene_.materials()[hit.material];
+  const Bsdf bsdf(mat);
+  if (bsdf.isBlack()) return false;
+
+  // Two-sided: orient the normals towards the viewer.
+  const vec3 woWorld = -ray.d;
+  vec3 ng = hit.ng, ns = hit.ns;
+  if (glm::dot(ng, woWorld) < 0.f) ng = -ng, ns = -ns;
+  Frame frame(ns);
+  vec3 wo = frame.toLocal(woWorld);
+  if (wo.z <= 0.f) {  // the shading normal faces away: fall back to the geometric one
+    frame = Frame(ng);
+    wo = frame.toLocal(woWorld);
+  }
+  const vec3 albedo = bsdf.albedo(wo);
+  if (depth == 1) {
+    out.albedo = albedo;
+    out.normal = frame.n;
+  }
+  const vec3 origin = offsetRayOrigin(hit.p, ng, hit.error);
+  const vec3& beta = st.beta;
+
+  // Light sampling (next-event estimation).
+  const LightPicker picker = selector_.picker(st.afterNonGlossy);
+  if (!bsdf.isDelta() && selector_.anySampled()) {
+    const auto sampleOne = [&](uint32_t li, float pick) {
+      const Light& light = lights[li];
+      const LightSample ls = sampleLight(scene_, light, hit.p, rng.next2D());
+      if (!(ls.pdf > 0.f) || isBlack(ls.Li) || glm::dot(ls.wi, ng) <= 0.f) return;
+      const vec3 wi = frame.toLocal(ls.wi);
+      const vec3 f = bsdf.eval(wo, wi);
+      if (isBlack(f)) return;
+      const float cosI = std::abs(wi.z);
+      float w = 1.f;
+      if (!ls.delta && lightTechnique(light, s_) == LightTechnique::Mis) {
+        const float pdfBsdf = bsdf.pdf(wo, wi);
+        const float q = pdfBsdf > 0.f ? survival(depth, beta, f * cosI / pdfBsdf, albedo) : 0.f;
+        w = misWeight(pick * ls.pdf, q * pdfBsdf, s_.heuristic);
+      }
+      if (w == 0.f) return;
+      ++out.rays;
+      shadow(PendingShadow{light.isInfinite() ? ShadowRay::toInfinity(origin, ls.wi)
+                                              : ShadowRay::segment(origin, ls.point),
+                           beta * f * ls.Li * (w * cosI / (pick * ls.pdf)), depth});
+    };
+    if (picker.all()) {
+      for (const uint32_t li : selector_.sampledLights()) sampleOne(li, 1.f);
+    } else {
+      float pick;
+      const uint32_t li = picker.pick(rng.next1D(), &pick);
+      sampleOne(li, pick);
+    }
+  }
+
+  // BSDF sampling: the same ray gathers direct light and continues the path.
+  const auto bs = bsdf.sample(wo, rng.next2D());
+  if (!bs) return false;
+  const vec3 wiWorld = glm::normalize(frame.toWorld(bs->wi));
+  if (glm::dot(wiWorld, ng) <= 0.f) return false;  // shading normal points under the surface
+  const float q = survival(depth, beta, bs->weight, albedo);
+  if (!(q > 0.f) || (q < 1.f && rng.next1D() >= q)) return false;
+  st.beta *= bs->weight / q;
+
+  st.prevP = hit.p;
+  st.prevPdfBsdf = bs->pdf * q;
+  st.prevDelta = bs->delta;
+  st.prevPicker = picker;
+  st.afterNonGlossy = st.afterNonGlossy || !bsdf.isGlossy();
+  st.ray = Ray{origin, wiWorld};
+  ++st.depth;
+  return true;
+}
+
+PathSample PathTracer::Li(Ray ray, Pcg32& rng) const {
+  PathSample out;
+  State st = start(ray);
+  // Shadow rays are traced at once, one by one.
+  const auto traceNow = [&](const PendingShadow& p) { resolve(p, scene_.occluded(p.ray), out); };
+  for (;;) {
     Hit hit;
     ++out.rays;
-    if (!scene_.intersect(ray, hit)) {
-      if (env) {
-        const float w = emissionWeight(scene_.environmentLight(), [&] { return env->pdf(ray.d); });
-        if (w > 0.f) add(depth - 1, false, beta * env->eval(ray.d) * w);
-      }
-      break;
-    }
-
-    if (hit.light >= 0) {
-      const Light& light = lights[hit.light];
-      const vec3 Le = emittedRadiance(light, hit.ng, -ray.d);
-      if (!isBlack(Le)) {
-        const float w = emissionWeight(
-            hit.light, [&] { return lightPdf(scene_, light, prevP, ray.d, hit.p, hit.ng); });
-        if (w > 0.f) add(depth - 1, false, beta * Le * w);
-      }
-    }
-
-    if (depth > s_.maxDepth) {
-      out.capped = !isBiased(s_.survival);
-      break;
-    }
-    const MaterialDesc& mat = scene_.materials()[hit.material];
-    const Bsdf bsdf(mat);
-    if (bsdf.isBlack()) break;
-
-    // Two-sided: orient the normals towards the viewer.
-    const vec3 woWorld = -ray.d;
-    vec3 ng = hit.ng, ns = hit.ns;
-    if (glm::dot(ng, woWorld) < 0.f) ng = -ng, ns = -ns;
-    Frame frame(ns);
-    vec3 wo = frame.toLocal(woWorld);
-    if (wo.z <= 0.f) {  // the shading normal faces away: fall back to the geometric one
-      frame = Frame(ng);
-      wo = frame.toLocal(woWorld);
-    }
-    const vec3 albedo = bsdf.albedo(wo);
-    if (depth == 1) {
-      out.albedo = albedo;
-      out.normal = frame.n;
-    }
-    const vec3 origin = offsetRayOrigin(hit.p, ng, hit.error);
-
-    // Light sampling (next-event estimation).
-    const LightPicker picker = selector_.picker(afterNonGlossy);
-    if (!bsdf.isDelta() && selector_.anySampled()) {
-      const auto sampleOne = [&](uint32_t li, float pick) {
-        const Light& light = lights[li];
-        const LightSample ls = sampleLight(scene_, light, hit.p, rng.next2D());
-        if (!(ls.pdf > 0.f) || isBlack(ls.Li) || glm::dot(ls.wi, ng) <= 0.f) return;
-        const vec3 wi = frame.toLocal(ls.wi);
-        const vec3 f = bsdf.eval(wo, wi);
-        if (isBlack(f)) return;
-        const float cosI = std::abs(wi.z);
-        float w = 1.f;
-        if (!ls.delta && lightTechnique(light, s_) == LightTechnique::Mis) {
-          const float pdfBsdf = bsdf.pdf(wo, wi);
-          const float q = pdfBsdf > 0.f ? survival(depth, beta, f * cosI / pdfBsdf, albedo) : 0.f;
-          w = misWeight(pick * ls.pdf, q * pdfBsdf, s_.heuristic);
-        }
-        if (w == 0.f) return;
-        ++out.rays;
-        if (light.isInfinite() ? scene_.occludedToInfinity(origin, ls.wi)
-                               : scene_.occluded(origin, ls.point))
-          return;
-        add(depth, true, beta * f * ls.Li * (w * cosI / (pick * ls.pdf)));
-      };
-      if (picker.all()) {
-        for (const uint32_t li : selector_.sampledLights()) sampleOne(li, 1.f);
-      } else {
-        float pick;
-        const uint32_t li = picker.pick(rng.next1D(), &pick);
-        sampleOne(li, pick);
-      }
-    }
-
-    // BSDF sampling: the same ray gathers direct light and continues the path.
-    const auto bs = bsdf.sample(wo, rng.next2D());
-    if (!bs) break;
-    const vec3 wiWorld = glm::normalize(frame.toWorld(bs->wi));
-    if (glm::dot(wiWorld, ng) <= 0.f) break;  // shading normal points under the surface
-    const float q = survival(depth, beta, bs->weight, albedo);
-    if (!(q > 0.f) || (q < 1.f && rng.next1D() >= q)) break;
-    beta *= bs->weight / q;
-
-    prevP = hit.p;
-    prevPdfBsdf = bs->pdf * q;
-    prevDelta = bs->delta;
-    prevPicker = picker;
-    afterNonGlossy = afterNonGlossy || !bsdf.isGlossy();
-    ray = Ray{origin, wiWorld};
+    const bool found = scene_.intersect(st.ray, hit);
+    if (!vertex(st, found ? &hit : nullptr, rng, out, traceNow)) break;
   }
   return out;
+}
+
+void PathTracer::LiBlock(const Ray* rays, Pcg32* rngs, int n, PathSample* out) const {
+  n = std::min(n, kBlockLanes);
+  State st[kBlockLanes];
+  Hit hits[kBlockLanes];
+  bool found[kBlockLanes], alive[kBlockLanes];
+  for (int i = 0; i < n; ++i) {
+    out[i] = PathSample{};
+    st[i] = start(rays[i]);
+    out[i].rays = 1;
+  }
+  scene_.intersect16(rays, n, hits, found);
+
+  // The first vertex of every lane; its shadow rays are gathered into packets of 16 (a lane
+  // may add several, with `--lights all`), traced when full and after the last lane. A lane's
+  // contributions still arrive in its own order: nothing else is added to it until its next
+  // vertex.
+  PendingShadow pending[kBlockLanes];
+  int lane[kBlockLanes];
+  int queued = 0;
+  const auto flush = [&] {
+    ShadowRay sr[kBlockLanes];
+    bool blocked[kBlockLanes];
+    for (int k = 0; k < queued; ++k) sr[k] = pending[k].ray;
+    scene_.occluded16(sr, queued, blocked);
+    for (int k = 0; k < queued; ++k) resolve(pending[k], blocked[k], out[lane[k]]);
+    queued = 0;
+  };
+  for (int i = 0; i < n; ++i) {
+    const auto enqueue = [&](const PendingShadow& p) {
+      if (queued == kBlockLanes) flush();
+      pending[queued] = p;
+      lane[queued++] = i;
+    };
+    alive[i] = vertex(st[i], found[i] ? &hits[i] : nullptr, rngs[i], out[i], enqueue);
+  }
+  if (queued) flush();
+
+  // The rest of each path, alone: its rays are incoherent, packets would not pay.
+  for (int i = 0; i < n; ++i) {
+    if (!alive[i]) continue;
+    const auto traceNow = [&](const PendingShadow& p) {
+      resolve(p, scene_.occluded(p.ray), out[i]);
+    };
+    for (;;) {
+      Hit hit;
+      ++out[i].rays;
+      const bool f = scene_.intersect(st[i].ray, hit);
+      if (!vertex(st[i], f ? &hit : nullptr, rngs[i], out[i], traceNow)) break;
+    }
+  }
 }
 
 }  // namespace paprsek

@@ -42,6 +42,13 @@ class PathTracer {
 
   PathSample Li(Ray ray, Pcg32& rng) const;
 
+  /// The paths of up to kBlockLanes coherent camera rays (a pixel block's rays for one sample
+  /// index), each with its own generator: the same estimator as Li for every lane, but the
+  /// camera rays and the first vertex's shadow rays are traced as 16-wide Embree packets.
+  /// Every generator is consumed exactly as Li would consume it.
+  static constexpr int kBlockLanes = 16;
+  void LiBlock(const Ray* rays, Pcg32* rngs, int n, PathSample* out) const;
+
   /// Probability that a path at scattering vertex `depth` with throughput `beta` continues in a
   /// direction whose BSDF weight is `weight` (f |cos| / pdf), at a surface of reflectance
   /// `albedo`. 1 where nothing ends the path; 0 where the strategy stops it.
@@ -51,6 +58,17 @@ class PathTracer {
   const LightSelector& selector() const { return selector_; }
 
  private:
+  struct State;
+  struct PendingShadow;
+  State start(const Ray& ray) const;
+  /// Handles the vertex that `st.ray` found (`hit`, or null: it escaped) and samples the path's
+  /// continuation into `st.ray`. Light samples that need a shadow ray are handed to `shadow`
+  /// (a PendingShadow), which must trace it and call `resolve` before the next vertex of this
+  /// path. Returns false when the path ends.
+  template <typename ShadowSink>
+  bool vertex(State& st, const Hit* hit, Pcg32& rng, PathSample& out, ShadowSink&& shadow) const;
+  static void resolve(const PendingShadow& p, bool blocked, PathSample& out);
+
   const Scene& scene_;
   RenderSettings s_;
   LightSelector selector_;

@@ -50,41 +50,55 @@ void sphereBounds(const RTCBoundsFunctionArguments* args) {
   b->upper_z = s.center.z + r;
 }
 
+// Embree calls these with N == 1 for rtcIntersect1 / rtcOccluded1 and with N up to 16 for
+// packets (Scene::intersect16, occluded16); `valid` masks the active lanes.
 void sphereIntersect(const RTCIntersectFunctionNArguments* args) {
-  if (!args->valid[0]) return;
   const auto* spheres = static_cast<const Sphere*>(args->geometryUserPtr);
   const Sphere& s = spheres[args->primID];
-  RTCRayHit* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);  // N == 1: rtcIntersect1 only
-  RTCRay& ray = rh->ray;
-  const vec3 o(ray.org_x, ray.org_y, ray.org_z), d(ray.dir_x, ray.dir_y, ray.dir_z);
-  float t0, t1;
-  if (!sphereRoots(s, o, d, t0, t1)) return;
-  float t = t0;
-  if (!(t > ray.tnear && t < ray.tfar)) {
-    t = t1;
-    if (!(t > ray.tnear && t < ray.tfar)) return;
+  const unsigned N = args->N;
+  RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, N);
+  RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, N);
+  for (unsigned i = 0; i < N; ++i) {
+    if (!args->valid[i]) continue;
+    const vec3 o(RTCRayN_org_x(ray, N, i), RTCRayN_org_y(ray, N, i), RTCRayN_org_z(ray, N, i));
+    const vec3 d(RTCRayN_dir_x(ray, N, i), RTCRayN_dir_y(ray, N, i), RTCRayN_dir_z(ray, N, i));
+    const float tnear = RTCRayN_tnear(ray, N, i);
+    float& tfar = RTCRayN_tfar(ray, N, i);
+    float t0, t1;
+    if (!sphereRoots(s, o, d, t0, t1)) continue;
+    float t = t0;
+    if (!(t > tnear && t < tfar)) {
+      t = t1;
+      if (!(t > tnear && t < tfar)) continue;
+    }
+    const vec3 n = o + t * d - s.center;
+    tfar = t;
+    RTCHitN_Ng_x(hit, N, i) = n.x;
+    RTCHitN_Ng_y(hit, N, i) = n.y;
+    RTCHitN_Ng_z(hit, N, i) = n.z;
+    RTCHitN_u(hit, N, i) = RTCHitN_v(hit, N, i) = 0.f;
+    RTCHitN_primID(hit, N, i) = args->primID;
+    RTCHitN_geomID(hit, N, i) = args->geomID;
+    RTCHitN_instID(hit, N, i, 0) = args->context->instID[0];
   }
-  const vec3 n = o + t * d - s.center;
-  ray.tfar = t;
-  rh->hit.Ng_x = n.x;
-  rh->hit.Ng_y = n.y;
-  rh->hit.Ng_z = n.z;
-  rh->hit.u = rh->hit.v = 0.f;
-  rh->hit.primID = args->primID;
-  rh->hit.geomID = args->geomID;
-  rh->hit.instID[0] = args->context->instID[0];
 }
 
 void sphereOccluded(const RTCOccludedFunctionNArguments* args) {
-  if (!args->valid[0]) return;
   const auto* spheres = static_cast<const Sphere*>(args->geometryUserPtr);
   const Sphere& s = spheres[args->primID];
-  RTCRay* ray = reinterpret_cast<RTCRay*>(args->ray);
-  const vec3 o(ray->org_x, ray->org_y, ray->org_z), d(ray->dir_x, ray->dir_y, ray->dir_z);
-  float t0, t1;
-  if (!sphereRoots(s, o, d, t0, t1)) return;
-  if ((t0 > ray->tnear && t0 < ray->tfar) || (t1 > ray->tnear && t1 < ray->tfar))
-    ray->tfar = -std::numeric_limits<float>::infinity();
+  const unsigned N = args->N;
+  RTCRayN* ray = args->ray;
+  for (unsigned i = 0; i < N; ++i) {
+    if (!args->valid[i]) continue;
+    const vec3 o(RTCRayN_org_x(ray, N, i), RTCRayN_org_y(ray, N, i), RTCRayN_org_z(ray, N, i));
+    const vec3 d(RTCRayN_dir_x(ray, N, i), RTCRayN_dir_y(ray, N, i), RTCRayN_dir_z(ray, N, i));
+    const float tnear = RTCRayN_tnear(ray, N, i);
+    float& tfar = RTCRayN_tfar(ray, N, i);
+    float t0, t1;
+    if (!sphereRoots(s, o, d, t0, t1)) continue;
+    if ((t0 > tnear && t0 < tfar) || (t1 > tnear && t1 < tfar))
+      tfar = -std::numeric_limits<float>::infinity();
+  }
 }
 
 // Light powers feed the selection distribution: keep them finite in float (a huge emitter over
@@ -328,9 +342,9 @@ void Scene::buildEmbree() {
   const RTCError err = rtcGetDeviceError(device_);
   if (err != RTC_ERROR_NONE)
     throw SceneError(source_, "",
-                     err == RTC_ERROR_OUT_OF_MEMORY
-                         ? std::string("out of memory building the BVH")
-                         : "Embree failed to build the scene (error " + std::to_string(int(err)) + ")");
+                     err == RTC_ERROR_OUT_OF_MEMORY ? std::string("out of memory building the BVH")
+                                                    : "Embree failed to build the scene (error " +
+                                                          std::to_string(int(err)) + ")");
 }
 
 RayRecorder* setThreadRayRecorder(RayRecorder* recorder) {
@@ -371,22 +385,63 @@ bool Scene::intersect(const Ray& ray, Hit& hit, float tMax) const {
     recordRay(ray.o, ray.d, tMax, false);
   rtcIntersect1(rtc_, &ctx, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+  reconstruct(rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
+              vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), rh.ray.tfar, hit);
+  return true;
+}
 
-  hit.t = rh.ray.tfar;
-  if (rh.hit.geomID == sphereGeomId_) {
-    const Sphere& s = spheres_[rh.hit.primID];
-    const vec3 n = glm::normalize(vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
+void Scene::intersect16(const Ray* rays, int n, Hit* hits, bool* found) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(64) int valid[16];
+  alignas(64) RTCRayHit16 rh;
+  for (int i = 0; i < 16; ++i) {
+    const bool on = i < n;
+    const Ray& r = rays[on ? i : 0];
+    valid[i] = on ? -1 : 0;
+    rh.ray.org_x[i] = r.o.x;
+    rh.ray.org_y[i] = r.o.y;
+    rh.ray.org_z[i] = r.o.z;
+    rh.ray.dir_x[i] = r.d.x;
+    rh.ray.dir_y[i] = r.d.y;
+    rh.ray.dir_z[i] = r.d.z;
+    rh.ray.tnear[i] = 0.f;
+    rh.ray.tfar[i] = INFINITY;
+    rh.ray.mask[i] = 0xffffffffu;
+    rh.ray.time[i] = 0.f;
+    rh.ray.flags[i] = 0;
+    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+    if (on && tRecorder) [[unlikely]]
+      recordRay(r.o, r.d, INFINITY, false);
+  }
+  rtcIntersect16(valid, rtc_, &ctx, &rh);
+  for (int i = 0; i < n; ++i) {
+    found[i] = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+    if (found[i])
+      reconstruct(rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i],
+                  vec3(rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]), rh.ray.tfar[i], hits[i]);
+  }
+}
+
+void Scene::reconstruct(unsigned geomID, unsigned primID, float u, float v, const vec3& embreeNg,
+                        float t, Hit& hit) const {
+  hit.t = t;
+  if (geomID == sphereGeomId_) {
+    const Sphere& s = spheres_[primID];
+    const vec3 n = glm::normalize(embreeNg);
     hit.p = s.center + s.radius * n;  // re-projected onto the sphere
     hit.error = sphereHitError(s.center, s.radius);
     hit.ng = hit.ns = n;
     hit.material = s.material;
     hit.light = s.light;
-    return true;
+    return;
   }
-  const TriangleMesh& m = meshes_[meshOfGeom_[rh.hit.geomID]];
-  const glm::uvec3 tri = m.triangles[rh.hit.primID];
+  const TriangleMesh& m = meshes_[meshOfGeom_[geomID]];
+  const glm::uvec3 tri = m.triangles[primID];
   const vec3 &p0 = m.positions[tri.x], &p1 = m.positions[tri.y], &p2 = m.positions[tri.z];
-  const float u = rh.hit.u, v = rh.hit.v, w = 1.f - u - v;
+  const float w = 1.f - u - v;
   hit.p = w * p0 + u * p1 + v * p2;
   hit.error = triangleHitError(p0, p1, p2, w, u, v);
   hit.ng = glm::normalize(glm::cross(p1 - p0, p2 - p0));
@@ -398,38 +453,55 @@ bool Scene::intersect(const Ray& ray, Hit& hit, float tMax) const {
   }
   hit.material = m.material;
   hit.light = m.light;
-  return true;
 }
 
-namespace {
-bool occludedRay(RTCScene scene, const vec3& from, const vec3& d, float tfar) {
+bool Scene::occluded(const ShadowRay& s) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRay r;
-  r.org_x = from.x;
-  r.org_y = from.y;
-  r.org_z = from.z;
-  r.dir_x = d.x;
-  r.dir_y = d.y;
-  r.dir_z = d.z;
+  r.org_x = s.o.x;
+  r.org_y = s.o.y;
+  r.org_z = s.o.z;
+  r.dir_x = s.d.x;
+  r.dir_y = s.d.y;
+  r.dir_z = s.d.z;
   r.tnear = 0.f;
-  r.tfar = tfar;
+  r.tfar = s.tfar;
   r.mask = 0xffffffffu;
   r.time = 0.f;
   r.flags = 0;
   if (tRecorder) [[unlikely]]
-    recordRay(from, d, r.tfar, true);
-  rtcOccluded1(scene, &ctx, &r);
+    recordRay(s.o, s.d, s.tfar, true);
+  rtcOccluded1(rtc_, &ctx, &r);
   return r.tfar < 0.f;
 }
-}  // namespace
 
-bool Scene::occluded(const vec3& from, const vec3& to) const {
-  return occludedRay(rtc_, from, to - from, 1.f - 1e-5f);
-}
-
-bool Scene::occludedToInfinity(const vec3& from, const vec3& dir) const {
-  return occludedRay(rtc_, from, dir, INFINITY);
+void Scene::occluded16(const ShadowRay* rays, int n, bool* blocked) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(64) int valid[16];
+  alignas(64) RTCRay16 r;
+  for (int i = 0; i < 16; ++i) {
+    const bool on = i < n;
+    const ShadowRay& s = rays[on ? i : 0];
+    valid[i] = on ? -1 : 0;
+    r.org_x[i] = s.o.x;
+    r.org_y[i] = s.o.y;
+    r.org_z[i] = s.o.z;
+    r.dir_x[i] = s.d.x;
+    r.dir_y[i] = s.d.y;
+    r.dir_z[i] = s.d.z;
+    r.tnear[i] = 0.f;
+    r.tfar[i] = s.tfar;
+    r.mask[i] = 0xffffffffu;
+    r.time[i] = 0.f;
+    r.flags[i] = 0;
+    if (on && tRecorder) [[unlikely]]
+      recordRay(s.o, s.d, s.tfar, true);
+  }
+  rtcOccluded16(valid, rtc_, &ctx, &r);
+  for (int i = 0; i < n; ++i) blocked[i] = r.tfar[i] < 0.f;
 }
 
 }  // namespace paprsek

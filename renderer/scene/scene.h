@@ -49,6 +49,19 @@ struct Hit {
   int32_t light;  ///< emitter index or -1
 };
 
+/// A shadow-ray query as Embree traces it: origin, direction and the far end of the open
+/// interval (0, tfar) along it.
+struct ShadowRay {
+  vec3 o, d;
+  float tfar;
+  /// The open segment from `from` to `to` (d = to - from, tfar just below 1).
+  static ShadowRay segment(const vec3& from, const vec3& to) {
+    return {from, to - from, 1.f - 1e-5f};
+  }
+  /// From `from` along `dir` to infinity.
+  static ShadowRay toInfinity(const vec3& from, const vec3& dir) { return {from, dir, INFINITY}; }
+};
+
 class Scene {
  public:
   /// Throws SceneError (scene/scene_error.h) if the description cannot be built.
@@ -60,9 +73,21 @@ class Scene {
   /// Nearest hit along the ray within (0, tMax).
   bool intersect(const Ray& ray, Hit& hit, float tMax = INFINITY) const;
   /// True if anything blocks the open segment from `from` to `to`.
-  bool occluded(const vec3& from, const vec3& to) const;
+  bool occluded(const vec3& from, const vec3& to) const {
+    return occluded(ShadowRay::segment(from, to));
+  }
   /// True if anything blocks the ray from `from` along `dir` to infinity.
-  bool occludedToInfinity(const vec3& from, const vec3& dir) const;
+  bool occludedToInfinity(const vec3& from, const vec3& dir) const {
+    return occluded(ShadowRay::toInfinity(from, dir));
+  }
+  bool occluded(const ShadowRay& ray) const;
+
+  /// Packets for coherent rays (a pixel block's camera rays, their shadow rays): the first
+  /// `n` <= 16 rays as one Embree 16-wide packet. Same results as the single-ray calls (up to
+  /// the last bits of Embree's hit distance and barycentrics); `found[i]`: ray i hit, with
+  /// `hits[i]` filled (tMax = infinity); `blocked[i]`: shadow ray i is blocked.
+  void intersect16(const Ray* rays, int n, Hit* hits, bool* found) const;
+  void occluded16(const ShadowRay* rays, int n, bool* blocked) const;
 
   const std::string& source() const { return source_; }
   const CameraDesc& camera() const { return camera_; }  ///< local coordinates
@@ -91,6 +116,9 @@ class Scene {
   Scene() = default;
   void buildEmbree();
   void buildLights();
+  /// Fills `hit` from Embree's hit record (reconstructed on the surface, for precision).
+  void reconstruct(unsigned geomID, unsigned primID, float u, float v, const vec3& embreeNg,
+                   float t, Hit& hit) const;
 
   std::string source_;
   CameraDesc camera_;

@@ -8,6 +8,7 @@
 
 #include "core/rng.h"
 #include "integrator/path_tracer.h"
+#include "session/tile_render.h"
 
 namespace paprsek {
 namespace {
@@ -55,7 +56,10 @@ struct RenderSession::Epoch {
   // Reuses `reuse` (the previous epoch's film) when it has the right size.
   Epoch(const Scene& scene, const RenderSettings& s, const CameraDesc& c,
         std::shared_ptr<Film> reuse)
-      : settings(s), cameraDesc(c), camera(c), film(std::move(reuse)),
+      : settings(s),
+        cameraDesc(c),
+        camera(c),
+        film(std::move(reuse)),
         passFirstSample(s.firstSample),
         tracer(scene, s) {
     if (!film || film->width() != c.width || film->height() != c.height)
@@ -403,29 +407,10 @@ void RenderSession::workerLoop(int) {
 
     const TileRect rect = ep->film->tile(item.tile);
     buf.reset(rect);
-    const PathTracer& tracer = ep->tracer;
-    const Camera& cam = ep->camera;
-    const uint64_t seed = ep->settings.seed;
-    uint64_t rays = 0, capped = 0, invalid = 0, samples = 0;
-    bool stale = false;
-    for (int y = rect.y0; y < rect.y1 && !stale; ++y) {
-      for (int x = rect.x0; x < rect.x1; ++x) {
-        PixelAccum& acc = buf.at(x, y);
-        const uint32_t pixelIndex = uint32_t(y) * uint32_t(cam.width()) + uint32_t(x);
-        for (int s = item.firstSample; s < item.firstSample + item.spp; ++s) {
-          Pcg32 rng = makeSampleRng(pixelIndex, uint32_t(s), seed);
-          const vec2 j = rng.next2D();
-          const PathSample ps = tracer.Li(cam.generateRay(float(x) + j.x, float(y) + j.y), rng);
-          rays += ps.rays;
-          capped += ps.capped;
-          if (acc.add(ps))
-            ++samples;
-          else
-            ++invalid;
-        }
-      }
-      stale = epochId_.load(std::memory_order_relaxed) != item.epoch || quit_;
-    }
+    TileCounts counts;
+    const bool stale = !renderTile(
+        ep->tracer, ep->camera, item.firstSample, item.spp, ep->settings.seed, buf, counts,
+        [&] { return epochId_.load(std::memory_order_relaxed) != item.epoch || quit_; });
 
     bool merged = false;
     if (!stale) {
@@ -444,10 +429,10 @@ void RenderSession::workerLoop(int) {
     if (!merged && quit_ && ep == epoch_) ep->retry.push_back(item);  // stopped, not restarted
     if (merged) {
       ep->tileNextPass[item.tile].fetch_add(1);
-      ep->samples += samples;
-      ep->rays += rays;
-      ep->capped += capped;
-      ep->invalid += invalid;
+      ep->samples += counts.samples;
+      ep->rays += counts.rays;
+      ep->capped += counts.capped;
+      ep->invalid += counts.invalid;
       if (++ep->mergedPerPass[item.pass] == ep->film->tileCount()) {
         ep->completedSpp += item.spp;
         const auto now = Clock::now();

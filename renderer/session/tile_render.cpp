@@ -1,0 +1,50 @@
+#include "session/tile_render.h"
+
+#include "core/rng.h"
+
+namespace paprsek {
+
+bool renderTile(const PathTracer& tracer, const Camera& camera, int firstSample, int spp,
+                uint64_t seed, TileBuffer& buf, TileCounts& counts,
+                const std::function<bool()>& stale) {
+  constexpr int kBlock = 4;
+  static_assert(kBlock * kBlock == PathTracer::kBlockLanes);
+  const TileRect& r = buf.rect;
+  const uint32_t width = uint32_t(camera.width());
+  Ray rays[PathTracer::kBlockLanes];
+  Pcg32 rngs[PathTracer::kBlockLanes];
+  PathSample out[PathTracer::kBlockLanes];
+  PixelAccum* acc[PathTracer::kBlockLanes];
+  uint32_t pixel[PathTracer::kBlockLanes];
+  for (int by = r.y0; by < r.y1; by += kBlock) {
+    for (int bx = r.x0; bx < r.x1; bx += kBlock) {
+      int n = 0;
+      for (int y = by; y < std::min(by + kBlock, r.y1); ++y)
+        for (int x = bx; x < std::min(bx + kBlock, r.x1); ++x, ++n) {
+          pixel[n] = uint32_t(y) * width + uint32_t(x);
+          acc[n] = &buf.at(x, y);
+        }
+      for (int s = firstSample; s < firstSample + spp; ++s) {
+        for (int i = 0; i < n; ++i) {
+          rngs[i] = makeSampleRng(pixel[i], uint32_t(s), seed);
+          const vec2 j = rngs[i].next2D();
+          const float x = float(pixel[i] % width), y = float(pixel[i] / width);
+          rays[i] = camera.generateRay(x + j.x, y + j.y);
+        }
+        tracer.LiBlock(rays, rngs, n, out);
+        for (int i = 0; i < n; ++i) {
+          counts.rays += out[i].rays;
+          counts.capped += out[i].capped;
+          if (acc[i]->add(out[i]))
+            ++counts.samples;
+          else
+            ++counts.invalid;
+        }
+      }
+    }
+    if (stale()) return false;
+  }
+  return true;
+}
+
+}  // namespace paprsek

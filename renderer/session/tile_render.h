@@ -1,0 +1,29 @@
+// The samples of one tile, as a session's worker renders them: the tile is walked in 4 x 4
+// pixel blocks and, per block and sample index, the 16 camera rays go to PathTracer::LiBlock
+// as one packet (coherent rays: Embree traces them several times faster together). Sample s
+// of pixel p draws from makeSampleRng(p, s, seed), whose first two numbers jitter the pixel
+// position, so an image does not depend on tiles, blocks or threads; each pixel receives its
+// samples in index order.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+
+#include "film/film.h"
+#include "integrator/path_tracer.h"
+#include "scene/camera.h"
+
+namespace paprsek {
+
+struct TileCounts {
+  uint64_t rays = 0, capped = 0, invalid = 0, samples = 0;
+};
+
+/// Adds samples [firstSample, firstSample + spp) of every pixel of `buf.rect` to `buf`.
+/// `stale` is asked after each row of blocks; when it returns true the tile is abandoned and
+/// renderTile returns false.
+bool renderTile(const PathTracer& tracer, const Camera& camera, int firstSample, int spp,
+                uint64_t seed, TileBuffer& buf, TileCounts& counts,
+                const std::function<bool()>& stale);
+
+}  // namespace paprsek
