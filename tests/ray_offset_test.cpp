@@ -2,6 +2,9 @@
 // and spheres from 1e-4 to 1e4 in size and up to 1e5 from the local origin.
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <limits>
+
 #include "core/ray_offset.h"
 #include "core/rng.h"
 #include "sampling/warp.h"
@@ -9,6 +12,31 @@
 
 namespace paprsek {
 namespace {
+
+// The inline float steps are std::nextafter towards +-infinity, bit for bit.
+TEST(NextFloat, MatchesNextafter) {
+  const float special[] = {0.f, -0.f, std::numeric_limits<float>::denorm_min(),
+                           -std::numeric_limits<float>::denorm_min(),
+                           std::numeric_limits<float>::min(), -std::numeric_limits<float>::min(),
+                           std::numeric_limits<float>::max(), -std::numeric_limits<float>::max(),
+                           INFINITY, -INFINITY, 1.f, -1.f, 0x1.fffffep-1f};
+  const auto same = [](float a, float b) {
+    return std::bit_cast<uint32_t>(a) == std::bit_cast<uint32_t>(b);
+  };
+  for (const float v : special) {
+    EXPECT_TRUE(same(nextFloatUp(v), std::nextafter(v, INFINITY))) << v;
+    EXPECT_TRUE(same(nextFloatDown(v), std::nextafter(v, -INFINITY))) << v;
+  }
+  EXPECT_TRUE(std::isnan(nextFloatUp(NAN)));
+  EXPECT_TRUE(std::isnan(nextFloatDown(NAN)));
+  Pcg32 rng(1, 2);
+  for (int i = 0; i < 100000; ++i) {
+    const float v = std::bit_cast<float>(rng.nextUint());
+    if (std::isnan(v)) continue;
+    ASSERT_TRUE(same(nextFloatUp(v), std::nextafter(v, INFINITY))) << v;
+    ASSERT_TRUE(same(nextFloatDown(v), std::nextafter(v, -INFINITY))) << v;
+  }
+}
 
 struct Placement {
   double scale, distance;

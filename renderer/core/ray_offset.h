@@ -7,7 +7,10 @@
 // geometry alike get offsets proportional to their own precision, not a fixed epsilon.
 #pragma once
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 #include "core/math.h"
 
@@ -31,15 +34,26 @@ inline float sphereHitError(const vec3& center, float radius) {
   return floatGamma(6) * (maxComponent(glm::abs(center)) + radius);
 }
 
+/// The next float above `v` (towards +infinity), as std::nextafter(v, INFINITY) but inline:
+/// one step of the bit pattern (+infinity and NaN stay).
+inline float nextFloatUp(float v) {
+  if (!(v < INFINITY)) return v;  // +infinity, NaN
+  if (v == 0.f) return std::numeric_limits<float>::denorm_min();
+  const uint32_t bits = std::bit_cast<uint32_t>(v);
+  return std::bit_cast<float>(v > 0.f ? bits + 1u : bits - 1u);
+}
+/// The next float below `v` (towards -infinity).
+inline float nextFloatDown(float v) { return -nextFloatUp(-v); }
+
 /// p moved to the side of the unit normal `n` by a safe multiple of its error bound.
 inline vec3 offsetRayOrigin(const vec3& p, const vec3& n, float error) {
   const float d = 4.f * error * (std::abs(n.x) + std::abs(n.y) + std::abs(n.z));
   vec3 o = p + d * n;
   for (int i = 0; i < 3; ++i) {  // round away from the surface
     if (n[i] > 0.f)
-      o[i] = std::nextafter(o[i], INFINITY);
+      o[i] = nextFloatUp(o[i]);
     else if (n[i] < 0.f)
-      o[i] = std::nextafter(o[i], -INFINITY);
+      o[i] = nextFloatDown(o[i]);
   }
   return o;
 }

@@ -29,7 +29,7 @@ LightSample sampleMesh(const Scene& scene, const Light& light, const vec3& ref, 
   const vec3 &p0 = m.positions[t.x], &p1 = m.positions[t.y], &p2 = m.positions[t.z];
   const vec2 b = squareToUniformTriangle(vec2(ux, u.y));
   const vec3 p = (1.f - b.x - b.y) * p0 + b.x * p1 + b.y * p2;
-  const vec3 n = glm::normalize(glm::cross(p1 - p0, p2 - p0));
+  const vec3& n = light.normals[ti];
   const vec3 d = p - ref;
   const float dist2 = glm::dot(d, d);
   if (!(dist2 > 0.f)) return ls;

@@ -26,6 +26,7 @@ struct Light {
   vec3 intensity{0.f};       ///< point light, W/sr
   float area = 0.f;          ///< total emitting area (mesh, sphere)
   Distribution1D triangles;  ///< mesh: triangle by area
+  std::vector<vec3> normals;  ///< mesh: unit normal of each triangle (as Scene::intersect's)
   float power = 0.f;         ///< emitted flux (luminance), for power-proportional selection
   bool isDelta() const { return type == LightType::Point; }
   bool isInfinite() const { return type == LightType::Environment; }

@@ -21,9 +21,17 @@ Distribution1D::Distribution1D(const std::vector<double>& weights) {
 }
 
 uint32_t Distribution1D::sample(float u, float* uRemapped) const {
-  // First index i with cdf_[i + 1] > u; bins of zero probability are never chosen.
-  const auto it = std::upper_bound(cdf_.begin() + 1, cdf_.end(), double(u));
-  size_t i = std::min<size_t>(size_t(it - cdf_.begin()) - 1, pmf_.size() - 1);
+  // First index i with cdf_[i + 1] > u; bins of zero probability are never chosen. Short
+  // lists (one light, a quad's two triangles) scan linearly: the same index, fewer branches.
+  const size_t n = pmf_.size();
+  const double ud = double(u);
+  size_t i = 0;
+  if (n <= 8) {
+    while (i + 1 < n && !(cdf_[i + 1] > ud)) ++i;
+  } else {
+    const auto it = std::upper_bound(cdf_.begin() + 1, cdf_.end(), ud);
+    i = std::min<size_t>(size_t(it - cdf_.begin()) - 1, n - 1);
+  }
   while (pmf_[i] == 0.f && i > 0) --i;  // u == 1 rounding guard
   if (uRemapped) {
     const double w = cdf_[i + 1] - cdf_[i];

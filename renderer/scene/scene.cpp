@@ -263,8 +263,11 @@ void Scene::buildLights() {
     l.twoSided = mat.twoSidedEmission;
     std::vector<double> areas;
     areas.reserve(m.triangles.size());
+    l.normals.reserve(m.triangles.size());
     double total = 0.0;
     for (const glm::uvec3& t : m.triangles) {
+      const vec3 &p0 = m.positions[t.x], &p1 = m.positions[t.y], &p2 = m.positions[t.z];
+      l.normals.push_back(glm::normalize(glm::cross(p1 - p0, p2 - p0)));
       const double a = 0.5 * glm::length(glm::cross(dvec3(m.positions[t.y] - m.positions[t.x]),
                                                     dvec3(m.positions[t.z] - m.positions[t.x])));
       areas.push_back(a);
