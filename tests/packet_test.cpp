@@ -21,6 +21,8 @@ void expectSameHit(const Hit& a, const Hit& b) {
 }
 
 void checkPackets(const Scene& scene) {
+  // The Embree the install script installs traces packets (else LiBlock falls back to Li).
+  ASSERT_TRUE(scene.packets());
   const Camera cam(scene.camera());
   Pcg32 rng(3, 5);
   const vec3 lo = scene.boundsMin(), hi = scene.boundsMax();

@@ -58,7 +58,10 @@ struct PathTracer::PendingShadow {
 };
 
 PathTracer::State PathTracer::start(const Ray& ray) const {
-  return State{ray, 1, vec3(1.f), false, vec3(0.f), 0.f, true, selector_.picker(false)};
+  State st;
+  st.ray = ray;
+  st.prevPicker = selector_.picker(false);
+  return st;
 }
 
 void PathTracer::resolve(const PendingShadow& p, bool blocked, PathSample& out) {
@@ -182,9 +185,7 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, Pcg32& rng, PathSample& ou
   return true;
 }
 
-PathSample PathTracer::Li(Ray ray, Pcg32& rng) const {
-  PathSample out;
-  State st = start(ray);
+void PathTracer::trace(State& st, Pcg32& rng, PathSample& out) const {
   // Shadow rays are traced at once, one by one.
   const auto traceNow = [&](const PendingShadow& p) { resolve(p, scene_.occluded(p.ray), out); };
   for (;;) {
@@ -193,11 +194,21 @@ PathSample PathTracer::Li(Ray ray, Pcg32& rng) const {
     const bool found = scene_.intersect(st.ray, hit);
     if (!vertex(st, found ? &hit : nullptr, rng, out, traceNow)) break;
   }
+}
+
+PathSample PathTracer::Li(Ray ray, Pcg32& rng) const {
+  PathSample out;
+  State st = start(ray);
+  trace(st, rng, out);
   return out;
 }
 
 void PathTracer::LiBlock(const Ray* rays, Pcg32* rngs, int n, PathSample* out) const {
   n = std::min(n, kBlockLanes);
+  if (!scene_.packets()) {
+    for (int i = 0; i < n; ++i) out[i] = Li(rays[i], rngs[i]);
+    return;
+  }
   State st[kBlockLanes];
   Hit hits[kBlockLanes];
   bool found[kBlockLanes], alive[kBlockLanes];
@@ -234,18 +245,8 @@ void PathTracer::LiBlock(const Ray* rays, Pcg32* rngs, int n, PathSample* out) c
   if (queued) flush();
 
   // The rest of each path, alone: its rays are incoherent, packets would not pay.
-  for (int i = 0; i < n; ++i) {
-    if (!alive[i]) continue;
-    const auto traceNow = [&](const PendingShadow& p) {
-      resolve(p, scene_.occluded(p.ray), out[i]);
-    };
-    for (;;) {
-      Hit hit;
-      ++out[i].rays;
-      const bool f = scene_.intersect(st[i].ray, hit);
-      if (!vertex(st[i], f ? &hit : nullptr, rngs[i], out[i], traceNow)) break;
-    }
-  }
+  for (int i = 0; i < n; ++i)
+    if (alive[i]) trace(st[i], rngs[i], out[i]);
 }
 
 }  // namespace paprsek

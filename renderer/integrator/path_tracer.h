@@ -45,7 +45,9 @@ class PathTracer {
   /// The paths of up to kBlockLanes coherent camera rays (a pixel block's rays for one sample
   /// index), each with its own generator: the same estimator as Li for every lane, but the
   /// camera rays and the first vertex's shadow rays are traced as 16-wide Embree packets.
-  /// Every generator is consumed exactly as Li would consume it.
+  /// Every generator is consumed exactly as Li would consume it. Packet and single-ray hits
+  /// can differ in the last bits of their distance and barycentrics, so a lane's sample can
+  /// differ from Li's in the last bits. Without packet support in Embree: Li per lane.
   static constexpr int kBlockLanes = 16;
   void LiBlock(const Ray* rays, Pcg32* rngs, int n, PathSample* out) const;
 
@@ -61,6 +63,8 @@ class PathTracer {
   struct State;
   struct PendingShadow;
   State start(const Ray& ray) const;
+  /// The rest of a path from `st` on, one ray at a time.
+  void trace(State& st, Pcg32& rng, PathSample& out) const;
   /// Handles the vertex that `st.ray` found (`hit`, or null: it escaped) and samples the path's
   /// continuation into `st.ray`. Light samples that need a shadow ray are handed to `shadow`
   /// (a PendingShadow), which must trace it and call `resolve` before the next vertex of this

@@ -308,6 +308,12 @@ void Scene::buildEmbree() {
   device_ = rtcNewDevice(nullptr);
   if (!device_) throw SceneError(source_, "", "cannot create the Embree device");
   rtcSetDeviceErrorFunction(device_, embreeError, nullptr);
+  // An Embree built without EMBREE_RAY_PACKETS reports no native packet width and rejects
+  // rtcIntersect16; with packets, a width the CPU lacks is emulated (the sphere callbacks take
+  // any N).
+  packets_ = rtcGetDeviceProperty(device_, RTC_DEVICE_PROPERTY_NATIVE_RAY4_SUPPORTED) ||
+             rtcGetDeviceProperty(device_, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED) ||
+             rtcGetDeviceProperty(device_, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED);
   rtc_ = rtcNewScene(device_);
   rtcSetSceneFlags(rtc_, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(rtc_, RTC_BUILD_QUALITY_HIGH);

@@ -86,8 +86,12 @@ class Scene {
   /// `n` <= 16 rays as one Embree 16-wide packet. Same results as the single-ray calls (up to
   /// the last bits of Embree's hit distance and barycentrics); `found[i]`: ray i hit, with
   /// `hits[i]` filled (tMax = infinity); `blocked[i]`: shadow ray i is blocked.
+  /// Only when packets() is true.
   void intersect16(const Ray* rays, int n, Hit* hits, bool* found) const;
   void occluded16(const ShadowRay* rays, int n, bool* blocked) const;
+  /// Whether this Embree build traces ray packets (it reports a native packet width; an
+  /// Embree configured without EMBREE_RAY_PACKETS rejects rtcIntersect16).
+  bool packets() const { return packets_; }
 
   const std::string& source() const { return source_; }
   const CameraDesc& camera() const { return camera_; }  ///< local coordinates
@@ -136,6 +140,7 @@ class Scene {
   RTCDevice device_ = nullptr;
   RTCScene rtc_ = nullptr;
   unsigned sphereGeomId_ = RTC_INVALID_GEOMETRY_ID;
+  bool packets_ = false;
   std::vector<uint32_t> meshOfGeom_;  ///< geomID -> mesh index
 };
 

@@ -16,20 +16,21 @@ bool renderTile(const PathTracer& tracer, const Camera& camera, int firstSample,
   PathSample out[PathTracer::kBlockLanes];
   PixelAccum* acc[PathTracer::kBlockLanes];
   uint32_t pixel[PathTracer::kBlockLanes];
+  vec2 corner[PathTracer::kBlockLanes];
   for (int by = r.y0; by < r.y1; by += kBlock) {
     for (int bx = r.x0; bx < r.x1; bx += kBlock) {
       int n = 0;
       for (int y = by; y < std::min(by + kBlock, r.y1); ++y)
         for (int x = bx; x < std::min(bx + kBlock, r.x1); ++x, ++n) {
           pixel[n] = uint32_t(y) * width + uint32_t(x);
+          corner[n] = vec2(float(x), float(y));
           acc[n] = &buf.at(x, y);
         }
       for (int s = firstSample; s < firstSample + spp; ++s) {
         for (int i = 0; i < n; ++i) {
           rngs[i] = makeSampleRng(pixel[i], uint32_t(s), seed);
           const vec2 j = rngs[i].next2D();
-          const float x = float(pixel[i] % width), y = float(pixel[i] / width);
-          rays[i] = camera.generateRay(x + j.x, y + j.y);
+          rays[i] = camera.generateRay(corner[i].x + j.x, corner[i].y + j.y);
         }
         tracer.LiBlock(rays, rngs, n, out);
         for (int i = 0; i < n; ++i) {

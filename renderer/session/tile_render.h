@@ -2,8 +2,9 @@
 // pixel blocks and, per block and sample index, the 16 camera rays go to PathTracer::LiBlock
 // as one packet (coherent rays: Embree traces them several times faster together). Sample s
 // of pixel p draws from makeSampleRng(p, s, seed), whose first two numbers jitter the pixel
-// position, so an image does not depend on tiles, blocks or threads; each pixel receives its
-// samples in index order.
+// position, and each pixel receives its samples in index order. So an image does not depend on
+// the thread count or the order tiles are rendered in. (Packet and single-ray hits can differ
+// in their last bits, so the grouping of pixels into blocks, fixed by the film's tile size, can.)
 #pragma once
 
 #include <cstdint>
