@@ -107,7 +107,7 @@ std::string gnuplotScript(const std::vector<ConvergenceCurve>& curves, const Con
                           const std::string& pngPath) {
   std::string out;
   out += "# Error against time, written by paprsek converge. Run: gnuplot THIS_FILE\n";
-  out += "set terminal pngcairo size 800,560 noenhanced font \"sans,10\"\n";
+  out += "set terminal pngcairo size 800,720 noenhanced font \"sans,10\"\n";
   out += "set output " + gnuplotString(pngPath) + "\n";
   out += "set title " +
          gnuplotString(info.scene + ": relMSE against render time (" +
@@ -115,7 +115,8 @@ std::string gnuplotScript(const std::vector<ConvergenceCurve>& curves, const Con
          "\n";
   out += "set logscale xy\nset format x \"%g\"\nset format y \"%.0e\"\n";
   out += "set xlabel \"seconds\"\nset ylabel \"relMSE\"\nset grid\n";
-  out += "set key top right box opaque\n";
+  // Below the plot, not over it: a dozen curve labels would hide the curves.
+  out += "set key below box\n";
   for (size_t i = 0; i < curves.size(); ++i) {
     out += "$c" + std::to_string(i) + " << EOD\n";
     for (const ConvergencePoint& p : curves[i].points)
