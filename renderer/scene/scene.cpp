@@ -399,6 +399,24 @@ bool Scene::intersect(const Ray& ray, Hit& hit, float tMax) const {
   return true;
 }
 
+namespace {
+// Lane i of a 16-wide packet: the ray from o along d up to tfar.
+inline void setLane(RTCRay16& r, int i, const vec3& o, const vec3& d, float tfar) {
+  r.org_x[i] = o.x;
+  r.org_y[i] = o.y;
+  r.org_z[i] = o.z;
+  r.dir_x[i] = d.x;
+  r.dir_y[i] = d.y;
+  r.dir_z[i] = d.z;
+  r.tnear[i] = 0.f;
+  r.tfar[i] = tfar;
+  r.mask[i] = 0xffffffffu;
+  r.time[i] = 0.f;
+  r.flags[i] = 0;
+}
+
+}  // namespace
+
 void Scene::intersect16(const Ray* rays, int n, Hit* hits, bool* found) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
@@ -409,17 +427,7 @@ void Scene::intersect16(const Ray* rays, int n, Hit* hits, bool* found) const {
     const bool on = i < n;
     const Ray& r = rays[on ? i : 0];
     valid[i] = on ? -1 : 0;
-    rh.ray.org_x[i] = r.o.x;
-    rh.ray.org_y[i] = r.o.y;
-    rh.ray.org_z[i] = r.o.z;
-    rh.ray.dir_x[i] = r.d.x;
-    rh.ray.dir_y[i] = r.d.y;
-    rh.ray.dir_z[i] = r.d.z;
-    rh.ray.tnear[i] = 0.f;
-    rh.ray.tfar[i] = INFINITY;
-    rh.ray.mask[i] = 0xffffffffu;
-    rh.ray.time[i] = 0.f;
-    rh.ray.flags[i] = 0;
+    setLane(rh.ray, i, r.o, r.d, INFINITY);
     rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
     if (on && tRecorder) [[unlikely]]
@@ -495,17 +503,7 @@ void Scene::occluded16(const ShadowRay* rays, int n, bool* blocked) const {
     const bool on = i < n;
     const ShadowRay& s = rays[on ? i : 0];
     valid[i] = on ? -1 : 0;
-    r.org_x[i] = s.o.x;
-    r.org_y[i] = s.o.y;
-    r.org_z[i] = s.o.z;
-    r.dir_x[i] = s.d.x;
-    r.dir_y[i] = s.d.y;
-    r.dir_z[i] = s.d.z;
-    r.tnear[i] = 0.f;
-    r.tfar[i] = s.tfar;
-    r.mask[i] = 0xffffffffu;
-    r.time[i] = 0.f;
-    r.flags[i] = 0;
+    setLane(r, i, s.o, s.d, s.tfar);
     if (on && tRecorder) [[unlikely]]
       recordRay(s.o, s.d, s.tfar, true);
   }
