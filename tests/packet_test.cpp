@@ -149,5 +149,41 @@ TEST(Packets, BlockOfPathsIsLiLaneByLaneUnderAnEnvironment) {
   checkBlock(*scene, s);
 }
 
+// Where Embree has no packets LiBlock falls back to Li per lane: then every lane is Li bit
+// for bit, and the generators end in the same state.
+TEST(Packets, WithoutPacketsTheBlockIsLiExactly) {
+  const auto scene = test::loadAsset("assets/scenes/veach-mis.json");
+  RenderSettings s;
+  s.lights = LightSelection::All;
+  PathTracer tracer(*scene, s);
+  tracer.disablePackets();
+  const Camera cam(scene->camera());
+  int lanes = 0, lit = 0;
+  for (int by = 0; by + 4 <= cam.height(); by += 24)
+    for (int bx = 0; bx + 4 <= cam.width(); bx += 24) {
+      Ray rays[16];
+      Pcg32 rngs[16], single[16];
+      for (int i = 0; i < 16; ++i) {
+        const int x = bx + i % 4, y = by + i / 4;
+        rngs[i] = makeSampleRng(uint32_t(y * cam.width() + x), 0, s.seed);
+        const vec2 j = rngs[i].next2D();
+        rays[i] = cam.generateRay(float(x) + j.x, float(y) + j.y);
+        single[i] = rngs[i];
+      }
+      PathSample out[16];
+      tracer.LiBlock(rays, rngs, 16, out);
+      for (int i = 0; i < 16; ++i, ++lanes) {
+        const PathSample ref = tracer.Li(rays[i], single[i]);
+        ASSERT_EQ(out[i].L, ref.L) << "lane " << i << " of block " << bx << "," << by;
+        for (int p = 0; p < kPartCount; ++p) ASSERT_EQ(out[i].parts[p], ref.parts[p]);
+        ASSERT_EQ(out[i].rays, ref.rays);
+        ASSERT_EQ(rngs[i].nextUint(), single[i].nextUint());
+        lit += maxComponent(ref.L) > 0.f;
+      }
+    }
+  EXPECT_GT(lanes, 300);
+  EXPECT_GT(lit, lanes / 4);
+}
+
 }  // namespace
 }  // namespace paprsek

@@ -205,7 +205,7 @@ PathSample PathTracer::Li(Ray ray, Pcg32& rng) const {
 
 void PathTracer::LiBlock(const Ray* rays, Pcg32* rngs, int n, PathSample* out) const {
   n = std::min(n, kBlockLanes);
-  if (!scene_.packets()) {
+  if (!packets_) {
     for (int i = 0; i < n; ++i) out[i] = Li(rays[i], rngs[i]);
     return;
   }

@@ -38,7 +38,7 @@ class PathTracer {
  public:
   /// Cheap to keep, not to build per sample: construct once per render configuration.
   PathTracer(const Scene& scene, const RenderSettings& settings)
-      : scene_(scene), s_(settings), selector_(scene, settings) {}
+      : scene_(scene), s_(settings), selector_(scene, settings), packets_(scene.packets()) {}
 
   PathSample Li(Ray ray, Pcg32& rng) const;
 
@@ -50,6 +50,8 @@ class PathTracer {
   /// differ from Li's in the last bits. Without packet support in Embree: Li per lane.
   static constexpr int kBlockLanes = 16;
   void LiBlock(const Ray* rays, Pcg32* rngs, int n, PathSample* out) const;
+  /// LiBlock without packets, as on an Embree that lacks them (for tests and comparisons).
+  void disablePackets() { packets_ = false; }
 
   /// Probability that a path at scattering vertex `depth` with throughput `beta` continues in a
   /// direction whose BSDF weight is `weight` (f |cos| / pdf), at a surface of reflectance
@@ -76,6 +78,7 @@ class PathTracer {
   const Scene& scene_;
   RenderSettings s_;
   LightSelector selector_;
+  bool packets_;
 };
 
 }  // namespace paprsek
