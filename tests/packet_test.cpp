@@ -77,6 +77,19 @@ TEST(Packets, IntersectAndOccludedAgreeWithSingleRaysOnSpheres) {
   checkPackets(*scene);
 }
 
+// The first n camera rays (sample 0) of the 4 x 4 block at (bx, by), as renderTile makes
+// them; `single` gets a copy of each generator after the jitter, for Li.
+void cameraBlock(const Camera& cam, int bx, int by, int n, uint64_t seed, Ray* rays, Pcg32* rngs,
+                 Pcg32* single) {
+  for (int i = 0; i < n; ++i) {
+    const int x = bx + i % 4, y = by + i / 4;
+    rngs[i] = makeSampleRng(uint32_t(y * cam.width() + x), 0, seed);
+    const vec2 j = rngs[i].next2D();
+    rays[i] = cam.generateRay(float(x) + j.x, float(y) + j.y);
+    single[i] = rngs[i];
+  }
+}
+
 // LiBlock against Li on the same camera rays and generators: the same paths lane by lane
 // (up to Embree's last bits, which may send a rare path elsewhere), and afterwards every
 // generator in the same state.
@@ -90,13 +103,7 @@ void checkBlock(const Scene& scene, const RenderSettings& settings) {
       const int n = (bx / 12) % 4 == 3 ? 7 : 16;  // a partial block now and then
       Ray rays[16];
       Pcg32 rngs[16], single[16];
-      for (int i = 0; i < n; ++i) {
-        const int x = bx + i % 4, y = by + i / 4;
-        rngs[i] = makeSampleRng(uint32_t(y * cam.width() + x), 0, settings.seed);
-        const vec2 j = rngs[i].next2D();
-        rays[i] = cam.generateRay(float(x) + j.x, float(y) + j.y);
-        single[i] = rngs[i];
-      }
+      cameraBlock(cam, bx, by, n, settings.seed, rays, rngs, single);
       PathSample out[16];
       tracer.LiBlock(rays, rngs, n, out);
       for (int i = 0; i < n; ++i) {
@@ -163,13 +170,7 @@ TEST(Packets, WithoutPacketsTheBlockIsLiExactly) {
     for (int bx = 0; bx + 4 <= cam.width(); bx += 24) {
       Ray rays[16];
       Pcg32 rngs[16], single[16];
-      for (int i = 0; i < 16; ++i) {
-        const int x = bx + i % 4, y = by + i / 4;
-        rngs[i] = makeSampleRng(uint32_t(y * cam.width() + x), 0, s.seed);
-        const vec2 j = rngs[i].next2D();
-        rays[i] = cam.generateRay(float(x) + j.x, float(y) + j.y);
-        single[i] = rngs[i];
-      }
+      cameraBlock(cam, bx, by, 16, s.seed, rays, rngs, single);
       PathSample out[16];
       tracer.LiBlock(rays, rngs, 16, out);
       for (int i = 0; i < 16; ++i, ++lanes) {
