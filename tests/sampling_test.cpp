@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/rng.h"
+#include "core/trig.h"
 #include "sampling/distribution1d.h"
 #include "sampling/warp.h"
 #include "stats.h"
@@ -109,6 +110,39 @@ test::ChiSquareResult sphereChiSquare(Sample&& sample, Pdf&& pdf, int n, int zBi
           n * sum / (kSub * kSub) * (2.0 / zBins) * (2 * M_PI / phiBins);
     }
   return chiSquareTest(obs, exp);
+}
+
+// The warps' sine and cosine against libm in double: within 3 ulp of 1 absolute everywhere
+// (the warps multiply them by radii <= 1), and within 4 ulp relative away from the zeros.
+TEST(Trig, SinCosMatchLibmToAFewUlp) {
+  double worstAbs = 0, worstRel = 0;
+  const auto check = [&](float got, double want) {
+    worstAbs = std::max(worstAbs, std::abs(got - want));
+    if (std::abs(want) > 1e-3) worstRel = std::max(worstRel, std::abs(got - want) / std::abs(want));
+  };
+  constexpr int kN = 1 << 20;
+  for (int i = 0; i <= kN; ++i) {
+    const float u = float(i) / kN;  // exact
+    const SinCos t = sinCosTurns(u);
+    check(t.s, std::sin(2 * M_PI * double(u)));
+    check(t.c, std::cos(2 * M_PI * double(u)));
+    const SinCos n = sinCosTurns(-u);  // negative turns (the environment's phi)
+    check(n.s, std::sin(-2 * M_PI * double(u)));
+    check(n.c, std::cos(-2 * M_PI * double(u)));
+    const float x = (kPi / 4.f) * (2.f * u - 1.f);
+    const SinCos q = sinCosQuarter(x);
+    check(q.s, std::sin(double(x)));
+    check(q.c, std::cos(double(x)));
+    ASSERT_LE(std::abs(t.s), 1.f);
+    ASSERT_LE(std::abs(t.c), 1.f);
+  }
+  EXPECT_LE(worstAbs, 3 * 0x1p-24) << worstAbs;
+  EXPECT_LE(worstRel, 4 * 0x1p-24) << worstRel;
+  // Exact at the quarter turns.
+  EXPECT_EQ(sinCosTurns(0.f).c, 1.f);
+  EXPECT_EQ(sinCosTurns(0.25f).s, 1.f);
+  EXPECT_EQ(sinCosTurns(0.5f).c, -1.f);
+  EXPECT_EQ(sinCosTurns(0.75f).s, -1.f);
 }
 
 TEST(Warp, CosineHemisphereMatchesItsPdf) {

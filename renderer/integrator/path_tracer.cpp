@@ -169,7 +169,8 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, Pcg32& rng, PathSample& ou
   // BSDF sampling: the same ray gathers direct light and continues the path.
   const auto bs = bsdf.sample(wo, rng.next2D());
   if (!bs) return false;
-  const vec3 wiWorld = glm::normalize(frame.toWorld(bs->wi));
+  // Unit up to rounding (an orthonormal frame and a unit wi): not renormalised.
+  const vec3 wiWorld = frame.toWorld(bs->wi);
   if (glm::dot(wiWorld, ng) <= 0.f) return false;  // shading normal points under the surface
   const float q = survival(depth, beta, bs->weight, albedo);
   if (!(q > 0.f) || (q < 1.f && rng.next1D() >= q)) return false;
@@ -209,13 +210,17 @@ void PathTracer::LiBlock(const Ray* rays, Pcg32* rngs, int n, PathSample* out) c
     for (int i = 0; i < n; ++i) out[i] = Li(rays[i], rngs[i]);
     return;
   }
+  // Filled in place (a State or PathSample assigned whole from a temporary costs partial-store
+  // forwarding stalls, measured 25 % of this function before).
   State st[kBlockLanes];
   Hit hits[kBlockLanes];
   bool found[kBlockLanes], alive[kBlockLanes];
+  const LightPicker cameraPicker = selector_.picker(false);
   for (int i = 0; i < n; ++i) {
-    out[i] = PathSample{};
-    st[i] = start(rays[i]);
+    out[i].clear();
     out[i].rays = 1;
+    st[i].ray = rays[i];
+    st[i].prevPicker = cameraPicker;
   }
   scene_.intersect16(rays, n, hits, found);
 

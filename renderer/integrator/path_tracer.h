@@ -32,7 +32,17 @@ struct PathSample {
   vec3 normal{0.f};  ///< first-hit shading normal, facing the camera (AOV)
   uint32_t rays = 0;
   bool capped = false;  ///< an unbiased strategy hit the max-depth safety cap
+
+  /// Back to the empty sample, field by field: assigning a PathSample{} temporary costs
+  /// partial-store forwarding stalls on the hot path.
+  void clear() {
+    L = albedo = normal = vec3(0.f);
+    for (vec3& p : parts) p = vec3(0.f);
+    rays = 0;
+    capped = false;
+  }
 };
+static_assert(sizeof(PathSample) == 7 * sizeof(vec3) + 8, "PathSample::clear resets every field");
 
 class PathTracer {
  public:

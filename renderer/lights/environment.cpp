@@ -1,5 +1,7 @@
 #include "lights/environment.h"
 
+#include "core/trig.h"
+
 namespace paprsek {
 
 EnvironmentMap::EnvironmentMap(int width, int height, std::vector<vec3> texels, float rotationDeg)
@@ -58,8 +60,8 @@ EnvironmentSample EnvironmentMap::sample(vec2 u) const {
   const float cosT =
       rowCosTop_[size_t(row)] + c.y * (rowCosTop_[size_t(row) + 1] - rowCosTop_[size_t(row)]);
   const float sinT = safeSqrt(1.f - cosT * cosT);
-  const float phi = 2.f * kPi * ((float(col) + c.x) / float(width_) - 0.5f);
-  s.direction = fromMap(vec3(sinT * std::cos(phi), cosT, sinT * std::sin(phi)));
+  const SinCos phi = sinCosTurns((float(col) + c.x) / float(width_) - 0.5f);
+  s.direction = fromMap(vec3(sinT * phi.c, cosT, sinT * phi.s));
   s.radiance = texels_[size_t(row) * width_ + col];
   s.pdf = float(dist_.pmf(col, row) / rowSolidAngle_[size_t(row)]);
   return s;

@@ -1,6 +1,7 @@
 #include "lights/light.h"
 
 #include "core/ray_offset.h"
+#include "core/trig.h"
 #include "sampling/warp.h"
 #include "scene/scene.h"
 
@@ -84,8 +85,8 @@ LightSample sampleSphere(const Scene& scene, const Light& light, const vec3& ref
   const float sinMax = std::sqrt(c.sin2Max);
   const float cosA = sin2T / sinMax + cosT * safeSqrt(1.f - sin2T / c.sin2Max);
   const float sinA = safeSqrt(1.f - cosA * cosA);
-  const float phi = 2.f * kPi * u.y;
-  const float cp = std::cos(phi), sp = std::sin(phi);
+  const SinCos phi = sinCosTurns(u.y);
+  const float cp = phi.c, sp = phi.s;
   const Frame f(toC / d);
   const float sinT = std::sqrt(sin2T);
   ls.wi = glm::normalize(f.toWorld(vec3(sinT * cp, sinT * sp, cosT)));

@@ -2,6 +2,8 @@
 
 #include <array>
 
+#include "core/trig.h"
+
 namespace paprsek::ggx {
 
 vec3 sampleVisibleNormal(const vec3& wo, float alpha, vec2 u) {
@@ -12,9 +14,9 @@ vec3 sampleVisibleNormal(const vec3& wo, float alpha, vec2 u) {
   const vec3 t2 = glm::cross(vh, t1);
   // Uniform point on the disk, warped onto the projected visible half-disk.
   const float r = std::sqrt(u.x);
-  const float phi = 2.f * kPi * u.y;
-  const float p1 = r * std::cos(phi);
-  float p2 = r * std::sin(phi);
+  const SinCos phi = sinCosTurns(u.y);
+  const float p1 = r * phi.c;
+  float p2 = r * phi.s;
   const float s = 0.5f * (1.f + vh.z);
   p2 = (1.f - s) * safeSqrt(1.f - p1 * p1) + s * p2;
   const vec3 nh = p1 * t1 + p2 * t2 + safeSqrt(1.f - p1 * p1 - p2 * p2) * vh;

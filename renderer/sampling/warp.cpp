@@ -1,19 +1,20 @@
 #include "sampling/warp.h"
 
+#include "core/trig.h"
+
 namespace paprsek {
 
 vec2 squareToUniformDisk(vec2 u) {
   const vec2 o = 2.f * u - vec2(1.f);
   if (o.x == 0.f && o.y == 0.f) return vec2(0.f);
-  float r, theta;
+  // theta = pi/4 (y/x), or pi/2 - pi/4 (x/y) whose cosine and sine are the sine and cosine
+  // of pi/4 (x/y): either way an angle in [-pi/4, pi/4].
   if (std::abs(o.x) > std::abs(o.y)) {
-    r = o.x;
-    theta = (kPi / 4.f) * (o.y / o.x);
-  } else {
-    r = o.y;
-    theta = kPi / 2.f - (kPi / 4.f) * (o.x / o.y);
+    const SinCos sc = sinCosQuarter((kPi / 4.f) * (o.y / o.x));
+    return o.x * vec2(sc.c, sc.s);
   }
-  return r * vec2(std::cos(theta), std::sin(theta));
+  const SinCos sc = sinCosQuarter((kPi / 4.f) * (o.x / o.y));
+  return o.y * vec2(sc.s, sc.c);
 }
 
 vec3 squareToCosineHemisphere(vec2 u) {
@@ -25,8 +26,8 @@ vec3 squareToCosineHemisphere(vec2 u) {
 vec3 squareToUniformSphere(vec2 u) {
   const float z = 1.f - 2.f * u.x;
   const float r = safeSqrt(1.f - z * z);
-  const float phi = 2.f * kPi * u.y;
-  return vec3(r * std::cos(phi), r * std::sin(phi), z);
+  const SinCos phi = sinCosTurns(u.y);
+  return vec3(r * phi.c, r * phi.s, z);
 }
 
 vec3 squareToUniformCone(vec2 u, float oneMinusCosMax) {
@@ -34,8 +35,8 @@ vec3 squareToUniformCone(vec2 u, float oneMinusCosMax) {
   const float m = u.x * oneMinusCosMax;
   const float cosTheta = 1.f - m;
   const float sinTheta = safeSqrt(m * (2.f - m));
-  const float phi = 2.f * kPi * u.y;
-  return vec3(sinTheta * std::cos(phi), sinTheta * std::sin(phi), cosTheta);
+  const SinCos phi = sinCosTurns(u.y);
+  return vec3(sinTheta * phi.c, sinTheta * phi.s, cosTheta);
 }
 
 vec2 squareToUniformTriangle(vec2 u) {
