@@ -48,9 +48,11 @@ TEST(Pcg32, SampleGeneratorsAreIndependent) {
   EXPECT_NE(makeSampleRng(3, 4, 0).nextUint(), makeSampleRng(3, 4, 1).nextUint());
 }
 
-TEST(Distribution1D, PmfFollowsWeightsAndSamplingMatches) {
-  const std::vector<double> w = {0.0, 1.0, 3.0, 0.0, 0.5, 10.0, 1e-3, 0.0};
+// Short lists (<= 8: a linear count) and long ones (binary search) take different paths.
+void checkDistribution(const std::vector<double>& w) {
+  SCOPED_TRACE(::testing::Message() << w.size() << " weights");
   const Distribution1D d(w);
+  const size_t big = size_t(std::max_element(w.begin(), w.end()) - w.begin());
   double total = 0;
   for (double x : w) total += x;
   for (size_t i = 0; i < w.size(); ++i) EXPECT_NEAR(d.pmf(uint32_t(i)), w[i] / total, 1e-7);
@@ -64,15 +66,25 @@ TEST(Distribution1D, PmfFollowsWeightsAndSamplingMatches) {
     const uint32_t k = d.sample(rng.next1D(), &rem);
     ASSERT_GT(w[k], 0.0) << "sampled a zero-weight bin";
     obs[k] += 1;
-    if (k == 5) remapObs[std::min(9, int(rem * 10))] += 1;
+    if (k == big) remapObs[std::min(9, int(rem * 10))] += 1;
   }
   auto r = chiSquareTest(obs, exp);
   EXPECT_GT(r.pValue, kAlpha) << r.report;
   // The remapped random number is uniform inside the chosen bin.
-  std::vector<double> remapExp(10, obs[5] / 10);
+  std::vector<double> remapExp(10, obs[big] / 10);
   r = chiSquareTest(remapObs, remapExp);
   EXPECT_GT(r.pValue, kAlpha) << r.report;
   EXPECT_LT(d.sample(0x1.fffffep-1f), w.size());
+  EXPECT_GT(w[d.sample(0x1.fffffep-1f)], 0.0);
+  EXPECT_GT(w[d.sample(0.f)], 0.0);
+}
+
+TEST(Distribution1D, PmfFollowsWeightsAndSamplingMatches) {
+  checkDistribution({0.0, 1.0, 3.0, 0.0, 0.5, 10.0, 1e-3, 0.0});
+  std::vector<double> longList;
+  for (int i = 0; i < 29; ++i) longList.push_back(i % 4 == 0 ? 0.0 : (i == 5 ? 10.0 : 0.1 * i));
+  checkDistribution(longList);
+  checkDistribution({0.0, 2.0});
 }
 
 TEST(Distribution1D, AllZeroWeightsAreUniform) {

@@ -1,12 +1,12 @@
 // Sine and cosine for sampling, without libm's general range reduction: every angle a warp
 // needs is either already in [-pi/4, pi/4] (the concentric disk map) or a fraction of a turn,
-// which reduces to that interval exactly. On [-pi/4, pi/4] the Taylor polynomials through
-// x^9 / 9! (sine) and x^10 / 10! (cosine) are within 2e-9 of the true values, below half an
-// ulp of the results; what remains is the rounding of Horner's scheme (a few ulp at most,
-// tested against std::sin / std::cos in tests/sampling_test.cpp).
+// which reduces to that interval exactly. On [-pi/4, pi/4] short minimax polynomials are
+// accurate to a few ulp (tested against std::sin / std::cos in tests/sampling_test.cpp).
 #pragma once
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "core/math.h"
 
@@ -16,15 +16,28 @@ struct SinCos {
   float s, c;
 };
 
-/// sin x and cos x for |x| <= pi/4.
+/// c ? a : b by bit masks: SSE2 has no blend, and GCC turns a float ?: into a branch, which
+/// mispredicts half the time when c is a coin flip.
+inline float selectBits(bool c, float a, float b) {
+  const uint32_t m = 0u - uint32_t(c);
+  return std::bit_cast<float>((std::bit_cast<uint32_t>(a) & m) | (std::bit_cast<uint32_t>(b) & ~m));
+}
+
+/// -v if `flip`, else v: a sign-bit xor.
+inline float flipSign(float v, bool flip) {
+  return std::bit_cast<float>(std::bit_cast<uint32_t>(v) ^ (uint32_t(flip) << 31));
+}
+
+/// sin x and cos x for |x| <= pi/4: the minimax polynomials of Cephes' sinf and cosf
+/// (S. L. Moshier, "Methods and Programs for Mathematical Functions", 1989), degree 7 and 8,
+/// short chains of dependent operations (the warps are latency-bound).
 inline SinCos sinCosQuarter(float x) {
-  const float x2 = x * x;
+  const float z = x * x;
   const float s =
-      x * (1.f + x2 * (-1.f / 6.f +
-                       x2 * (1.f / 120.f + x2 * (-1.f / 5040.f + x2 * (1.f / 362880.f)))));
-  const float c =
-      1.f + x2 * (-0.5f + x2 * (1.f / 24.f +
-                                x2 * (-1.f / 720.f + x2 * (1.f / 40320.f + x2 * (-1.f / 3628800.f)))));
+      x + x * z * (-1.6666654611e-1f + z * (8.3321608736e-3f + z * -1.9515295891e-4f));
+  const float c = 1.f - 0.5f * z +
+                  z * z * (4.166664568298827e-2f + z * (-1.388731625493765e-3f +
+                                                       z * 2.443315711809948e-5f));
   return {s, c};
 }
 
@@ -35,16 +48,10 @@ inline SinCos sinCosTurns(float u) {
   int k = int(t + 0.5f);  // floor(t + 1/2), without SSE4.1's roundss
   k -= float(k) > t + 0.5f;
   const SinCos q = sinCosQuarter((t - float(k)) * (0.5f * kPi));  // t - k is exact
-  switch (k & 3) {
-    case 0:
-      return {q.s, q.c};
-    case 1:
-      return {q.c, -q.s};
-    case 2:
-      return {-q.s, -q.c};
-    default:
-      return {-q.c, q.s};
-  }
+  // Quadrant k: (s, c), (c, -s), (-s, -c), (-c, s), without branches (k is random when u is).
+  const bool swap = k & 1;
+  const float a = selectBits(swap, q.c, q.s), b = selectBits(swap, q.s, q.c);
+  return {flipSign(a, k & 2), flipSign(b, (k + 1) & 2)};
 }
 
 }  // namespace paprsek

@@ -17,7 +17,12 @@ Distribution1D::Distribution1D(const std::vector<double>& weights) {
     for (size_t i = 1; i <= n; ++i) cdf_[i] /= total_;
   }
   cdf_[n] = 1.0;
-  for (size_t i = 0; i < n; ++i) pmf_[i] = static_cast<float>(cdf_[i + 1] - cdf_[i]);
+  invWidth_.assign(n, 0.0);
+  for (size_t i = 0; i < n; ++i) {
+    const double w = cdf_[i + 1] - cdf_[i];
+    pmf_[i] = static_cast<float>(w);
+    invWidth_[i] = w > 0.0 ? 1.0 / w : 0.0;
+  }
 }
 
 uint32_t Distribution1D::sample(float u, float* uRemapped) const {
@@ -27,15 +32,16 @@ uint32_t Distribution1D::sample(float u, float* uRemapped) const {
   const double ud = double(u);
   size_t i = 0;
   if (n <= 8) {
-    while (i + 1 < n && !(cdf_[i + 1] > ud)) ++i;
+    // The number of inner edges at or below u, counted without an early exit: the exit's
+    // branch goes either way at random (a quad light's two triangles).
+    for (size_t k = 1; k < n; ++k) i += cdf_[k] <= ud;
   } else {
     const auto it = std::upper_bound(cdf_.begin() + 1, cdf_.end(), ud);
     i = std::min<size_t>(size_t(it - cdf_.begin()) - 1, n - 1);
   }
   while (pmf_[i] == 0.f && i > 0) --i;  // u == 1 rounding guard
   if (uRemapped) {
-    const double w = cdf_[i + 1] - cdf_[i];
-    const double r = w > 0.0 ? (double(u) - cdf_[i]) / w : 0.0;
+    const double r = (double(u) - cdf_[i]) * invWidth_[i];
     *uRemapped = std::min(static_cast<float>(r), 0x1.fffffep-1f);
   }
   return static_cast<uint32_t>(i);

@@ -27,6 +27,7 @@ class Distribution1D {
  private:
   std::vector<double> cdf_;  // size n + 1, cdf_[0] = 0, cdf_[n] = 1
   std::vector<float> pmf_;
+  std::vector<double> invWidth_;  // 1 / (cdf_[i + 1] - cdf_[i]), 0 for empty bins
   double total_ = 0.0;
 };
 
