@@ -38,6 +38,29 @@ TEST(NextFloat, MatchesNextafter) {
   }
 }
 
+// The branchless step of offsetRayOrigin is the branchy definition, bit for bit.
+TEST(NextFloat, StepTowardsSignIsNextFloatUpOrDown) {
+  const auto reference = [](float v, float n) {
+    return n > 0.f ? nextFloatUp(v) : n < 0.f ? nextFloatDown(v) : v;
+  };
+  const auto bits = [](float f) { return std::bit_cast<uint32_t>(f); };
+  const float special[] = {0.f, -0.f, std::numeric_limits<float>::denorm_min(),
+                           -std::numeric_limits<float>::denorm_min(),
+                           std::numeric_limits<float>::min(), -std::numeric_limits<float>::max(),
+                           std::numeric_limits<float>::max(), INFINITY, -INFINITY, NAN, -NAN,
+                           1.f, -1.f, 0.5f, -3e-20f};
+  Pcg32 rng(3, 4);
+  std::vector<float> values(std::begin(special), std::end(special));
+  for (int i = 0; i < 20000; ++i) values.push_back(std::bit_cast<float>(rng.nextUint()));
+  for (const float n : special)
+    for (const float v : values)
+      ASSERT_EQ(bits(stepTowardsSign(v, n)), bits(reference(v, n))) << v << " towards " << n;
+  for (int i = 0; i < 200000; ++i) {
+    const float v = std::bit_cast<float>(rng.nextUint()), n = std::bit_cast<float>(rng.nextUint());
+    ASSERT_EQ(bits(stepTowardsSign(v, n)), bits(reference(v, n))) << v << " towards " << n;
+  }
+}
+
 struct Placement {
   double scale, distance;
 };

@@ -45,17 +45,29 @@ inline float nextFloatUp(float v) {
 /// The next float below `v` (towards -infinity).
 inline float nextFloatDown(float v) { return -nextFloatUp(-v); }
 
+/// n > 0 ? nextFloatUp(v) : n < 0 ? nextFloatDown(v) : v, bit for bit, without branches
+/// (the signs of a hit's normal components change from hit to hit, and the branches
+/// mispredicted).
+inline float stepTowardsSign(float v, float n) {
+  const uint32_t vb = std::bit_cast<uint32_t>(v);
+  const uint32_t nSign = std::bit_cast<uint32_t>(n) & 0x80000000u;
+  const uint32_t mag = vb & 0x7fffffffu;
+  // The magnitude grows when v has n's sign; +-0 takes n's sign and grows to +-denorm_min.
+  const bool zero = mag == 0u;
+  const bool grow = zero || (vb & 0x80000000u) == nSign;
+  const uint32_t base = zero ? nSign : vb;
+  const uint32_t stepped = grow ? base + 1u : base - 1u;
+  // Unchanged: n zero or NaN, v NaN, or v already the infinity in n's direction.
+  const bool keep = !(n > 0.f || n < 0.f) || mag > 0x7f800000u || (mag == 0x7f800000u && grow);
+  return std::bit_cast<float>(keep ? vb : stepped);
+}
+
 /// p moved to the side of the unit normal `n` by a safe multiple of its error bound.
 inline vec3 offsetRayOrigin(const vec3& p, const vec3& n, float error) {
   const float d = 4.f * error * (std::abs(n.x) + std::abs(n.y) + std::abs(n.z));
-  vec3 o = p + d * n;
-  for (int i = 0; i < 3; ++i) {  // round away from the surface
-    if (n[i] > 0.f)
-      o[i] = nextFloatUp(o[i]);
-    else if (n[i] < 0.f)
-      o[i] = nextFloatDown(o[i]);
-  }
-  return o;
+  const vec3 o = p + d * n;
+  // Round away from the surface.
+  return vec3(stepTowardsSign(o.x, n.x), stepTowardsSign(o.y, n.y), stepTowardsSign(o.z, n.z));
 }
 
 }  // namespace paprsek

@@ -1,5 +1,7 @@
 #include "film/film.h"
 
+#include <algorithm>
+
 namespace paprsek {
 
 bool PixelAccum::add(const PathSample& s) {
@@ -54,15 +56,23 @@ void Film::clear() {
 }
 
 void Film::mergeLocked(int tileIndex, const TileBuffer& buf, uint64_t generation) {
-  if (tileGeneration_[tileIndex] != generation) {  // first merge of a new accumulation
-    clearTileLocked(tileIndex);
+  const TileRect& r = buf.rect;
+  const TileRect& t = tiles_[tileIndex];
+  // The first merge of a new accumulation replaces what the tile held (one pass over it, not a
+  // clear and then a merge), unless the buffer covers only part of the tile.
+  const bool fresh = tileGeneration_[tileIndex] != generation;
+  const bool whole = r.x0 == t.x0 && r.y0 == t.y0 && r.x1 == t.x1 && r.y1 == t.y1;
+  if (fresh) {
+    if (!whole) clearTileLocked(tileIndex);
     tileGeneration_[tileIndex] = generation;
   }
-  const TileRect& r = buf.rect;
   for (int y = r.y0; y < r.y1; ++y) {
     const PixelAccum* src = &buf.px[size_t(y - r.y0) * r.width()];
     PixelAccum* dst = &px_[size_t(y) * width_ + r.x0];
-    for (int x = 0; x < r.width(); ++x) dst[x].merge(src[x]);
+    if (fresh && whole)
+      std::copy(src, src + r.width(), dst);
+    else
+      for (int x = 0; x < r.width(); ++x) dst[x].merge(src[x]);
   }
 }
 

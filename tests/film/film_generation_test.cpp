@@ -43,6 +43,31 @@ TEST(FilmGeneration, ANewGenerationStartsEmptyAndClearsTilesLazily) {
   EXPECT_EQ(old.spp[size_t(r.y0) * 64 + r.x0], 0u) << "tile 1 now belongs to generation 1";
 }
 
+// A fresh tile takes a whole tile's buffer by copy; a buffer covering part of the tile (tools
+// and tests merge such) still clears the rest of it first.
+TEST(FilmGeneration, APartialFirstMergeClearsTheRestOfTheTile) {
+  Film film(32, 32);
+  ASSERT_TRUE(film.merge(0, filledTile(film, 0, 1.f, 3), 0, [] { return true; }));
+  film.beginGeneration(1);
+  TileBuffer part;
+  part.reset({4, 4, 8, 8});
+  PathSample s;
+  s.L = vec3(2.f);
+  for (PixelAccum& p : part.px) p.add(s);
+  ASSERT_TRUE(film.merge(0, part, 1, [] { return true; }));
+  const FilmSnapshot snap = film.snapshot();
+  EXPECT_EQ(snap.totalSamples, 16u) << "only the 4 x 4 pixels of the partial buffer";
+  EXPECT_EQ(snap.spp[5 * 32 + 5], 1u);
+  EXPECT_EQ(snap.mean[5 * 32 + 5], vec3(2.f));
+  EXPECT_EQ(snap.spp[0], 0u);
+  // A second merge into the same generation adds.
+  ASSERT_TRUE(film.merge(0, filledTile(film, 0, 4.f, 1), 1, [] { return true; }));
+  const FilmSnapshot again = film.snapshot();
+  EXPECT_EQ(again.spp[5 * 32 + 5], 2u);
+  EXPECT_EQ(again.mean[5 * 32 + 5], vec3(3.f));
+  EXPECT_EQ(again.spp[0], 1u);
+}
+
 TEST(FilmGeneration, MergesIntoAnOldGenerationAreDropped) {
   Film film(32, 32);
   film.beginGeneration(7);
