@@ -85,6 +85,7 @@ TEST(Distribution1D, PmfFollowsWeightsAndSamplingMatches) {
   for (int i = 0; i < 29; ++i) longList.push_back(i % 4 == 0 ? 0.0 : (i == 5 ? 10.0 : 0.1 * i));
   checkDistribution(longList);
   checkDistribution({0.0, 2.0});
+  checkDistribution({3.0});
 }
 
 TEST(Distribution1D, AllZeroWeightsAreUniform) {

@@ -29,6 +29,10 @@ uint32_t Distribution1D::sample(float u, float* uRemapped) const {
   // First index i with cdf_[i + 1] > u; bins of zero probability are never chosen. Short
   // lists (one light, a quad's two triangles) scan linearly: the same index, fewer branches.
   const size_t n = pmf_.size();
+  if (n == 1) {  // one light, a one-triangle emitter
+    if (uRemapped) *uRemapped = u;
+    return 0;
+  }
   const double ud = double(u);
   size_t i = 0;
   if (n <= 8) {
