@@ -50,7 +50,7 @@ add_library(paprsek_renderer STATIC
 target_include_directories(paprsek_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # No errno from the math functions (nothing reads it): sqrt becomes one instruction, without
 # the branch to a library call for negative arguments.
-target_compile_options(paprsek_renderer PRIVATE ${PAPRSEK_WARNINGS} -fno-math-errno)
+target_compile_options(paprsek_renderer PRIVATE ${PAPRSEK_WARNINGS} -fno-math-errno -fno-trapping-math)
 target_compile_definitions(paprsek_renderer PUBLIC GLM_FORCE_XYZW_ONLY
   PRIVATE PAPRSEK_VERSION="${PROJECT_VERSION}")
 target_link_libraries(paprsek_renderer
