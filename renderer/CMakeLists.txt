@@ -27,7 +27,6 @@ add_library(paprsek_renderer STATIC
   io/snapshot.cpp
   lights/environment.cpp
   lights/light.cpp
-  materials/bsdf.cpp
   materials/ggx.cpp
   metrics/convergence.cpp
   metrics/error_metrics.cpp

@@ -8,6 +8,8 @@
 #include <optional>
 
 #include "core/math.h"
+#include "materials/ggx.h"
+#include "sampling/warp.h"
 #include "scene/scene_desc.h"
 
 namespace paprsek {
@@ -39,5 +41,80 @@ class Bsdf {
  private:
   const MaterialDesc* m_;
 };
+
+// Inline: the path tracer calls these four times per vertex, and the Lambertian cases are a
+// few operations each.
+inline bool Bsdf::isBlack() const {
+  return m_->type == MaterialType::Lambert ? paprsek::isBlack(m_->albedo)
+                                           : paprsek::isBlack(m_->specular);
+}
+
+inline vec3 Bsdf::eval(const vec3& wo, const vec3& wi) const {
+  if (wo.z <= 0.f || wi.z <= 0.f) return vec3(0.f);
+  switch (m_->type) {
+    case MaterialType::Lambert:
+      return m_->albedo * kInvPi;
+    case MaterialType::Ggx: {
+      const vec3 h = glm::normalize(wo + wi);
+      const float a = m_->alpha;
+      return m_->specular * (ggx::D(h, a) * ggx::G1(wi, a) * ggx::G1(wo, a) / (4.f * wi.z * wo.z));
+    }
+    case MaterialType::Mirror:
+      return vec3(0.f);
+  }
+  return vec3(0.f);
+}
+
+inline float Bsdf::pdf(const vec3& wo, const vec3& wi) const {
+  if (wo.z <= 0.f || wi.z <= 0.f) return 0.f;
+  switch (m_->type) {
+    case MaterialType::Lambert:
+      return wi.z * kInvPi;
+    case MaterialType::Ggx: {
+      // Visible-normal density D_wo(h) / (4 wo.h) = G1(wo) D(h) / (4 wo.z).
+      const vec3 h = glm::normalize(wo + wi);
+      return ggx::G1(wo, m_->alpha) * ggx::D(h, m_->alpha) / (4.f * wo.z);
+    }
+    case MaterialType::Mirror:
+      return 0.f;
+  }
+  return 0.f;
+}
+
+inline std::optional<BsdfSample> Bsdf::sample(const vec3& wo, vec2 u) const {
+  if (wo.z <= 0.f) return std::nullopt;
+  switch (m_->type) {
+    case MaterialType::Lambert: {
+      const vec3 wi = squareToCosineHemisphere(u);
+      if (wi.z <= 0.f) return std::nullopt;
+      return BsdfSample{wi, m_->albedo, wi.z * kInvPi, false};
+    }
+    case MaterialType::Ggx: {
+      const float a = m_->alpha;
+      const vec3 h = ggx::sampleVisibleNormal(wo, a, u);
+      const vec3 wi = 2.f * glm::dot(wo, h) * h - wo;
+      if (wi.z <= 0.f) return std::nullopt;
+      const float pdf = ggx::G1(wo, a) * ggx::D(h, a) / (4.f * wo.z);
+      if (!(pdf > 0.f)) return std::nullopt;
+      // f cos / pdf = C G1(wi): D and G1(wo) cancel exactly.
+      return BsdfSample{wi, m_->specular * ggx::G1(wi, a), pdf, false};
+    }
+    case MaterialType::Mirror:
+      return BsdfSample{reflectLocal(wo), m_->specular, 1.f, true};
+  }
+  return std::nullopt;
+}
+
+inline vec3 Bsdf::albedo(const vec3& wo) const {
+  switch (m_->type) {
+    case MaterialType::Lambert:
+      return m_->albedo;
+    case MaterialType::Ggx:
+      return m_->specular * ggx::albedo(m_->alpha, wo.z);
+    case MaterialType::Mirror:
+      return m_->specular;
+  }
+  return vec3(0.f);
+}
 
 }  // namespace paprsek
