@@ -19,3 +19,13 @@ endfunction()
 
 paprsek_add_benchmark(bench_tracer_vs_embree tracer_vs_embree.cpp)
 paprsek_add_benchmark(bench_stage_costs stage_costs.cpp)
+
+# scripts/bench-ab.sh alternates two builds' bench_tracer_vs_embree and tabulates medians: a smoke
+# run against this build twice, checking that it parses the benchmark's table.
+if(PAPRSEK_BUILD_TESTS)
+  add_test(NAME bench_ab_smoke
+           COMMAND ${CMAKE_COMMAND} -E env BENCH_ARGS=--smoke
+                   ${PROJECT_SOURCE_DIR}/scripts/bench-ab.sh ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR} 1)
+  set_tests_properties(bench_ab_smoke PROPERTIES
+    PASS_REGULAR_EXPRESSION "heavy +2 +[0-9.]+ +[0-9.]+ +[0-9.]+.*B's 2-thread scaling")
+endif()

@@ -11,8 +11,8 @@ packages=(
   nlohmann-json3-dev libtinyobjloader-dev
   # viewer
   libglfw3-dev libimgui-dev python3-glad
-  # tests and benchmarks
-  googletest libgtest-dev libgmock-dev libbenchmark-dev
+  # tests and benchmarks (python3: scripts/bench-ab.sh, scripts/measure_techniques.py)
+  googletest libgtest-dev libgmock-dev libbenchmark-dev python3
   # viewer tests (virtual display, software OpenGL) and convergence plots
   xvfb xauth libgl1-mesa-dri xdotool gnuplot-nox
 )
