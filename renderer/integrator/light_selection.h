@@ -41,7 +41,7 @@ class LightSelector {
 
 class LightPicker {
  public:
-  LightPicker() = default;  ///< no distribution: all() (a path state before start() sets it)
+  LightPicker() = default;  ///< no distribution: all() (a path state before PathTracer::start sets it)
   /// True: one shadow ray to every sampled light (each with pmf 1). False: one picked light.
   bool all() const { return dist_ == nullptr; }
   /// Picks one light; only when !all().

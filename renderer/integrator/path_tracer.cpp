@@ -57,11 +57,9 @@ struct PathTracer::PendingShadow {
   int depth;
 };
 
-PathTracer::State PathTracer::start(const Ray& ray) const {
-  State st;
+void PathTracer::start(State& st, const Ray& ray, const LightPicker& cameraPicker) {
   st.ray = ray;
-  st.prevPicker = selector_.picker(false);
-  return st;
+  st.prevPicker = cameraPicker;
 }
 
 void PathTracer::resolve(const PendingShadow& p, bool blocked, PathSample& out) {
@@ -199,7 +197,8 @@ void PathTracer::trace(State& st, Pcg32& rng, PathSample& out) const {
 
 PathSample PathTracer::Li(Ray ray, Pcg32& rng) const {
   PathSample out;
-  State st = start(ray);
+  State st;
+  start(st, ray, selector_.picker(false));
   trace(st, rng, out);
   return out;
 }
@@ -210,8 +209,8 @@ void PathTracer::LiBlock(const Ray* rays, Pcg32* rngs, int n, PathSample* out) c
     for (int i = 0; i < n; ++i) out[i] = Li(rays[i], rngs[i]);
     return;
   }
-  // Filled in place (a State or PathSample assigned whole from a temporary costs partial-store
-  // forwarding stalls, measured 25 % of this function before).
+  // States and samples filled in place: assigned whole from temporaries they cost partial-store
+  // forwarding stalls, measured 25 % of this function before.
   State st[kBlockLanes];
   Hit hits[kBlockLanes];
   bool found[kBlockLanes], alive[kBlockLanes];
@@ -219,8 +218,7 @@ void PathTracer::LiBlock(const Ray* rays, Pcg32* rngs, int n, PathSample* out) c
   for (int i = 0; i < n; ++i) {
     out[i].clear();
     out[i].rays = 1;
-    st[i].ray = rays[i];
-    st[i].prevPicker = cameraPicker;
+    start(st[i], rays[i], cameraPicker);
   }
   scene_.intersect16(rays, n, hits, found);
 

@@ -74,7 +74,10 @@ class PathTracer {
  private:
   struct State;
   struct PendingShadow;
-  State start(const Ray& ray) const;
+  /// Sets up a default-constructed `st` for a path leaving the camera along `ray`, in place
+  /// (assigning a State from a temporary costs partial-store forwarding stalls). `cameraPicker`
+  /// is selector_.picker(false), fetched once by the caller.
+  static void start(State& st, const Ray& ray, const LightPicker& cameraPicker);
   /// The rest of a path from `st` on, one ray at a time.
   void trace(State& st, Pcg32& rng, PathSample& out) const;
   /// Handles the vertex that `st.ray` found (`hit`, or null: it escaped) and samples the path's
