@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "integrator/settings.h"
+#include "core/settings.h"
 #include "scene/scene.h"
 
 namespace paprsek::bench {

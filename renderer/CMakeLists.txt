@@ -15,7 +15,7 @@ add_library(paprsek_renderer STATIC
   integrator/light_selection.cpp
   film/snapshot_merge.cpp
   integrator/path_tracer.cpp
-  integrator/settings.cpp
+  core/settings.cpp
   io/atomic_file.cpp
   io/exr.cpp
   io/exr_header_check.cpp

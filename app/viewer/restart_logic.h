@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "integrator/settings.h"
+#include "core/settings.h"
 #include "scene/camera.h"
 
 namespace paprsek::viewer {

@@ -21,6 +21,8 @@ std::vector<const char*> settingChoices(const std::string& key) {
   if (key == "lights") return names(kLightSelectionNames);
   if (key == "survival") return names(kSurvivalNames);
   if (key == "env-sampling") return names(kEnvSamplingNames);
+  if (key == "sampler") return names(kSamplerNames);
+  if (key == "light-sampling") return names(kLightSamplingNames);
   return {};
 }
 
@@ -53,6 +55,11 @@ const char* settingHelp(const std::string& key) {
   if (key == "lights") return "which lights get a shadow ray at a vertex";
   if (key == "survival") return "how paths end (the rr-* strategies are unbiased)";
   if (key == "env-sampling") return "how the environment is sampled";
+  if (key == "sampler")
+    return "random numbers: independent PCG32, Owen-scrambled Sobol', Sobol' with blue-noise "
+           "pixel order, or one sequence for all pixels";
+  if (key == "light-sampling")
+    return "emitting triangles sampled by area, by solid angle, or by solid angle where large";
   if (key == "max-depth")
     return "scattering vertices per path (a safety cap for unbiased strategies)";
   if (key == "rr-start") return "first vertex where Russian roulette may end a path";

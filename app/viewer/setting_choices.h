@@ -1,12 +1,12 @@
 // What the settings panel needs to know about RenderSettings fields beyond describe(): the
-// names a choice field may take (from the name tables in integrator/settings.h) and which
+// names a choice field may take (from the name tables in core/settings.h) and which
 // parameters matter for the current settings. GL-free.
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "integrator/settings.h"
+#include "core/settings.h"
 
 namespace paprsek::viewer {
 

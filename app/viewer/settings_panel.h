@@ -7,7 +7,7 @@
 #include <map>
 #include <string>
 
-#include "integrator/settings.h"
+#include "core/settings.h"
 #include "viewer/setting_choices.h"
 
 namespace paprsek::viewer {

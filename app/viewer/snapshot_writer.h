@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "film/film.h"
-#include "integrator/settings.h"
+#include "core/settings.h"
 #include "io/snapshot.h"
 
 namespace paprsek::viewer {

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "core/math.h"
-#include "integrator/path_tracer.h"
+#include "core/path_sample.h"
 
 namespace paprsek {
 

@@ -8,7 +8,7 @@
 
 #include <vector>
 
-#include "integrator/settings.h"
+#include "core/settings.h"
 #include "sampling/distribution1d.h"
 #include "scene/scene.h"
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "film/film.h"
-#include "integrator/settings.h"
+#include "core/settings.h"
 #include "io/exr.h"
 #include "scene/scene.h"
 #include "session/render_session.h"

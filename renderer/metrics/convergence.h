@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "integrator/settings.h"
+#include "core/settings.h"
 #include "metrics/error_metrics.h"
 
 namespace paprsek {

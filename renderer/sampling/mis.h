@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "integrator/settings.h"
+#include "core/settings.h"
 
 namespace paprsek {
 

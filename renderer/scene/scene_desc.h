@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "core/math.h"
-#include "integrator/settings.h"
+#include "core/settings.h"
 #include "scene/camera.h"
 
 namespace paprsek {

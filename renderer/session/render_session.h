@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "film/film.h"
-#include "integrator/settings.h"
+#include "core/settings.h"
 #include "scene/scene.h"
 
 namespace paprsek {

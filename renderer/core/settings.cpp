@@ -1,4 +1,4 @@
-#include "integrator/settings.h"
+#include "core/settings.h"
 
 #include <charconv>
 #include <cmath>
@@ -71,6 +71,8 @@ std::vector<SettingField> describe(const RenderSettings& s) {
       {"lights", name(s.lights)},
       {"survival", name(s.survival)},
       {"env-sampling", name(s.envSampling)},
+      {"sampler", name(s.sampler)},
+      {"light-sampling", name(s.lightSampling)},
       {"max-depth", std::to_string(s.maxDepth)},
       {"rr-start", std::to_string(s.rrStartDepth)},
       {"threshold", formatShortest(s.threshold)},
@@ -92,6 +94,8 @@ std::string setField(RenderSettings& s, std::string_view key, std::string_view v
   if (key == "lights") return setEnum(s.lights, value, kLightSelectionNames);
   if (key == "survival") return setEnum(s.survival, value, kSurvivalNames);
   if (key == "env-sampling") return setEnum(s.envSampling, value, kEnvSamplingNames);
+  if (key == "sampler") return setEnum(s.sampler, value, kSamplerNames);
+  if (key == "light-sampling") return setEnum(s.lightSampling, value, kLightSamplingNames);
   if (key == "max-depth") return setNumber(s.maxDepth, value, 1, 100000);
   if (key == "rr-start") return setNumber(s.rrStartDepth, value, 1, 100000);
   if (key == "threshold") return setNumber(s.threshold, value, 0.f, 1.f);

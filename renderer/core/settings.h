@@ -45,12 +45,31 @@ inline constexpr std::array kSurvivalNames = {"max-depth", "threshold", "rr-albe
 enum class EnvSampling : uint8_t { Mis, Bsdf, Map };
 inline constexpr std::array kEnvSamplingNames = {"mis", "bsdf", "map"};
 
+/// Where the integrator's numbers come from (see sampling/sampler.h).
+///  independent  a PCG32 stream per (pixel, sample index, seed), as the lecture asks;
+///  sobol        Owen-scrambled Sobol' points, randomised per pixel (pixels independent);
+///  zsobol       the same points with the pixels in a scrambled Morton order, so the error of
+///               neighbouring pixels is spread as blue noise (Ahmed and Wronski 2020);
+///  correlated   one sequence for every pixel (lecture section 1: same error, looks worse).
+enum class SamplerType : uint8_t { Independent, Sobol, ZSobol, Correlated };
+inline constexpr std::array kSamplerNames = {"independent", "sobol", "zsobol", "correlated"};
+
+/// How a point on an emitting triangle is sampled (lights/light.h).
+///  area         uniformly by area, converted to solid angle;
+///  solid-angle  uniformly in the solid angle the triangle subtends (Arvo 1995), where that
+///               can be computed well, by area elsewhere;
+///  auto         solid angle where the emitter is large against its distance, area elsewhere.
+enum class LightSampling : uint8_t { Area, SolidAngle, Auto };
+inline constexpr std::array kLightSamplingNames = {"area", "solid-angle", "auto"};
+
 struct RenderSettings {
   DirectTechnique direct = DirectTechnique::Mis;
   MisHeuristic heuristic = MisHeuristic::Balance;
   LightSelection lights = LightSelection::Power;
   Survival survival = Survival::RrAlbedo;
   EnvSampling envSampling = EnvSampling::Mis;
+  SamplerType sampler = SamplerType::Independent;
+  LightSampling lightSampling = LightSampling::Area;
   int maxDepth = 64;        ///< scattering vertices per path; the whole path for `max-depth`
   int rrStartDepth = 1;     ///< first vertex (1 = first hit) at which roulette may end a path
   float threshold = 0.01f;  ///< throughput cut-off of the `threshold` strategy
@@ -94,6 +113,8 @@ inline const char* name(MisHeuristic v) { return enumName(v, kMisHeuristicNames)
 inline const char* name(LightSelection v) { return enumName(v, kLightSelectionNames); }
 inline const char* name(Survival v) { return enumName(v, kSurvivalNames); }
 inline const char* name(EnvSampling v) { return enumName(v, kEnvSamplingNames); }
+inline const char* name(SamplerType v) { return enumName(v, kSamplerNames); }
+inline const char* name(LightSampling v) { return enumName(v, kLightSamplingNames); }
 inline bool isBiased(Survival s) { return s == Survival::MaxDepth || s == Survival::Threshold; }
 
 /// One settings field as text: its key (the command-line flag without "--", the scene file's
