@@ -24,6 +24,7 @@ FrameRays recordFrame(const BenchScene& b, int spp) {
   const Camera cam(desc);
   const Film layout(desc.width, desc.height);  // the session's tiles
   const PathTracer tracer(*b.scene, b.settings);
+  const Sampler sampler = Sampler::forSettings(b.settings, desc.width, desc.height);
   FrameRays out;
   RayRecorder rec;
   rec.rays.reserve(size_t(desc.width) * desc.height * spp * 6);
@@ -33,7 +34,7 @@ FrameRays recordFrame(const BenchScene& b, int spp) {
   for (int s = 0; s < spp; ++s) {  // passes 0 and 1 of a session have one sample each
     for (int t = 0; t < layout.tileCount(); ++t) {
       buf.reset(layout.tile(t));
-      renderTile(tracer, cam, b.settings.firstSample + s, 1, b.settings.seed, buf, counts,
+      renderTile(tracer, cam, b.settings.firstSample + s, 1, sampler, buf, counts,
                  [] { return false; });
     }
   }

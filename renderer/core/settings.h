@@ -80,6 +80,10 @@ struct RenderSettings {
   /// is independent of any other sample range with the same seed, so jobs that render
   /// disjoint ranges merge into exactly the render of their union (see film/snapshot_merge.h).
   int firstSample = 0;
+  /// zsobol: the samples per pixel its blue-noise pattern is laid out for (rounded up to a
+  /// power of two; 0: the spp target, or 1024 without one). A setting of its own so that the
+  /// jobs of one reference, which render parts of the count, lay out the same pattern.
+  int samplerSpp = 0;
   int spp = 64;            ///< target samples per pixel (0: until stopped or `timeLimit`)
   double timeLimit = 0.0;  ///< seconds, 0: none
   int threads = 0;         ///< worker threads, 0: all cores

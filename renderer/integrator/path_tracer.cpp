@@ -67,7 +67,7 @@ void PathTracer::resolve(const PendingShadow& p, bool blocked, PathSample& out) 
 }
 
 template <typename ShadowSink>
-bool PathTracer::vertex(State& st, const Hit* hitPtr, Pcg32& rng, PathSample& out,
+bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSample& out,
                         ShadowSink&& shadow) const {
   const auto& lights = scene_.lights();
   const int depth = st.depth;
@@ -135,9 +135,12 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, Pcg32& rng, PathSample& ou
   // Light sampling (next-event estimation).
   const LightPicker picker = selector_.picker(st.afterNonGlossy);
   if (!bsdf.isDelta() && selector_.anySampled()) {
-    const auto sampleOne = [&](uint32_t li, float pick) {
+    // `k`: the how-manieth light of this vertex (dimensions of their own under `all`).
+    const auto sampleOne = [&](uint32_t li, float pick, uint32_t k) {
       const Light& light = lights[li];
-      const LightSample ls = sampleLight(scene_, light, hit.p, rng.next2D());
+      const LightSample ls = sampleLight(
+          scene_, light, hit.p,
+          smp.get2D(k == 0 ? dims::lightSample(depth) : dims::extraLightSample(depth, k)));
       if (!(ls.pdf > 0.f) || isBlack(ls.Li) || glm::dot(ls.wi, ng) <= 0.f) return;
       const vec3 wi = frame.toLocal(ls.wi);
       const vec3 f = bsdf.eval(wo, wi);
@@ -156,22 +159,23 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, Pcg32& rng, PathSample& ou
                            beta * f * ls.Li * (w * cosI / (pick * ls.pdf)), depth});
     };
     if (picker.all()) {
-      for (const uint32_t li : selector_.sampledLights()) sampleOne(li, 1.f);
+      uint32_t k = 0;
+      for (const uint32_t li : selector_.sampledLights()) sampleOne(li, 1.f, k++);
     } else {
       float pick;
-      const uint32_t li = picker.pick(rng.next1D(), &pick);
-      sampleOne(li, pick);
+      const uint32_t li = picker.pick(smp.get1D(dims::lightPick(depth)), &pick);
+      sampleOne(li, pick, 0);
     }
   }
 
   // BSDF sampling: the same ray gathers direct light and continues the path.
-  const auto bs = bsdf.sample(wo, rng.next2D());
+  const auto bs = bsdf.sample(wo, smp.get2D(dims::bsdf(depth)));
   if (!bs) return false;
   // Unit up to rounding (an orthonormal frame and a unit wi): not renormalised.
   const vec3 wiWorld = frame.toWorld(bs->wi);
   if (glm::dot(wiWorld, ng) <= 0.f) return false;  // shading normal points under the surface
   const float q = survival(depth, beta, bs->weight, albedo);
-  if (!(q > 0.f) || (q < 1.f && rng.next1D() >= q)) return false;
+  if (!(q > 0.f) || (q < 1.f && smp.get1D(dims::roulette(depth)) >= q)) return false;
   st.beta *= bs->weight / q;
 
   st.prevP = hit.p;
@@ -184,29 +188,44 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, Pcg32& rng, PathSample& ou
   return true;
 }
 
-void PathTracer::trace(State& st, Pcg32& rng, PathSample& out) const {
+void PathTracer::trace(State& st, PathSampler& smp, PathSample& out) const {
   // Shadow rays are traced at once, one by one.
   const auto traceNow = [&](const PendingShadow& p) { resolve(p, scene_.occluded(p.ray), out); };
   for (;;) {
     Hit hit;
     ++out.rays;
     const bool found = scene_.intersect(st.ray, hit);
-    if (!vertex(st, found ? &hit : nullptr, rng, out, traceNow)) break;
+    if (!vertex(st, found ? &hit : nullptr, smp, out, traceNow)) break;
   }
 }
 
-PathSample PathTracer::Li(Ray ray, Pcg32& rng) const {
+PathSample PathTracer::Li(Ray ray, PathSampler& smp) const {
   PathSample out;
   State st;
   start(st, ray, selector_.picker(false));
-  trace(st, rng, out);
+  trace(st, smp, out);
+  return out;
+}
+
+PathSample PathTracer::Li(Ray ray, Pcg32& rng) const {
+  PathSampler smp(rng);
+  const PathSample out = Li(ray, smp);
+  rng = smp.rng();
   return out;
 }
 
 void PathTracer::LiBlock(const Ray* rays, Pcg32* rngs, int n, PathSample* out) const {
   n = std::min(n, kBlockLanes);
+  PathSampler smp[kBlockLanes];
+  for (int i = 0; i < n; ++i) smp[i] = PathSampler(rngs[i]);
+  LiBlock(rays, smp, n, out);
+  for (int i = 0; i < n; ++i) rngs[i] = smp[i].rng();
+}
+
+void PathTracer::LiBlock(const Ray* rays, PathSampler* smp, int n, PathSample* out) const {
+  n = std::min(n, kBlockLanes);
   if (!packets_) {
-    for (int i = 0; i < n; ++i) out[i] = Li(rays[i], rngs[i]);
+    for (int i = 0; i < n; ++i) out[i] = Li(rays[i], smp[i]);
     return;
   }
   // States and samples filled in place: assigned whole from temporaries they cost partial-store
@@ -243,13 +262,13 @@ void PathTracer::LiBlock(const Ray* rays, Pcg32* rngs, int n, PathSample* out) c
       pending[queued] = p;
       lane[queued++] = i;
     };
-    alive[i] = vertex(st[i], found[i] ? &hits[i] : nullptr, rngs[i], out[i], enqueue);
+    alive[i] = vertex(st[i], found[i] ? &hits[i] : nullptr, smp[i], out[i], enqueue);
   }
   if (queued) flush();
 
   // The rest of each path, alone: its rays are incoherent, packets would not pay.
   for (int i = 0; i < n; ++i)
-    if (alive[i]) trace(st[i], rngs[i], out[i]);
+    if (alive[i]) trace(st[i], smp[i], out[i]);
 }
 
 }  // namespace paprsek

@@ -11,6 +11,7 @@
 #include "core/path_sample.h"
 #include "core/rng.h"
 #include "integrator/light_selection.h"
+#include "sampling/sampler.h"
 #include "core/settings.h"
 #include "scene/scene.h"
 
@@ -22,15 +23,19 @@ class PathTracer {
   PathTracer(const Scene& scene, const RenderSettings& settings)
       : scene_(scene), s_(settings), selector_(scene, settings), packets_(scene.packets()) {}
 
+  /// One path along `ray` (a camera ray), drawing from `smp`.
+  PathSample Li(Ray ray, PathSampler& smp) const;
+  /// With an independent stream, left as far as the path drew it (tests, benchmarks).
   PathSample Li(Ray ray, Pcg32& rng) const;
 
   /// The paths of up to kBlockLanes coherent camera rays (a pixel block's rays for one sample
-  /// index), each with its own generator: the same estimator as Li for every lane, but the
+  /// index), each with its own sampler: the same estimator as Li for every lane, but the
   /// camera rays and the first vertex's shadow rays are traced as 16-wide Embree packets.
-  /// Every generator is consumed exactly as Li would consume it. Packet and single-ray hits
+  /// Every sampler is drawn exactly as Li would draw it. Packet and single-ray hits
   /// can differ in the last bits of their distance and barycentrics, so a lane's sample can
   /// differ from Li's in the last bits. Without packet support in Embree: Li per lane.
   static constexpr int kBlockLanes = 16;
+  void LiBlock(const Ray* rays, PathSampler* smp, int n, PathSample* out) const;
   void LiBlock(const Ray* rays, Pcg32* rngs, int n, PathSample* out) const;
   /// LiBlock without packets, as on an Embree that lacks them (for tests and comparisons).
   void disablePackets() { packets_ = false; }
@@ -51,13 +56,13 @@ class PathTracer {
   /// is selector_.picker(false), fetched once by the caller.
   static void start(State& st, const Ray& ray, const LightPicker& cameraPicker);
   /// The rest of a path from `st` on, one ray at a time.
-  void trace(State& st, Pcg32& rng, PathSample& out) const;
+  void trace(State& st, PathSampler& smp, PathSample& out) const;
   /// Handles the vertex that `st.ray` found (`hit`, or null: it escaped) and samples the path's
   /// continuation into `st.ray`. Light samples that need a shadow ray are handed to `shadow`
   /// (a PendingShadow), which must trace it and call `resolve` before the next vertex of this
   /// path. Returns false when the path ends.
   template <typename ShadowSink>
-  bool vertex(State& st, const Hit* hit, Pcg32& rng, PathSample& out, ShadowSink&& shadow) const;
+  bool vertex(State& st, const Hit* hit, PathSampler& smp, PathSample& out, ShadowSink&& shadow) const;
   static void resolve(const PendingShadow& p, bool blocked, PathSample& out);
 
   const Scene& scene_;

@@ -52,6 +52,7 @@ struct RenderSession::Epoch {
   std::shared_ptr<Film> preview;
   int previewNextTile = 0, previewMerged = 0;
   PathTracer tracer;  // built once per epoch (its light-selection distributions)
+  Sampler sampler;
 
   // Reuses `reuse` (the previous epoch's film) when it has the right size.
   Epoch(const Scene& scene, const RenderSettings& s, const CameraDesc& c,
@@ -61,7 +62,8 @@ struct RenderSession::Epoch {
         camera(c),
         film(std::move(reuse)),
         passFirstSample(s.firstSample),
-        tracer(scene, s) {
+        tracer(scene, s),
+        sampler(Sampler::forSettings(s, c.width, c.height)) {
     if (!film || film->width() != c.width || film->height() != c.height)
       film = std::make_shared<Film>(c.width, c.height);
     tileNextPass = std::make_unique<std::atomic<int>[]>(film->tileCount());
@@ -409,7 +411,7 @@ void RenderSession::workerLoop(int) {
     buf.reset(rect);
     TileCounts counts;
     const bool stale = !renderTile(
-        ep->tracer, ep->camera, item.firstSample, item.spp, ep->settings.seed, buf, counts,
+        ep->tracer, ep->camera, item.firstSample, item.spp, ep->sampler, buf, counts,
         [&] { return epochId_.load(std::memory_order_relaxed) != item.epoch || quit_; });
 
     bool merged = false;

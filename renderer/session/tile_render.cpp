@@ -1,38 +1,36 @@
 #include "session/tile_render.h"
 
-#include "core/rng.h"
 
 namespace paprsek {
 
 bool renderTile(const PathTracer& tracer, const Camera& camera, int firstSample, int spp,
-                uint64_t seed, TileBuffer& buf, TileCounts& counts,
+                const Sampler& sampler, TileBuffer& buf, TileCounts& counts,
                 const std::function<bool()>& stale) {
   constexpr int kBlock = 4;
   static_assert(kBlock * kBlock == PathTracer::kBlockLanes);
   const TileRect& r = buf.rect;
-  const uint32_t width = uint32_t(camera.width());
   Ray rays[PathTracer::kBlockLanes];
-  Pcg32 rngs[PathTracer::kBlockLanes];
+  PathSampler smp[PathTracer::kBlockLanes];
   PathSample out[PathTracer::kBlockLanes];
   PixelAccum* acc[PathTracer::kBlockLanes];
-  uint32_t pixel[PathTracer::kBlockLanes];
+  glm::uvec2 pixel[PathTracer::kBlockLanes];
   vec2 corner[PathTracer::kBlockLanes];
   for (int by = r.y0; by < r.y1; by += kBlock) {
     for (int bx = r.x0; bx < r.x1; bx += kBlock) {
       int n = 0;
       for (int y = by; y < std::min(by + kBlock, r.y1); ++y)
         for (int x = bx; x < std::min(bx + kBlock, r.x1); ++x, ++n) {
-          pixel[n] = uint32_t(y) * width + uint32_t(x);
+          pixel[n] = glm::uvec2(uint32_t(x), uint32_t(y));
           corner[n] = vec2(float(x), float(y));
           acc[n] = &buf.at(x, y);
         }
       for (int s = firstSample; s < firstSample + spp; ++s) {
         for (int i = 0; i < n; ++i) {
-          rngs[i] = makeSampleRng(pixel[i], uint32_t(s), seed);
-          const vec2 j = rngs[i].next2D();
+          smp[i] = sampler.start(pixel[i].x, pixel[i].y, uint32_t(s));
+          const vec2 j = smp[i].get2D(dims::kCamera);
           rays[i] = camera.generateRay(corner[i].x + j.x, corner[i].y + j.y);
         }
-        tracer.LiBlock(rays, rngs, n, out);
+        tracer.LiBlock(rays, smp, n, out);
         for (int i = 0; i < n; ++i) {
           counts.rays += out[i].rays;
           counts.capped += out[i].capped;

@@ -1,7 +1,7 @@
 // The samples of one tile, as a session's worker renders them: the tile is walked in 4 x 4
 // pixel blocks and, per block and sample index, the 16 camera rays go to PathTracer::LiBlock
 // as one packet (coherent rays: Embree traces them several times faster together). Sample s
-// of pixel p draws from makeSampleRng(p, s, seed), whose first two numbers jitter the pixel
+// of pixel p draws from sampler.start(p, s), whose camera dimension jitters the pixel
 // position, and each pixel receives its samples in index order. So an image does not depend on
 // the thread count or the order tiles are rendered in. (Packet and single-ray hits can differ
 // in their last bits, so the grouping of pixels into blocks, fixed by the film's tile size, can.)
@@ -12,6 +12,7 @@
 
 #include "film/film.h"
 #include "integrator/path_tracer.h"
+#include "sampling/sampler.h"
 #include "scene/camera.h"
 
 namespace paprsek {
@@ -24,7 +25,7 @@ struct TileCounts {
 /// `stale` is asked after each row of blocks; when it returns true the tile is abandoned and
 /// renderTile returns false.
 bool renderTile(const PathTracer& tracer, const Camera& camera, int firstSample, int spp,
-                uint64_t seed, TileBuffer& buf, TileCounts& counts,
+                const Sampler& sampler, TileBuffer& buf, TileCounts& counts,
                 const std::function<bool()>& stale);
 
 }  // namespace paprsek

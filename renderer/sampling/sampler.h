@@ -1,0 +1,221 @@
+// Samplers: where the integrator's random numbers come from. The integrator never draws from a
+// raw generator; it asks a PathSampler, started at (pixel, sample index), for a number in a
+// named dimension (core of the path: the camera's two, then per vertex the light pick, the
+// light sample, the BSDF sample and the roulette; see `dims` below).
+//
+//  independent  a PCG32 stream per (pixel, sample index, seed), drawn in call order: the
+//               lecture's estimator, bit for bit what paprsek drew before samplers existed.
+//  correlated   the same, but every pixel draws the stream of pixel 0: the lecture's warning
+//               (section 1) that correlated pixels have the same error per pixel but look worse.
+//  sobol        Owen-scrambled Sobol' points, padded per dimension (Burley 2020, "Practical
+//               Hash-based Owen Scrambling", JCGT 9(4)): every 1D or 2D draw takes Sobol'
+//               dimensions 0 and 1 (a (0,2)-sequence) at a sample index shuffled by a nested
+//               uniform (Owen) scramble of its bits, and Owen-scrambles each coordinate, with
+//               seeds hashed from (seed, pixel, dimension). So every 2D draw of one pixel is a
+//               scrambled (0,2)-sequence in the sample index, whose prefixes of 2^m samples are
+//               (0,m,2)-nets; different dimensions and different pixels are independent.
+//  zsobol       the same points, but the sample index of pixel p is its sample index within a
+//               block of 2^L indices placed at the pixel's Morton index, the whole index then
+//               Owen-shuffled per dimension (a random permutation of every quadtree level, as in
+//               Ahmed and Wronski 2020, "Screen-space blue-noise diffusion of Monte Carlo
+//               sampling error via hierarchical ordering of pixels"; pbrt-v4's ZSobolSampler is
+//               the same idea in base 4). Neighbouring pixels then take neighbouring blocks of
+//               one sequence, so their errors are negatively correlated: blue noise. The
+//               scrambles are shared by all pixels (hashed from seed and dimension only). 2^L is
+//               the sample count the pattern is laid out for (RenderSettings::samplerSpp);
+//               samples beyond it start a new block of 2^L with fresh scrambles.
+//
+// Every draw is a pure function of (seed, pixel, sample index, dimension), so an image does not
+// depend on thread count or tile order, a branch that skips a draw never shifts another
+// dimension, and disjoint sample ranges merge into exactly the render of their union.
+#pragma once
+
+#include <cstdint>
+
+#include "core/rng.h"
+#include "core/settings.h"
+
+namespace paprsek {
+
+namespace qmc {
+
+inline uint32_t reverseBits32(uint32_t v) {
+  v = __builtin_bswap32(v);
+  v = ((v & 0x0f0f0f0fu) << 4) | ((v >> 4) & 0x0f0f0f0fu);
+  v = ((v & 0x33333333u) << 2) | ((v >> 2) & 0x33333333u);
+  v = ((v & 0x55555555u) << 1) | ((v >> 1) & 0x55555555u);
+  return v;
+}
+inline uint64_t reverseBits64(uint64_t v) {
+  return (uint64_t(reverseBits32(uint32_t(v))) << 32) | reverseBits32(uint32_t(v >> 32));
+}
+
+/// A random permutation of 32-bit words in which output bit k is input bit k flipped by a
+/// function of the bits below k only (Laine and Karras 2011; the constants of Burley 2020).
+/// Applied to a bit-reversed value it is an Owen scramble: every bit of the fraction flipped by
+/// a hash of the more significant ones.
+inline uint32_t laineKarras32(uint32_t x, uint32_t seed) {
+  x ^= x * 0x3d20adeau;
+  x += seed;
+  x *= (seed >> 16) | 1u;
+  x ^= x * 0x05526c56u;
+  x ^= x * 0x53a22864u;
+  return x;
+}
+/// The same kind of permutation on 64-bit words: multiplication by an odd number, adding, and
+/// xor with a multiple by an even number all move information from low bits to high only.
+inline uint64_t laineKarras64(uint64_t x, uint64_t seed) {
+  x ^= x * 0x9e3779b97f4a7c14ull;
+  x += seed;
+  x *= (seed >> 32) | 1u;
+  x ^= x * 0x94d049bb133111eaull;
+  x ^= x * 0xbf58476d1ce4e5b8ull;
+  x += x << 29;
+  x ^= x * 0x632be59bd9b4e018ull;
+  return x;
+}
+
+/// Sobol' dimension 1 (the Pascal matrix mod 2) of the index whose bit j is bit 63 - j of `t`,
+/// bit-reversed (bit 0 is the most significant digit of the fraction). Linear over GF(2): the
+/// xor of one table entry per byte of `t`.
+uint32_t sobol1Reversed(uint64_t t);
+
+/// 24 bits of a fraction in [0, 1) as a float that never rounds up to 1.
+inline float toUnitFloat(uint32_t v) { return float(v >> 8) * 0x1p-24f; }
+
+/// The points of one dimension pair: Sobol' dimensions 0 and 1 at the index obtained by a
+/// nested uniform shuffle of the index whose bit reversal is `revIndex`, each coordinate Owen
+/// scrambled. `seed` supplies the shuffle (all 64 bits) and, hashed again, the two scrambles.
+inline void point2D(uint64_t revIndex, uint64_t seed, float* out) {
+  // The shuffled index s = reverse(t): its Sobol' dimension 0 is reverse(s) = t, i.e. the
+  // fraction's digits are t's bits from the top.
+  const uint64_t t = laineKarras64(revIndex, seed);
+  const uint64_t h = mix64(seed);
+  const uint32_t w0 = reverseBits32(uint32_t(t >> 32));  // dimension 0, bit-reversed
+  const uint32_t w1 = sobol1Reversed(t);
+  out[0] = toUnitFloat(reverseBits32(laineKarras32(w0, uint32_t(h))));
+  out[1] = toUnitFloat(reverseBits32(laineKarras32(w1, uint32_t(h >> 32))));
+}
+inline float point1D(uint64_t revIndex, uint64_t seed) {
+  const uint64_t t = laineKarras64(revIndex, seed);
+  const uint32_t w0 = reverseBits32(uint32_t(t >> 32));
+  return toUnitFloat(reverseBits32(laineKarras32(w0, uint32_t(mix64(seed)))));
+}
+
+/// Morton code of (x, y) < 2^16: x in the even bits, y in the odd ones.
+inline uint32_t morton2(uint32_t x, uint32_t y) {
+  const auto spread = [](uint32_t v) {
+    v &= 0xffffu;
+    v = (v | (v << 8)) & 0x00ff00ffu;
+    v = (v | (v << 4)) & 0x0f0f0f0fu;
+    v = (v | (v << 2)) & 0x33333333u;
+    v = (v | (v << 1)) & 0x55555555u;
+    return v;
+  };
+  return spread(x) | (spread(y) << 1);
+}
+
+}  // namespace qmc
+
+/// The dimensions the integrator draws (ids, not positions: a draw that a branch skips costs
+/// nothing and shifts nothing). Vertex `depth` >= 1 is the scattering vertex a path reaches
+/// after `depth` rays.
+namespace dims {
+inline constexpr uint32_t kCamera = 0;  ///< 2D: the position in the pixel
+inline constexpr uint32_t kPerVertex = 4;
+inline uint32_t lightPick(int depth) { return 1 + kPerVertex * uint32_t(depth - 1); }  ///< 1D
+inline uint32_t lightSample(int depth) { return 2 + kPerVertex * uint32_t(depth - 1); }  ///< 2D
+inline uint32_t bsdf(int depth) { return 3 + kPerVertex * uint32_t(depth - 1); }         ///< 2D
+inline uint32_t roulette(int depth) { return 4 + kPerVertex * uint32_t(depth - 1); }     ///< 1D
+/// 2D: the sample of the k-th light (k >= 1) at one vertex under `--lights all`; the first
+/// light takes lightSample(depth).
+inline uint32_t extraLightSample(int depth, uint32_t k) {
+  return 0x80000000u | ((uint32_t(depth) << 12) ^ k);
+}
+}  // namespace dims
+
+/// The numbers of one path: sample `index` of one pixel. Cheap to copy.
+class PathSampler {
+ public:
+  PathSampler() = default;
+  /// An independent stream (the `independent` and `correlated` samplers, and the tests).
+  explicit PathSampler(const Pcg32& rng) : rng_(rng) {}
+
+  float get1D(uint32_t dim) {
+    if (!qmc_) return rng_.next1D();
+    return qmc::point1D(revIndex_, dimSeed(dim));
+  }
+  vec2 get2D(uint32_t dim) {
+    if (!qmc_) return rng_.next2D();
+    float p[2];
+    qmc::point2D(revIndex_, dimSeed(dim), p);
+    return vec2(p[0], p[1]);
+  }
+
+  bool lowDiscrepancy() const { return qmc_; }
+  /// The generator of an independent sampler, as far as it has been drawn.
+  const Pcg32& rng() const { return rng_; }
+
+ private:
+  friend class Sampler;
+  uint64_t dimSeed(uint32_t dim) const {
+    return mix64(key_ ^ (uint64_t(dim) * 0xd1b54a32d192ed03ull));
+  }
+
+  Pcg32 rng_;
+  uint64_t revIndex_ = 0;  ///< the bit-reversed Sobol' index before the shuffle
+  uint64_t key_ = 0;       ///< hashed (seed, pixel) for sobol; (seed, block) for zsobol
+  bool qmc_ = false;
+};
+
+/// One render's sampler: type, seed and image size. Thread-safe (const after construction).
+class Sampler {
+ public:
+  /// `samplesPerPixel`: the count zsobol lays its blue noise out for (rounded up to a power of
+  /// two; others ignore it). `width`/`height`: the image (zsobol orders its pixels).
+  Sampler(SamplerType type, uint64_t seed, int width, int height, int samplesPerPixel);
+  /// As a render of `s` at `width` x `height` uses it (zsobol's count: s.samplerSpp, else the
+  /// spp target, else kDefaultZSobolSpp).
+  static Sampler forSettings(const RenderSettings& s, int width, int height);
+  static constexpr int kDefaultZSobolSpp = 1024;
+
+  PathSampler start(uint32_t x, uint32_t y, uint32_t sampleIndex) const {
+    PathSampler p;
+    const uint32_t pixel = y * uint32_t(width_) + x;
+    switch (type_) {
+      case SamplerType::Independent:
+        p.rng_ = makeSampleRng(pixel, sampleIndex, seed_);
+        break;
+      case SamplerType::Correlated:
+        p.rng_ = makeSampleRng(0, sampleIndex, seed_);
+        break;
+      case SamplerType::Sobol:
+        p.qmc_ = true;
+        p.revIndex_ = uint64_t(qmc::reverseBits32(sampleIndex)) << 32;
+        p.key_ = mix64(seedKey_ ^ (uint64_t(pixel) * 0x9e3779b97f4a7c15ull));
+        break;
+      case SamplerType::ZSobol: {
+        p.qmc_ = true;
+        const uint64_t block = sampleIndex >> log2Spp_;
+        const uint64_t inBlock = sampleIndex & ((1u << log2Spp_) - 1u);
+        const uint64_t index = (uint64_t(qmc::morton2(x, y)) << log2Spp_) | inBlock;
+        p.revIndex_ = qmc::reverseBits64(index);
+        p.key_ = mix64(seedKey_ ^ (block * 0x9e3779b97f4a7c15ull));
+        break;
+      }
+    }
+    return p;
+  }
+
+  SamplerType type() const { return type_; }
+  int log2SamplesPerPixel() const { return log2Spp_; }
+
+ private:
+  SamplerType type_;
+  uint64_t seed_;
+  uint64_t seedKey_;
+  int width_;
+  int log2Spp_ = 0;
+};
+
+}  // namespace paprsek
