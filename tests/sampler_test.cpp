@@ -1,0 +1,314 @@
+// The samplers (sampling/sampler.h): the independent one is the old PCG32 stream bit for bit;
+// sobol and zsobol points are stratified in every dimension the integrator draws (one point in
+// each elementary interval of every shape, for every prefix of 2^m samples); sobol pixels are
+// independent, correlated pixels are not, zsobol neighbours are negatively correlated (blue
+// noise); low-discrepancy estimates are unbiased; renders stay deterministic across thread
+// counts and merge exactly from sample ranges under every sampler.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "film/snapshot_merge.h"
+#include "sampling/sampler.h"
+#include "scene/scene_loader.h"
+#include "test_util.h"
+
+namespace paprsek {
+namespace {
+
+// Every dimension id the integrator draws at depths 1, 2, 3 and 40, and under `--lights all`.
+std::vector<uint32_t> integratorDims2D() {
+  std::vector<uint32_t> d = {dims::kCamera};
+  for (int depth : {1, 2, 3, 40}) {
+    d.push_back(dims::lightSample(depth));
+    d.push_back(dims::bsdf(depth));
+    d.push_back(dims::extraLightSample(depth, 1));
+    d.push_back(dims::extraLightSample(depth, 71));
+  }
+  return d;
+}
+std::vector<uint32_t> integratorDims1D() {
+  std::vector<uint32_t> d;
+  for (int depth : {1, 2, 3, 40}) {
+    d.push_back(dims::lightPick(depth));
+    d.push_back(dims::roulette(depth));
+  }
+  return d;
+}
+
+TEST(Samplers, IndependentIsTheOldPcg32StreamBitForBit) {
+  const Sampler s(SamplerType::Independent, 77, 50, 30, 64);
+  for (uint32_t y : {0u, 7u, 29u})
+    for (uint32_t x : {0u, 13u, 49u})
+      for (uint32_t i : {0u, 1u, 1000u}) {
+        PathSampler p = s.start(x, y, i);
+        Pcg32 old = makeSampleRng(y * 50 + x, i, 77);
+        EXPECT_FALSE(p.lowDiscrepancy());
+        // The dimension ids do not matter: numbers come in call order.
+        for (int k = 0; k < 20; ++k) {
+          ASSERT_EQ(p.get2D(dims::bsdf(k + 1)), old.next2D());
+          ASSERT_EQ(p.get1D(dims::roulette(k + 1)), old.next1D());
+        }
+      }
+}
+
+TEST(Samplers, CorrelatedPixelsDrawOneStream) {
+  const Sampler s(SamplerType::Correlated, 5, 64, 64, 64);
+  for (uint32_t i : {0u, 3u, 99u}) {
+    PathSampler a = s.start(0, 0, i), b = s.start(17, 40, i), c = s.start(0, 0, i + 1);
+    const vec2 va = a.get2D(0);
+    EXPECT_EQ(va, b.get2D(0));
+    EXPECT_NE(va, c.get2D(0));
+  }
+}
+
+// One point in every elementary interval [i 2^-a, (i+1) 2^-a) x [j 2^-b, (j+1) 2^-b) with
+// a + b = m, for the 2^m points.
+::testing::AssertionResult isNet2D(const std::vector<vec2>& pts, int m) {
+  for (int a = 0; a <= m; ++a) {
+    const int b = m - a;
+    std::vector<int> count(size_t(1) << m, 0);
+    for (const vec2& p : pts) {
+      const uint32_t i = uint32_t(std::ldexp(double(p.x), a)),
+                     j = uint32_t(std::ldexp(double(p.y), b));
+      ++count[(size_t(i) << b) | j];
+    }
+    for (size_t c = 0; c < count.size(); ++c)
+      if (count[c] != 1)
+        return ::testing::AssertionFailure()
+               << "interval " << c << " of shape 2^-" << a << " x 2^-" << b << " holds "
+               << count[c] << " of " << pts.size() << " points";
+  }
+  return ::testing::AssertionSuccess();
+}
+::testing::AssertionResult isStratified1D(const std::vector<float>& pts, int m) {
+  std::vector<int> count(size_t(1) << m, 0);
+  for (float p : pts) ++count[size_t(std::ldexp(double(p), m))];
+  for (size_t c = 0; c < count.size(); ++c)
+    if (count[c] != 1)
+      return ::testing::AssertionFailure()
+             << "interval " << c << " of 2^" << m << " holds " << count[c] << " points";
+  return ::testing::AssertionSuccess();
+}
+
+class LowDiscrepancy : public ::testing::TestWithParam<SamplerType> {};
+
+TEST_P(LowDiscrepancy, EveryPrefixOfEveryDimensionIsStratified) {
+  constexpr int kMaxLog = 9;  // 512 samples; zsobol laid out for exactly that many
+  const Sampler s(GetParam(), 3, 640, 480, 1 << kMaxLog);
+  for (const glm::uvec2 px : {glm::uvec2(0, 0), glm::uvec2(1, 0), glm::uvec2(333, 250),
+                              glm::uvec2(639, 479)}) {
+    for (const uint32_t d : integratorDims2D()) {
+      std::vector<vec2> pts;
+      for (uint32_t i = 0; i < (1u << kMaxLog); ++i) pts.push_back(s.start(px.x, px.y, i).get2D(d));
+      for (int m = 0; m <= kMaxLog; ++m) {
+        const std::vector<vec2> prefix(pts.begin(), pts.begin() + (size_t(1) << m));
+        ASSERT_TRUE(isNet2D(prefix, m)) << "pixel " << px.x << "," << px.y << " dim " << d;
+      }
+      // A later aligned block is a net too (samples 256..511 of a render that began at 256).
+      const std::vector<vec2> second(pts.begin() + 256, pts.end());
+      ASSERT_TRUE(isNet2D(second, 8)) << "dim " << d;
+    }
+    for (const uint32_t d : integratorDims1D()) {
+      std::vector<float> pts;
+      for (uint32_t i = 0; i < (1u << kMaxLog); ++i) pts.push_back(s.start(px.x, px.y, i).get1D(d));
+      for (int m = 0; m <= kMaxLog; ++m)
+        ASSERT_TRUE(isStratified1D({pts.begin(), pts.begin() + (size_t(1) << m)}, m)) << d;
+    }
+  }
+}
+
+// Points are in [0, 1) and differ between dimensions and (for sobol) between pixels and seeds.
+TEST_P(LowDiscrepancy, DimensionsPixelsAndSeedsGetDifferentPoints) {
+  const Sampler s(GetParam(), 3, 64, 64, 64), t(GetParam(), 4, 64, 64, 64);
+  int sameDim = 0, samePixel = 0, sameSeed = 0;
+  for (uint32_t i = 0; i < 64; ++i) {
+    PathSampler a = s.start(5, 9, i), b = s.start(6, 9, i), c = t.start(5, 9, i);
+    const vec2 pa = a.get2D(dims::bsdf(1));
+    for (float v : {pa.x, pa.y}) ASSERT_TRUE(v >= 0.f && v < 1.f);
+    sameDim += pa == a.get2D(dims::bsdf(2));
+    samePixel += pa == b.get2D(dims::bsdf(1));
+    sameSeed += pa == c.get2D(dims::bsdf(1));
+  }
+  EXPECT_EQ(sameDim, 0);
+  EXPECT_EQ(samePixel, 0);
+  EXPECT_EQ(sameSeed, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Samplers, LowDiscrepancy,
+                         ::testing::Values(SamplerType::Sobol, SamplerType::ZSobol),
+                         [](const auto& info) { return std::string(name(info.param)); });
+
+// Per-pixel estimates of f = [u1.x < u1.y] + u2.x u2.y (exact 3/4), a discontinuous and a
+// smooth integrand in two dimension pairs, on a 64 x 64 image with n samples per pixel.
+// Returns the pixel errors. (Padding stratifies each pair, not the pairs jointly: a term that
+// couples two pairs would converge as with independent samples.)
+std::vector<double> pixelErrors(SamplerType type, int n, uint64_t seed) {
+  const int w = 64, h = 64;
+  const Sampler s(type, seed, w, h, n);
+  std::vector<double> e(size_t(w) * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      double sum = 0;
+      for (int i = 0; i < n; ++i) {
+        PathSampler p = s.start(uint32_t(x), uint32_t(y), uint32_t(i));
+        const vec2 u1 = p.get2D(dims::lightSample(1)), u2 = p.get2D(dims::bsdf(1));
+        sum += (u1.x < u1.y ? 1.0 : 0.0) + double(u2.x) * u2.y;
+      }
+      e[size_t(y) * w + x] = sum / n - 0.75;
+    }
+  return e;
+}
+double meanSquare(const std::vector<double>& e) {
+  double s = 0;
+  for (double v : e) s += v * v;
+  return s / double(e.size());
+}
+// Correlation of the errors of horizontally adjacent pixel pairs (x even, x + 1): the pairs
+// are disjoint, so under independence it is the mean of 2048 independent products.
+double neighbourCorrelation(const std::vector<double>& e) {
+  double sxy = 0, sxx = 0, syy = 0;
+  for (size_t y = 0; y < 64; ++y)
+    for (size_t x = 0; x < 64; x += 2) {
+      const double a = e[y * 64 + x], b = e[y * 64 + x + 1];
+      sxy += a * b, sxx += a * a, syy += b * b;
+    }
+  return sxy / std::sqrt(sxx * syy);
+}
+
+TEST(Samplers, SobolPixelsAreIndependentCorrelatedAreNotZSobolIsBlueNoise) {
+  const double chance = 4.5 / std::sqrt(2048.0);  // |r| of independent pairs, 4.5 sigma
+  const double rSobol = neighbourCorrelation(pixelErrors(SamplerType::Sobol, 16, 1));
+  const double rIndependent = neighbourCorrelation(pixelErrors(SamplerType::Independent, 16, 1));
+  const double rCorrelated = neighbourCorrelation(pixelErrors(SamplerType::Correlated, 16, 1));
+  const double rZ = neighbourCorrelation(pixelErrors(SamplerType::ZSobol, 16, 1));
+  EXPECT_LT(std::abs(rSobol), chance);
+  EXPECT_LT(std::abs(rIndependent), chance);
+  EXPECT_GT(rCorrelated, 0.99);    // the same numbers in every pixel
+  EXPECT_LT(rZ, -chance);          // neighbours cancel each other's error
+  std::printf("neighbour error correlation: sobol %.4f, zsobol %.4f (chance %.4f)\n", rSobol, rZ,
+              chance);
+  RecordProperty("r_sobol", std::to_string(rSobol));
+  RecordProperty("r_zsobol", std::to_string(rZ));
+}
+
+// The estimates are unbiased (the mean error over 4096 pixels, each an independent
+// randomisation for sobol, is zero within 5 standard errors), and the low-discrepancy ones
+// are decisively more accurate than independent samples on this integrand.
+TEST(Samplers, LowDiscrepancyEstimatesAreUnbiasedAndMoreAccurate) {
+  const double mseIndependent = meanSquare(pixelErrors(SamplerType::Independent, 64, 2));
+  for (const SamplerType t : {SamplerType::Sobol, SamplerType::ZSobol}) {
+    const std::vector<double> e = pixelErrors(t, 64, 2);
+    double mean = 0;
+    for (double v : e) mean += v;
+    mean /= double(e.size());
+    const double se = std::sqrt(meanSquare(e) / double(e.size()));
+    EXPECT_LT(std::abs(mean), 5 * se) << name(t);
+    EXPECT_LT(meanSquare(e), 0.2 * mseIndependent) << name(t);
+    std::printf("%s: mean square error %.3g, independent %.3g\n", name(t), meanSquare(e),
+                mseIndependent);
+  }
+  // zsobol past its layout (64 laid out, 256 drawn) stays unbiased: new blocks, new scrambles.
+  const Sampler z(SamplerType::ZSobol, 9, 64, 64, 64);
+  double sum = 0, sum2 = 0;
+  const int pixels = 256, n = 256;
+  for (int p = 0; p < pixels; ++p) {
+    double s = 0;
+    for (int i = 0; i < n; ++i) {
+      PathSampler ps = z.start(uint32_t(p % 64), uint32_t(p / 64), uint32_t(i));
+      const vec2 u1 = ps.get2D(dims::lightSample(1)), u2 = ps.get2D(dims::bsdf(1));
+      s += (u1.x < u1.y ? 1.0 : 0.0) + double(u2.x) * u2.y;
+    }
+    const double err = s / n - 0.75;
+    sum += err, sum2 += err * err;
+  }
+  EXPECT_LT(std::abs(sum / pixels), 5 * std::sqrt(sum2 / pixels / pixels));
+}
+
+std::shared_ptr<const Scene> cornell() {
+  return Scene::build(parseScene(embeddedDefaultScene(), "cornell", ""));
+}
+
+class EverySampler : public ::testing::TestWithParam<SamplerType> {};
+
+TEST_P(EverySampler, OneAndTwoThreadsGiveBitIdenticalImages) {
+  const auto scene = cornell();
+  RenderSettings s;
+  s.sampler = GetParam();
+  s.width = 40;
+  s.height = 24;
+  s.spp = 9;
+  s.threads = 1;
+  const FilmSnapshot a = test::render(scene, s);
+  s.threads = 2;
+  const FilmSnapshot b = test::render(scene, s);
+  ASSERT_EQ(a.mean.size(), b.mean.size());
+  for (size_t i = 0; i < a.mean.size(); ++i) {
+    ASSERT_EQ(a.mean[i], b.mean[i]) << "pixel " << i;
+    ASSERT_EQ(a.variance[i], b.variance[i]) << "pixel " << i;
+  }
+}
+
+TEST_P(EverySampler, DisjointSampleRangesMergeIntoTheRenderOfTheirUnion) {
+  const auto scene = cornell();
+  RenderSettings s;
+  s.sampler = GetParam();
+  s.samplerSpp = 8;  // zsobol: the jobs of one render share its layout
+  s.width = 48;
+  s.height = 40;
+  s.spp = 3;
+  const FilmSnapshot a = test::render(scene, s);
+  s.firstSample = 3;
+  s.spp = 5;
+  const FilmSnapshot b = test::render(scene, s);
+  s.firstSample = 0;
+  s.spp = 8;
+  const FilmSnapshot whole = test::render(scene, s);
+  const FilmSnapshot m = mergeSnapshots({&a, &b});
+  ASSERT_EQ(m.mean.size(), whole.mean.size());
+  for (size_t i = 0; i < m.mean.size(); ++i)
+    for (int c = 0; c < 3; ++c)
+      ASSERT_NEAR(m.mean[i][c], whole.mean[i][c], 1e-5 * std::max(1e-3f, whole.mean[i][c]))
+          << "pixel " << i;
+}
+
+INSTANTIATE_TEST_SUITE_P(Samplers, EverySampler,
+                         ::testing::Values(SamplerType::Independent, SamplerType::Sobol,
+                                           SamplerType::ZSobol, SamplerType::Correlated),
+                         [](const auto& info) { return std::string(name(info.param)); });
+
+// The closed furnace (every bounce matters) under the low-discrepancy samplers: the mean over
+// independently scrambled renders (seeds) equals Le / (1 - albedo) within 5 standard errors
+// of that mean, the standard error taken from the spread of the renders.
+TEST(Samplers, FurnaceIsUnbiasedUnderLowDiscrepancySamplers) {
+  SceneDesc d = test::emptyScene({0.1, -0.2, 0.05}, {1, 0.3, 0.2}, 8, 8, 60.f);
+  d.materials.push_back(test::lambert(vec3(0.6f), vec3(0.8f), /*twoSided=*/true));
+  SphereDesc sphere;
+  sphere.radius = 1.0;
+  d.spheres.push_back(sphere);
+  const auto scene = Scene::build(d);
+  const double expected = 0.8 / (1 - 0.6);
+  for (const SamplerType t : {SamplerType::Sobol, SamplerType::ZSobol}) {
+    const int K = 16;
+    double sum = 0, sum2 = 0;
+    for (int k = 0; k < K; ++k) {
+      RenderSettings s;
+      s.sampler = t;
+      s.maxDepth = 1000;
+      s.spp = 32;
+      s.seed = uint64_t(100 + k);
+      const FilmSnapshot f = test::render(scene, s);
+      const double m = test::regionMean(f, 0, 0, f.width, f.height, 0).mean;
+      sum += m, sum2 += m * m;
+    }
+    const double mean = sum / K, var = (sum2 - K * mean * mean) / (K - 1);
+    const double se = std::sqrt(var / K);
+    EXPECT_NEAR(mean, expected, 5 * se) << name(t) << " se " << se;
+    EXPECT_LT(se, 0.01 * expected) << name(t) << ": not decisive";
+  }
+}
+
+}  // namespace
+}  // namespace paprsek
