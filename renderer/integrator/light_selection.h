@@ -44,6 +44,8 @@ class LightPicker {
   LightPicker() = default;  ///< no distribution: all() (a path state before PathTracer::start sets it)
   /// True: one shadow ray to every sampled light (each with pmf 1). False: one picked light.
   bool all() const { return dist_ == nullptr; }
+  /// One candidate only (only when !all()): pick() ignores its number.
+  bool single() const { return dist_->size() == 1; }
   /// Picks one light; only when !all().
   uint32_t pick(float u, float* pmf) const {
     const uint32_t i = dist_->sample(u);

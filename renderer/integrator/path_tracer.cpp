@@ -163,7 +163,11 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
       for (const uint32_t li : selector_.sampledLights()) sampleOne(li, 1.f, k++);
     } else {
       float pick;
-      const uint32_t li = picker.pick(smp.get1D(dims::lightPick(depth)), &pick);
+      // A single candidate needs no number (but the independent stream draws it regardless,
+      // as it always has: its images stay bit for bit the same).
+      const float u = picker.single() && smp.lowDiscrepancy() ? 0.5f
+                                                               : smp.get1D(dims::lightPick(depth));
+      const uint32_t li = picker.pick(u, &pick);
       sampleOne(li, pick, 0);
     }
   }

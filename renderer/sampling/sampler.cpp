@@ -1,6 +1,7 @@
 #include "sampling/sampler.h"
 
 #include <array>
+#include <algorithm>
 #include <bit>
 
 namespace paprsek {
@@ -17,38 +18,46 @@ constexpr uint32_t reversedColumn(uint32_t j) {
   return c;
 }
 
-// tables[b][v]: the xor of the columns of the index bits that byte b of `t` holds when its
-// value is v; bit k of byte b of t is bit 8b + k of t, i.e. index bit 63 - 8b - k.
-struct Tables {
-  std::array<std::array<uint32_t, 256>, 8> t{};
-  constexpr Tables() {
-    for (uint32_t b = 0; b < 8; ++b)
-      for (uint32_t v = 0; v < 256; ++v) {
-        uint32_t x = 0;
-        for (uint32_t k = 0; k < 8; ++k)
-          if (v & (1u << k)) x ^= reversedColumn(63 - 8 * b - k);
-        t[b][v] = x;
-      }
-  }
-};
-constexpr Tables kTables;
+constexpr uint32_t reverse8(uint32_t v) {
+  uint32_t r = 0;
+  for (uint32_t k = 0; k < 8; ++k) r |= ((v >> k) & 1u) << (7 - k);
+  return r;
+}
+
+// Bit k of byte b of t is index bit 31 - 8b - k, whose column is 1 << (31 - 8b - k) in
+// dimension 0 (the radical inverse, bit-reversed: digit i is index bit i) and
+// reversedColumn(31 - 8b - k) in dimension 1.
+constexpr Tables makeTables() {
+  Tables t{};
+  for (uint32_t b = 0; b < 4; ++b)
+    for (uint32_t v = 0; v < 256; ++v) {
+      uint64_t x = 0;
+      for (uint32_t k = 0; k < 8; ++k)
+        if (v & (1u << k)) {
+          const uint32_t j = 31 - 8 * b - k;
+          x ^= (uint64_t(1u << j) << 32) | reversedColumn(j);
+        }
+      t.digits[b][v] = x;
+    }
+  for (uint32_t v = 0; v < 256; ++v) t.reverse8[v] = uint8_t(reverse8(v));
+  return t;
+}
 
 }  // namespace
 
-uint32_t sobol1Reversed(uint64_t t) {
-  const auto& T = kTables.t;
-  return T[0][t & 255] ^ T[1][(t >> 8) & 255] ^ T[2][(t >> 16) & 255] ^ T[3][(t >> 24) & 255] ^
-         T[4][(t >> 32) & 255] ^ T[5][(t >> 40) & 255] ^ T[6][(t >> 48) & 255] ^
-         T[7][(t >> 56) & 255];
-}
+constinit const Tables kTables = makeTables();
 
 }  // namespace qmc
 
 Sampler::Sampler(SamplerType type, uint64_t seed, int width, int height, int samplesPerPixel)
     : type_(type), seed_(seed), seedKey_(mix64(seed ^ 0x51a3b0c5d7e9f123ull)), width_(width) {
-  (void)height;
   const uint32_t n = uint32_t(std::max(1, samplesPerPixel));
-  log2Spp_ = std::min(30, int(std::bit_width(n - 1)));  // ceil(log2 n)
+  log2Spp_ = int(std::bit_width(n - 1));  // ceil(log2 n)
+  // zsobol's index (Morton code << log2Spp | sample) must fit the 32 bits of the Sobol' index:
+  // at 4096 x 4096 blocks of at most 256 samples, each later block freshly scrambled.
+  const uint32_t side = uint32_t(std::max({1, width, height}));
+  const int mortonBits = 2 * int(std::bit_width(side - 1));
+  log2Spp_ = std::max(0, std::min(log2Spp_, 32 - mortonBits));
 }
 
 Sampler Sampler::forSettings(const RenderSettings& s, int width, int height) {

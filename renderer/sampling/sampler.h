@@ -46,9 +46,6 @@ inline uint32_t reverseBits32(uint32_t v) {
   v = ((v & 0x55555555u) << 1) | ((v >> 1) & 0x55555555u);
   return v;
 }
-inline uint64_t reverseBits64(uint64_t v) {
-  return (uint64_t(reverseBits32(uint32_t(v))) << 32) | reverseBits32(uint32_t(v >> 32));
-}
 
 /// A random permutation of 32-bit words in which output bit k is input bit k flipped by a
 /// function of the bits below k only (Laine and Karras 2011; the constants of Burley 2020).
@@ -62,44 +59,55 @@ inline uint32_t laineKarras32(uint32_t x, uint32_t seed) {
   x ^= x * 0x53a22864u;
   return x;
 }
-/// The same kind of permutation on 64-bit words: multiplication by an odd number, adding, and
-/// xor with a multiple by an even number all move information from low bits to high only.
-inline uint64_t laineKarras64(uint64_t x, uint64_t seed) {
-  x ^= x * 0x9e3779b97f4a7c14ull;
-  x += seed;
-  x *= (seed >> 32) | 1u;
-  x ^= x * 0x94d049bb133111eaull;
-  x ^= x * 0xbf58476d1ce4e5b8ull;
-  x += x << 29;
-  x ^= x * 0x632be59bd9b4e018ull;
-  return x;
+/// Byte tables (sampler.cpp). digits[b][v]: for byte b of a word t holding the value v,
+/// where bit j of t is bit 31 - j of a Sobol' index, the index's contribution to dimensions 0
+/// (high half) and 1 (low half; the Pascal matrix mod 2), both bit-reversed (bit 0 the most
+/// significant digit of the fraction). Sobol' points are linear over GF(2): the xor of one
+/// entry per byte. reverse8: the bits of a byte reversed.
+struct Tables {
+  uint64_t digits[4][256];
+  uint8_t reverse8[256];
+};
+extern const Tables kTables;
+
+/// Dimensions 0 and 1 of the index reverse(t), bit-reversed: (w0, w1) in (high, low) halves.
+inline uint64_t sobolReversed(uint32_t t) {
+  const auto& d = kTables.digits;
+  return d[0][t & 255] ^ d[1][(t >> 8) & 255] ^ d[2][(t >> 16) & 255] ^ d[3][t >> 24];
 }
 
-/// Sobol' dimension 1 (the Pascal matrix mod 2) of the index whose bit j is bit 63 - j of `t`,
-/// bit-reversed (bit 0 is the most significant digit of the fraction). Linear over GF(2): the
-/// xor of one table entry per byte of `t`.
-uint32_t sobol1Reversed(uint64_t t);
+/// The fraction whose digits from the most significant on are bits 0, 1, ... of `w`, to 24
+/// bits, as a float in [0, 1) (never rounds up to 1).
+inline float reversedToUnitFloat(uint32_t w) {
+  const auto& r = kTables.reverse8;
+  const uint32_t v = (uint32_t(r[w & 255]) << 16) | (uint32_t(r[(w >> 8) & 255]) << 8) |
+                     r[(w >> 16) & 255];
+  return float(v) * 0x1p-24f;
+}
 
-/// 24 bits of a fraction in [0, 1) as a float that never rounds up to 1.
-inline float toUnitFloat(uint32_t v) { return float(v >> 8) * 0x1p-24f; }
+/// Seeds of one dimension: the index shuffle's and the two coordinates' scrambles.
+struct DimSeeds {
+  uint32_t shuffle, x, y;
+};
+inline DimSeeds dimSeeds(uint64_t h) {
+  const uint64_t g = h * 0xd6e8feb86659fd93ull;
+  return {uint32_t(h), uint32_t(g >> 32), uint32_t(h >> 32)};
+}
 
 /// The points of one dimension pair: Sobol' dimensions 0 and 1 at the index obtained by a
-/// nested uniform shuffle of the index whose bit reversal is `revIndex`, each coordinate Owen
-/// scrambled. `seed` supplies the shuffle (all 64 bits) and, hashed again, the two scrambles.
-inline void point2D(uint64_t revIndex, uint64_t seed, float* out) {
-  // The shuffled index s = reverse(t): its Sobol' dimension 0 is reverse(s) = t, i.e. the
-  // fraction's digits are t's bits from the top.
-  const uint64_t t = laineKarras64(revIndex, seed);
-  const uint64_t h = mix64(seed);
-  const uint32_t w0 = reverseBits32(uint32_t(t >> 32));  // dimension 0, bit-reversed
-  const uint32_t w1 = sobol1Reversed(t);
-  out[0] = toUnitFloat(reverseBits32(laineKarras32(w0, uint32_t(h))));
-  out[1] = toUnitFloat(reverseBits32(laineKarras32(w1, uint32_t(h >> 32))));
+/// nested uniform shuffle of the index whose bit reversal is `revIndex` (Burley 2020, section
+/// 4: reverse, Laine-Karras, reverse), each coordinate Owen scrambled (Laine-Karras on the
+/// bit-reversed coordinate).
+inline void point2D(uint32_t revIndex, DimSeeds seeds, float* out) {
+  // The shuffled index is s = reverse(t), t = laineKarras32(revIndex): the tables take t.
+  const uint64_t w = sobolReversed(laineKarras32(revIndex, seeds.shuffle));
+  out[0] = reversedToUnitFloat(laineKarras32(uint32_t(w >> 32), seeds.x));
+  out[1] = reversedToUnitFloat(laineKarras32(uint32_t(w), seeds.y));
 }
-inline float point1D(uint64_t revIndex, uint64_t seed) {
-  const uint64_t t = laineKarras64(revIndex, seed);
-  const uint32_t w0 = reverseBits32(uint32_t(t >> 32));
-  return toUnitFloat(reverseBits32(laineKarras32(w0, uint32_t(mix64(seed)))));
+inline float point1D(uint32_t revIndex, DimSeeds seeds) {
+  // Dimension 0 of the shuffled index, bit-reversed, is the shuffled index itself.
+  const uint32_t t = laineKarras32(revIndex, seeds.shuffle);
+  return reversedToUnitFloat(laineKarras32(reverseBits32(t), seeds.x));
 }
 
 /// Morton code of (x, y) < 2^16: x in the even bits, y in the odd ones.
@@ -143,12 +151,12 @@ class PathSampler {
 
   float get1D(uint32_t dim) {
     if (!qmc_) return rng_.next1D();
-    return qmc::point1D(revIndex_, dimSeed(dim));
+    return qmc::point1D(revIndex_, qmc::dimSeeds(dimHash(dim)));
   }
   vec2 get2D(uint32_t dim) {
     if (!qmc_) return rng_.next2D();
     float p[2];
-    qmc::point2D(revIndex_, dimSeed(dim), p);
+    qmc::point2D(revIndex_, qmc::dimSeeds(dimHash(dim)), p);
     return vec2(p[0], p[1]);
   }
 
@@ -158,12 +166,14 @@ class PathSampler {
 
  private:
   friend class Sampler;
-  uint64_t dimSeed(uint32_t dim) const {
-    return mix64(key_ ^ (uint64_t(dim) * 0xd1b54a32d192ed03ull));
+  uint64_t dimHash(uint32_t dim) const {
+    // key_ is already a hash: one multiply and xor-shift mixes the dimension in.
+    uint64_t h = (key_ ^ (uint64_t(dim) * 0x9e3779b97f4a7c15ull)) * 0xbf58476d1ce4e5b9ull;
+    return h ^ (h >> 31);
   }
 
   Pcg32 rng_;
-  uint64_t revIndex_ = 0;  ///< the bit-reversed Sobol' index before the shuffle
+  uint32_t revIndex_ = 0;  ///< the bit-reversed Sobol' index before the shuffle
   uint64_t key_ = 0;       ///< hashed (seed, pixel) for sobol; (seed, block) for zsobol
   bool qmc_ = false;
 };
@@ -191,15 +201,14 @@ class Sampler {
         break;
       case SamplerType::Sobol:
         p.qmc_ = true;
-        p.revIndex_ = uint64_t(qmc::reverseBits32(sampleIndex)) << 32;
+        p.revIndex_ = qmc::reverseBits32(sampleIndex);
         p.key_ = mix64(seedKey_ ^ (uint64_t(pixel) * 0x9e3779b97f4a7c15ull));
         break;
       case SamplerType::ZSobol: {
         p.qmc_ = true;
         const uint64_t block = sampleIndex >> log2Spp_;
-        const uint64_t inBlock = sampleIndex & ((1u << log2Spp_) - 1u);
-        const uint64_t index = (uint64_t(qmc::morton2(x, y)) << log2Spp_) | inBlock;
-        p.revIndex_ = qmc::reverseBits64(index);
+        const uint32_t inBlock = sampleIndex & ((1u << log2Spp_) - 1u);
+        p.revIndex_ = qmc::reverseBits32((qmc::morton2(x, y) << log2Spp_) | inBlock);
         p.key_ = mix64(seedKey_ ^ (block * 0x9e3779b97f4a7c15ull));
         break;
       }
