@@ -11,6 +11,9 @@
 #include <vector>
 
 #include "film/snapshot_merge.h"
+#include "io/render_merge.h"
+#include "io/snapshot.h"
+#include "metrics/reference_noise.h"
 #include "sampling/sampler.h"
 #include "scene/scene_loader.h"
 #include "test_util.h"
@@ -308,6 +311,81 @@ TEST(Samplers, FurnaceIsUnbiasedUnderLowDiscrepancySamplers) {
     EXPECT_NEAR(mean, expected, 5 * se) << name(t) << " se " << se;
     EXPECT_LT(se, 0.01 * expected) << name(t) << ": not decisive";
   }
+}
+
+// Under sobol the film's per-sample variance is an independent-samples estimate and overstates
+// the error; a merge of independently scrambled replicates estimates it directly. Checked
+// against held-out pairs of renders: E[(A - B)^2] / 2 is the variance of one render's mean.
+// Pixel variances span orders of magnitude, so both sides are weighted per pixel by the
+// inverse of a third render's variance estimate (independent of both): the weighted sums then
+// have a spread of a few per cent instead of following the noisiest pixels.
+TEST(Samplers, ReplicatesEstimateTheErrorOfALowDiscrepancyMean) {
+  const auto scene = cornell();
+  const auto renderAs = [&](SamplerType t, uint64_t seed, int spp = 16) {
+    RenderSettings s;
+    s.sampler = t;
+    s.maxDepth = 1;
+    s.survival = Survival::MaxDepth;
+    s.width = 48;
+    s.height = 40;
+    s.spp = spp;
+    s.seed = seed;
+    RenderSession session(scene, s, scene->camera());
+    session.start();
+    session.wait();
+    session.stop();
+    return RenderFile{"seed " + std::to_string(seed),
+                      snapshotToExr(session.snapshot(),
+                                    renderMetadata(*scene, s, session.camera(), session.stats()))};
+  };
+  for (const SamplerType t : {SamplerType::Sobol, SamplerType::Independent}) {
+    const int K = 8, pairs = 6;
+    std::vector<RenderFile> reps;
+    for (int k = 0; k < K; ++k) reps.push_back(renderAs(t, uint64_t(1 + k)));
+    const MergedRender merged = mergeRenders(reps);
+    ASSERT_NE(merged.image.attribute("paprsek.replicates"), nullptr) << name(t);
+    const FilmSnapshot m = exrToSnapshot(merged.image);
+    ASSERT_EQ(m.meanVariance.size(), m.mean.size());
+    // Weights: the inverse per-sample variance of a longer independent render (any positive
+    // weights keep both sides unbiased), floored at a hundredth of its image mean.
+    const FilmSnapshot w = exrToSnapshot(renderAs(SamplerType::Independent, 999, 256).image);
+    double floor = 0;
+    for (const vec3& v : w.variance) floor += double(v.x) + v.y + v.z;
+    floor = 1e-2 * floor / (3.0 * double(w.variance.size()));
+    std::vector<FilmSnapshot> held;
+    for (int k = 0; k < 2 * pairs; ++k) held.push_back(exrToSnapshot(renderAs(t, 100 + k).image));
+    double heldOut = 0, replicate = 0, pooled = 0;
+    for (size_t i = 0; i < m.mean.size(); ++i)
+      for (int c = 0; c < 3; ++c) {
+        const double weight = 1.0 / (double(w.variance[i][c]) + floor);
+        for (int p = 0; p < pairs; ++p) {
+          const double d = double(held[2 * p].mean[i][c]) - held[2 * p + 1].mean[i][c];
+          heldOut += weight * 0.5 * d * d / pairs;  // Var(one render's mean)
+        }
+        replicate += weight * K * double(m.meanVariance[i][c]);  // the same, from the replicates
+        for (const FilmSnapshot& h : held)  // the per-sample estimate, averaged over the renders
+          pooled += weight * double(h.variance[i][c]) / h.spp[i] / double(held.size());
+      }
+    const double ratio = replicate / heldOut;
+    std::printf("%s: replicate / held-out %.3f, per-sample estimate / held-out %.3f\n", name(t),
+                ratio, pooled / heldOut);
+    EXPECT_GT(ratio, 0.8) << name(t);
+    EXPECT_LT(ratio, 1.25) << name(t);
+    if (t == SamplerType::Sobol)
+      EXPECT_GT(pooled, 2 * heldOut) << "the per-sample estimate should overstate sobol's error";
+    else
+      EXPECT_NEAR(pooled / heldOut, 1.0, 0.2) << "independent samples: both estimates agree";
+    // compare's reference-noise floor uses the replicates when the reference has them.
+    ASSERT_TRUE(referenceNoiseMse(m));
+    double direct = 0;
+    for (const vec3& v : m.meanVariance) direct += double(v.x) + v.y + v.z;
+    EXPECT_NEAR(*referenceNoiseMse(m), direct / (3.0 * double(m.meanVariance.size())), 1e-12);
+  }
+  // Renders of one seed split into ranges are parts of one render, not replicates.
+  std::vector<RenderFile> parts = {renderAs(SamplerType::Sobol, 5)};
+  RenderFile second = renderAs(SamplerType::Sobol, 5);
+  parts.push_back(second);
+  EXPECT_THROW(mergeRenders(parts), MergeError);  // the same samples twice
 }
 
 }  // namespace

@@ -19,6 +19,23 @@
 namespace paprsek::cli {
 namespace {
 
+// What the reference-noise figure rests on (metrics/reference_noise.h).
+std::string referenceNoiseBasis(const ExrImage& ref) {
+  const std::string* k = ref.attribute("paprsek.replicates");
+  if (k && ref.layer("mean_variance"))
+    return "from the spread of " + *k + " independently scrambled replicates";
+  const std::string* sampler = ref.attribute("paprsek.setting.sampler");
+  const std::string name = sampler ? *sampler : "independent";
+  if (name == "sobol" || name == "zsobol")
+    return "an independent-samples estimate, but the reference used " + name +
+           ", whose real noise is usually far lower: this overstates it (merge independently "
+           "seeded replicates for a direct estimate)";
+  if (name == "correlated")
+    return "per pixel; the reference's pixels share one sequence, so its errors are "
+           "correlated across the image";
+  return "from its per-pixel sample variance (independent samples)";
+}
+
 std::string sppOf(const ExrImage& img) {
   const std::string* spp = img.attribute("paprsek.spp");
   return spp ? *spp + " spp" : "no paprsek metadata";
@@ -63,8 +80,9 @@ int compareCommand(Args& args) {
   std::printf("AE         %.6e\n", m.ae);
   std::printf("NaN/Inf    %llu pixel(s)\n", (unsigned long long)m.nonFinite);
   if (const auto floor = referenceNoiseRelMse(ref)) {
-    std::printf("reference noise: relMSE %.3e (%.1f%% of the measured)\n", *floor,
-                m.relMse > 0 ? 100.0 * *floor / m.relMse : 0.0);
+    std::printf("reference noise: relMSE %.3e (%.1f%% of the measured; %s)\n", *floor,
+                m.relMse > 0 ? 100.0 * *floor / m.relMse : 0.0,
+                referenceNoiseBasis(refExr).c_str());
   }
   if (regionsFile) {
     std::printf("%-24s %8s %14s %14s %14s\n", "region", "pixels", "MSE", "relMSE", "relAE");

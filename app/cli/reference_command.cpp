@@ -63,6 +63,10 @@ int referenceCommand(Args& args) {
                  name(settings.survival));
   // This job's share of the samples [first, first + spp).
   const int total = settings.spp;
+  // zsobol lays its pattern out for the whole count, in every job alike (sampling/sampler.h);
+  // a resume towards a larger total is then refused as a different layout, as it must be.
+  if (settings.sampler == SamplerType::ZSobol && settings.samplerSpp == 0)
+    settings.samplerSpp = total;
   const int jobFirst = settings.firstSample + int(int64_t(total) * job / jobs);
   const int jobEnd = settings.firstSample + int(int64_t(total) * (job + 1) / jobs);
 

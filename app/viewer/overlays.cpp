@@ -68,6 +68,9 @@ void ViewerApp::drawInspector() {
     ImGui::Text("std error %.3g  %.3g  %.3g", info->standardError.x, info->standardError.y,
                 info->standardError.z);
     ImGui::Text("rel. std error %.3g", info->relStdError);
+    if (session_)
+      if (const char* caveat = standardErrorCaveat(session_->settings().sampler))
+        ImGui::TextDisabled("(%s)", caveat);
   }
   ImGui::Text("spp       %u", info->spp);
   if (info->reference) {
@@ -105,7 +108,12 @@ void ViewerApp::drawLegend() {
       std::snprintf(label, sizeof label, "%g", tick);
       dl->AddText(ImVec2(x - 8.f, p.y + h + 3.f), IM_COL32(230, 230, 230, 255), label);
     }
-    if (view_ == View::RelStdError) ImGui::TextDisabled("grey: no estimate (fewer than 2 samples)");
+    if (view_ == View::RelStdError) {
+      ImGui::TextDisabled("grey: no estimate (fewer than 2 samples)");
+      if (session_)
+        if (const char* caveat = standardErrorCaveat(session_->settings().sampler))
+          ImGui::TextDisabled("%s", caveat);
+    }
   } else {
     ImGui::TextColored(ImVec4(0.45f, 0.6f, 1.f, 1.f), "blue: darker than the reference");
     ImGui::TextColored(ImVec4(1.f, 0.5f, 0.35f, 1.f), "red: brighter than the reference");

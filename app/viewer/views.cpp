@@ -13,6 +13,20 @@ std::optional<View> parseView(std::string_view name) {
   return std::nullopt;
 }
 
+const char* standardErrorCaveat(SamplerType sampler) {
+  switch (sampler) {
+    case SamplerType::Independent:
+      return nullptr;
+    case SamplerType::Sobol:
+    case SamplerType::ZSobol:
+      return "independent-samples estimate: the real error under a low-discrepancy sampler is "
+             "usually far lower";
+    case SamplerType::Correlated:
+      return "per pixel only: correlated pixels share their errors";
+  }
+  return nullptr;
+}
+
 bool needsReference(View v) {
   return v == View::Reference || v == View::Difference || v == View::RelSquaredError;
 }

@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/settings.h"
 #include "film/film.h"
 
 namespace paprsek::viewer {
@@ -27,6 +28,10 @@ enum class View {
   RelSquaredError,  ///< tev's relative squared error (false colour, log scale)
 };
 inline constexpr int kViewCount = 11;
+
+/// What the standard errors shown (relative-standard-error view, pixel inspector) estimate
+/// under `sampler`: null for independent samples (exact in expectation), else a caution.
+const char* standardErrorCaveat(SamplerType sampler);
 inline constexpr std::array kViewNames = {
     "colour", "rel-std-error", "direct-light", "direct-bsdf", "indirect",          "emitted",
     "albedo", "normal",        "reference",    "difference",  "rel-squared-error",

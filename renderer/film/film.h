@@ -60,11 +60,16 @@ enum SnapshotLayer : unsigned {
 };
 
 /// A consistent copy of the film as float images. `variance` is the per-pixel sample variance
-/// (unbiased, 1/(n-1)); the variance of a pixel's mean is variance / spp.
+/// (unbiased, 1/(n-1)); for independent samples the variance of a pixel's mean is
+/// variance / spp. Under a low-discrepancy sampler that is an independent-samples estimate:
+/// the real error of the mean is usually far lower. `meanVariance`, when present (a merge of
+/// independently scrambled replicates, io/render_merge.h), estimates the variance of the
+/// pixel's mean directly, whatever the sampler.
 struct FilmSnapshot {
   int width = 0, height = 0;
   std::vector<vec3> mean;
   std::vector<vec3> variance;
+  std::vector<vec3> meanVariance;
   std::vector<vec3> parts[kPartCount];
   std::vector<vec3> albedo, normal;
   std::vector<uint32_t> spp;

@@ -76,6 +76,36 @@ void checkSameRender(const RenderFile& a, const RenderFile& b) {
                        "'): not renders of the same scene and settings");
 }
 
+// Independently scrambled replicates: every input one sample range of its own seed, all of the
+// same length, at least two. Then the spread of their means estimates the variance of the
+// merged mean whatever the sampler (under sobol the pooled per-sample variance does not):
+// sum_k (m_k - m)^2 / (K (K - 1)) per pixel and channel. Returns K, or 0 (no estimate).
+int addReplicateVariance(const std::vector<std::vector<SampleRange>>& each,
+                         const std::vector<FilmSnapshot>& snaps, FilmSnapshot& merged) {
+  const size_t K = snaps.size();
+  if (K < 2) return 0;
+  std::set<uint64_t> seeds;
+  for (const auto& r : each) {
+    if (r.size() != 1 || r[0].count != each[0][0].count) return 0;
+    seeds.insert(r[0].seed);
+  }
+  if (seeds.size() != K) return 0;
+  const size_t n = merged.mean.size();
+  merged.meanVariance.assign(n, vec3(0.f));
+  for (size_t i = 0; i < n; ++i) {
+    dvec3 sum(0.0), sum2(0.0);
+    for (const FilmSnapshot& s : snaps) {
+      const dvec3 m(s.mean[i]);
+      sum += m;
+      sum2 += m * m;
+    }
+    const dvec3 mean = sum / double(K);
+    const dvec3 ss = glm::max(sum2 - double(K) * mean * mean, dvec3(0.0));
+    merged.meanVariance[i] = vec3(ss / (double(K) * double(K - 1)));
+  }
+  return int(K);
+}
+
 std::string describeRange(const SampleRange& r) {
   return "seed " + std::to_string(r.seed) + ", samples " + std::to_string(r.first) + ".." +
          std::to_string(r.end() - 1);
@@ -136,7 +166,8 @@ MergedRender mergeRenders(const std::vector<RenderFile>& in) {
   for (const RenderFile& f : in) snaps.push_back(exrToSnapshot(f.image));
   std::vector<const FilmSnapshot*> ptrs;
   for (const FilmSnapshot& s : snaps) ptrs.push_back(&s);
-  const FilmSnapshot merged = mergeSnapshots(ptrs);
+  FilmSnapshot merged = mergeSnapshots(ptrs);
+  const int replicates = addReplicateVariance(each, snaps, merged);
 
   Metadata meta = in[0].image.attributes;
   const auto set = [&](const std::string& key, const std::string& value) {
@@ -157,6 +188,7 @@ MergedRender mergeRenders(const std::vector<RenderFile>& in) {
   set("paprsek.sample_ranges", formatSampleRanges(ranges));
   set("paprsek.setting.seed", std::to_string(ranges.front().seed));
   set("paprsek.setting.first-sample", std::to_string(ranges.front().first));
+  if (replicates) set("paprsek.replicates", std::to_string(replicates));
   out.image = snapshotToExr(merged, meta);
   return out;
 }

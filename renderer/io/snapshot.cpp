@@ -73,6 +73,7 @@ ExrImage snapshotToExr(const FilmSnapshot& s, const Metadata& meta) {
   img.attributes = meta;
   img.layers.push_back(rgbLayer("", s.mean));
   if (!s.variance.empty()) img.layers.push_back(rgbLayer("variance", s.variance));
+  if (!s.meanVariance.empty()) img.layers.push_back(rgbLayer("mean_variance", s.meanVariance));
   ExrLayer spp;
   spp.name = "spp";
   spp.channels = 1;
@@ -95,6 +96,7 @@ FilmSnapshot exrToSnapshot(const ExrImage& img) {
   else if (!img.layers.empty())
     s.mean = rgbPixels(img.layers.front(), n);
   if (const ExrLayer* l = img.layer("variance")) s.variance = rgbPixels(*l, n);
+  if (const ExrLayer* l = img.layer("mean_variance")) s.meanVariance = rgbPixels(*l, n);
   if (const ExrLayer* l = img.layer("spp");
       l && l->channels >= 1 && l->data.size() == n * size_t(l->channels)) {
     // Counts from a file may be negative, fractional, NaN or beyond 32 bits: clamp, don't cast

@@ -6,6 +6,16 @@ namespace {
 template <typename Weight>
 std::optional<double> floorOf(const FilmSnapshot& ref, Weight weight) {
   const size_t n = ref.mean.size();
+  if (n > 0 && ref.meanVariance.size() == n) {
+    double sum = 0;
+    uint64_t count = 0;
+    for (size_t i = 0; i < n; ++i) {
+      if (!isFinite(ref.mean[i]) || !isFinite(ref.meanVariance[i])) continue;
+      for (int c = 0; c < 3; ++c) sum += weight(ref.mean[i][c]) * ref.meanVariance[i][c];
+      ++count;
+    }
+    return count ? sum / (3.0 * double(count)) : 0.0;
+  }
   if (ref.variance.size() != n || ref.spp.size() != n || n == 0) return std::nullopt;
   double sum = 0;
   uint64_t count = 0;

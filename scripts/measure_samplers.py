@@ -1,0 +1,633 @@
+#!/usr/bin/env python3
+"""Measures the samplers (issue 12 item 5) with paprsek's own commands and writes
+docs/measurements/sampling.md and the images in docs/measurements/sampling/:
+
+  1. relMSE of independent / sobol / zsobol / correlated against a long reference at 16, 64, 256
+     and 1024 spp on five scene configurations, and the least-squares log-log slope;
+  2. samples/s of each sampler on the Cornell box (512 x 512, 64 spp), median of 3 alternating runs;
+  3. the time each sampler needs to reach independent's 1024-spp relMSE, relative to independent;
+  4. --light-sampling area / solid-angle / auto on the Cornell box (skipped with a note when the
+     binary rejects the flag or when it does not change the image);
+  5. 1, 2 and 4 spp of the Cornell box under each sampler, and their error images at 4 spp.
+
+usage: scripts/measure_samplers.py [--quick] [--doc-only]
+Renders go to out/measure/samplers/ (not committed); references are cached there and reused.
+--quick divides every sample count by 8 (a smoke run; its references are separate files).
+--doc-only rewrites the doc from the figures the last run saved (out/measure/samplers/results.json).
+Run with the machine as quiet as possible: samples/s and the time ratios depend on it.
+"""
+import json
+import math
+import os
+import re
+import struct
+import subprocess
+import sys
+import time
+import zlib
+
+from pinhole import Pinhole
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+PAPRSEK = os.environ.get("PAPRSEK", os.path.join(ROOT, "build", "app", "paprsek"))
+OUT = os.path.join(ROOT, "out", "measure", "samplers")
+DOCS = os.path.join(ROOT, "docs", "measurements")
+IMAGES = os.path.join(DOCS, "sampling")
+QUICK = "--quick" in sys.argv
+THREADS = ["--threads", "2"]
+REF_SEED = 7777
+SAMPLERS = ["independent", "sobol", "zsobol", "correlated"]
+SPPS = [16, 64, 256, 1024]
+CORNELL = "assets/scenes/cornell-box.json"
+
+# key, description, scene, width, height, extra flags, reference spp. A quarter of the pixels of
+# the issue's suggested resolutions, so that the references and all renders fit the time budget.
+CONFIGS = [
+    ("cornell", "Cornell box, path tracing", CORNELL, 128, 128, [], 8192),
+    ("cornell-direct", "Cornell box, direct only (`--max-depth 1`)", CORNELL, 128, 128,
+     ["--max-depth", "1"], 16384),
+    ("veach", "Veach MIS (scene defaults)", "assets/scenes/veach-mis.json", 192, 128, [], 8192),
+    ("env", "env-courtyard", "assets/scenes/env-courtyard.json", 160, 80, [], 8192),
+    ("many", "many-lights", "assets/scenes/many-lights.json", 160, 100, [], 8192),
+]
+
+TIMES = {"references": 0.0, "renders": 0.0}
+
+
+def spp(n):
+    return max(1, n // 8) if QUICK else n
+
+
+def run(args, kind="renders"):
+    t0 = time.time()
+    p = subprocess.run([PAPRSEK] + args, cwd=ROOT, capture_output=True, text=True)
+    if p.returncode != 0:
+        raise SystemExit(f"paprsek {' '.join(args)} failed:\n{p.stderr}")
+    dt = time.time() - t0
+    TIMES[kind] = TIMES.get(kind, 0.0) + dt
+    return p.stdout, p.stderr, dt
+
+
+def try_run(args):
+    p = subprocess.run([PAPRSEK] + args, cwd=ROOT, capture_output=True, text=True)
+    return p.returncode, p.stderr
+
+
+def render(scene, out, flags):
+    """Returns (seconds, Msamples/s) from the render's final progress line."""
+    _, err, _ = run(["render", scene, "-o", out] + THREADS + flags)
+    line = [l for l in err.splitlines() if l.startswith("spp ")][-1]
+    m = re.search(r"\| ([0-9.]+) Msamples/s \| ([0-9.]+) Mrays/s \| (.*?)( \||$)", line)
+    secs = m.group(3).strip()
+    if secs.endswith(" s"):
+        seconds = float(secs[:-2])
+    else:
+        mm = re.match(r"(\d+)m (\d+)s", secs)
+        seconds = 60 * int(mm.group(1)) + int(mm.group(2))
+    return seconds, float(m.group(1))
+
+
+def reference(scene, out, n, flags):
+    """A sobol reference, rendered once: written under a temporary name, renamed when done."""
+    part = out[:-4] + "-partial.exr"
+    # Another run rendering this reference (its checkpoints keep the file fresh): wait for it.
+    while not os.path.exists(out) and os.path.exists(part) and time.time() - os.path.getmtime(part) < 900:
+        time.sleep(5)
+    if os.path.exists(out):
+        return False
+    run(["reference", scene, "--spp", str(n), "--sampler", "sobol", "--seed", str(REF_SEED),
+         "--checkpoint", str(max(1, n // 4)), "--quiet", "-o", part] + THREADS + flags, "references")
+    os.replace(part, out)
+    if os.path.exists(part[:-4] + ".png"):
+        os.replace(part[:-4] + ".png", out[:-4] + ".png")
+    return True
+
+
+def compare(img, ref, extra=()):
+    """relMSE, the reference-noise relMSE and its share (%), and region relMSEs."""
+    out, _, _ = run(["compare", img, ref] + list(extra), "compares")
+    rel = float(re.search(r"^relMSE\s+([0-9.eE+-]+)", out, re.M).group(1))
+    mse = float(re.search(r"^MSE\s+([0-9.eE+-]+)", out, re.M).group(1))
+    m = re.search(r"reference noise: relMSE ([0-9.eE+-]+) \(([0-9.]+)% of the measured\)", out)
+    noise = (float(m.group(1)), float(m.group(2))) if m else (float("nan"), float("nan"))
+    regions = {}
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) == 5 and parts[0] in REGION_NAMES:
+            regions[parts[0]] = float(parts[3])
+    return {"relmse": rel, "mse": mse, "noise": noise, "regions": regions}
+
+
+REGION_NAMES = set()
+
+
+def merge(parts, out):
+    run(["merge"] + parts + ["-o", out], "merges")
+
+
+def fit(xs, ys):
+    """Least-squares line through (log x, log y): (intercept, slope)."""
+    lx = [math.log(x) for x in xs]
+    ly = [math.log(y) for y in ys]
+    mx, my = sum(lx) / len(lx), sum(ly) / len(ly)
+    b = sum((a - mx) * (c - my) for a, c in zip(lx, ly)) / sum((a - mx) ** 2 for a in lx)
+    return my - b * mx, b
+
+
+def fmt(x):
+    return f"{x:.3g}"
+
+
+# ---------------------------------------------------------------------------------------------
+# PNG reading and writing (8-bit RGB, non-interlaced: what paprsek writes), for the image strips.
+
+def png_read(path):
+    data = open(path, "rb").read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", path
+    pos, idat = 8, b""
+    while pos < len(data):
+        n, typ = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + n]
+        pos += 12 + n
+        if typ == b"IHDR":
+            w, h, depth, colour, _, _, interlace = struct.unpack(">IIBBBBB", body)
+            assert depth == 8 and colour == 2 and interlace == 0, path
+        elif typ == b"IDAT":
+            idat += body
+    raw, stride, rows, prev, i = zlib.decompress(idat), 3 * w, [], bytearray(3 * w), 0
+    for _ in range(h):
+        f, line = raw[i], bytearray(raw[i + 1:i + 1 + stride])
+        i += 1 + stride
+        for x in range(stride):
+            a = line[x - 3] if x >= 3 else 0
+            b, c = prev[x], (prev[x - 3] if x >= 3 else 0)
+            if f == 1:
+                line[x] = (line[x] + a) & 255
+            elif f == 2:
+                line[x] = (line[x] + b) & 255
+            elif f == 3:
+                line[x] = (line[x] + (a + b) // 2) & 255
+            elif f == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append(line)
+        prev = line
+    return w, h, rows
+
+
+def png_write(path, w, h, rows):
+    def chunk(t, b):
+        return struct.pack(">I", len(b)) + t + b + struct.pack(">I", zlib.crc32(t + b) & 0xffffffff)
+    raw = b"".join(b"\x00" + bytes(r) for r in rows)
+    with open(path, "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
+                + chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b""))
+
+
+def png_grid(path, grid, gap=4):
+    """grid: rows of PNG paths (equal sizes), written side by side with white gaps."""
+    imgs = [[png_read(p) for p in row] for row in grid]
+    w, h = imgs[0][0][0], imgs[0][0][1]
+    cols = len(grid[0])
+    W, H = cols * w + (cols - 1) * gap, len(grid) * h + (len(grid) - 1) * gap
+    white = bytearray(b"\xff" * 3 * gap)
+    rows = []
+    for r, row in enumerate(imgs):
+        if r:
+            rows += [bytearray(b"\xff" * 3 * W) for _ in range(gap)]
+        for y in range(h):
+            line = bytearray()
+            for c, img in enumerate(row):
+                line += (white if c else b"") + img[2][y]
+            rows.append(line)
+    png_write(path, W, H, rows)
+
+
+# ---------------------------------------------------------------------------------------------
+
+def ref_path(key, w, h, n):
+    return os.path.join(OUT, f"ref-{key}-{w}x{h}-{n}.exr")
+
+
+def convergence():
+    """Section 1: relMSE per sampler x spp per configuration; seconds and Msamples/s per sampler."""
+    results = {}
+    for ci, (key, desc, scene, w, h, flags, nref) in enumerate(CONFIGS):
+        res = ["--width", str(w), "--height", str(h)] + flags
+        ref = ref_path(key, w, h, spp(nref))
+        t0 = time.time()
+        fresh = reference(scene, ref, spp(nref), res)
+        ref_secs = time.time() - t0 if fresh else None
+        counts = [spp(n) for n in SPPS]
+        per = {}
+        for si, s in enumerate(SAMPLERS):
+            seed = ["--seed", str(100 + 10 * ci + si)]
+            imgs, secs = [], 0.0
+            if s == "zsobol":
+                # zsobol lays its pattern out for --sampler-spp: one render per count.
+                for n in counts:
+                    img = os.path.join(OUT, f"{key}-{s}-{n}.exr")
+                    t, _ = render(scene, img, res + seed + ["--sampler", s, "--spp", str(n),
+                                                            "--sampler-spp", str(n)])
+                    imgs.append(img)
+                    secs_last, n_last = t, n
+                speed = w * h * n_last / secs_last / 1e6
+            else:
+                # Disjoint sample ranges [0,16) [16,64) [64,256) [256,1024) merged into each
+                # prefix: exactly the 16-, 64-, 256- and 1024-spp renders of this seed.
+                parts, first = [], 0
+                for n in counts:
+                    part = os.path.join(OUT, f"{key}-{s}-part{first}-{n}.exr")
+                    t, _ = render(scene, part, res + seed + ["--sampler", s, "--spp", str(n - first),
+                                                             "--first-sample", str(first)])
+                    secs += t
+                    parts.append(part)
+                    first = n
+                    img = os.path.join(OUT, f"{key}-{s}-{n}.exr")
+                    if len(parts) == 1:
+                        img = part
+                    else:
+                        merge(parts, img)
+                    imgs.append(img)
+                speed = w * h * counts[-1] / secs / 1e6
+            cmp = [compare(img, ref) for img in imgs]
+            rel = [c["relmse"] for c in cmp]
+            a, b = fit(counts, rel)
+            per[s] = {"rel": rel, "fit": (a, b), "speed": speed, "noise": [c["noise"] for c in cmp]}
+            print(f"{key:15s} {s:12s} " + " ".join(fmt(r) for r in rel) + f"  slope {b:.2f}"
+                  f"  {speed:.2f} Ms/s", flush=True)
+        results[key] = {"per": per, "ref": ref, "ref_secs": ref_secs, "nref": spp(nref), "desc": desc,
+                        "res": (w, h)}
+    return results
+
+
+def speeds():
+    """Section 2: Msamples/s on the Cornell box at its own 512 x 512, median of 3 alternating runs."""
+    n = spp(64)
+    got = {s: [] for s in SAMPLERS}
+    for r in range(3):
+        for s in SAMPLERS:
+            img = os.path.join(OUT, f"speed-{s}-{r}.exr")
+            flags = ["--sampler", s, "--spp", str(n), "--seed", str(r + 1)]
+            if s == "zsobol":
+                flags += ["--sampler-spp", str(n)]
+            t, msps = render(CORNELL, img, flags)
+            got[s].append((t, msps))
+    med = {s: sorted(v[1] for v in got[s])[1] for s in SAMPLERS}
+    return got, med, n
+
+
+def ceiling_region(w, h):
+    """The image box around the light: the ceiling from 100 units in front of the light to the
+    back wall, 100 units either side of the light, and the top 100 units of the back wall."""
+    cam = Pinhole([278.0, 273.0, -800.0], [278.0, 273.0, -799.0], 39.30764811610662, w, h)
+    pts = [cam.project(p) for p in ([113.0, 548.8, 127.0], [443.0, 548.8, 127.0],
+                                    [113.0, 448.8, 559.2], [443.0, 448.8, 559.2])]
+    x0, x1 = min(p[0] for p in pts), max(p[0] for p in pts)
+    y0, y1 = min(p[1] for p in pts), max(p[1] for p in pts)
+    box = [round(x0, 4), round(y0, 4), round(x1, 4), round(y1, 4)]
+    path = os.path.join(OUT, "cornell-ceiling-region.json")
+    json.dump({"regions": [{"name": "ceiling", "box": box}]}, open(path, "w"), indent=1)
+    REGION_NAMES.add("ceiling")
+    pix = [int(round(box[0] * w)), int(round(box[1] * h)), int(round(box[2] * w)), int(round(box[3] * h))]
+    return path, box, pix
+
+
+def light_sampling(conv):
+    """Section 4, or the reason it is skipped."""
+    probe = os.path.join(OUT, "light-probe-solid-angle.exr")
+    rc, err = try_run(["render", CORNELL, "--width", "64", "--height", "64", "--spp", "4", "--seed", "1",
+                       "--light-sampling", "solid-angle", "--quiet", "-o", probe] + THREADS)
+    if rc != 0:
+        return {"skip": "`paprsek render --light-sampling solid-angle` failed in this binary: "
+                        + (err.strip().splitlines() or ["(no message)"])[-1]}
+    area = os.path.join(OUT, "light-probe-area.exr")
+    run(["render", CORNELL, "--width", "64", "--height", "64", "--spp", "4", "--seed", "1",
+         "--light-sampling", "area", "--quiet", "-o", area] + THREADS)
+    if compare(probe, area)["mse"] == 0.0:
+        return {"skip": "`--light-sampling` is accepted by this binary, but a 64 x 64, 4 spp render "
+                        "with `solid-angle` is identical to one with `area` (same seed: MSE 0 "
+                        "between them); the integrator does not use the setting yet, so there is "
+                        "nothing to measure."}
+    w, h = CONFIGS[0][3], CONFIGS[0][4]
+    regions, box, pix = ceiling_region(w, h)
+    n = spp(64)
+    rows = []
+    for key in ["cornell-direct", "cornell"]:
+        flags = ["--width", str(w), "--height", str(h)] + (["--max-depth", "1"] if key == "cornell-direct" else [])
+        for s in ["sobol", "independent"]:
+            for li, ls in enumerate(["area", "solid-angle", "auto"]):
+                img = os.path.join(OUT, f"light-{key}-{s}-{ls}.exr")
+                t, msps = render(CORNELL, img, flags + ["--sampler", s, "--spp", str(n), "--seed",
+                                                        str(300 + li), "--light-sampling", ls])
+                c = compare(img, conv[key]["ref"], ["--regions", regions])
+                rows.append((key, s, ls, c["relmse"], c["regions"]["ceiling"], msps))
+    return {"rows": rows, "box": box, "pix": pix, "n": n, "res": (w, h)}
+
+
+def images():
+    """Section 5: 1, 2, 4 spp at 256 x 256 per sampler, and error images at 4 spp."""
+    os.makedirs(IMAGES, exist_ok=True)
+    res = ["--width", "256", "--height", "256"]
+    ref = ref_path("cornell", 256, 256, spp(1024))
+    reference(CORNELL, ref, spp(1024), res)
+    grid, errs, err4, structure = [], [], {}, {}
+    have_error_png = "--error-png" in open(os.path.join(ROOT, "app", "cli", "compare_command.cpp")).read()
+    for n in [1, 2, 4]:
+        row = []
+        for s in SAMPLERS:
+            img = os.path.join(OUT, f"img-{s}-{n}spp.exr")
+            flags = ["--sampler", s, "--spp", str(n), "--seed", "5"]
+            if s == "zsobol":
+                flags += ["--sampler-spp", str(n)]
+            render(CORNELL, img, res + flags)
+            row.append(img[:-4] + ".png")
+            # A second seed: the difference of the two has the error's spatial structure (twice
+            # its variance) without the reference and without the PNG tone curve's bias.
+            img2 = os.path.join(OUT, f"img-{s}-{n}spp-seed6.exr")
+            render(CORNELL, img2, res + [f if f != "5" else "6" for f in flags])
+            structure[(s, n)] = error_structure(img[:-4] + ".png", img2[:-4] + ".png")
+            if n == 4:
+                epng = os.path.join(OUT, f"err-{s}-4spp.png")
+                extra = ["--error-png", epng] if have_error_png else []
+                err4[s] = compare(img, ref, extra)["relmse"]
+                if have_error_png:
+                    errs.append(epng)
+        grid.append(row)
+    png_grid(os.path.join(IMAGES, "cornell-1-2-4spp.png"), grid)
+    if errs:
+        png_grid(os.path.join(IMAGES, "cornell-error-4spp.png"), [errs])
+    return {"err4": err4, "error_png": bool(errs), "ref_n": spp(1024),
+            "structure": {f"{s} {n}": v for (s, n), v in structure.items()}}
+
+
+def error_structure(png_a, png_b, block=4):
+    """Of the luminance difference of two 8-bit PNGs: the correlation between horizontal and
+    vertical neighbours, and the variance of its means over block x block pixels times
+    block^2 over its variance (both 0 and 1 for independent pixels; below: blue noise; above:
+    clumps)."""
+    def lum(path):
+        w, h, rows = png_read(path)
+        return w, h, [[0.2126 * r[3 * x] + 0.7152 * r[3 * x + 1] + 0.0722 * r[3 * x + 2] for x in range(w)]
+                      for r in rows]
+    w, h, a = lum(png_a)
+    _, _, b = lum(png_b)
+    e = [[a[y][x] - b[y][x] for x in range(w)] for y in range(h)]
+    mu = sum(map(sum, e)) / (w * h)
+    e = [[v - mu for v in r] for r in e]
+    var = sum(v * v for r in e for v in r) / (w * h)
+    pairs = (sum(e[y][x] * e[y][x + 1] for y in range(h) for x in range(w - 1))
+             + sum(e[y][x] * e[y + 1][x] for y in range(h - 1) for x in range(w)))
+    corr = pairs / ((h * (w - 1) + (h - 1) * w) * var)
+    means = [sum(e[y][x] for y in range(by, by + block) for x in range(bx, bx + block)) / block ** 2
+             for by in range(0, h - block + 1, block) for bx in range(0, w - block + 1, block)]
+    return corr, block ** 2 * sum(v * v for v in means) / len(means) / var
+
+
+# Written after looking at the images (they do not depend on --quick: 1, 2 and 4 spp, seed 5).
+OBSERVED = [
+    "What the images show (looked at in full and as 64 x 64 crops of the back wall at 4x):",
+    "",
+    "- independent, sobol and zsobol: per-pixel speckle at 1, 2 and 4 spp, less of it at each step.",
+    "  At the strip's size the three look alike. In the crops, sobol's and zsobol's speckle is a",
+    "  little less dense than independent's at 4 spp; zsobol's bright pixels at 1 spp are spread",
+    "  a little more evenly than sobol's (fewer adjacent pairs), which the neighbour",
+    "  correlation above puts in numbers; the difference is not obvious to the eye at 1:1.",
+    "- correlated: no per-pixel noise. The image is built from flat patches with straight, sharp",
+    "  edges: bright wedges on the walls and ceiling and dark shadow-like areas, one set per",
+    "  sample, because every pixel takes the same light points and bounce directions. At 1 spp the",
+    "  edges of the blocks are stair-stepped (the same sub-pixel position in every pixel, no",
+    "  anti-aliasing). Its error image is made of the same large sharp-edged areas of high and",
+    "  low error; the other three error images are fine-grained.",
+]
+
+
+def doc(conv, spd, light, imgs, started, wall, load0, load1, binary):
+    got, med, nspd = spd
+    lines = [
+        "# Samplers: independent, sobol, zsobol, correlated (issue 12 item 5)",
+        "",
+    ]
+    if QUICK:
+        lines += ["**Smoke run (`--quick`): every sample count divided by 8. Not the measurement.**", ""]
+    lines += [
+        f"Date: {started} (UTC). Machine: {machine()}, shared with other jobs and busy: load average",
+        f"{load0} at the start and {load1} at the end (2 cores). Every render uses `--threads 2`.",
+        f"Binary: `build/app/paprsek` built {binary[0]} at commit {binary[1]}.",
+        "",
+        "Rerun (from the repository root; references are cached in `out/measure/samplers/` and reused):",
+        "",
+        "    python3 scripts/measure_samplers.py",
+        "",
+        f"Total wall time of this run: {wall / 60:.1f} min (references rendered in this run:",
+        f"{TIMES['references'] / 60:.1f} min; other renders {TIMES['renders'] / 60:.1f} min; merges and compares",
+        f"{(TIMES.get('merges', 0) + TIMES.get('compares', 0)) / 60:.1f} min).",
+        "",
+        "## 1. relMSE against spp",
+        "",
+        "relMSE (tev's definition, `paprsek compare`) of the whole image against a reference rendered",
+        f"with `paprsek reference SCENE --spp N --sampler sobol --seed {REF_SEED}`; the measured renders use",
+        "other seeds (one per scene and sampler). The 16-, 64-, 256- and 1024-spp images of independent,",
+        "sobol and correlated are prefixes of one render: the sample ranges [0,16), [16,64), [64,256),",
+        "[256,1024) rendered with `--first-sample` and combined with `paprsek merge`, which is exactly the",
+        "render of the union. zsobol is rendered once per count with `--sampler-spp` equal to the count.",
+        "Slope: least-squares fit of log relMSE against log spp over the four points.",
+        "Resolutions are a quarter of the pixels of the issue's suggestion (so that the references",
+        "fit the time budget on this machine): Cornell 128 x 128, Veach 192 x 128, env-courtyard",
+        "160 x 80, many-lights 160 x 100.",
+        "",
+    ]
+    counts = [spp(n) for n in SPPS]
+    lines += ["| scene | sampler | " + " | ".join(f"{n} spp" for n in counts) + " | slope |",
+              "|---|---|" + "---|" * len(counts) + "---|"]
+    for key, r in conv.items():
+        for s in SAMPLERS:
+            p = r["per"][s]
+            lines.append(f"| {key} | {s} | " + " | ".join(fmt(v) for v in p["rel"]) + f" | {p['fit'][1]:.2f} |")
+    lines += ["", "Reference noise: `paprsek compare` estimates the relMSE the reference's own noise adds from",
+              "its per-pixel sample variance, as if its samples were independent. For a sobol reference",
+              "this overstates its noise (sobol's error falls faster than 1/N). Share of the measured",
+              "relMSE of the sobol render at the largest count:", "",
+              f"| scene | reference | resolution | reference noise relMSE | share of sobol {counts[-1]} spp | share of independent {counts[-1]} spp |",
+              "|---|---|---|---|---|---|"]
+    for key, r in conv.items():
+        ns, ni = r["per"]["sobol"]["noise"][-1], r["per"]["independent"]["noise"][-1]
+        lines.append(f"| {key} | {r['nref']} spp | {r['res'][0]} x {r['res'][1]} | {ns[0]:.3g} | {ns[1]:.1f} % | {ni[1]:.1f} % |")
+
+    lines += ["", f"Ratios of relMSE at {counts[1]} and {counts[-1]} spp:", "",
+              f"| scene | sobol / independent ({counts[1]}) | ({counts[-1]}) | zsobol / sobol ({counts[1]}) | ({counts[-1]}) "
+              f"| correlated / independent ({counts[1]}) | ({counts[-1]}) |",
+              "|---|---|---|---|---|---|---|"]
+    ratios = {}
+    for key, r in conv.items():
+        p = r["per"]
+        q = lambda a, b, i: p[a]["rel"][i] / p[b]["rel"][i]
+        ratios[key] = {"si": [q("sobol", "independent", i) for i in range(4)],
+                       "zs": [q("zsobol", "sobol", i) for i in range(4)],
+                       "ci": [q("correlated", "independent", i) for i in range(4)]}
+        rr = ratios[key]
+        lines.append(f"| {key} | {rr['si'][1]:.3f} | {rr['si'][3]:.3f} | {rr['zs'][1]:.3f} | {rr['zs'][3]:.3f} "
+                     f"| {rr['ci'][1]:.3f} | {rr['ci'][3]:.3f} |")
+
+    lines += ["", "## 2. Samples per second", "",
+              f"Cornell box at its own 512 x 512, {nspd} spp, `--threads 2`; the four samplers run in turn, three",
+              "rounds; Msamples/s from each render's final progress line; median of the three.", "",
+              "| sampler | run 1 | run 2 | run 3 | median Msamples/s | / independent |", "|---|---|---|---|---|---|"]
+    for s in SAMPLERS:
+        v = [x[1] for x in got[s]]
+        lines.append(f"| {s} | {v[0]:.3f} | {v[1]:.3f} | {v[2]:.3f} | {med[s]:.3f} | {med[s] / med['independent']:.3f} |")
+
+    lines += ["", "## 3. Time to independent's error", "",
+              f"From each sampler's fit in section 1: the spp at which it reaches the relMSE of independent's fit",
+              f"at {counts[-1]} spp, and that spp divided by its samples/s, relative to independent. Samples/s:",
+              "for the Cornell box rows, both the medians of section 2 (512 x 512) and the",
+              "speed of the convergence renders themselves (all their samples over all their seconds, one run",
+              "each, on the busy machine); for the other scenes the latter only. spp outside",
+              f"[{counts[0]}, {counts[-1]}] are extrapolated along the fit (marked *).", "",
+              "| scene | speeds from | " + " | ".join(f"{s}: spp, time ratio" for s in SAMPLERS) + " |",
+              "|---|---|" + "---|" * len(SAMPLERS)]
+    tte = {}
+    for key, r in conv.items():
+        p = r["per"]
+        ai, bi = p["independent"]["fit"]
+        target = ai + bi * math.log(counts[-1])
+        need = {s: math.exp((target - p[s]["fit"][0]) / p[s]["fit"][1]) for s in SAMPLERS}
+        sources = [("convergence renders", {s: p[s]["speed"] for s in SAMPLERS})]
+        if key.startswith("cornell"):
+            sources.insert(0, ("section 2", med))
+        for name, sp in sources:
+            tr = {s: (need[s] / sp[s]) / (need["independent"] / sp["independent"]) for s in SAMPLERS}
+            tte.setdefault(key, tr)
+            cells = []
+            for s in SAMPLERS:
+                mark = "*" if need[s] < counts[0] * 0.999 or need[s] > counts[-1] * 1.001 else ""
+                cells.append(f"{need[s]:.0f}{mark}, {tr[s]:.3f}")
+            lines.append(f"| {key} | {name} | " + " | ".join(cells) + " |")
+
+    lines += ["", "## 4. Light sampling (`--light-sampling area|solid-angle|auto`)", ""]
+    if "skip" in light:
+        lines += ["Skipped: " + light["skip"]]
+    else:
+        w, h = light["res"]
+        px = light["pix"]
+        lines += [f"Cornell box {w} x {h}, {light['n']} spp, against the section-1 references (area sampling;",
+                  "the three modes are unbiased, so they share the reference). Ceiling region: the image box",
+                  f"{light['box']} (fractions; pixels x {px[0]}..{px[2]}, y {px[1]}..{px[3]}): the ceiling from 100 units",
+                  "in front of the light to the back wall and 100 units either side of it, and the top 100",
+                  "units of the back wall. It is where points are nearest the light, where area and",
+                  "solid-angle sampling differ most. The ceiling is in the light's plane, so it gets no direct",
+                  "light; in the direct-only rows the box's error comes from the back wall and the light.", "",
+                  "| paths | sampler | light sampling | relMSE whole image | relMSE ceiling | Msamples/s |",
+                  "|---|---|---|---|---|---|"]
+        for row in light["rows"]:
+            lines.append(f"| {'direct only' if row[0] == 'cornell-direct' else 'full'} | {row[1]} | {row[2]} | "
+                         f"{fmt(row[3])} | {fmt(row[4])} | {row[5]:.2f} |")
+
+    lines += ["", "## 5. Images", "",
+              "Cornell box 256 x 256 at 1, 2 and 4 spp (rows, top to bottom); columns left to right:",
+              "independent, sobol, zsobol (`--sampler-spp` = the spp), correlated. Seed 5.", "",
+              "![1, 2, 4 spp per sampler](sampling/cornell-1-2-4spp.png)", ""]
+    if imgs["error_png"]:
+        lines += [f"Relative squared error at 4 spp against a {imgs['ref_n']}-spp reference at 256 x 256",
+                  "(`paprsek compare --error-png`, log10 from -6 to 0), same column order; relMSE of",
+                  "the 4-spp images: " + ", ".join(f"{s} {fmt(imgs['err4'][s])}" for s in SAMPLERS) + ".", "",
+                  "![relative squared error at 4 spp](sampling/cornell-error-4spp.png)", ""]
+    st = imgs["structure"]
+    lines += ["Error structure, from the 8-bit PNGs: for each sampler and spp a second render with seed 6;",
+              "of the luminance difference of the two (which has the error's spatial structure, without",
+              "the reference and without the tone curve's bias): the correlation of horizontal and",
+              "vertical neighbours, and the variance of its 4 x 4-pixel block means times 16 over its",
+              "variance. Independent pixels give 0 and 1; blue noise gives below 0 and below 1; clumped",
+              "error above. (8-bit values clip at 255, which caps bright outliers equally for all.)", "",
+              "| sampler | neighbour correlation 1 spp | 2 spp | 4 spp | 4 x 4 block variance ratio 1 spp | 2 spp | 4 spp |",
+              "|---|---|---|---|---|---|---|"]
+    for s in SAMPLERS:
+        v = [st[f"{s} {n}"] for n in [1, 2, 4]]
+        lines.append(f"| {s} | " + " | ".join(f"{x[0]:.3f}" for x in v) + " | "
+                     + " | ".join(f"{x[1]:.3f}" for x in v) + " |")
+    lines += [""] + OBSERVED
+
+    lines += ["", "## Goals", ""]
+    cd, cf = ratios["cornell-direct"], ratios["cornell"]
+    p = conv["cornell-direct"]["per"]["sobol"]
+    end_slope = math.log(p["rel"][3] / p["rel"][0]) / math.log(counts[3] / counts[0])
+
+    def goal(text, ok, detail):
+        lines.append(f"- {text}: {'met' if ok else 'not met'}. {detail}")
+
+    goal(f"sobol relMSE >= 10x lower than independent, Cornell direct only, {counts[1]} spp", 1 / cd["si"][1] >= 10,
+         f"Factor {1 / cd['si'][1]:.2f}" + ("." if 1 / cd["si"][1] >= 10 else f", {10 - 1 / cd['si'][1]:.2f} short of 10."))
+    goal(f"sobol relMSE >= 3x lower than independent, Cornell path tracing, {counts[1]} spp", 1 / cf["si"][1] >= 3,
+         f"Factor {1 / cf['si'][1]:.2f}" + ("." if 1 / cf["si"][1] >= 3 else f", {3 - 1 / cf['si'][1]:.2f} short of 3."))
+    sl = p["fit"][1]
+    goal(f"sobol slope steeper than -1.3, Cornell direct only, {counts[0]} to {counts[-1]} spp", sl < -1.3,
+         f"Least-squares slope {sl:.2f}, endpoint slope {end_slope:.2f}.")
+    worst = max(((k, i, r["zs"][i]) for k, r in ratios.items() for i in range(4)), key=lambda t: abs(t[2] - 1))
+    at64 = [(k, r["zs"][1]) for k, r in ratios.items()]
+    goal("zsobol relMSE within 10 % of sobol", abs(worst[2] - 1) <= 0.10,
+         f"zsobol / sobol at {counts[1]} spp: " + ", ".join(f"{k} {v:.3f}" for k, v in at64)
+         + f"; furthest from 1 over all scenes and counts: {worst[0]} at {counts[worst[1]]} spp, {worst[2]:.3f}.")
+    worst = max(((k, i, r["ci"][i]) for k, r in ratios.items() for i in range(4)), key=lambda t: abs(t[2] - 1))
+    at64 = [(k, r["ci"][1]) for k, r in ratios.items()]
+    goal("correlated relMSE within 10 % of independent", abs(worst[2] - 1) <= 0.10,
+         f"correlated / independent at {counts[1]} spp: " + ", ".join(f"{k} {v:.3f}" for k, v in at64)
+         + f"; furthest from 1: {worst[0]} at {counts[worst[1]]} spp, {worst[2]:.3f}.")
+    rs = med["sobol"] / med["independent"]
+    goal("sobol samples/s >= 95 % of independent (Cornell 512 x 512)", rs >= 0.95,
+         f"{100 * rs:.1f} %" + ("." if rs >= 0.95 else f", {100 * (0.95 - rs):.1f} points short."))
+    os.makedirs(DOCS, exist_ok=True)
+    with open(os.path.join(DOCS, "sampling.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print("wrote docs/measurements/sampling.md")
+
+
+def machine():
+    model = "unknown CPU"
+    try:
+        for l in open("/proc/cpuinfo"):
+            if l.startswith("model name"):
+                model = l.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{os.cpu_count()}-core VM ({model})"
+
+
+def loadavg():
+    return " / ".join(open("/proc/loadavg").read().split()[:3])
+
+
+def binary_info():
+    t = time.strftime("%Y-%m-%d %H:%M", time.gmtime(os.path.getmtime(PAPRSEK)))
+    head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
+                          text=True).stdout.strip()
+    return t, head
+
+
+if __name__ == "__main__":
+    os.makedirs(OUT, exist_ok=True)
+    saved = os.path.join(OUT, "results-quick.json" if QUICK else "results.json")
+    if "--doc-only" in sys.argv:  # rewrite the doc from the last run's figures, no rendering
+        r = json.load(open(saved))
+        TIMES.update(r["times"])
+        doc(r["conv"], r["spd"], r["light"], r["imgs"], r["started"], r["wall"], r["load0"], r["load1"],
+            r["binary"])
+        sys.exit(0)
+    t_start = time.time()
+    started = time.strftime("%Y-%m-%d %H:%M", time.gmtime())
+    load0, binary = loadavg(), binary_info()
+    conv = convergence()
+    spd = speeds()
+    print("samples/s", {s: round(v, 3) for s, v in spd[1].items()}, flush=True)
+    light = light_sampling(conv)
+    print("light sampling:", light.get("skip", "measured"), flush=True)
+    imgs = images()
+    if binary_info() != binary:
+        print("warning: the binary changed during the run", file=sys.stderr)
+        binary = (binary[0] + " (rebuilt during the run, to " + binary_info()[0] + ")", binary[1])
+    wall, load1 = time.time() - t_start, loadavg()
+    json.dump({"conv": conv, "spd": spd, "light": light, "imgs": imgs, "started": started, "wall": wall,
+               "load0": load0, "load1": load1, "binary": binary, "times": TIMES}, open(saved, "w"), indent=1)
+    doc(conv, spd, light, imgs, started, wall, load0, load1, binary)
+    print(f"total {(time.time() - t_start) / 60:.1f} min", flush=True)
