@@ -85,7 +85,8 @@ settings (any command that renders; the scene file's "render" object sets defaul
   --rr-start N            first vertex where roulette may end a path (default 1)
   --threshold X           throughput cut-off of --survival threshold (default 0.01)
   --env-sampling mis|bsdf|map             environment sampling (default mis)
-  --sampler independent|sobol|zsobol|correlated   random numbers (default independent)
+  --sampler independent|sobol|zsobol|correlated   random numbers (default sobol)
+  --sampler-spp N         zsobol: the spp its blue noise is laid out for (default: --spp)
   --light-sampling area|solid-angle|auto  emitting triangles by area or solid angle (default area)
 )";
 

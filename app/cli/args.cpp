@@ -76,6 +76,7 @@ LoadedScene loadScene(const std::string& path) {
 
 RenderSettings settingsFor(const Scene& scene, const std::vector<SettingField>& flags) {
   RenderSettings s;
+  s.sampler = kDefaultSampler;
   for (const SettingField& f : scene.renderDefaults()) setField(s, f.key, f.value);
   // --time without --spp means "for this long", not "for this long or the scene's spp".
   bool sppGiven = false, timeGiven = false;

@@ -46,7 +46,15 @@ struct LoadedScene {
 /// stderr. Throws SceneError.
 LoadedScene loadScene(const std::string& path);
 
-/// Settings: defaults, then the scene's "render" object, then `flags` (command line wins).
+/// The sampler of `render`, `view`, `reference` and `converge` when neither the scene nor the
+/// command line names one: sobol, whose error per sample is 10x lower than independent
+/// samples' with direct light and 1.6-2x with full path tracing on the Cornell box, for a few
+/// per cent more time per sample (docs/measurements/sampling.md). The library's
+/// RenderSettings{} keeps `independent`, the lecture's estimator, for the tests.
+inline constexpr SamplerType kDefaultSampler = SamplerType::Sobol;
+
+/// Settings: defaults (RenderSettings{} with kDefaultSampler), then the scene's "render"
+/// object, then `flags` (command line wins).
 RenderSettings settingsFor(const Scene& scene, const std::vector<SettingField>& flags);
 
 /// A float command-line value; throws UsageError naming `flag`.
