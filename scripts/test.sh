@@ -4,29 +4,49 @@
 #   asan     the whole suite under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/)
 #   tsan     the concurrency-labelled suites under ThreadSanitizer (build-tsan/)
 #   fuzz     the libFuzzer targets, a bounded number of executions each (in build-asan/)
-# and prints the time of each stage.
+# and prints, per stage, its time and how many of its tests passed, failed and were skipped
+# (with the skipped tests' names), then one closing line "N passed, M failed" over distinct
+# tests: a test that runs in several stages (release and asan run the same suite, tsan part
+# of it again) counts once; it failed if it failed in any stage, passed if it passed in one
+# and failed in none. A test skipped in every stage it ran is neither, and is listed.
+# A failing stage stops the run (later stages are not started); the summary still prints and
+# the exit status is 1.
 # Environment: JOBS (default: cores); STAGES (default "release asan tsan fuzz") to run a subset;
-# BUILD_DIR (default build) for the release stage.
+# BUILD_DIR (default build) for the release stage. With CI=true the tests that need a tool
+# scripts/install-deps.sh installs (Xvfb, xdotool) fail instead of skipping without it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR=${BUILD_DIR:-build}
 JOBS=${JOBS:-$(nproc)}
 STAGES=${STAGES:-release asan tsan fuzz}
 
+results=$(mktemp -d)
+trap 'rm -rf "$results"' EXIT
 summary=()
-passed=0
-failed=0
-# ctest with its output kept for the totals; fails the script if a test fails.
+stage_failed=0
+
+# Runs ctest and writes one "<status> <test name>" line per test it ran to $results/<stage>
+# (status: passed, failed or skipped; a timeout, crash or "not run" is a failure).
 run_ctest() {
-  local log
-  log=$(mktemp)
-  ctest --output-on-failure -j "$JOBS" "$@" 2>&1 | tee "$log"
-  local line
-  line=$(grep -E "tests passed, [0-9]+ tests failed out of [0-9]+" "$log" | tail -1 || true)
-  rm -f "$log"
-  if [[ $line =~ ([0-9]+)\ tests\ failed\ out\ of\ ([0-9]+) ]]; then
-    failed=$((failed + BASH_REMATCH[1]))
-    passed=$((passed + BASH_REMATCH[2] - BASH_REMATCH[1]))
+  local out=$results/$current
+  local log=$results/$current.log
+  local rc=0
+  ctest --output-on-failure -j "$JOBS" "$@" 2>&1 | tee "$log" || rc=$?
+  awk '
+    match($0, /^ *[0-9]+\/[0-9]+ +Test +#[0-9]+: /) {
+      rest = substr($0, RSTART + RLENGTH)
+      name = rest
+      sub(/ .*/, "", name)
+      status = "failed"
+      if (rest ~ /\.* +Passed +[0-9.]+ sec/) status = "passed"
+      else if (rest ~ /\*\*\*Skipped/) status = "skipped"
+      print status, name
+    }' "$log" >"$out"
+  if ((rc != 0)) || grep -q '^failed ' "$out"; then stage_failed=1; fi
+  # A test that should have run but left no status line (ctest itself failed): a failure.
+  if [[ ! -s $out ]]; then
+    echo "failed <ctest-$current>" >"$out"
+    stage_failed=1
   fi
 }
 stage() {
@@ -34,8 +54,16 @@ stage() {
   shift
   local t0=$SECONDS
   echo "==== $name"
+  current=$name
   "$@"
-  summary+=("$(printf '%-8s %4d s' "$name" $((SECONDS - t0)))")
+  local counts=""
+  if [[ -f $results/$name ]]; then
+    counts=$(awk '{ n[$1]++ } END { printf "%4d passed, %d failed, %d skipped", n["passed"], n["failed"], n["skipped"] }' "$results/$name")
+    local skipped
+    skipped=$(awk '$1 == "skipped" { printf " %s", $2 }' "$results/$name")
+    if [[ -n $skipped ]]; then counts+=" (skipped:$skipped)"; fi
+  fi
+  summary+=("$(printf '%-8s %4d s  %s' "$name" $((SECONDS - t0)) "$counts")")
 }
 wants() { [[ " $STAGES " == *" $1 "* ]]; }
 
@@ -68,11 +96,29 @@ fuzz() {
     build-asan/Testing/Temporary/LastTest.log
 }
 
+current=install
 stage install scripts/install-deps.sh
 for s in release asan tsan fuzz; do
-  if wants "$s"; then stage "$s" "$s"; fi
+  if wants "$s" && ((stage_failed == 0)); then stage "$s" "$s"; fi
 done
 
-echo "==== stage times"
+echo "==== stages (time, then that stage's tests)"
 printf '  %s\n' "${summary[@]}"
-echo "total: $passed passed, $failed failed"
+if ((stage_failed)); then echo "  (a stage failed: the stages after it did not run)"; fi
+# Distinct tests over all stages: failed anywhere > passed somewhere > skipped everywhere.
+cat "$results"/release "$results"/asan "$results"/tsan "$results"/fuzz 2>/dev/null | awk '
+  { rank = ($1 == "failed") ? 3 : ($1 == "passed") ? 2 : 1
+    if (rank > best[$2]) best[$2] = rank }
+  END {
+    for (t in best) {
+      if (best[t] == 3) { failed++; failedNames = failedNames " " t }
+      else if (best[t] == 2) passed++
+      else { skipped++; skippedNames = skippedNames " " t }
+    }
+    printf "==== distinct tests: %d ran; %d passed, %d failed, %d skipped in every stage they ran\n",
+           passed + failed + skipped, passed, failed, skipped
+    if (failed) print "  failed:" failedNames
+    if (skipped) print "  skipped:" skippedNames
+    printf "%d passed, %d failed\n", passed, failed
+  }'
+exit "$stage_failed"

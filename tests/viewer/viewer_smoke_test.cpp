@@ -88,10 +88,21 @@ size_t distinctColours(const Png& p, int x0, int y0, int x1, int y1) {
   return seen.size();
 }
 
+// scripts/install-deps.sh installs Xvfb and xdotool, so in CI (CI=true) a missing one is a
+// failure of the set-up, not a reason to skip: the test must not pass there without running.
+bool inCi() {
+  const char* ci = std::getenv("CI");
+  return ci && std::string(ci) == "true";
+}
+#define REQUIRE_TOOL(present, why)                                            \
+  if (!(present)) {                                                           \
+    if (inCi()) FAIL() << why << " (CI=true: scripts/install-deps.sh installs it)"; \
+    GTEST_SKIP() << why;                                                      \
+  }
 #define REQUIRE_XVFB()                                                                     \
-  if (!onPath("xvfb-run") || !onPath("Xvfb"))                                              \
-  GTEST_SKIP() << "Xvfb is not installed (apt-get install xvfb xauth libgl1-mesa-dri, or " \
-                  "scripts/install-deps.sh): the viewer test needs a virtual display"
+  REQUIRE_TOOL(onPath("xvfb-run") && onPath("Xvfb"),                                       \
+               "Xvfb is not installed (apt-get install xvfb xauth libgl1-mesa-dri, or "    \
+               "scripts/install-deps.sh): the viewer test needs a virtual display")
 
 TEST(ViewerSmoke, ScriptedOrbitTechniqueSwitchAndSnapshot) {
   REQUIRE_XVFB();
@@ -208,7 +219,7 @@ TEST(ViewerSmoke, MetricsFallAsTheRenderConverges) {
 // sampling, through GLFW's callbacks rather than the script's shortcuts.
 TEST(ViewerSmoke, RealMouseAndKeyboardInput) {
   REQUIRE_XVFB();
-  if (!onPath("xdotool")) GTEST_SKIP() << "xdotool is not installed (scripts/install-deps.sh)";
+  REQUIRE_TOOL(onPath("xdotool"), "xdotool is not installed (scripts/install-deps.sh)");
   const fs::path dir = freshDir("smoke-xdotool");
   const std::string viewer = viewerCommand(
       dir, "timeout 60; wait-spp 2; wait-setting direct light; wait-spp 2; screenshot " +
