@@ -3,6 +3,7 @@
 // Nori's harnesses do) and reports its table when it fails.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -68,15 +69,22 @@ struct ChiSquareResult {
 };
 
 /// Pearson's test of observed counts against expected counts (same total). Cells whose
-/// expectation is below `minExpected` are pooled together (and with the smallest other cells
-/// if the pool itself stays small). Observations in a cell of zero expectation fail outright.
+/// expectation is below `minExpected` are pooled into one cell; if that pool's expectation is
+/// still below `minExpected`, the tested cells of smallest expectation are merged into it until
+/// it is not (or none are left), and the merged cell is tested like any other: a pool is never
+/// dropped, so samples piling up where the pdf is small always count. Observations in a cell of
+/// zero expectation fail outright.
 inline ChiSquareResult chiSquareTest(const std::vector<double>& observed,
                                      const std::vector<double>& expected,
                                      double minExpected = 5.0) {
   ChiSquareResult r;
-  double pooledObs = 0, pooledExp = 0;
-  int cells = 0;
   char buf[256];
+  struct Cell {
+    double obs, exp;
+    size_t index;
+  };
+  std::vector<Cell> tested;
+  Cell pool{0, 0, size_t(-1)};
   for (size_t i = 0; i < observed.size(); ++i) {
     if (expected[i] <= 0 && observed[i] > 0) {
       std::snprintf(buf, sizeof buf, "cell %zu: %g samples where the pdf integrates to 0\n", i,
@@ -87,30 +95,37 @@ inline ChiSquareResult chiSquareTest(const std::vector<double>& observed,
       return r;
     }
     if (expected[i] < minExpected) {
-      pooledObs += observed[i];
-      pooledExp += expected[i];
-      continue;
+      pool.obs += observed[i];
+      pool.exp += expected[i];
+    } else {
+      tested.push_back({observed[i], expected[i], i});
     }
-    const double d = observed[i] - expected[i];
-    r.statistic += d * d / expected[i];
-    ++cells;
-    if (d * d / expected[i] > 25.0) {
-      std::snprintf(buf, sizeof buf, "cell %zu: observed %g expected %.2f\n", i, observed[i],
-                    expected[i]);
+  }
+  if (pool.exp > 0) {
+    // Merge the smallest tested cells into a pool that is itself too small to test.
+    std::sort(tested.begin(), tested.end(),
+              [](const Cell& a, const Cell& b) { return a.exp > b.exp; });
+    while (pool.exp < minExpected && !tested.empty()) {
+      pool.obs += tested.back().obs;
+      pool.exp += tested.back().exp;
+      tested.pop_back();
+    }
+    tested.push_back(pool);
+  }
+  for (const Cell& c : tested) {
+    const double d = c.obs - c.exp;
+    r.statistic += d * d / c.exp;
+    if (d * d / c.exp > 25.0) {
+      if (c.index == size_t(-1))
+        std::snprintf(buf, sizeof buf, "pooled small cells: observed %g expected %.2f\n", c.obs,
+                      c.exp);
+      else
+        std::snprintf(buf, sizeof buf, "cell %zu: observed %g expected %.2f\n", c.index, c.obs,
+                      c.exp);
       r.report += buf;
     }
   }
-  if (pooledExp > 0) {
-    if (pooledExp >= minExpected || cells == 0) {
-      const double d = pooledObs - pooledExp;
-      r.statistic += d * d / pooledExp;
-      ++cells;
-    } else if (pooledObs > 5 * minExpected) {
-      r.report += "pooled small cells hold far more samples than expected\n";
-      r.pValue = 0;
-      return r;
-    }
-  }
+  const int cells = int(tested.size());
   r.dof = std::max(1, cells - 1);
   r.pValue = chiSquarePValue(r.statistic, r.dof);
   std::snprintf(buf, sizeof buf, "chi2 = %.2f, dof = %d, p = %.3g\n", r.statistic, r.dof, r.pValue);
