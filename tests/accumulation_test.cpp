@@ -25,7 +25,6 @@ TEST(Accumulation, TenMillionSamplesShowNoDrift) {
   unsigned __int128 sumK2 = 0;
   double meanB = 0, m2B = 0;                       // B's reference moments, by Welford's algorithm
   const double trueMeanR = 0.5 * (1.0 - 0x1p-24);  // mean of k 2^-24, k uniform in [0, 2^24)
-  float floatSumG = 0.f;                           // what a float accumulator would hold
 
   for (uint64_t done = 0; done < kSamples; done += kPerMerge) {
     buf.reset({0, 0, 1, 1});
@@ -41,7 +40,6 @@ TEST(Accumulation, TenMillionSamplesShowNoDrift) {
       const double d = b - meanB;
       meanB += d / n;
       m2B += d * (b - meanB);
-      floatSumG += 0.1f;
     }
     film.merge(0, buf, [] { return true; });
 
@@ -69,8 +67,8 @@ TEST(Accumulation, TenMillionSamplesShowNoDrift) {
   // G: ten million copies of 0.1f average to 0.1f exactly; the variance is zero.
   EXPECT_EQ(snap.mean[0].y, 0.1f);
   EXPECT_EQ(snap.variance[0].y, 0.f);
-  // (A float sum stalls once its spacing passes 0.2: it would be off by far more than 1%.)
-  EXPECT_GT(std::abs(floatSumG / float(n) - 0.1f), 0.001f);
+  // (A float sum of them stalls once its spacing passes 0.2, near 2^21: it would end far more
+  // than 1 % off. That is IEEE arithmetic, not the film, so it is not asserted here.)
 
   // B: mean and variance agree with Welford's algorithm despite a mean 350x the deviation.
   const double welfordVar = m2B / (n - 1.0);

@@ -12,6 +12,7 @@
 #include "io/render_merge.h"
 #include "io/sample_ranges.h"
 #include "io/snapshot.h"
+#include "stats.h"
 #include "test_util.h"
 
 namespace paprsek {
@@ -103,16 +104,34 @@ TEST(SnapshotMerge, DisjointSampleRangesMergeIntoTheRenderOfTheirUnion) {
 }
 
 TEST(SnapshotMerge, IndependentSeedsAgreeWithinTheirStandardErrors) {
-  // Different seeds give independent renders: the merged mean of a large region must agree
-  // with a separate render within a few standard errors (variance pooled correctly).
+  // Different seeds give independent renders: the merge of two 64 spp renders and a separate
+  // 128 spp render estimate the same pixel means and the same per-pixel variances.
   const auto scene = cornell();
-  const FilmSnapshot a = render(scene, small(0, 16, 1)), b = render(scene, small(0, 16, 2));
+  const FilmSnapshot a = render(scene, small(0, 64, 1)), b = render(scene, small(0, 64, 2));
   const FilmSnapshot m = mergeSnapshots({&a, &b});
-  const FilmSnapshot other = render(scene, small(0, 32, 3));
+  const FilmSnapshot other = render(scene, small(0, 128, 3));
   const test::RegionEstimate em = test::regionMean(m, 8, 8, 40, 32, 0);
   const test::RegionEstimate eo = test::regionMean(other, 8, 8, 40, 32, 0);
   const double se = std::hypot(em.standardError, eo.standardError);
   EXPECT_LT(std::abs(em.mean - eo.mean), 5 * se);
+  // The pooled variance: per pixel, the merged variance (the sample variance of 128 samples
+  // drawn in two parts) and the other render's (of 128 samples in one) are unbiased estimates
+  // of the same variance, so their differences average to zero within 5 standard errors of
+  // that average (pixels are independent). A merged variance off by a quarter or more (the
+  // parts' variances added, or divided by their count, or left out) fails; the pooling
+  // formula itself is checked exactly by the two tests above.
+  for (int c = 0; c < 3; ++c) {
+    test::RunningStats diff, level;
+    for (size_t i = 0; i < m.variance.size(); ++i) {
+      diff.add(double(m.variance[i][c]) - double(other.variance[i][c]));
+      level.add(double(other.variance[i][c]));
+    }
+    EXPECT_LT(std::abs(diff.mean), 5 * diff.standardError())
+        << "channel " << c << ": merged variance off by " << diff.mean << " against a mean "
+        << level.mean;
+    // Decisive: a quarter of the variance would show.
+    EXPECT_LT(5 * diff.standardError(), 0.25 * level.mean) << "channel " << c;
+  }
 }
 
 TEST(RenderMerge, MergesFilesAndAddsUpTheirStatistics) {

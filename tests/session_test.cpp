@@ -141,8 +141,15 @@ TEST(SessionStress, ControlsHammeredFromOtherThreadsWhileRendering) {
   RenderSession session(scene, s, scene->camera());
   std::atomic<int> callbacks{0};
   session.setProgressCallback([&](const SessionStats& st) {
-    // A callback may read the session (it runs on a worker, without the session's lock).
-    EXPECT_GE(st.spp, 0);
+    // A callback may read the session (it runs on a worker, without the session's lock: a
+    // deadlock here hangs the test). What it reads is never older than what it was given:
+    // epochs only grow, and within one epoch the counts only grow.
+    const SessionStats now = session.stats();
+    EXPECT_GE(now.epoch, st.epoch);
+    if (now.epoch == st.epoch) {
+      EXPECT_GE(now.spp, st.spp);
+      EXPECT_GE(now.samples, st.samples);
+    }
     callbacks.fetch_add(1);
   });
   session.start();
