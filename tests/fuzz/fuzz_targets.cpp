@@ -64,9 +64,27 @@ std::string writeInput(const char* name, const uint8_t* data, size_t size) {
   return path;
 }
 
+/// Whether a path's radiance may legitimately overflow a float in this scene: emission,
+/// background or environment radiance above 1e6 (the loader accepts up to 1e30, and a product
+/// of two such values is beyond float range), or a point light (I / d^2 grows without bound as
+/// a surface approaches it). Elsewhere radiance is a product of bounded factors (albedos at
+/// most 1, MIS and survival weights, area-light contributions that shrink with their pdf's
+/// growth), so a non-finite sample is a bug.
+bool mayOverflow(const SceneDesc& desc) {
+  constexpr float kLimit = 1e6f;
+  const auto big = [&](const vec3& c) { return !(std::max({c.x, c.y, c.z}) <= kLimit); };
+  if (!desc.pointLights.empty() || big(desc.background)) return true;
+  for (const MaterialDesc& m : desc.materials)
+    if (big(m.emission)) return true;
+  if (desc.environment)
+    for (const vec3& t : desc.environment->texels)
+      if (big(t)) return true;
+  return false;
+}
+
 /// Builds the scene and traces a handful of camera paths (corners and centre of the image),
 /// with the scene's own render defaults but a short depth cap so a closed white box cannot
-/// turn one input into a hang.
+/// turn one input into a hang. Aborts on a non-finite radiance unless `mayOverflow`.
 void buildAndTrace(const SceneDesc& desc) {
   size_t triangles = 0;
   for (const MeshDesc& m : desc.meshes) triangles += m.triangles.size();
@@ -79,26 +97,37 @@ void buildAndTrace(const SceneDesc& desc) {
   const Camera camera(scene->camera());
   const float w = float(camera.width()), h = float(camera.height());
   const float xs[3] = {0.f, 0.5f * w, w - 0.5f}, ys[3] = {0.f, 0.5f * h, h - 0.5f};
+  const bool mustBeFinite = !mayOverflow(desc);
   uint32_t index = 0;
   for (float y : ys)
     for (float x : xs) {
       Pcg32 rng = makeSampleRng(index++, 0, settings.seed);
-      (void)tracer.Li(camera.generateRay(x, y), rng);
+      const PathSample sample = tracer.Li(camera.generateRay(x, y), rng);
+      bool finite = isFinite(sample.L);
+      for (const vec3& part : sample.parts) finite = finite && isFinite(part);
+      if (mustBeFinite && !finite) {
+        std::fprintf(stderr, "fuzz: non-finite radiance (%g %g %g) at pixel (%g, %g)\n",
+                     double(sample.L.x), double(sample.L.y), double(sample.L.z), double(x),
+                     double(y));
+        std::abort();
+      }
     }
 }
 
 }  // namespace
 
-void sceneJson(const uint8_t* data, size_t size) {
+Outcome sceneJson(const uint8_t* data, size_t size) {
   try {
     const std::string text(reinterpret_cast<const char*>(data), size);
     buildAndTrace(parseScene(text, "fuzz.json", workDir()));
+    return Outcome::Accepted;
   } catch (const SceneError&) {
   } catch (const IoError&) {
   }
+  return Outcome::Rejected;
 }
 
-void objFile(const uint8_t* data, size_t size) {
+Outcome objFile(const uint8_t* data, size_t size) {
   static const char* const kScene = R"({
     "camera": {"eye": [0.5, 0.5, 3], "look_at": [0.5, 0.5, 0], "vfov": 60, "width": 8,
                "height": 8},
@@ -110,11 +139,13 @@ void objFile(const uint8_t* data, size_t size) {
   writeInput("fuzz.obj", data, size);
   try {
     buildAndTrace(parseScene(kScene, "fuzz-obj.json", workDir()));
+    return Outcome::Accepted;
   } catch (const SceneError&) {
   }
+  return Outcome::Rejected;
 }
 
-void exrFile(const uint8_t* data, size_t size) {
+Outcome exrFile(const uint8_t* data, size_t size) {
   const std::string path = writeInput("fuzz.exr", data, size);
   try {
     const ExrImage img = readExr(path);
@@ -126,19 +157,23 @@ void exrFile(const uint8_t* data, size_t size) {
     for (const vec3& m : snap.mean) sum += double(m.x);
     for (const uint32_t n : snap.spp) sum += n;
     if (sum == -1.0) std::puts("");  // keep the loop
+    return Outcome::Accepted;
   } catch (const IoError&) {
   }
+  return Outcome::Rejected;
 }
 
-void hdrFile(const uint8_t* data, size_t size) {
+Outcome hdrFile(const uint8_t* data, size_t size) {
   const std::string path = writeInput("fuzz.hdr", data, size);
   try {
     const RgbImage img = loadRgbImage(path);
     double sum = 0;
     for (const vec3& p : img.pixels) sum += double(p.x + p.y + p.z);
     if (sum == -1.0) std::puts("");
+    return Outcome::Accepted;
   } catch (const IoError&) {
   }
+  return Outcome::Rejected;
 }
 
 }  // namespace paprsek::fuzz

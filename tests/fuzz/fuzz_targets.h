@@ -10,14 +10,23 @@
 
 namespace paprsek::fuzz {
 
+/// What an entry point did with its input (the libFuzzer programs ignore it; the regression
+/// test asserts it).
+enum class Outcome {
+  Accepted,  ///< read (and for scenes built and traced) without error
+  Rejected,  ///< refused with the loader's own error (SceneError or IoError)
+};
+
 /// The bytes as a scene file: parse (with the images it references), build, trace a few
-/// camera paths.
-void sceneJson(const uint8_t* data, size_t size);
-/// The bytes as an OBJ file referenced by a fixed scene: parse, build, trace a few paths.
-void objFile(const uint8_t* data, size_t size);
+/// camera paths. Aborts (a crash to libFuzzer) if a traced path's radiance is not finite in a
+/// scene whose values cannot overflow a float (see `mayOverflow` in fuzz_targets.cpp).
+Outcome sceneJson(const uint8_t* data, size_t size);
+/// The bytes as an OBJ file referenced by a fixed scene: parse, build, trace a few paths
+/// (finite, as above: the fixed scene's values are small).
+Outcome objFile(const uint8_t* data, size_t size);
 /// The bytes as an OpenEXR file: read, convert to a snapshot, parse the settings metadata.
-void exrFile(const uint8_t* data, size_t size);
+Outcome exrFile(const uint8_t* data, size_t size);
 /// The bytes as a Radiance HDR environment map: load it as the scene loader does.
-void hdrFile(const uint8_t* data, size_t size);
+Outcome hdrFile(const uint8_t* data, size_t size);
 
 }  // namespace paprsek::fuzz
