@@ -48,6 +48,8 @@ TEST_P(Furnace, RadianceIsEmissionOverOneMinusAlbedo) {
   EXPECT_EQ(f.invalidSamples, 0u);
 }
 
+// Every direct technique x every unbiased survival strategy (the biased ones lose energy by
+// design: technique_test measures that).
 INSTANTIATE_TEST_SUITE_P(
     Matrix, Furnace,
     ::testing::Values(FurnaceCase{DirectTechnique::Bsdf, Survival::RrAlbedo},
@@ -56,7 +58,9 @@ INSTANTIATE_TEST_SUITE_P(
                       FurnaceCase{DirectTechnique::Mis, Survival::RrRatio},
                       FurnaceCase{DirectTechnique::Mis, Survival::RrThroughput},
                       FurnaceCase{DirectTechnique::Bsdf, Survival::RrThroughput},
-                      FurnaceCase{DirectTechnique::Light, Survival::RrRatio}),
+                      FurnaceCase{DirectTechnique::Light, Survival::RrRatio},
+                      FurnaceCase{DirectTechnique::Bsdf, Survival::RrRatio},
+                      FurnaceCase{DirectTechnique::Light, Survival::RrThroughput}),
     [](const auto& info) {
       std::string n = std::string(name(info.param.direct)) + "_" + name(info.param.survival);
       for (char& ch : n)

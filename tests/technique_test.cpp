@@ -117,13 +117,41 @@ TEST(DirectTechniques, AgreeOnVeachMis) {
   EXPECT_EQ(mis.invalidSamples + bsdf.invalidSamples + light.invalidSamples, 0u);
 }
 
+// The power heuristic weights the same two techniques differently, so MIS with it estimates
+// the same image as with the balance heuristic: on the Veach scene, where the weights matter
+// most (four lights picked by power, so the pick probabilities enter every weight).
+TEST(MisHeuristics, PowerAgreesWithBalanceOnVeachMis) {
+  const auto scene = test::loadAsset("assets/scenes/veach-mis.json");
+  const int w = 48, h = 32, spp = 1024;
+  RenderSettings s;
+  s.width = w;
+  s.height = h;
+  s.spp = spp;
+  s.seed = 4;
+  const FilmSnapshot balance = test::render(scene, s);
+  s.heuristic = MisHeuristic::Power;
+  s.seed = 5;
+  const FilmSnapshot power = test::render(scene, s);
+  std::string r;
+  EXPECT_LT(test::maxRegionZ(balance, power, 4, 2, &r), kMaxZ) << r;
+  EXPECT_EQ(balance.invalidSamples + power.invalidSamples, 0u);
+  // Decisive: the whole image's mean is known to 2 % (so a bias of a tenth shows at 5 standard
+  // errors; the regions are each known to a few per cent).
+  const auto e = test::regionMean(power, 0, 0, w, h);
+  EXPECT_LT(e.standardError, 0.02 * e.mean);
+}
+
+// Every direct technique with every unbiased survival strategy (8 combinations at 1024 spp
+// against MIS with rr-albedo at 2048: 2 x 2 regions x 3 channels x 8 = 96 z-tests).
 TEST(DirectTechniques, AgreeOnTheCornellBoxWithEverySurvivalStrategy) {
   const auto scene = test::loadAsset("assets/scenes/cornell-box.json");
-  const int w = 32, h = 32, spp = 2048;
-  const FilmSnapshot ref = renderWith(scene, w, h, spp, DirectTechnique::Mis);
+  const int w = 32, h = 32, spp = 1024;
+  const FilmSnapshot ref = renderWith(scene, w, h, 2 * spp, DirectTechnique::Mis);
   uint64_t seed = 10;
-  for (const DirectTechnique d : {DirectTechnique::Bsdf, DirectTechnique::Light})
-    for (const Survival sv : {Survival::RrAlbedo, Survival::RrThroughput}) {
+  for (const DirectTechnique d :
+       {DirectTechnique::Mis, DirectTechnique::Bsdf, DirectTechnique::Light})
+    for (const Survival sv : {Survival::RrAlbedo, Survival::RrRatio, Survival::RrThroughput}) {
+      if (d == DirectTechnique::Mis && sv == Survival::RrAlbedo) continue;  // the reference
       const FilmSnapshot f = renderWith(scene, w, h, spp, d, sv, LightSelection::Power, ++seed);
       std::string r;
       EXPECT_LT(test::maxRegionZ(ref, f, 2, 2, &r), kMaxZ)
@@ -202,22 +230,33 @@ PointProbe probe(const dvec3& point, const dvec3& viewFrom, double size = 20, fl
   return p;
 }
 
+// Every listed technique, and MIS with the power heuristic as well as the balance heuristic
+// when MIS is listed, estimates p.expected within 5 standard errors (plus `rounding`, relative:
+// float rounding of estimates whose variance is zero or nearly so).
 void expectAllTechniquesMatch(const PointProbe& p, int spp,
-                              std::initializer_list<DirectTechnique> modes, const char* what) {
+                              std::initializer_list<DirectTechnique> modes, const char* what,
+                              double rounding = 1e-6) {
   const auto scene = Scene::build(p.desc);
   uint64_t seed = 50;
+  std::vector<std::pair<DirectTechnique, MisHeuristic>> configs;
   for (const DirectTechnique d : modes) {
+    configs.push_back({d, MisHeuristic::Balance});
+    if (d == DirectTechnique::Mis) configs.push_back({d, MisHeuristic::Power});
+  }
+  for (const auto& [d, h] : configs) {
     RenderSettings s;
     s.direct = d;
+    s.heuristic = h;
     s.maxDepth = 1;
     s.spp = spp;
     s.seed = ++seed;
     const FilmSnapshot f = test::render(scene, s);
     const auto e = test::regionMean(f, 0, 0, 2, 2, 0);
-    EXPECT_NEAR(e.mean, p.expected, 5 * e.standardError + 1e-6 * p.expected)
-        << what << " " << name(d) << " (se " << e.standardError << ")";
-    EXPECT_LT(e.standardError, 0.02 * p.expected) << what << " " << name(d) << ": not decisive";
-    EXPECT_EQ(f.invalidSamples, 0u) << what << " " << name(d);
+    const std::string label = std::string(what) + " " + name(d) + " " + name(h);
+    EXPECT_NEAR(e.mean, p.expected, 5 * e.standardError + rounding * p.expected)
+        << label << " (se " << e.standardError << ")";
+    EXPECT_LT(e.standardError, 0.02 * p.expected) << label << ": not decisive";
+    EXPECT_EQ(f.invalidSamples, 0u) << label;
   }
 }
 
@@ -274,6 +313,118 @@ TEST(Analytic, QuadAndTriangleLightIrradiance) {
                              {DirectTechnique::Bsdf, DirectTechnique::Light, DirectTechnique::Mis},
                              triangle ? "triangle" : "quad");
   }
+}
+
+// A point light of intensity I at distance d gives E = I cos(theta) / d^2. It is a delta light:
+// light sampling finds it with weight 1 (also under MIS, whatever the heuristic), and its
+// estimate has no variance at a single shading point, so it must match to float rounding.
+// BSDF sampling never hits it: the BSDF-only image is black, exactly.
+constexpr double kPointRounding = 1e-5;
+
+PointProbe pointLightProbe() {
+  PointProbe p = probe({0, 0, 0}, {-2, 3, 2});
+  PointLightDesc l;
+  l.position = {-1, 2, 0.5};
+  l.intensity = vec3(5.f);
+  p.desc.pointLights.push_back(l);
+  const double d2 = 1 + 4 + 0.25, cosTheta = 2 / std::sqrt(d2);
+  p.expected = 0.5 / M_PI * 5.0 * cosTheta / d2;
+  return p;
+}
+
+TEST(Analytic, PointLightIrradiance) {
+  const PointProbe p = pointLightProbe();
+  expectAllTechniquesMatch(p, 256, {DirectTechnique::Light, DirectTechnique::Mis}, "point",
+                           kPointRounding);
+  RenderSettings s;
+  s.direct = DirectTechnique::Bsdf;
+  s.maxDepth = 1;
+  s.spp = 256;
+  const FilmSnapshot f = test::render(Scene::build(p.desc), s);
+  for (size_t i = 0; i < f.mean.size(); ++i)
+    EXPECT_EQ(f.mean[i], vec3(0.f)) << "pixel " << i
+                                    << ": BSDF sampling never hits a point light, so under "
+                                       "direct=bsdf a scene lit only by one must render black";
+}
+
+// A point light beside a sphere light: MIS and light sampling pick one of the two by power
+// (so the pick probability enters the delta light's estimate and the sphere's MIS weights)
+// and see both; BSDF sampling sees the sphere alone.
+TEST(Analytic, PointLightBesideASphereLight) {
+  PointProbe p = pointLightProbe();
+  const double pointE = p.expected;
+  MaterialDesc e;
+  e.name = "light";
+  e.emission = vec3(4.f);
+  p.desc.materials.push_back(e);
+  SphereDesc sphere;
+  sphere.material = 1;
+  sphere.radius = 0.5;
+  const double d = 3.0, theta = glm::radians(35.0);
+  sphere.center = {d * std::sin(theta), d * std::cos(theta), 0};
+  p.desc.spheres.push_back(sphere);
+  const double sphereE = 0.5 / M_PI * M_PI * 4.0 * (0.5 / d) * (0.5 / d) * std::cos(theta);
+  p.expected = pointE + sphereE;
+  expectAllTechniquesMatch(p, 50000, {DirectTechnique::Light, DirectTechnique::Mis},
+                           "point and sphere");
+  p.expected = sphereE;
+  expectAllTechniquesMatch(p, 100000, {DirectTechnique::Bsdf}, "point and sphere, BSDF only");
+}
+
+// A mirror (tint C) in front of an emitter: the camera sees C Le through the delta lobe. No
+// light sample competes at a delta vertex, so the emission its ray finds has MIS weight 1
+// under every technique (light-only included: weighting it 0 would make mirrors black). With
+// the max-depth strategy the path is deterministic and the value exact to float rounding;
+// with roulette at the mirror it is unbiased within 5 standard errors.
+TEST(Analytic, MirrorInFrontOfAnEmitterIsExact) {
+  SceneDesc d = test::emptyScene({-3, 3, 0}, {0, 0, 0}, 2, 2, 1e-4f);
+  MaterialDesc mirror;
+  mirror.name = "mirror";
+  mirror.type = MaterialType::Mirror;
+  mirror.specular = vec3(0.9f, 0.6f, 0.3f);
+  d.materials.push_back(mirror);
+  const float le = 2.f;
+  d.materials.push_back(test::lambert(vec3(0.f), vec3(le), /*twoSided=*/true));
+  MeshDesc plate;
+  plate.material = 0;
+  plate.positions = {{-1, 0, -1}, {-1, 0, 1}, {1, 0, 1}, {1, 0, -1}};
+  plate.triangles = {{0, 1, 2}, {0, 2, 3}};
+  d.meshes.push_back(plate);
+  // The emitter: a 2 x 2 quad around (3, 3, 0), facing the mirror's centre, where the camera
+  // ray reflects to.
+  MeshDesc light;
+  light.material = 1;
+  const dvec3 c(3, 3, 0), u = glm::normalize(dvec3(1, -1, 0)), v(0, 0, 1);
+  light.positions = {c - u - v, c + u - v, c + u + v, c - u + v};
+  light.triangles = {{0, 1, 2}, {0, 2, 3}};
+  d.meshes.push_back(light);
+  const auto scene = Scene::build(d);
+  uint64_t seed = 80;
+  for (const Survival sv : {Survival::MaxDepth, Survival::RrAlbedo})
+    for (const DirectTechnique t :
+         {DirectTechnique::Bsdf, DirectTechnique::Light, DirectTechnique::Mis}) {
+      RenderSettings rs;
+      rs.direct = t;
+      rs.survival = sv;
+      rs.maxDepth = 1;
+      rs.spp = 4096;
+      rs.seed = ++seed;
+      const FilmSnapshot f = test::render(scene, rs);
+      EXPECT_EQ(f.invalidSamples, 0u) << name(t);
+      for (int ch = 0; ch < 3; ++ch) {
+        const double expected = double(mirror.specular[ch]) * le;
+        const auto e = test::regionMean(f, 0, 0, 2, 2, ch);
+        const std::string label =
+            std::string(name(t)) + " " + name(sv) + " channel " + std::to_string(ch);
+        if (sv == Survival::MaxDepth) {
+          EXPECT_NEAR(e.mean, expected, 1e-6 * expected) << label;
+          EXPECT_EQ(e.standardError, 0.0) << label << ": a delta path has no variance";
+        } else {
+          EXPECT_NEAR(e.mean, expected, 5 * e.standardError) << label;
+          EXPECT_LT(e.standardError, 0.02 * expected) << label << ": not decisive";
+        }
+      }
+    }
 }
 
 // Hard cases: zero NaN/Inf samples and the analytic value within its bounds.
