@@ -164,7 +164,7 @@ TEST(SessionStress, ControlsHammeredFromOtherThreadsWhileRendering) {
       EXPECT_EQ(snap.mean.size(), size_t(snap.width) * snap.height);
       for (size_t i = 0; i < snap.mean.size(); ++i)
         if (!isFinite(snap.mean[i])) ADD_FAILURE() << "non-finite pixel in a snapshot";
-      EXPECT_LE(st.invalidSamples, 0u);
+      EXPECT_EQ(st.invalidSamples, 0u);
       (void)session.settings();
       (void)session.camera();
       (void)session.threadCount();
@@ -226,7 +226,9 @@ TEST(SessionStress, ControlsHammeredFromOtherThreadsWhileRendering) {
 }
 
 TEST(SessionStress, DestroyedWhileRendering) {
-  // The destructor stops and joins the workers, whatever state they are in.
+  // The destructor stops and joins the workers, whatever state they are in. There is nothing
+  // to compare: the test fails by a crash, a hang (CTest's timeout) or, under the sanitizers,
+  // a report of a worker touching the destroyed session.
   const auto scene = furnace();
   for (int i = 0; i < 20; ++i) {
     RenderSession session(scene, baseSettings(0), scene->camera());
@@ -235,7 +237,6 @@ TEST(SessionStress, DestroyedWhileRendering) {
     if (i % 3 == 0) session.restart(baseSettings(5), scene->camera());
     std::this_thread::sleep_for(std::chrono::microseconds(100 * i));
   }
-  SUCCEED();
 }
 
 TEST(SessionStress, WaitReturnsWhenAnotherThreadStops) {
