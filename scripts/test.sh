@@ -25,8 +25,9 @@ trap 'rm -rf "$results"' EXIT
 summary=()
 stage_failed=0
 
-# Runs ctest and writes one "<status> <test name>" line per test it ran to $results/<stage>
-# (status: passed, failed or skipped; a timeout, crash or "not run" is a failure).
+# Runs ctest and writes one "<status><TAB><test name>" line per test it ran to $results/<stage>
+# (status: passed, failed or skipped; a timeout, crash or "not run" is a failure). A name may
+# hold spaces (value-parameterised tests): it ends where CTest's dot leader begins.
 run_ctest() {
   local out=$results/$current
   local log=$results/$current.log
@@ -35,17 +36,17 @@ run_ctest() {
   awk '
     match($0, /^ *[0-9]+\/[0-9]+ +Test +#[0-9]+: /) {
       rest = substr($0, RSTART + RLENGTH)
-      name = rest
-      sub(/ .*/, "", name)
+      if (!match(rest, / \.+( +Passed|\*\*\*)/)) next
+      name = substr(rest, 1, RSTART - 1)
       status = "failed"
-      if (rest ~ /\.* +Passed +[0-9.]+ sec/) status = "passed"
-      else if (rest ~ /\*\*\*Skipped/) status = "skipped"
-      print status, name
+      if (rest ~ / \.+ +Passed +[0-9.]+ sec/) status = "passed"
+      else if (rest ~ / \.+\*\*\*Skipped/) status = "skipped"
+      print status "\t" name
     }' "$log" >"$out"
-  if ((rc != 0)) || grep -q '^failed ' "$out"; then stage_failed=1; fi
-  # A test that should have run but left no status line (ctest itself failed): a failure.
+  if ((rc != 0)) || grep -q '^failed' "$out"; then stage_failed=1; fi
+  # No status line at all (ctest itself failed): a failure.
   if [[ ! -s $out ]]; then
-    echo "failed <ctest-$current>" >"$out"
+    printf 'failed\t<ctest in stage %s>\n' "$current" >"$out"
     stage_failed=1
   fi
 }
@@ -58,10 +59,10 @@ stage() {
   "$@"
   local counts=""
   if [[ -f $results/$name ]]; then
-    counts=$(awk '{ n[$1]++ } END { printf "%4d passed, %d failed, %d skipped", n["passed"], n["failed"], n["skipped"] }' "$results/$name")
+    counts=$(awk -F '\t' '{ n[$1]++ } END { printf "%4d passed, %d failed, %d skipped", n["passed"], n["failed"], n["skipped"] }' "$results/$name")
     local skipped
-    skipped=$(awk '$1 == "skipped" { printf " %s", $2 }' "$results/$name")
-    if [[ -n $skipped ]]; then counts+=" (skipped:$skipped)"; fi
+    skipped=$(awk -F '\t' '$1 == "skipped" { printf "%s%s", sep, $2; sep = "; " }' "$results/$name")
+    if [[ -n $skipped ]]; then counts+=" (skipped: $skipped)"; fi
   fi
   summary+=("$(printf '%-8s %4d s  %s' "$name" $((SECONDS - t0)) "$counts")")
 }
@@ -105,20 +106,26 @@ done
 echo "==== stages (time, then that stage's tests)"
 printf '  %s\n' "${summary[@]}"
 if ((stage_failed)); then echo "  (a stage failed: the stages after it did not run)"; fi
-# Distinct tests over all stages: failed anywhere > passed somewhere > skipped everywhere.
-cat "$results"/release "$results"/asan "$results"/tsan "$results"/fuzz 2>/dev/null | awk '
+# Distinct tests over all stages (by name): failed anywhere > passed somewhere > skipped
+# everywhere.
+stage_results=()
+for s in release asan tsan fuzz; do
+  if [[ -f $results/$s ]]; then stage_results+=("$results/$s"); fi
+done
+awk -F '\t' '
   { rank = ($1 == "failed") ? 3 : ($1 == "passed") ? 2 : 1
     if (rank > best[$2]) best[$2] = rank }
   END {
+    passed = failed = skipped = 0
     for (t in best) {
-      if (best[t] == 3) { failed++; failedNames = failedNames " " t }
+      if (best[t] == 3) { failed++; failedNames = failedNames "\n    " t }
       else if (best[t] == 2) passed++
-      else { skipped++; skippedNames = skippedNames " " t }
+      else { skipped++; skippedNames = skippedNames "\n    " t }
     }
     printf "==== distinct tests: %d ran; %d passed, %d failed, %d skipped in every stage they ran\n",
            passed + failed + skipped, passed, failed, skipped
     if (failed) print "  failed:" failedNames
     if (skipped) print "  skipped:" skippedNames
     printf "%d passed, %d failed\n", passed, failed
-  }'
+  }' "${stage_results[@]}" /dev/null
 exit "$stage_failed"
