@@ -232,7 +232,9 @@ PointProbe probe(const dvec3& point, const dvec3& viewFrom, double size = 20, fl
 
 // Every listed technique, and MIS with the power heuristic as well as the balance heuristic
 // when MIS is listed, estimates p.expected within 5 standard errors (plus `rounding`, relative:
-// float rounding of estimates whose variance is zero or nearly so).
+// float rounding of estimates whose variance is zero or nearly so). `spp` is sized for the
+// noisiest technique listed; MIS with the power heuristic, low in variance wherever MIS is,
+// takes a quarter of it (and must still be decisive).
 void expectAllTechniquesMatch(const PointProbe& p, int spp,
                               std::initializer_list<DirectTechnique> modes, const char* what,
                               double rounding = 1e-6) {
@@ -248,7 +250,7 @@ void expectAllTechniquesMatch(const PointProbe& p, int spp,
     s.direct = d;
     s.heuristic = h;
     s.maxDepth = 1;
-    s.spp = spp;
+    s.spp = h == MisHeuristic::Power ? std::max(1, spp / 4) : spp;
     s.seed = ++seed;
     const FilmSnapshot f = test::render(scene, s);
     const auto e = test::regionMean(f, 0, 0, 2, 2, 0);
