@@ -86,7 +86,8 @@ std::string snapshotStem(const std::string& sceneName, const RenderSettings& s, 
   localtime_r(&when, &tm);
   std::strftime(date, sizeof date, "%Y%m%d-%H%M%S", &tm);
   return sceneName + "_" + date + "_" + name(s.direct) + "-" + name(s.heuristic) + "-" +
-         name(s.lights) + "-" + name(s.survival) + "_" + std::to_string(spp) + "spp";
+         name(s.lights) + "-" + name(s.survival) + "_" + name(s.sampler) + "_" +
+         std::to_string(spp) + "spp";
 }
 
 std::string SnapshotWriter::reserveStem(const std::string& folder, const std::string& stem,

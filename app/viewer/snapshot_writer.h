@@ -69,7 +69,7 @@ class SnapshotWriter {
 };
 
 /// The file name stem of a snapshot: scene, local time, the estimator's main settings and the
-/// spp, e.g. "cornell-box_20261213-101502_mis-balance-power-rr-albedo_64spp".
+/// sampler and spp, e.g. "cornell-box_20261213-101502_mis-balance-power-rr-albedo_sobol_64spp".
 std::string snapshotStem(const std::string& sceneName, const RenderSettings& s, int spp,
                          std::time_t when);
 

@@ -100,7 +100,10 @@ TEST(SnapshotWriter, StemNamesSceneTimeSettingsAndSpp) {
   tm.tm_sec = 2;
   tm.tm_isdst = -1;
   EXPECT_EQ(snapshotStem("cornell-box", s, 64, std::mktime(&tm)),
-            "cornell-box_20261213-101502_light-balance-power-rr-albedo_64spp");
+            "cornell-box_20261213-101502_light-balance-power-rr-albedo_independent_64spp");
+  s.sampler = SamplerType::ZSobol;
+  EXPECT_EQ(snapshotStem("cornell-box", s, 64, std::mktime(&tm)),
+            "cornell-box_20261213-101502_light-balance-power-rr-albedo_zsobol_64spp");
 }
 
 }  // namespace
