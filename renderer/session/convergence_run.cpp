@@ -1,5 +1,6 @@
 #include "session/convergence_run.h"
 
+#include "sampling/sampler.h"
 #include "session/render_session.h"
 
 namespace paprsek {
@@ -9,6 +10,10 @@ ConvergenceCurve measureConvergence(std::shared_ptr<const Scene> scene, RenderSe
                                     int maxSpp,
                                     const std::function<void(const ConvergencePoint&)>& onPoint) {
   ConvergenceCurve curve;
+  // zsobol lays its pattern out for the count the curve goes to, not for the first pass's one
+  // sample (a layout of one sample per block would make every sample a fresh scramble).
+  if (s.samplerSpp == 0)
+    s.samplerSpp = maxSpp > 0 ? maxSpp : s.spp > 0 ? s.spp : Sampler::kDefaultZSobolSpp;
   s.spp = 1;
   RenderSession session(std::move(scene), s, camera);
   session.start();
