@@ -43,6 +43,20 @@ int mergeCommand(Args& args) {
     std::fprintf(stderr, "merged %zu renders: %s spp (samples %s) -> %s and %s\n", files.size(),
                  spp ? spp->c_str() : "?", ranges ? ranges->c_str() : "?", out->c_str(),
                  png.c_str());
+    // What the error layers estimate (metrics/reference_noise.h).
+    const std::string* reps = merged.image.attribute("paprsek.replicates");
+    const std::string* sampler = merged.image.attribute("paprsek.setting.sampler");
+    if (reps)
+      std::fprintf(stderr,
+                   "%s independently seeded replicates: layer mean_variance estimates the "
+                   "variance of each pixel's mean from their spread (valid under any sampler)\n",
+                   reps->c_str());
+    else if (sampler && (*sampler == "sobol" || *sampler == "zsobol"))
+      std::fprintf(stderr,
+                   "note: the pooled variance is an independent-samples estimate; under %s the "
+                   "real error is usually far lower (merge renders of different --seed and equal "
+                   "spp for a direct estimate)\n",
+                   sampler->c_str());
   }
   return 0;
 }
