@@ -35,6 +35,7 @@ add_library(paprsek_renderer STATIC
   metrics/reference_noise.cpp
   sampling/distribution1d.cpp
   sampling/distribution2d.cpp
+  sampling/spherical_triangle.cpp
   sampling/warp.cpp
   scene/camera.cpp
   scene/json_parse.cpp
