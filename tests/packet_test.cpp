@@ -15,6 +15,7 @@ namespace {
 void expectSameHit(const Hit& a, const Hit& b) {
   EXPECT_EQ(a.material, b.material);
   EXPECT_EQ(a.light, b.light);
+  EXPECT_EQ(a.primitive, b.primitive);
   EXPECT_NEAR(a.t, b.t, 1e-4f * std::max(1.f, a.t));
   EXPECT_LT(glm::length(a.p - b.p), 1e-4f * std::max(1.f, glm::length(a.p)));
   EXPECT_EQ(a.ng, b.ng);

@@ -1,6 +1,6 @@
 // Hit reconstruction (Scene::intersect): the point lies on the triangle's plane, the geometric
 // normal is bit for bit the normalised cross product of the triangle's edges, and material
-// and emitter come from the right mesh.
+// and emitter come from the right mesh, the primitive index from the triangle hit.
 #include <gtest/gtest.h>
 
 #include "core/rng.h"
@@ -37,11 +37,14 @@ TEST(SceneHit, ReconstructsPointNormalAndMaterialFromTheTriangle) {
       if (m.material == hit.material) mesh = &m;
     ASSERT_NE(mesh, nullptr);
     bool matched = false;
-    for (const glm::uvec3& t : mesh->triangles) {
+    ASSERT_LT(hit.primitive, mesh->triangles.size());
+    for (uint32_t ti = 0; ti < mesh->triangles.size(); ++ti) {
+      const glm::uvec3& t = mesh->triangles[ti];
       const vec3 &p0 = mesh->positions[t.x], &p1 = mesh->positions[t.y], &p2 = mesh->positions[t.z];
       const vec3 ng = glm::normalize(glm::cross(p1 - p0, p2 - p0));
       if (ng != hit.ng) continue;
       matched = true;
+      EXPECT_EQ(hit.primitive, ti) << "the primitive index names the triangle that was hit";
       EXPECT_LT(std::abs(glm::dot(hit.p - p0, ng)), 1e-5f);
     }
     EXPECT_TRUE(matched) << "normal " << hit.ng.x << " " << hit.ng.y << " " << hit.ng.z;

@@ -445,6 +445,7 @@ void Scene::intersect16(const Ray* rays, int n, Hit* hits, bool* found) const {
 void Scene::reconstruct(unsigned geomID, unsigned primID, float u, float v, const vec3& embreeNg,
                         float t, Hit& hit) const {
   hit.t = t;
+  hit.primitive = primID;
   if (geomID == sphereGeomId_) {
     const Sphere& s = spheres_[primID];
     const vec3 n = glm::normalize(embreeNg);

@@ -46,7 +46,8 @@ struct Hit {
   float t;      ///< ray distance
   float error;  ///< absolute error bound of p (see core/ray_offset.h)
   uint32_t material;
-  int32_t light;  ///< emitter index or -1
+  int32_t light;       ///< emitter index or -1
+  uint32_t primitive;  ///< triangle index in its mesh (lightPdf needs it), or sphere index
 };
 
 /// A shadow-ray query as Embree traces it: origin, direction and the far end of the open
