@@ -7,6 +7,7 @@
 #include "core/rng.h"
 #include "integrator/light_selection.h"
 #include "lights/light.h"
+#include "sampling/spherical_triangle.h"
 #include "sampling/warp.h"
 #include "stats.h"
 #include "test_util.h"
@@ -322,6 +323,313 @@ TEST(LightSelection, LeavesOutLightsTheTechniqueNeverSamples) {
   const LightSelector sel =
       selectorFor(*scene, LightSelection::Power, DirectTechnique::Mis, EnvSampling::Bsdf);
   EXPECT_EQ(sel.powerDistribution().pmf(uint32_t(scene->environmentLight())), 0.f);
+}
+
+}  // namespace
+}  // namespace paprsek
+
+// ---- Solid-angle sampling of mesh lights (light.h, sampling/spherical_triangle.h) ----------
+
+namespace paprsek {
+namespace {
+
+// A planar light in y = 1 facing down, cut into a 4 x 4 grid of unequal quads (32 triangles:
+// more than kSolidAngleMeshMaxTriangles, so the per-triangle strategy applies).
+std::shared_ptr<const Scene> gridLightScene() {
+  SceneDesc d = test::emptyScene({0, 0, 10}, {0, 0, 0}, 8, 8);
+  MaterialDesc e;
+  e.name = "e";
+  e.emission = vec3(1.f, 2.f, 3.f);
+  d.materials.push_back(e);
+  MeshDesc m;
+  m.name = "grid";
+  const double xs[] = {-1, -0.6, 0, 0.3, 1.2}, zs[] = {-1, -0.2, 0.1, 0.7, 1};
+  for (const double z : zs)
+    for (const double x : xs) m.positions.push_back({x, 1, z});
+  for (uint32_t j = 0; j < 4; ++j)
+    for (uint32_t i = 0; i < 4; ++i) {
+      const uint32_t a = j * 5 + i, b = a + 1, c = a + 6, dd = a + 5;
+      m.triangles.push_back({a, c, dd});
+      m.triangles.push_back({a, b, c});
+    }
+  d.meshes.push_back(m);
+  return Scene::build(d);
+}
+
+bool sameSample(const LightSample& a, const LightSample& b) {
+  return a.wi == b.wi && a.point == b.point && a.Li == b.Li && a.pdf == b.pdf &&
+         a.delta == b.delta;
+}
+
+TEST(MeshLightSolidAngle, DefaultModeIsTheAreaSampler) {
+  const auto scene = quadLightScene(false);
+  const Light& light = scene->lights()[0];
+  const vec3 ref = -vec3(scene->origin()) + vec3(0.2f, -0.5f, 0.1f);
+  Pcg32 rng(1, 2);
+  for (int i = 0; i < 1000; ++i) {
+    const vec2 u = rng.next2D();
+    const LightSample a = sampleLight(*scene, light, ref, u);
+    ASSERT_TRUE(sameSample(a, sampleLight(*scene, light, ref, u, LightSampling::Area)));
+    Hit hit;
+    ASSERT_TRUE(scene->intersect(Ray{ref, a.wi}, hit));
+    ASSERT_EQ(lightPdf(*scene, light, ref, a.wi, hit.p, hit.ng),
+              lightPdf(*scene, light, ref, a.wi, hit.p, hit.ng, hit.primitive, LightSampling::Area));
+  }
+}
+
+struct SaCase {
+  const char* name;
+  bool grid, twoSided;
+  vec3 ref;  // relative to the world origin
+  LightSampling mode;
+};
+
+class MeshLightSolidAngleSampling : public ::testing::TestWithParam<SaCase> {};
+
+// Chi-square of the sampled points over cells of every triangle (each cut into 16 congruent
+// sub-triangles) against the densities the strategy of light.h implies: the cell's solid angle
+// over the emitter's (whole-emitter strategy), or the triangle's area pick probability times
+// the cell's share of the triangle's solid angle (or of its area, for triangles `auto` leaves
+// to area sampling). Then: the sampled pdf equals lightPdf at the point a ray along the sampled
+// direction hits, and lightPdf integrates to one over the sphere.
+TEST_P(MeshLightSolidAngleSampling, MatchesTheStrategyDensityAndLightPdf) {
+  const SaCase c = GetParam();
+  const auto scene = c.grid ? gridLightScene() : quadLightScene(c.twoSided);
+  const Light& light = scene->lights()[0];
+  const TriangleMesh& m = scene->meshes()[0];
+  const vec3 o = -vec3(scene->origin()), ref = o + c.ref;
+  const uint32_t nt = uint32_t(m.triangles.size());
+  constexpr int kS = 4, kN = 300000;
+  // Per-triangle selection probability and whether the triangle is sampled by solid angle.
+  std::vector<double> omega(nt), pick(nt);
+  std::vector<bool> sa(nt);
+  double total = 0;
+  bool whole = nt <= kSolidAngleMeshMaxTriangles;
+  for (uint32_t t = 0; t < nt; ++t) {
+    const glm::uvec3 tri = m.triangles[t];
+    const SphericalTriangleInfo info = sphericalTriangleInfo(
+        ref, m.positions[tri.x], m.positions[tri.y], m.positions[tri.z]);
+    omega[t] = info.solidAngle;
+    const bool weighted = light.twoSided || info.inFront;
+    if (weighted) total += omega[t];
+    if (weighted && !info.sampleable) whole = false;
+    sa[t] = info.sampleable &&
+            (c.mode == LightSampling::SolidAngle || info.solidAngle >= kAutoMinSolidAngle);
+  }
+  whole = whole && (c.mode == LightSampling::SolidAngle || total >= kAutoMinSolidAngle);
+  int saTriangles = 0;
+  for (uint32_t t = 0; t < nt; ++t) {
+    const glm::uvec3 tri = m.triangles[t];
+    const bool weighted = light.twoSided ||
+                          sphericalTriangleInfo(ref, m.positions[tri.x], m.positions[tri.y],
+                                                m.positions[tri.z]).inFront;
+    if (whole) sa[t] = true;
+    pick[t] = whole ? (weighted ? omega[t] / total : 0.0) : light.triangles.pmf(t);
+    saTriangles += sa[t];
+  }
+  if (c.mode == LightSampling::Auto && c.grid) {
+    EXPECT_GT(saTriangles, 0) << "the case should mix both samplers";
+    EXPECT_LT(saTriangles, int(nt)) << "the case should mix both samplers";
+  }
+  // Cells: sub-triangle (i, j, down) of triangle t at index t * kS^2 + ...
+  std::vector<double> exp(size_t(nt) * kS * kS, 0.0), obs(exp.size(), 0.0);
+  for (uint32_t t = 0; t < nt; ++t) {
+    const glm::uvec3 tri = m.triangles[t];
+    const dvec3 P0(m.positions[tri.x]), P1(m.positions[tri.y]), P2(m.positions[tri.z]);
+    const auto at = [&](double b1, double b2) {
+      return vec3((1 - b1 - b2) * P0 + b1 * P1 + b2 * P2);
+    };
+    int k = 0;
+    for (int i = 0; i < kS; ++i)
+      for (int j = 0; i + j < kS; ++j)
+        for (int down = 0; down < 2; ++down) {
+          if (down && i + j >= kS - 1) continue;
+          const double a = double(i) / kS, b = double(j) / kS, h = 1.0 / kS;
+          const double cell = down ? triangleSolidAngle(ref, at(a + h, b), at(a + h, b + h),
+                                                        at(a, b + h))
+                                   : triangleSolidAngle(ref, at(a, b), at(a + h, b), at(a, b + h));
+          const double share = sa[t] ? cell / omega[t] : 1.0 / (kS * kS);
+          exp[size_t(t) * kS * kS + size_t(k++)] = kN * pick[t] * share;
+        }
+  }
+  const auto cellOf = [&](const vec3& p, uint32_t* triOut) -> int {
+    for (uint32_t t = 0; t < nt; ++t) {
+      const glm::uvec3 tri = m.triangles[t];
+      const dvec3 P0(m.positions[tri.x]), e1 = dvec3(m.positions[tri.y]) - P0,
+                  e2 = dvec3(m.positions[tri.z]) - P0, q = dvec3(p) - P0;
+      const dvec3 n = glm::cross(e1, e2);
+      const double b1 = glm::dot(glm::cross(q, e2), n) / glm::dot(n, n),
+                   b2 = glm::dot(glm::cross(e1, q), n) / glm::dot(n, n);
+      if (b1 < -1e-6 || b2 < -1e-6 || b1 + b2 > 1 + 1e-6) continue;
+      const double fi = std::clamp(b1 * kS, 0.0, kS - 1e-9), fj = std::clamp(b2 * kS, 0.0, kS - 1e-9);
+      int i = int(fi), j = int(fj);
+      if (i + j > kS - 1) j = kS - 1 - i;
+      const bool down = (fi - i) + (fj - j) > 1.0 && i + j < kS - 1;
+      int k = 0;
+      for (int ii = 0; ii < kS; ++ii)
+        for (int jj = 0; ii + jj < kS; ++jj)
+          for (int dn = 0; dn < 2; ++dn) {
+            if (dn && ii + jj >= kS - 1) continue;
+            if (ii == i && jj == j && dn == int(down)) {
+              *triOut = t;
+              return int(t) * kS * kS + k;
+            }
+            ++k;
+          }
+    }
+    return -1;
+  };
+  Pcg32 rng(31, uint64_t(c.ref.x * 1000 + c.grid));
+  int mismatches = 0, otherTriangle = 0, traced = 0;
+  for (int i = 0; i < kN; ++i) {
+    const LightSample ls = sampleLight(*scene, light, ref, rng.next2D(), c.mode);
+    ASSERT_GT(ls.pdf, 0.f);
+    ASSERT_TRUE(std::isfinite(ls.pdf));
+    ASSERT_TRUE(isFinite(ls.wi) && isFinite(ls.point) && isFinite(ls.Li));
+    uint32_t t = 0;
+    const int cell = cellOf(ls.point, &t);  // barycentrics ignore the offset off the plane
+    ASSERT_GE(cell, 0) << "sampled point off the light";
+    obs[size_t(cell)] += 1;
+    if (i < 3000) {
+      Hit hit;
+      ASSERT_TRUE(scene->intersect(Ray{ref, ls.wi}, hit));
+      ASSERT_EQ(hit.light, 0);
+      ++traced;
+      if (hit.primitive != t) {
+        ++otherTriangle;  // a direction on a shared edge: the neighbour's density applies
+        continue;
+      }
+      const float pdf =
+          lightPdf(*scene, light, ref, ls.wi, hit.p, hit.ng, hit.primitive, c.mode);
+      // Solid-angle densities are reproduced exactly; area ones up to the hit point's rounding.
+      if (std::abs(pdf - ls.pdf) > (sa[t] ? 0.f : 1e-3f * ls.pdf)) ++mismatches;
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_LE(otherTriangle, 3);
+  const auto r = test::chiSquareTest(obs, exp);
+  EXPECT_GT(r.pValue, test::sidak(kAlpha, 5)) << c.name << "\n" << r.report;
+
+  test::RunningStats integral;
+  for (int i = 0; i < 400000; ++i) {
+    const vec3 w = squareToUniformSphere(rng.next2D());
+    Hit hit;
+    double v = 0;
+    if (scene->intersect(Ray{ref, w}, hit) && hit.light == 0) {
+      const float p = lightPdf(*scene, light, ref, w, hit.p, hit.ng, hit.primitive, c.mode);
+      ASSERT_TRUE(std::isfinite(p));
+      v = 4 * M_PI * p;
+    }
+    integral.add(v);
+  }
+  EXPECT_NEAR(integral.mean, 1.0, 5 * integral.standardError()) << c.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, MeshLightSolidAngleSampling,
+    ::testing::Values(SaCase{"quad", false, false, {0.2f, -0.5f, 0.1f}, LightSampling::SolidAngle},
+                      SaCase{"quad-auto", false, false, {0.2f, -0.5f, 0.1f}, LightSampling::Auto},
+                      SaCase{"quad-two-sided-above", false, true, {0.4f, 1.3f, -0.2f},
+                             LightSampling::SolidAngle},
+                      SaCase{"grid", true, false, {0.2f, 0.2f, 0.1f}, LightSampling::SolidAngle},
+                      SaCase{"grid-auto", true, false, {0.2f, -1.0f, 0.1f}, LightSampling::Auto}),
+    [](const auto& info) {
+      std::string s = info.param.name;
+      std::replace(s.begin(), s.end(), '-', '_');
+      return s;
+    });
+
+// Triangles failing the fallback criterion are sampled by area: the very samples `area` gives.
+// `auto` is area below kAutoMinSolidAngle and solid angle above it.
+TEST(MeshLightSolidAngle, FallbackAndAutoReproduceTheChosenSamplerBitForBit) {
+  const auto quad = quadLightScene(false);
+  const auto grid = gridLightScene();
+  struct Case {
+    const Scene* scene;
+    vec3 ref;
+    LightSampling mode;
+    LightSampling same;  // the mode whose samples must be reproduced
+  };
+  const Case cases[] = {
+      {quad.get(), {0.2f, -3e4f, 0.1f}, LightSampling::SolidAngle, LightSampling::Area},  // distant
+      {quad.get(), {5.f, 1.f - 1e-5f, 0.f}, LightSampling::SolidAngle, LightSampling::Area},  // grazing
+      {grid.get(), {5.f, 1.f - 1e-5f, 0.f}, LightSampling::SolidAngle, LightSampling::Area},
+      {quad.get(), {0.2f, -20.f, 0.1f}, LightSampling::Auto, LightSampling::Area},  // small
+      {quad.get(), {0.2f, -0.5f, 0.1f}, LightSampling::Auto, LightSampling::SolidAngle},
+      {grid.get(), {0.2f, -20.f, 0.1f}, LightSampling::Auto, LightSampling::Area},
+      {grid.get(), {-0.8f, 0.9f, -0.8f}, LightSampling::Auto, LightSampling::SolidAngle},
+  };
+  for (const Case& c : cases) {
+    const Light& light = c.scene->lights()[0];
+    const vec3 ref = -vec3(c.scene->origin()) + c.ref;
+    // The criterion as documented, for the record of which case is which.
+    const TriangleMesh& m = c.scene->meshes()[0];
+    double total = 0;
+    bool allSampleable = true, noneSampleable = true;
+    for (const glm::uvec3& t : m.triangles) {
+      const auto info = sphericalTriangleInfo(ref, m.positions[t.x], m.positions[t.y], m.positions[t.z]);
+      total += info.solidAngle;
+      allSampleable = allSampleable && info.sampleable;
+      noneSampleable = noneSampleable && !info.sampleable;
+    }
+    if (c.mode == LightSampling::SolidAngle) {
+      EXPECT_TRUE(noneSampleable) << c.ref.y;
+    }
+    if (c.mode == LightSampling::Auto && c.same == LightSampling::Area) {
+      EXPECT_LT(total, kAutoMinSolidAngle) << c.ref.y;
+    }
+    if (c.mode == LightSampling::Auto && c.same == LightSampling::SolidAngle &&
+        c.scene == quad.get()) {
+      EXPECT_GE(total, kAutoMinSolidAngle);
+    }
+    Pcg32 rng(9, uint64_t(c.ref.y * 100));
+    int differ = 0, finite = 0;
+    for (int i = 0; i < 2000; ++i) {
+      const vec2 u = rng.next2D();
+      const LightSample a = sampleLight(*c.scene, light, ref, u, c.mode);
+      const LightSample b = sampleLight(*c.scene, light, ref, u, c.same);
+      differ += !sameSample(a, b);
+      finite += std::isfinite(a.pdf) && isFinite(a.wi) && isFinite(a.Li);
+    }
+    if (c.same == LightSampling::SolidAngle && c.scene == grid.get()) {
+      // Near the grid's corner only the near triangles pass kAutoMinSolidAngle: the picked
+      // triangle decides between the samplers.
+      EXPECT_GT(differ, 0) << "auto near the grid's corner mixes samplers";
+      EXPECT_LT(differ, 2000) << "auto near the grid's corner mixes samplers";
+    } else {
+      EXPECT_EQ(differ, 0) << c.ref.x << " " << c.ref.y;
+    }
+    EXPECT_EQ(finite, 2000);
+  }
+}
+
+// Behind a one-sided emitter (nothing to gain, Li = 0) and in its plane: finite pdfs, never
+// NaN/Inf, and lightPdf agrees with the samples.
+TEST(MeshLightSolidAngle, BehindAndInThePlaneOfTheEmitterStayFinite) {
+  const auto scene = quadLightScene(false);
+  const Light& light = scene->lights()[0];
+  const vec3 o = -vec3(scene->origin());
+  for (const LightSampling mode : {LightSampling::SolidAngle, LightSampling::Auto}) {
+    for (const vec3 r : {vec3(0.2f, 1.5f, 0.1f), vec3(0.2f, 1.f + 1e-6f, 0.1f),
+                         vec3(4.f, 1.f, 0.3f), vec3(0.f, 1.f, 0.f), vec3(-1.f, 1.f, -1.f)}) {
+      const vec3 ref = o + r;
+      Pcg32 rng(12, uint64_t(r.y * 1e6));
+      for (int i = 0; i < 2000; ++i) {
+        const LightSample ls = sampleLight(*scene, light, ref, rng.next2D(), mode);
+        ASSERT_TRUE(std::isfinite(ls.pdf) && ls.pdf >= 0.f);
+        ASSERT_TRUE(isFinite(ls.wi) && isFinite(ls.Li) && isFinite(ls.point));
+        if (r.y >= 1.f) {
+          ASSERT_EQ(ls.Li, vec3(0.f)) << "the back of a one-sided emitter is dark";
+        }
+        const vec3 w = squareToUniformSphere(rng.next2D());
+        Hit hit;
+        if (scene->intersect(Ray{ref, w}, hit) && hit.light == 0) {
+          const float p = lightPdf(*scene, light, ref, w, hit.p, hit.ng, hit.primitive, mode);
+          ASSERT_TRUE(std::isfinite(p) && p >= 0.f);
+        }
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -101,7 +101,10 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, Pcg32& rng, PathSample& ou
     const vec3 Le = emittedRadiance(light, hit.ng, -ray.d);
     if (!isBlack(Le)) {
       const float w = emissionWeight(
-          hit.light, [&] { return lightPdf(scene_, light, st.prevP, ray.d, hit.p, hit.ng); });
+          hit.light, [&] {
+            return lightPdf(scene_, light, st.prevP, ray.d, hit.p, hit.ng, hit.primitive,
+                            s_.lightSampling);
+          });
       if (w > 0.f) addPart(out, depth - 1, false, st.beta * Le * w);
     }
   }
@@ -137,7 +140,7 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, Pcg32& rng, PathSample& ou
   if (!bsdf.isDelta() && selector_.anySampled()) {
     const auto sampleOne = [&](uint32_t li, float pick) {
       const Light& light = lights[li];
-      const LightSample ls = sampleLight(scene_, light, hit.p, rng.next2D());
+      const LightSample ls = sampleLight(scene_, light, hit.p, rng.next2D(), s_.lightSampling);
       if (!(ls.pdf > 0.f) || isBlack(ls.Li) || glm::dot(ls.wi, ng) <= 0.f) return;
       const vec3 wi = frame.toLocal(ls.wi);
       const vec3 f = bsdf.eval(wo, wi);

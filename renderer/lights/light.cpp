@@ -2,6 +2,7 @@
 
 #include "core/ray_offset.h"
 #include "core/trig.h"
+#include "sampling/spherical_triangle.h"
 #include "sampling/warp.h"
 #include "scene/scene.h"
 
@@ -21,14 +22,14 @@ Cone sphereCone(float r2, float d2) {
   return c;
 }
 
-LightSample sampleMesh(const Scene& scene, const Light& light, const vec3& ref, vec2 u) {
+// The point with barycentrics b on triangle ti as a light sample: direction, radiance and the
+// shadow-ray end. `areaPdf` true: the pdf is the area density converted to solid angle (the
+// `area` sampler, bit for bit as it always was); false: the caller sets it.
+LightSample meshPoint(const Light& light, const TriangleMesh& m, uint32_t ti, vec2 b,
+                      const vec3& ref, bool areaPdf) {
   LightSample ls;
-  const TriangleMesh& m = scene.meshes()[light.shape];
-  float ux;
-  const uint32_t ti = light.triangles.sample(u.x, &ux);
   const glm::uvec3 t = m.triangles[ti];
   const vec3 &p0 = m.positions[t.x], &p1 = m.positions[t.y], &p2 = m.positions[t.z];
-  const vec2 b = squareToUniformTriangle(vec2(ux, u.y));
   const vec3 p = (1.f - b.x - b.y) * p0 + b.x * p1 + b.y * p2;
   const vec3& n = light.normals[ti];
   const vec3 d = p - ref;
@@ -38,7 +39,7 @@ LightSample sampleMesh(const Scene& scene, const Light& light, const vec3& ref, 
   ls.wi = d / dist;
   const float cosL = -glm::dot(n, ls.wi);
   if (cosL == 0.f) return ls;
-  ls.pdf = dist2 / (std::abs(cosL) * light.area);
+  ls.pdf = areaPdf ? dist2 / (std::abs(cosL) * light.area) : 1.f;
   if (!std::isfinite(ls.pdf)) {
     ls.pdf = 0.f;
     return ls;
@@ -47,6 +48,103 @@ LightSample sampleMesh(const Scene& scene, const Light& light, const vec3& ref, 
   ls.point = offsetRayOrigin(p, cosL > 0.f ? n : -n,
                              triangleHitError(p0, p1, p2, 1.f - b.x - b.y, b.x, b.y));
   return ls;
+}
+
+SphericalTriangleInfo triangleInfo(const TriangleMesh& m, uint32_t ti, const vec3& ref) {
+  const glm::uvec3 t = m.triangles[ti];
+  return sphericalTriangleInfo(ref, m.positions[t.x], m.positions[t.y], m.positions[t.z]);
+}
+
+// Whether a triangle (per-triangle strategy) is sampled by solid angle.
+bool bySolidAngle(const SphericalTriangleInfo& info, LightSampling mode) {
+  return info.sampleable &&
+         (mode == LightSampling::SolidAngle || info.solidAngle >= kAutoMinSolidAngle);
+}
+
+// The whole-emitter strategy of light.h: the weights w_i when it applies at ref.
+struct WholeEmitter {
+  bool use = false;
+  uint32_t n = 0;
+  double w[kSolidAngleMeshMaxTriangles];
+  double total = 0.0;
+};
+WholeEmitter wholeEmitter(const Light& light, const TriangleMesh& m, const vec3& ref,
+                          LightSampling mode) {
+  WholeEmitter e;
+  if (mode == LightSampling::Area || m.triangles.size() > kSolidAngleMeshMaxTriangles) return e;
+  e.n = uint32_t(m.triangles.size());
+  for (uint32_t i = 0; i < e.n; ++i) {
+    const SphericalTriangleInfo info = triangleInfo(m, i, ref);
+    e.w[i] = light.twoSided || info.inFront ? info.solidAngle : 0.0;
+    if (e.w[i] > 0.0 && !info.sampleable) return e;  // use stays false
+    e.total += e.w[i];
+  }
+  e.use = e.total > 0.0 && (mode == LightSampling::SolidAngle || e.total >= kAutoMinSolidAngle);
+  return e;
+}
+
+// A solid-angle sample of triangle ti with the given pdf (pick probability / Omega_i).
+LightSample solidAngleMeshSample(const Light& light, const TriangleMesh& m, uint32_t ti,
+                                 const vec3& ref, vec2 u, float pdf) {
+  const glm::uvec3 t = m.triangles[ti];
+  const SphericalTriangleSample st =
+      sampleSphericalTriangle(ref, m.positions[t.x], m.positions[t.y], m.positions[t.z], u);
+  if (!(st.pdf > 0.0)) return {};
+  LightSample ls = meshPoint(light, m, ti, vec2(float(st.b1), float(st.b2)), ref, false);
+  if (ls.pdf > 0.f) ls.pdf = pdf;
+  return ls;
+}
+
+LightSample sampleMesh(const Scene& scene, const Light& light, const vec3& ref, vec2 u,
+                       LightSampling mode) {
+  const TriangleMesh& m = scene.meshes()[light.shape];
+  if (mode != LightSampling::Area) {
+    const WholeEmitter e = wholeEmitter(light, m, ref, mode);
+    if (e.use) {
+      // Pick i with probability w_i / total from u.x, and rescale u.x inside its bin.
+      const double x = double(u.x) * e.total;
+      uint32_t last = e.n - 1;
+      while (e.w[last] == 0.0) --last;  // total > 0: some weight is positive
+      uint32_t i = 0;
+      double below = 0.0;
+      while (i < last && (e.w[i] == 0.0 || below + e.w[i] <= x)) below += e.w[i++];
+      const float ux = std::min(float((x - below) / e.w[i]), 0x1.fffffep-1f);
+      return solidAngleMeshSample(light, m, i, ref, vec2(std::max(ux, 0.f), u.y),
+                                  float(1.0 / e.total));
+    }
+  }
+  float ux;
+  const uint32_t ti = light.triangles.sample(u.x, &ux);
+  if (mode != LightSampling::Area) {
+    const SphericalTriangleInfo info = triangleInfo(m, ti, ref);
+    if (bySolidAngle(info, mode))
+      return solidAngleMeshSample(light, m, ti, ref, vec2(ux, u.y),
+                                  float(double(light.triangles.pmf(ti)) / info.solidAngle));
+  }
+  return meshPoint(light, m, ti, squareToUniformTriangle(vec2(ux, u.y)), ref, true);
+}
+
+float meshAreaPdf(const Light& light, const vec3& ref, const vec3& wi, const vec3& hitPoint,
+                  const vec3& hitNg) {
+  const vec3 d = hitPoint - ref;
+  const float cosL = std::abs(glm::dot(hitNg, wi));
+  if (cosL == 0.f) return 0.f;
+  const float pdf = glm::dot(d, d) / (cosL * light.area);
+  return std::isfinite(pdf) ? pdf : 0.f;
+}
+
+float meshPdf(const Scene& scene, const Light& light, const vec3& ref, const vec3& wi,
+              const vec3& hitPoint, const vec3& hitNg, uint32_t ti, LightSampling mode) {
+  if (mode != LightSampling::Area) {
+    const TriangleMesh& m = scene.meshes()[light.shape];
+    if (ti >= m.triangles.size()) return 0.f;
+    const WholeEmitter e = wholeEmitter(light, m, ref, mode);
+    if (e.use) return e.w[ti] > 0.0 ? float(1.0 / e.total) : 0.f;
+    const SphericalTriangleInfo info = triangleInfo(m, ti, ref);
+    if (bySolidAngle(info, mode))
+      return float(double(light.triangles.pmf(ti)) / info.solidAngle);
+  }
+  return meshAreaPdf(light, ref, wi, hitPoint, hitNg);
 }
 
 LightSample sampleSphere(const Scene& scene, const Light& light, const vec3& ref, vec2 u) {
@@ -106,10 +204,11 @@ vec3 emittedRadiance(const Light& light, const vec3& ng, const vec3& w) {
   return vec3(0.f);
 }
 
-LightSample sampleLight(const Scene& scene, const Light& light, const vec3& ref, vec2 u) {
+LightSample sampleLight(const Scene& scene, const Light& light, const vec3& ref, vec2 u,
+                        LightSampling mode) {
   switch (light.type) {
     case LightType::Mesh:
-      return sampleMesh(scene, light, ref, u);
+      return sampleMesh(scene, light, ref, u, mode);
     case LightType::Sphere:
       return sampleSphere(scene, light, ref, u);
     case LightType::Environment: {
@@ -137,15 +236,11 @@ LightSample sampleLight(const Scene& scene, const Light& light, const vec3& ref,
 }
 
 float lightPdf(const Scene& scene, const Light& light, const vec3& ref, const vec3& wi,
-               const vec3& hitPoint, const vec3& hitNg) {
+               const vec3& hitPoint, const vec3& hitNg, uint32_t hitPrimitive,
+               LightSampling mode) {
   switch (light.type) {
-    case LightType::Mesh: {
-      const vec3 d = hitPoint - ref;
-      const float cosL = std::abs(glm::dot(hitNg, wi));
-      if (cosL == 0.f) return 0.f;
-      const float pdf = glm::dot(d, d) / (cosL * light.area);
-      return std::isfinite(pdf) ? pdf : 0.f;
-    }
+    case LightType::Mesh:
+      return meshPdf(scene, light, ref, wi, hitPoint, hitNg, hitPrimitive, mode);
     case LightType::Sphere: {
       const Sphere& s = scene.spheres()[light.shape];
       const vec3 toC = s.center - ref;

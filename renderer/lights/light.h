@@ -1,4 +1,4 @@
-// Emitters: emissive triangle meshes (sampled by area), exact spheres (sampled by the solid
+// Emitters: emissive triangle meshes (sampled by area or by solid angle, see below), exact spheres (sampled by the solid
 // angle of their visible cap; by area from inside), point lights (delta) and the environment
 // (sampled by its map, see environment.h). Every pdf returned
 // here is per solid angle at the reference point and excludes the light-pick probability,
@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/math.h"
+#include "core/settings.h"
 #include "sampling/distribution1d.h"
 
 namespace paprsek {
@@ -40,13 +41,43 @@ struct LightSample {
   bool delta = false;
 };
 
-/// Samples a point on `light` as seen from `ref`. pdf == 0 means no sample.
-LightSample sampleLight(const Scene& scene, const Light& light, const vec3& ref, vec2 u);
+/// Mesh lights under LightSampling::SolidAngle and ::Auto (the mode changes nothing else).
+/// The triangles' solid angles, their fallback criterion and the sampling are in
+/// sampling/spherical_triangle.h. Two strategies, chosen per shading point `ref`:
+///  whole emitter  a mesh of at most kSolidAngleMeshMaxTriangles triangles picks a triangle
+///                 with probability proportional to its solid angle w_i = Omega_i (0 for a
+///                 triangle whose back faces ref on a one-sided emitter) and samples it
+///                 uniformly: the density is 1 / sum w over the whole emitter. Used iff
+///                 sum w > 0, every triangle with w_i > 0 passes the fallback criterion, and
+///                 (auto only) sum w >= kAutoMinSolidAngle.
+///  per triangle   otherwise: the triangle is picked by area from u.x as under `area`; it is
+///                 then sampled uniformly in its solid angle iff it passes the fallback
+///                 criterion and (auto only) Omega_i >= kAutoMinSolidAngle, else by area.
+/// Either way u.x picks the triangle and its remainder, rescaled to [0,1), drives the
+/// triangle's first coordinate, so stratified 2D input stays stratified. Every choice is a
+/// deterministic function of (ref, mesh, mode) that lightPdf repeats.
+inline constexpr uint32_t kSolidAngleMeshMaxTriangles = 8;
+/// Auto: solid angle pays where the emitter (or triangle) subtends at least this many
+/// steradians; below, the area density d^2 / (A cos) varies too little across it to matter.
+inline constexpr double kAutoMinSolidAngle = 0.05;
 
-/// Solid-angle density with which sampleLight would produce the direction `wi` from `ref`,
-/// given that the ray (ref, wi) first hits the light at `hitPoint` with geometric normal `hitNg`.
+/// Samples a point on `light` as seen from `ref`. pdf == 0 means no sample. `mode` matters for
+/// mesh lights only; LightSampling::Area is the sampler the renderer always had.
+LightSample sampleLight(const Scene& scene, const Light& light, const vec3& ref, vec2 u,
+                        LightSampling mode = LightSampling::Area);
+
+/// Solid-angle density with which sampleLight(..., mode) would produce the direction `wi` from
+/// `ref`, given that the ray (ref, wi) first hits the light at `hitPoint` with geometric normal
+/// `hitNg` on primitive `hitPrimitive` (Hit::primitive: the mesh triangle; unused for other
+/// lights and under `area`).
 float lightPdf(const Scene& scene, const Light& light, const vec3& ref, const vec3& wi,
-               const vec3& hitPoint, const vec3& hitNg);
+               const vec3& hitPoint, const vec3& hitNg, uint32_t hitPrimitive,
+               LightSampling mode = LightSampling::Area);
+/// The same under LightSampling::Area, which needs no primitive.
+inline float lightPdf(const Scene& scene, const Light& light, const vec3& ref, const vec3& wi,
+                      const vec3& hitPoint, const vec3& hitNg) {
+  return lightPdf(scene, light, ref, wi, hitPoint, hitNg, 0, LightSampling::Area);
+}
 
 /// Radiance the light emits at a surface point with geometric normal `ng` towards direction
 /// `w` (pointing away from the light).
