@@ -203,7 +203,9 @@ PointProbe probe(const dvec3& point, const dvec3& viewFrom, double size = 20, fl
 }
 
 void expectAllTechniquesMatch(const PointProbe& p, int spp,
-                              std::initializer_list<DirectTechnique> modes, const char* what) {
+                              std::initializer_list<DirectTechnique> modes, const char* what,
+                              LightSampling lightSampling = LightSampling::Area,
+                              double relTol = 1e-6) {
   const auto scene = Scene::build(p.desc);
   uint64_t seed = 50;
   for (const DirectTechnique d : modes) {
@@ -212,12 +214,15 @@ void expectAllTechniquesMatch(const PointProbe& p, int spp,
     s.maxDepth = 1;
     s.spp = spp;
     s.seed = ++seed;
+    s.lightSampling = lightSampling;
     const FilmSnapshot f = test::render(scene, s);
     const auto e = test::regionMean(f, 0, 0, 2, 2, 0);
-    EXPECT_NEAR(e.mean, p.expected, 5 * e.standardError + 1e-6 * p.expected)
-        << what << " " << name(d) << " (se " << e.standardError << ")";
-    EXPECT_LT(e.standardError, 0.02 * p.expected) << what << " " << name(d) << ": not decisive";
-    EXPECT_EQ(f.invalidSamples, 0u) << what << " " << name(d);
+    EXPECT_NEAR(e.mean, p.expected, 5 * e.standardError + relTol * p.expected)
+        << what << " " << name(d) << " " << name(lightSampling) << " (se " << e.standardError
+        << ")";
+    EXPECT_LT(e.standardError, 0.02 * p.expected)
+        << what << " " << name(d) << " " << name(lightSampling) << ": not decisive";
+    EXPECT_EQ(f.invalidSamples, 0u) << what << " " << name(d) << " " << name(lightSampling);
   }
 }
 
@@ -274,6 +279,54 @@ TEST(Analytic, QuadAndTriangleLightIrradiance) {
                              {DirectTechnique::Bsdf, DirectTechnique::Light, DirectTechnique::Mis},
                              triangle ? "triangle" : "quad");
   }
+}
+
+// The same quad and triangle under solid-angle sampling of the emitter (light.h): light-only
+// and MIS (whose BSDF-hit weights need lightPdf of the hit triangle) match Lambert's formula.
+// From the receiver the quad subtends ~0.16 sr, the triangle ~0.08 sr: `auto` samples both
+// by solid angle too (kAutoMinSolidAngle = 0.05).
+TEST(Analytic, QuadAndTriangleLightIrradianceUnderSolidAngleSampling) {
+  for (const bool triangle : {false, true}) {
+    PointProbe p = probe({0, 0, 0}, {-2, 3, 2});
+    MaterialDesc e;
+    e.name = "light";
+    e.emission = vec3(3.f);
+    p.desc.materials.push_back(e);
+    MeshDesc m;
+    m.material = 1;
+    m.positions = {{0.5, 2.0, -0.5}, {1.5, 1.5, -0.5}, {1.5, 1.5, 0.7}, {0.5, 2.0, 0.7}};
+    if (triangle) m.positions.pop_back();
+    m.triangles = triangle ? std::vector<glm::uvec3>{{0, 1, 2}}
+                           : std::vector<glm::uvec3>{{0, 1, 2}, {0, 2, 3}};
+    p.desc.meshes.push_back(m);
+    p.expected = 0.5 / M_PI * polygonIrradiance(m.positions, {0, 0, 0}, {0, 1, 0}, 3.0);
+    for (const LightSampling ls : {LightSampling::SolidAngle, LightSampling::Auto})
+      expectAllTechniquesMatch(p, 40000, {DirectTechnique::Light, DirectTechnique::Mis},
+                               triangle ? "triangle" : "quad", ls);
+  }
+}
+
+// Area and solid-angle sampling of the Cornell box's light estimate the same image (and
+// `auto`, which mixes them per shading point).
+TEST(DirectTechniques, AreaAndSolidAngleLightSamplingAgreeOnTheCornellBox) {
+  const auto scene = test::loadAsset("assets/scenes/cornell-box.json");
+  RenderSettings s;
+  s.width = s.height = 32;
+  s.spp = 1024;
+  s.seed = 80;
+  const FilmSnapshot area = test::render(scene, s);
+  uint64_t seed = 80;
+  for (const LightSampling ls : {LightSampling::SolidAngle, LightSampling::Auto})
+    for (const DirectTechnique d : {DirectTechnique::Mis, DirectTechnique::Light}) {
+      RenderSettings t = s;
+      t.lightSampling = ls;
+      t.direct = d;
+      t.seed = ++seed;
+      const FilmSnapshot f = test::render(scene, t);
+      std::string r;
+      EXPECT_LT(test::maxRegionZ(area, f, 4, 4, &r), kMaxZ) << name(ls) << " " << name(d) << ": " << r;
+      EXPECT_EQ(f.invalidSamples, 0u) << name(ls) << " " << name(d);
+    }
 }
 
 // Hard cases: zero NaN/Inf samples and the analytic value within its bounds.
@@ -368,6 +421,46 @@ TEST(HardCases, NearMirrorGgxAlpha1e4) {
   }
 }
 
+// Mesh emitters under solid-angle sampling: a quad 1e-3 above the receiver point (it fills
+// nearly the whole hemisphere), a quad seen at 0.03 to 0.06 degrees from its own plane, and a
+// tiny far quad that the fallback criterion sends to area sampling.
+TEST(HardCases, MeshLightsUnderSolidAngleSampling) {
+  struct Case {
+    const char* name;
+    std::vector<dvec3> quad;  // wound so that its front faces down, towards the receiver
+    dvec3 viewFrom;
+    float vfov;
+    float emission;
+    double relTol;  // beyond 5 standard errors
+  };
+  const Case cases[] = {
+      {"contact", {{-0.05, 1e-3, -0.5}, {1, 1e-3, -0.5}, {1, 1e-3, 0.5}, {-0.05, 1e-3, 0.5}},
+       {-0.01, 1e-4, 0}, 1e-5f, 1.f, 1e-6},
+      {"grazing", {{1, 1e-3, -0.5}, {2, 1e-3, -0.5}, {2, 1e-3, 0.5}, {1, 1e-3, 0.5}},
+       {-1, 1, 0.3}, 1e-4f, 1e6f, 1e-6},
+      {"tiny-far", {{-5e-5, 10, -5e-5}, {5e-5, 10, -5e-5}, {5e-5, 10, 5e-5}, {-5e-5, 10, 5e-5}},
+       {-1, 1, 0.3}, 1e-4f, 1e10f, 1e-5},
+  };
+  // tiny-far: every sample sees the same point to float precision (standard error 0); what is
+  // left, 2.5e-6 relative, is the float rounding of the geometry, as under `area`.
+  for (const Case& c : cases) {
+    PointProbe p = probe({0, 0, 0}, c.viewFrom, 20, c.vfov);
+    MaterialDesc e;
+    e.name = "light";
+    e.emission = vec3(c.emission);
+    p.desc.materials.push_back(e);
+    MeshDesc m;
+    m.material = 1;
+    m.positions = c.quad;
+    m.triangles = {{0, 1, 2}, {0, 2, 3}};
+    p.desc.meshes.push_back(m);
+    p.expected = 0.5 / M_PI * polygonIrradiance(m.positions, {0, 0, 0}, {0, 1, 0}, c.emission);
+    for (const LightSampling ls : {LightSampling::SolidAngle, LightSampling::Auto})
+      expectAllTechniquesMatch(p, 20000, {DirectTechnique::Light, DirectTechnique::Mis}, c.name,
+                               ls, c.relTol);
+  }
+}
+
 TEST(HardCases, TranslatedAndScaledCornellBoxGivesTheSameImage) {
   SceneDesc base =
       loadSceneFile(std::string(PAPRSEK_SOURCE_DIR) + "/assets/scenes/cornell-box.json");
@@ -387,6 +480,12 @@ TEST(HardCases, TranslatedAndScaledCornellBoxGivesTheSameImage) {
   std::string r;
   EXPECT_LT(test::maxRegionZ(a, b, 4, 4, &r), kMaxZ) << r;
   EXPECT_EQ(b.invalidSamples, 0u);
+  // Solid-angle sampling of the light keeps its precision there too.
+  s.seed = 72;
+  s.lightSampling = LightSampling::SolidAngle;
+  const FilmSnapshot c = test::render(Scene::build(far), s);
+  EXPECT_LT(test::maxRegionZ(a, c, 4, 4, &r), kMaxZ) << "solid-angle: " << r;
+  EXPECT_EQ(c.invalidSamples, 0u);
 }
 
 }  // namespace
