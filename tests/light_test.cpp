@@ -384,6 +384,8 @@ struct SaCase {
   LightSampling mode;
 };
 
+void PrintTo(const SaCase& c, std::ostream* os) { *os << c.name; }
+
 class MeshLightSolidAngleSampling : public ::testing::TestWithParam<SaCase> {};
 
 // Chi-square of the sampled points over cells of every triangle (each cut into 16 congruent
