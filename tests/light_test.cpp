@@ -377,6 +377,46 @@ TEST(MeshLightSolidAngle, DefaultModeIsTheAreaSampler) {
   }
 }
 
+// Auto's rule (light.h) on the emitter's bounding sphere, which holds every vertex: where the
+// sphere is seen under a half-angle of sine below kAutoMinBoundSine, `auto` gives the samples
+// of `area`; above it (for the quad, where both triangles pass the fallback criterion), those
+// of `solid-angle`.
+TEST(MeshLightSolidAngle, AutoFollowsTheBoundingSphereRule) {
+  for (const auto& scene : {quadLightScene(false), gridLightScene()}) {
+    const Light& light = scene->lights()[0];
+    const TriangleMesh& m = scene->meshes()[0];
+    ASSERT_GT(light.boundRadius, 0.f);
+    for (const vec3& p : m.positions)
+      EXPECT_LE(glm::length(dvec3(p) - dvec3(light.boundCenter)), double(light.boundRadius));
+    Pcg32 rng(14, 15);
+    int area = 0, solid = 0;
+    for (int i = 0; i < 400; ++i) {
+      const vec3 ref = light.boundCenter + (1.f + 20.f * rng.next1D()) *
+                                               squareToUniformSphere(rng.next2D());
+      const float D = glm::length(light.boundCenter - ref);
+      bool sampleable = true;
+      for (const glm::uvec3& t : m.triangles)
+        sampleable = sampleable &&
+                     sphericalTriangleInfo(ref, m.positions[t.x], m.positions[t.y],
+                                           m.positions[t.z]).sampleable;
+      const vec2 u = rng.next2D();
+      const LightSample a = sampleLight(*scene, light, ref, u, LightSampling::Auto);
+      if (light.boundRadius < 0.99f * kAutoMinBoundSine * D) {
+        ++area;
+        EXPECT_TRUE(sameSample(a, sampleLight(*scene, light, ref, u, LightSampling::Area)));
+      } else if (light.boundRadius > 1.01f * kAutoMinBoundSine * D && sampleable &&
+                 m.triangles.size() <= kSolidAngleMeshMaxTriangles) {
+        ++solid;
+        EXPECT_TRUE(sameSample(a, sampleLight(*scene, light, ref, u, LightSampling::SolidAngle)));
+      }
+    }
+    EXPECT_GT(area, 100);
+    if (m.triangles.size() <= kSolidAngleMeshMaxTriangles) {
+      EXPECT_GT(solid, 20);
+    }
+  }
+}
+
 struct SaCase {
   const char* name;
   bool grid, twoSided;
@@ -402,11 +442,17 @@ TEST_P(MeshLightSolidAngleSampling, MatchesTheStrategyDensityAndLightPdf) {
   const vec3 o = -vec3(scene->origin()), ref = o + c.ref;
   const uint32_t nt = uint32_t(m.triangles.size());
   constexpr int kS = 4, kN = 300000;
-  // Per-triangle selection probability and whether the triangle is sampled by solid angle.
+  // Per-triangle selection probability and whether the triangle is sampled by solid angle,
+  // by the rules of light.h (auto: bounding spheres of the emitter and of each triangle).
+  const auto boundTest = [&](const vec3& centre, float r) {
+    return r >= kAutoMinBoundSine * glm::length(centre - ref);
+  };
+  const bool autoArea =
+      c.mode == LightSampling::Auto && !boundTest(light.boundCenter, light.boundRadius);
   std::vector<double> omega(nt), pick(nt);
   std::vector<bool> sa(nt);
   double total = 0;
-  bool whole = nt <= kSolidAngleMeshMaxTriangles;
+  bool whole = nt <= kSolidAngleMeshMaxTriangles && !autoArea;
   for (uint32_t t = 0; t < nt; ++t) {
     const glm::uvec3 tri = m.triangles[t];
     const SphericalTriangleInfo info = sphericalTriangleInfo(
@@ -415,10 +461,15 @@ TEST_P(MeshLightSolidAngleSampling, MatchesTheStrategyDensityAndLightPdf) {
     const bool weighted = light.twoSided || info.inFront;
     if (weighted) total += omega[t];
     if (weighted && !info.sampleable) whole = false;
-    sa[t] = info.sampleable &&
-            (c.mode == LightSampling::SolidAngle || info.solidAngle >= kAutoMinSolidAngle);
+    const vec3 &p0 = m.positions[tri.x], &p1 = m.positions[tri.y], &p2 = m.positions[tri.z];
+    const vec3 centroid = (p0 + p1 + p2) * (1.f / 3.f);
+    const float rt = std::sqrt(std::max({glm::dot(p0 - centroid, p0 - centroid),
+                                         glm::dot(p1 - centroid, p1 - centroid),
+                                         glm::dot(p2 - centroid, p2 - centroid)}));
+    sa[t] = !autoArea && info.sampleable &&
+            (c.mode == LightSampling::SolidAngle || boundTest(centroid, rt));
   }
-  whole = whole && (c.mode == LightSampling::SolidAngle || total >= kAutoMinSolidAngle);
+  whole = whole && total > 0;
   int saTriangles = 0;
   for (uint32_t t = 0; t < nt; ++t) {
     const glm::uvec3 tri = m.triangles[t];
@@ -542,7 +593,7 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 // Triangles failing the fallback criterion are sampled by area: the very samples `area` gives.
-// `auto` is area below kAutoMinSolidAngle and solid angle above it.
+// `auto` is area where the emitter's bounding sphere is small against its distance.
 TEST(MeshLightSolidAngle, FallbackAndAutoReproduceTheChosenSamplerBitForBit) {
   const auto quad = quadLightScene(false);
   const auto grid = gridLightScene();
@@ -577,12 +628,13 @@ TEST(MeshLightSolidAngle, FallbackAndAutoReproduceTheChosenSamplerBitForBit) {
     if (c.mode == LightSampling::SolidAngle) {
       EXPECT_TRUE(noneSampleable) << c.ref.y;
     }
+    const float D = glm::length(light.boundCenter - ref);
     if (c.mode == LightSampling::Auto && c.same == LightSampling::Area) {
-      EXPECT_LT(total, kAutoMinSolidAngle) << c.ref.y;
+      EXPECT_LT(light.boundRadius, kAutoMinBoundSine * D) << c.ref.y;
     }
-    if (c.mode == LightSampling::Auto && c.same == LightSampling::SolidAngle &&
-        c.scene == quad.get()) {
-      EXPECT_GE(total, kAutoMinSolidAngle);
+    if (c.mode == LightSampling::Auto && c.same == LightSampling::SolidAngle) {
+      EXPECT_GE(light.boundRadius, kAutoMinBoundSine * D);
+      EXPECT_GT(total, 0.0);
     }
     Pcg32 rng(9, uint64_t(c.ref.y * 100));
     int differ = 0, finite = 0;
@@ -594,7 +646,7 @@ TEST(MeshLightSolidAngle, FallbackAndAutoReproduceTheChosenSamplerBitForBit) {
       finite += std::isfinite(a.pdf) && isFinite(a.wi) && isFinite(a.Li);
     }
     if (c.same == LightSampling::SolidAngle && c.scene == grid.get()) {
-      // Near the grid's corner only the near triangles pass kAutoMinSolidAngle: the picked
+      // Near the grid's corner only the near triangles pass the bound test: the picked
       // triangle decides between the samplers.
       EXPECT_GT(differ, 0) << "auto near the grid's corner mixes samplers";
       EXPECT_LT(differ, 2000) << "auto near the grid's corner mixes samplers";

@@ -283,8 +283,8 @@ TEST(Analytic, QuadAndTriangleLightIrradiance) {
 
 // The same quad and triangle under solid-angle sampling of the emitter (light.h): light-only
 // and MIS (whose BSDF-hit weights need lightPdf of the hit triangle) match Lambert's formula.
-// From the receiver the quad subtends ~0.16 sr, the triangle ~0.08 sr: `auto` samples both
-// by solid angle too (kAutoMinSolidAngle = 0.05).
+// Seen from the receiver the emitters' bounding spheres have a half-angle of sine ~0.4, above
+// kAutoMinBoundSine: `auto` samples both by solid angle too.
 TEST(Analytic, QuadAndTriangleLightIrradianceUnderSolidAngleSampling) {
   for (const bool triangle : {false, true}) {
     PointProbe p = probe({0, 0, 0}, {-2, 3, 2});

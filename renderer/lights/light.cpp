@@ -50,18 +50,32 @@ LightSample meshPoint(const Light& light, const TriangleMesh& m, uint32_t ti, ve
   return ls;
 }
 
-SphericalTriangleInfo triangleInfo(const TriangleMesh& m, uint32_t ti, const vec3& ref) {
+SphericalTriangle sphericalTriangle(const TriangleMesh& m, uint32_t ti, const vec3& ref) {
   const glm::uvec3 t = m.triangles[ti];
-  return sphericalTriangleInfo(ref, m.positions[t.x], m.positions[t.y], m.positions[t.z]);
+  return makeSphericalTriangle(ref, m.positions[t.x], m.positions[t.y], m.positions[t.z]);
 }
 
-// Whether a triangle (per-triangle strategy) is sampled by solid angle.
-bool bySolidAngle(const SphericalTriangleInfo& info, LightSampling mode) {
-  return info.sampleable &&
-         (mode == LightSampling::SolidAngle || info.solidAngle >= kAutoMinSolidAngle);
+// Auto's test (light.h): the sphere (c, r) is seen under a half-angle of sine >= the threshold.
+bool autoBoundTest(const vec3& c, float r, const vec3& ref) {
+  const vec3 d = c - ref;
+  return r * r >= (kAutoMinBoundSine * kAutoMinBoundSine) * glm::dot(d, d);
 }
 
-// The whole-emitter strategy of light.h: the weights w_i when it applies at ref.
+// Whether triangle ti (per-triangle strategy) is sampled by solid angle.
+bool bySolidAngle(const SphericalTriangleInfo& info, const TriangleMesh& m, uint32_t ti,
+                  const vec3& ref, LightSampling mode) {
+  if (!info.sampleable) return false;
+  if (mode == LightSampling::SolidAngle) return true;
+  const glm::uvec3 t = m.triangles[ti];
+  const vec3 &p0 = m.positions[t.x], &p1 = m.positions[t.y], &p2 = m.positions[t.z];
+  const vec3 c = (p0 + p1 + p2) * (1.f / 3.f);
+  const float r2 = std::max({glm::dot(p0 - c, p0 - c), glm::dot(p1 - c, p1 - c),
+                             glm::dot(p2 - c, p2 - c)});
+  return autoBoundTest(c, std::sqrt(r2), ref);
+}
+
+// The whole-emitter strategy of light.h: the weights w_i when it applies at ref; `keep`
+// (optional, kSolidAngleMeshMaxTriangles entries) receives the triangles for sampling.
 struct WholeEmitter {
   bool use = false;
   uint32_t n = 0;
@@ -69,37 +83,48 @@ struct WholeEmitter {
   double total = 0.0;
 };
 WholeEmitter wholeEmitter(const Light& light, const TriangleMesh& m, const vec3& ref,
-                          LightSampling mode) {
+                          LightSampling mode, SphericalTriangle* keep = nullptr) {
   WholeEmitter e;
   if (mode == LightSampling::Area || m.triangles.size() > kSolidAngleMeshMaxTriangles) return e;
   e.n = uint32_t(m.triangles.size());
   for (uint32_t i = 0; i < e.n; ++i) {
-    const SphericalTriangleInfo info = triangleInfo(m, i, ref);
+    const SphericalTriangle st = sphericalTriangle(m, i, ref);
+    const SphericalTriangleInfo& info = st.info;
+    if (keep) keep[i] = st;
     e.w[i] = light.twoSided || info.inFront ? info.solidAngle : 0.0;
     if (e.w[i] > 0.0 && !info.sampleable) return e;  // use stays false
     e.total += e.w[i];
   }
-  e.use = e.total > 0.0 && (mode == LightSampling::SolidAngle || e.total >= kAutoMinSolidAngle);
+  e.use = e.total > 0.0;
   return e;
 }
 
 // A solid-angle sample of triangle ti with the given pdf (pick probability / Omega_i).
 LightSample solidAngleMeshSample(const Light& light, const TriangleMesh& m, uint32_t ti,
-                                 const vec3& ref, vec2 u, float pdf) {
-  const glm::uvec3 t = m.triangles[ti];
-  const SphericalTriangleSample st =
-      sampleSphericalTriangle(ref, m.positions[t.x], m.positions[t.y], m.positions[t.z], u);
+                                 const SphericalTriangle& tri, const vec3& ref, vec2 u,
+                                 float pdf) {
+  const SphericalTriangleSample st = sampleSphericalTriangle(tri, u);
   if (!(st.pdf > 0.0)) return {};
   LightSample ls = meshPoint(light, m, ti, vec2(float(st.b1), float(st.b2)), ref, false);
   if (ls.pdf > 0.f) ls.pdf = pdf;
   return ls;
 }
 
+// The sampler `mode` asks for, with `auto` resolved to `area` where the emitter's bounding
+// sphere fails auto's test.
+LightSampling effectiveMode(const Light& light, const vec3& ref, LightSampling mode) {
+  return mode == LightSampling::Auto && !autoBoundTest(light.boundCenter, light.boundRadius, ref)
+             ? LightSampling::Area
+             : mode;
+}
+
 LightSample sampleMesh(const Scene& scene, const Light& light, const vec3& ref, vec2 u,
                        LightSampling mode) {
   const TriangleMesh& m = scene.meshes()[light.shape];
+  mode = effectiveMode(light, ref, mode);
   if (mode != LightSampling::Area) {
-    const WholeEmitter e = wholeEmitter(light, m, ref, mode);
+    SphericalTriangle tris[kSolidAngleMeshMaxTriangles];
+    const WholeEmitter e = wholeEmitter(light, m, ref, mode, tris);
     if (e.use) {
       // Pick i with probability w_i / total from u.x, and rescale u.x inside its bin.
       const double x = double(u.x) * e.total;
@@ -109,17 +134,17 @@ LightSample sampleMesh(const Scene& scene, const Light& light, const vec3& ref, 
       double below = 0.0;
       while (i < last && (e.w[i] == 0.0 || below + e.w[i] <= x)) below += e.w[i++];
       const float ux = std::min(float((x - below) / e.w[i]), 0x1.fffffep-1f);
-      return solidAngleMeshSample(light, m, i, ref, vec2(std::max(ux, 0.f), u.y),
+      return solidAngleMeshSample(light, m, i, tris[i], ref, vec2(std::max(ux, 0.f), u.y),
                                   float(1.0 / e.total));
     }
   }
   float ux;
   const uint32_t ti = light.triangles.sample(u.x, &ux);
   if (mode != LightSampling::Area) {
-    const SphericalTriangleInfo info = triangleInfo(m, ti, ref);
-    if (bySolidAngle(info, mode))
-      return solidAngleMeshSample(light, m, ti, ref, vec2(ux, u.y),
-                                  float(double(light.triangles.pmf(ti)) / info.solidAngle));
+    const SphericalTriangle tri = sphericalTriangle(m, ti, ref);
+    if (bySolidAngle(tri.info, m, ti, ref, mode))
+      return solidAngleMeshSample(light, m, ti, tri, ref, vec2(ux, u.y),
+                                  float(double(light.triangles.pmf(ti)) / tri.info.solidAngle));
   }
   return meshPoint(light, m, ti, squareToUniformTriangle(vec2(ux, u.y)), ref, true);
 }
@@ -135,13 +160,14 @@ float meshAreaPdf(const Light& light, const vec3& ref, const vec3& wi, const vec
 
 float meshPdf(const Scene& scene, const Light& light, const vec3& ref, const vec3& wi,
               const vec3& hitPoint, const vec3& hitNg, uint32_t ti, LightSampling mode) {
+  mode = effectiveMode(light, ref, mode);
   if (mode != LightSampling::Area) {
     const TriangleMesh& m = scene.meshes()[light.shape];
     if (ti >= m.triangles.size()) return 0.f;
     const WholeEmitter e = wholeEmitter(light, m, ref, mode);
     if (e.use) return e.w[ti] > 0.0 ? float(1.0 / e.total) : 0.f;
-    const SphericalTriangleInfo info = triangleInfo(m, ti, ref);
-    if (bySolidAngle(info, mode))
+    const SphericalTriangleInfo info = sphericalTriangle(m, ti, ref).info;
+    if (bySolidAngle(info, m, ti, ref, mode))
       return float(double(light.triangles.pmf(ti)) / info.solidAngle);
   }
   return meshAreaPdf(light, ref, wi, hitPoint, hitNg);

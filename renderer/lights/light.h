@@ -28,6 +28,8 @@ struct Light {
   float area = 0.f;          ///< total emitting area (mesh, sphere)
   Distribution1D triangles;  ///< mesh: triangle by area
   std::vector<vec3> normals;  ///< mesh: unit normal of each triangle (as Scene::intersect's)
+  vec3 boundCenter{0.f};     ///< mesh: a sphere around every vertex, for `auto`
+  float boundRadius = 0.f;
   float power = 0.f;         ///< emitted flux (luminance), for power-proportional selection
   bool isDelta() const { return type == LightType::Point; }
   bool isInfinite() const { return type == LightType::Environment; }
@@ -48,18 +50,26 @@ struct LightSample {
 ///                 with probability proportional to its solid angle w_i = Omega_i (0 for a
 ///                 triangle whose back faces ref on a one-sided emitter) and samples it
 ///                 uniformly: the density is 1 / sum w over the whole emitter. Used iff
-///                 sum w > 0, every triangle with w_i > 0 passes the fallback criterion, and
-///                 (auto only) sum w >= kAutoMinSolidAngle.
+///                 sum w > 0 and every triangle with w_i > 0 passes the fallback criterion.
 ///  per triangle   otherwise: the triangle is picked by area from u.x as under `area`; it is
 ///                 then sampled uniformly in its solid angle iff it passes the fallback
-///                 criterion and (auto only) Omega_i >= kAutoMinSolidAngle, else by area.
+///                 criterion (and, under auto, the triangle's own bound test below), else by
+///                 area.
 /// Either way u.x picks the triangle and its remainder, rescaled to [0,1), drives the
 /// triangle's first coordinate, so stratified 2D input stays stratified. Every choice is a
 /// deterministic function of (ref, mesh, mode) that lightPdf repeats.
+///
+/// Auto: solid angle where the emitter is large against its distance, by its bounding sphere
+/// (centre c, radius r, Light::boundCenter/boundRadius): iff r >= kAutoMinBoundSine |c - ref|
+/// (ref inside the sphere included), else everything by area. For a planar emitter the area
+/// sampler's density d^2 / (A cos) = d^3 / (A h) then varies across it by up to
+/// ((D + r) / (D - r))^3 (3.4 at the threshold, D = |c - ref|) however grazing the view: it is
+/// the spread of d, not the solid angle, that costs the area sampler (a grazing emitter has a
+/// small solid angle and the widest spread). The per-triangle strategy applies the same test
+/// to the picked triangle's sphere (centroid, farthest vertex). Below the threshold solid
+/// angle does not pay for its cost (measured on the Cornell box, see the commit message).
 inline constexpr uint32_t kSolidAngleMeshMaxTriangles = 8;
-/// Auto: solid angle pays where the emitter (or triangle) subtends at least this many
-/// steradians; below, the area density d^2 / (A cos) varies too little across it to matter.
-inline constexpr double kAutoMinSolidAngle = 0.05;
+inline constexpr float kAutoMinBoundSine = 0.2f;
 
 /// Samples a point on `light` as seen from `ref`. pdf == 0 means no sample. `mode` matters for
 /// mesh lights only; LightSampling::Area is the sampler the renderer always had.

@@ -30,8 +30,11 @@
 //
 // Fallback criterion (solidAngleSampleable): solid-angle sampling is used for a triangle seen
 // from x iff
-//      Omega > 0, finite, and  2 Omega / maxChord >= kSphericalTriangleMinHeight = 1e-4 rad,
-// where maxChord is the longest chord between the unit vertex directions. 2 Omega / maxChord is
+//      2 Omega / maxChord >= h = kSphericalTriangleMinHeight = 1e-4 rad  and  Omega >= h^2 / 2,
+// where maxChord is the longest chord between the unit vertex directions (from the arcs'
+// cosines, sqrt(2 - 2 cos); the floor on Omega, 5e-9 sr, keeps the criterion clear of that
+// formula's cancellation for arcs below 1e-8 rad; a triangle of height h has Omega >= h^2/2
+// anyway unless it is a sliver, which fails the first test). 2 Omega / maxChord is
 // the triangle's height over its longest side (exact for small triangles), i.e. its narrowest
 // angular width: tiny, distant, thin (sliver) and grazing triangles all fail it. At the
 // threshold the float direction's error (~1e-7 rad) is 1e-3 of the width. Otherwise the
@@ -52,14 +55,34 @@ struct SphericalTriangleInfo {
   bool inFront = false;     ///< x is on the side (p1 - p0) x (p2 - p0) points to
 };
 
-/// Solid angle of the triangle (p0, p1, p2) seen from `x`, in double (Van Oosterom and
-/// Strackee 1983). 0 when x is in the triangle's plane or the triangle is degenerate.
-double triangleSolidAngle(const vec3& x, const vec3& p0, const vec3& p1, const vec3& p2);
+/// The triangle (p0, p1, p2) as seen from `x`: vertices relative to x and edges in double,
+/// and its info. Built once per (point, triangle) and shared by the pick and the sampling.
+struct SphericalTriangle {
+  dvec3 d0, d1, d2;  ///< p_i - x
+  dvec3 e01, e02;    ///< p1 - p0, p2 - p0 (from the vertices: no cancellation when x is far)
+  dvec3 n;           ///< e01 x e02
+  double l0, l1, l2;  ///< |d_i|
+  double triple;      ///< d0 . n: negative when x is in front of the winding
+  SphericalTriangleInfo info;
+};
 
-/// The solid angle, the longest chord and the fallback criterion. Out of line on purpose:
-/// sampleLight and lightPdf both decide with it and must decide identically.
-SphericalTriangleInfo sphericalTriangleInfo(const vec3& x, const vec3& p0, const vec3& p1,
-                                            const vec3& p2);
+/// Out of line on purpose: sampleLight and lightPdf both decide with it and must decide
+/// identically.
+SphericalTriangle makeSphericalTriangle(const vec3& x, const vec3& p0, const vec3& p1,
+                                        const vec3& p2);
+
+/// Solid angle of the triangle (p0, p1, p2) seen from `x` (Van Oosterom and Strackee 1983).
+/// 0 when x is in the triangle's plane or the triangle is degenerate.
+inline double triangleSolidAngle(const vec3& x, const vec3& p0, const vec3& p1,
+                                 const vec3& p2) {
+  return makeSphericalTriangle(x, p0, p1, p2).info.solidAngle;
+}
+
+/// The solid angle, the longest chord and the fallback criterion.
+inline SphericalTriangleInfo sphericalTriangleInfo(const vec3& x, const vec3& p0, const vec3& p1,
+                                                   const vec3& p2) {
+  return makeSphericalTriangle(x, p0, p1, p2).info;
+}
 
 struct SphericalTriangleSample {
   dvec3 direction{0.0};  ///< unit, from x towards the triangle
@@ -70,7 +93,10 @@ struct SphericalTriangleSample {
 
 /// Uniform direction in the spherical triangle (Arvo 1995, see above) for u in [0,1)^2.
 /// Returns pdf 0 when the triangle fails the fallback criterion.
-SphericalTriangleSample sampleSphericalTriangle(const vec3& x, const vec3& p0, const vec3& p1,
-                                                const vec3& p2, vec2 u);
+SphericalTriangleSample sampleSphericalTriangle(const SphericalTriangle& t, vec2 u);
+inline SphericalTriangleSample sampleSphericalTriangle(const vec3& x, const vec3& p0,
+                                                       const vec3& p1, const vec3& p2, vec2 u) {
+  return sampleSphericalTriangle(makeSphericalTriangle(x, p0, p1, p2), u);
+}
 
 }  // namespace paprsek

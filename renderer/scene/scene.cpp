@@ -275,6 +275,21 @@ void Scene::buildLights() {
     }
     l.triangles = Distribution1D(areas);
     l.area = float(total);
+    // Bounding sphere: centre of the vertices' box, radius to the farthest vertex (rounded up).
+    dvec3 lo(INFINITY), hi(-INFINITY);
+    for (const glm::uvec3& t : m.triangles)
+      for (const uint32_t v : {t.x, t.y, t.z}) {
+        lo = glm::min(lo, dvec3(m.positions[v]));
+        hi = glm::max(hi, dvec3(m.positions[v]));
+      }
+    if (!m.triangles.empty()) {
+      l.boundCenter = vec3(0.5 * (lo + hi));  // the radius is measured from the float centre
+      double r = 0.0;
+      for (const glm::uvec3& t : m.triangles)
+        for (const uint32_t v : {t.x, t.y, t.z})
+          r = std::max(r, glm::length(dvec3(m.positions[v]) - dvec3(l.boundCenter)));
+      l.boundRadius = float(r * (1.0 + 1e-5));
+    }
     l.power = finitePower(M_PI * l.area * luminance(l.emission) * (l.twoSided ? 2.0 : 1.0));
     m.light = int32_t(lights_.size());
     lights_.push_back(std::move(l));
