@@ -36,6 +36,7 @@ add_library(paprsek_renderer STATIC
   sampling/distribution1d.cpp
   sampling/distribution2d.cpp
   sampling/sampler.cpp
+  sampling/spherical_triangle.cpp
   sampling/warp.cpp
   scene/camera.cpp
   scene/json_parse.cpp
