@@ -480,6 +480,107 @@ TEST(DirectTechniques, AreaAndSolidAngleLightSamplingAgreeOnTheCornellBox) {
     }
 }
 
+// Under the low-discrepancy samplers a render's per-pixel variance is an independent-samples
+// estimate, so these checks take their standard error from replicates: K renders of
+// independent scrambles (seeds), whose means scatter around the true value. The mean of the
+// replicates must match the analytic value within 5 standard errors of that mean (a t-bound
+// with 15 degrees of freedom: p ~ 2e-4), and be decisive.
+void expectUnbiasedUnderLowDiscrepancy(const PointProbe& p, int spp, const char* what,
+                                       LightSampling lightSampling = LightSampling::Area) {
+  const auto scene = Scene::build(p.desc);
+  for (const SamplerType t : {SamplerType::Sobol, SamplerType::ZSobol})
+    for (const DirectTechnique d : {DirectTechnique::Light, DirectTechnique::Mis}) {
+      const int K = 16;
+      double sum = 0, sum2 = 0;
+      uint64_t invalid = 0;
+      for (int k = 0; k < K; ++k) {
+        RenderSettings s;
+        s.sampler = t;
+        s.direct = d;
+        s.lightSampling = lightSampling;
+        s.maxDepth = 1;
+        s.spp = spp;
+        s.seed = uint64_t(500 + k);
+        const FilmSnapshot f = test::render(scene, s);
+        const double m = test::regionMean(f, 0, 0, 2, 2, 0).mean;
+        sum += m, sum2 += m * m;
+        invalid += f.invalidSamples;
+      }
+      const double mean = sum / K, var = std::max(0.0, (sum2 - K * mean * mean) / (K - 1));
+      const double se = std::sqrt(var / K);
+      const std::string label =
+          std::string(what) + " " + name(t) + " " + name(d) + " " + name(lightSampling);
+      EXPECT_NEAR(mean, p.expected, 5 * se + 1e-6 * p.expected) << label << " (se " << se << ")";
+      EXPECT_LT(se, 0.01 * p.expected) << label << ": not decisive";
+      EXPECT_EQ(invalid, 0u) << label;
+    }
+}
+
+TEST(Analytic, LightIrradianceIsUnbiasedUnderLowDiscrepancySamplers) {
+  {  // the sphere of SphereLightIrradiance
+    const double r = 0.5, d = 3.0, theta = glm::radians(35.0);
+    PointProbe p = probe({0.2, 0, 0.1}, {0.2 - 2, 3, 0.1 + 1});
+    MaterialDesc e;
+    e.name = "light";
+    e.emission = vec3(4.f);
+    p.desc.materials.push_back(e);
+    SphereDesc s;
+    s.material = 1;
+    s.radius = r;
+    s.center = {0.2 + d * std::sin(theta), d * std::cos(theta), 0.1};
+    p.desc.spheres.push_back(s);
+    p.expected = 0.5 / M_PI * M_PI * 4.0 * (r / d) * (r / d) * std::cos(theta);
+    expectUnbiasedUnderLowDiscrepancy(p, 256, "sphere");
+  }
+  for (const bool triangle : {false, true}) {  // the quad and triangle of the tests above
+    PointProbe p = probe({0, 0, 0}, {-2, 3, 2});
+    MaterialDesc e;
+    e.name = "light";
+    e.emission = vec3(3.f);
+    p.desc.materials.push_back(e);
+    MeshDesc m;
+    m.material = 1;
+    m.positions = {{0.5, 2.0, -0.5}, {1.5, 1.5, -0.5}, {1.5, 1.5, 0.7}, {0.5, 2.0, 0.7}};
+    if (triangle) m.positions.pop_back();
+    m.triangles = triangle ? std::vector<glm::uvec3>{{0, 1, 2}}
+                           : std::vector<glm::uvec3>{{0, 1, 2}, {0, 2, 3}};
+    p.desc.meshes.push_back(m);
+    p.expected = 0.5 / M_PI * polygonIrradiance(m.positions, {0, 0, 0}, {0, 1, 0}, 3.0);
+    for (const LightSampling ls : {LightSampling::Area, LightSampling::SolidAngle})
+      expectUnbiasedUnderLowDiscrepancy(p, 256, triangle ? "triangle" : "quad", ls);
+  }
+}
+
+// The three direct techniques still estimate one image under sobol (region z-scores from the
+// per-pixel variance: an independent-samples estimate, which overstates sobol's error, so the
+// bound is conservative), with each unbiased survival strategy.
+TEST(DirectTechniques, AgreeOnTheCornellBoxUnderSobol) {
+  const auto scene = test::loadAsset("assets/scenes/cornell-box.json");
+  RenderSettings s;
+  s.sampler = SamplerType::Sobol;
+  s.width = s.height = 32;
+  s.spp = 512;
+  s.seed = 90;
+  const FilmSnapshot mis = test::render(scene, s);
+  uint64_t seed = 90;
+  const std::pair<DirectTechnique, Survival> configs[] = {
+      {DirectTechnique::Light, Survival::RrAlbedo},
+      {DirectTechnique::Light, Survival::RrRatio},
+      {DirectTechnique::Mis, Survival::RrThroughput},
+      {DirectTechnique::Bsdf, Survival::RrAlbedo}};
+  for (const auto& [d, sv] : configs) {
+    RenderSettings t = s;
+    t.direct = d;
+    t.survival = sv;
+    t.seed = ++seed;
+    if (d == DirectTechnique::Bsdf) t.spp = 2048;  // BSDF-only is the noisiest by far
+    const FilmSnapshot f = test::render(scene, t);
+    std::string r;
+    EXPECT_LT(test::maxRegionZ(mis, f, 4, 4, &r), kMaxZ) << name(d) << " " << name(sv) << ": " << r;
+    EXPECT_EQ(f.invalidSamples, 0u) << name(d) << " " << name(sv);
+  }
+}
+
 // Hard cases: zero NaN/Inf samples and the analytic value within its bounds.
 TEST(HardCases, TinySphereLightFarAway) {
   const double r = 1e-4, d = 10.0;
@@ -496,6 +597,7 @@ TEST(HardCases, TinySphereLightFarAway) {
   p.expected = 0.5 / M_PI;
   // BSDF sampling hits a 1e-10 sr light essentially never: only light and MIS are decisive.
   expectAllTechniquesMatch(p, 4000, {DirectTechnique::Light, DirectTechnique::Mis}, "tiny sphere");
+  expectUnbiasedUnderLowDiscrepancy(p, 1024, "tiny sphere");
 }
 
 TEST(HardCases, ShadingPointOneMicronFromAnEmitter) {
@@ -516,6 +618,7 @@ TEST(HardCases, ShadingPointOneMicronFromAnEmitter) {
   p.expected = 0.5 / M_PI * M_PI * (r / (r + eps)) * (r / (r + eps));
   expectAllTechniquesMatch(
       p, 20000, {DirectTechnique::Bsdf, DirectTechnique::Light, DirectTechnique::Mis}, "contact");
+  expectUnbiasedUnderLowDiscrepancy(p, 1024, "contact");
 }
 
 TEST(HardCases, GrazingLightAt89Point9Degrees) {
@@ -532,6 +635,7 @@ TEST(HardCases, GrazingLightAt89Point9Degrees) {
   p.desc.spheres.push_back(s);
   p.expected = 0.5 / M_PI;
   expectAllTechniquesMatch(p, 4000, {DirectTechnique::Light, DirectTechnique::Mis}, "grazing");
+  expectUnbiasedUnderLowDiscrepancy(p, 1024, "grazing");
 }
 
 TEST(HardCases, NearMirrorGgxAlpha1e4) {
