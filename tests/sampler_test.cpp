@@ -197,6 +197,32 @@ TEST(Samplers, SobolPixelsAreIndependentCorrelatedAreNotZSobolIsBlueNoise) {
   RecordProperty("r_zsobol", std::to_string(rZ));
 }
 
+// The lecture's claim (section 1): correlated pixels have the same error as independent ones,
+// in expectation. One correlated image is a single draw of one error shared by all pixels, so
+// its relMSE scatters widely from image to image; over 20000 seeds the mean squared error of
+// its (every) pixel equals the independent sampler's per-pixel mean squared error within 5 %
+// (5 standard errors of that mean: 5 sqrt(2 / 20000)).
+TEST(Samplers, CorrelatedPixelsHaveTheSameMeanSquaredErrorAsIndependentOnes) {
+  const int n = 16, seeds = 20000;
+  double mse = 0;
+  for (int k = 0; k < seeds; ++k) {
+    const Sampler s(SamplerType::Correlated, uint64_t(k), 64, 64, n);
+    double sum = 0;
+    for (int i = 0; i < n; ++i) {
+      PathSampler p = s.start(17, 5, uint32_t(i));  // any pixel: all draw pixel 0's stream
+      const vec2 u1 = p.get2D(dims::lightSample(1)), u2 = p.get2D(dims::bsdf(1));
+      sum += (u1.x < u1.y ? 1.0 : 0.0) + double(u2.x) * u2.y;
+    }
+    const double e = sum / n - 0.75;
+    mse += e * e / seeds;
+  }
+  const double independent = meanSquare(pixelErrors(SamplerType::Independent, n, 3));
+  // The exact variance of one sample of f is 1/4 + 1/9 - 1/16 = 0.2986; of a 16-sample mean
+  // 0.01866. Both estimates must agree with it and with each other.
+  EXPECT_NEAR(mse / 0.01866, 1.0, 0.05);
+  EXPECT_NEAR(independent / 0.01866, 1.0, 5 * std::sqrt(2.0 / 4096));
+}
+
 // The estimates are unbiased (the mean error over 4096 pixels, each an independent
 // randomisation for sobol, is zero within 5 standard errors), and the low-discrepancy ones
 // are decisively more accurate than independent samples on this integrand.
