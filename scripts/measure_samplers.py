@@ -20,6 +20,7 @@ import json
 import math
 import os
 import re
+import resource
 import struct
 import subprocess
 import sys
@@ -58,12 +59,21 @@ def spp(n):
     return max(1, n // 8) if QUICK else n
 
 
+LAST_CPU = [0.0]  # CPU seconds (user + system) of the last paprsek run
+
+
+def cpu_children():
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
 def run(args, kind="renders"):
-    t0 = time.time()
+    t0, c0 = time.time(), cpu_children()
     p = subprocess.run([PAPRSEK] + args, cwd=ROOT, capture_output=True, text=True)
     if p.returncode != 0:
         raise SystemExit(f"paprsek {' '.join(args)} failed:\n{p.stderr}")
     dt = time.time() - t0
+    LAST_CPU[0] = cpu_children() - c0
     TIMES[kind] = TIMES.get(kind, 0.0) + dt
     return p.stdout, p.stderr, dt
 
@@ -90,6 +100,7 @@ def render(scene, out, flags):
 def reference(scene, out, n, flags):
     """A sobol reference, rendered once: written under a temporary name, renamed when done."""
     part = out[:-4] + "-partial.exr"
+    t0 = time.time()
     # Another run rendering this reference (its checkpoints keep the file fresh): wait for it.
     while not os.path.exists(out) and os.path.exists(part) and time.time() - os.path.getmtime(part) < 900:
         time.sleep(5)
@@ -98,6 +109,8 @@ def reference(scene, out, n, flags):
     run(["reference", scene, "--spp", str(n), "--sampler", "sobol", "--seed", str(REF_SEED),
          "--checkpoint", str(max(1, n // 4)), "--quiet", "-o", part] + THREADS + flags, "references")
     os.replace(part, out)
+    with open(out[:-4] + ".seconds", "w") as f:  # its wall time, for the doc
+        f.write(f"{time.time() - t0:.0f}\n")
     if os.path.exists(part[:-4] + ".png"):
         os.replace(part[:-4] + ".png", out[:-4] + ".png")
     return True
@@ -273,9 +286,12 @@ def speeds():
             if s == "zsobol":
                 flags += ["--sampler-spp", str(n)]
             t, msps = render(CORNELL, img, flags)
-            got[s].append((t, msps))
+            # Samples per CPU second (the whole process: scene load included), which the other
+            # jobs on the machine affect less than the wall-clock figure.
+            got[s].append((t, msps, 512 * 512 * n / LAST_CPU[0] / 1e6))
     med = {s: sorted(v[1] for v in got[s])[1] for s in SAMPLERS}
-    return got, med, n
+    cpu = {s: sorted(v[2] for v in got[s])[1] for s in SAMPLERS}
+    return got, med, n, cpu
 
 
 def ceiling_region(w, h):
@@ -404,7 +420,7 @@ OBSERVED = [
 
 
 def doc(conv, spd, light, imgs, started, wall, load0, load1, binary):
-    got, med, nspd = spd
+    got, med, nspd, cpu = spd
     lines = [
         "# Samplers: independent, sobol, zsobol, correlated (issue 12 item 5)",
         "",
@@ -412,9 +428,16 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary):
     if QUICK:
         lines += ["**Smoke run (`--quick`): every sample count divided by 8. Not the measurement.**", ""]
     lines += [
-        f"Date: {started} (UTC). Machine: {machine()}, shared with other jobs and busy: load average",
-        f"{load0} at the start and {load1} at the end (2 cores). Every render uses `--threads 2`.",
-        f"Binary: `build/app/paprsek` built {binary[0]} at commit {binary[1]}.",
+        f"Date: {started} (UTC). Machine: {machine()}, shared with other jobs, "
+        f"{'busy' if max(float(load0.split()[0]), float(load1.split()[0])) > 2.5 else 'quiet'}: load average",
+        f"(1 / 5 / 15 min) {load0} at the start and {load1} at the end, on 2 cores. Every render uses",
+        "`--threads 2`" + ("; with the other jobs running, the renders got part of the 2 cores, and the "
+                           "share changed during the run (see the spread of the three runs in section 2)."
+                           if max(float(load0.split()[0]), float(load1.split()[0])) > 2.5 else "."),
+        f"Binary: `build/app/paprsek` built at {binary[0]} (UTC)"
+        + ("" if "rebuilt" in binary[0] else ", not rebuilt during the run") + " (`--version`",
+        f"gives no commit id). The branch's HEAD at the start of the run was {binary[1]}; commits made after",
+        f"the build: {built_after(binary[0].split(' (')[0])}.",
         "",
         "Rerun (from the repository root; references are cached in `out/measure/samplers/` and reused):",
         "",
@@ -422,7 +445,8 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary):
         "",
         f"Total wall time of this run: {wall / 60:.1f} min (references rendered in this run:",
         f"{TIMES['references'] / 60:.1f} min; other renders {TIMES['renders'] / 60:.1f} min; merges and compares",
-        f"{(TIMES.get('merges', 0) + TIMES.get('compares', 0)) / 60:.1f} min).",
+        f"{(TIMES.get('merges', 0) + TIMES.get('compares', 0)) / 60:.1f} min). The references were rendered once",
+        "before (wall seconds, each on the 2 busy cores): " + ref_seconds(conv) + ".",
         "",
         "## 1. relMSE against spp",
         "",
@@ -449,11 +473,22 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary):
               "its per-pixel sample variance, as if its samples were independent. For a sobol reference",
               "this overstates its noise (sobol's error falls faster than 1/N). Share of the measured",
               "relMSE of the sobol render at the largest count:", "",
-              f"| scene | reference | resolution | reference noise relMSE | share of sobol {counts[-1]} spp | share of independent {counts[-1]} spp |",
-              "|---|---|---|---|---|---|"]
+              f"| scene | reference | resolution | reference noise relMSE (compare) | share of sobol {counts[-1]} spp "
+              f"| share of independent {counts[-1]} spp | sobol fit at the reference's spp | its share of sobol {counts[-1]} spp |",
+              "|---|---|---|---|---|---|---|---|"]
     for key, r in conv.items():
         ns, ni = r["per"]["sobol"]["noise"][-1], r["per"]["independent"]["noise"][-1]
-        lines.append(f"| {key} | {r['nref']} spp | {r['res'][0]} x {r['res'][1]} | {ns[0]:.3g} | {ns[1]:.1f} % | {ni[1]:.1f} % |")
+        a, b = r["per"]["sobol"]["fit"]
+        ext = math.exp(a + b * math.log(r["nref"]))
+        lines.append(f"| {key} | {r['nref']} spp | {r['res'][0]} x {r['res'][1]} | {ns[0]:.3g} | {ns[1]:.1f} % "
+                     f"| {ni[1]:.1f} % | {ext:.3g} | {100 * ext / r['per']['sobol']['rel'][-1]:.1f} % |")
+    lines += ["", "The last two columns: the relMSE a sobol render of the reference's spp would have by the",
+              "sobol fit above (extrapolated), an estimate of the reference's own error that does not assume",
+              "independent samples. Both are added to every measured relMSE, so they flatten the measured",
+              "slopes at the high counts."]
+    nonmono = [f"{key} {s} ({', '.join(fmt(v) for v in r['per'][s]['rel'])})" for key, r in conv.items()
+               for s in SAMPLERS if any(b >= a for a, b in zip(r["per"][s]["rel"], r["per"][s]["rel"][1:]))]
+    lines += ["", "relMSE not falling at every step: " + ("; ".join(nonmono) if nonmono else "none") + "."]
 
     lines += ["", f"Ratios of relMSE at {counts[1]} and {counts[-1]} spp:", "",
               f"| scene | sobol / independent ({counts[1]}) | ({counts[-1]}) | zsobol / sobol ({counts[1]}) | ({counts[-1]}) "
@@ -472,16 +507,22 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary):
 
     lines += ["", "## 2. Samples per second", "",
               f"Cornell box at its own 512 x 512, {nspd} spp, `--threads 2`; the four samplers run in turn, three",
-              "rounds; Msamples/s from each render's final progress line; median of the three.", "",
-              "| sampler | run 1 | run 2 | run 3 | median Msamples/s | / independent |", "|---|---|---|---|---|---|"]
+              "rounds. Wall clock: Msamples/s from each render's final progress line. CPU: samples over",
+              "the process's user + system CPU seconds (scene load included), which the other jobs on",
+              "the machine change less than the wall-clock figure. Medians of the three.", "",
+              "| sampler | wall Msamples/s, runs 1 / 2 / 3 | median | / independent "
+              "| Msamples per CPU s, runs 1 / 2 / 3 | median | / independent |",
+              "|---|---|---|---|---|---|---|"]
     for s in SAMPLERS:
         v = [x[1] for x in got[s]]
-        lines.append(f"| {s} | {v[0]:.3f} | {v[1]:.3f} | {v[2]:.3f} | {med[s]:.3f} | {med[s] / med['independent']:.3f} |")
+        c = [x[2] for x in got[s]]
+        lines.append(f"| {s} | {v[0]:.2f} / {v[1]:.2f} / {v[2]:.2f} | {med[s]:.3f} | {med[s] / med['independent']:.3f} "
+                     f"| {c[0]:.3f} / {c[1]:.3f} / {c[2]:.3f} | {cpu[s]:.3f} | {cpu[s] / cpu['independent']:.3f} |")
 
     lines += ["", "## 3. Time to independent's error", "",
               f"From each sampler's fit in section 1: the spp at which it reaches the relMSE of independent's fit",
               f"at {counts[-1]} spp, and that spp divided by its samples/s, relative to independent. Samples/s:",
-              "for the Cornell box rows, both the medians of section 2 (512 x 512) and the",
+              "for the Cornell box rows, the medians of section 2 (512 x 512, per CPU second and wall clock) and the",
               "speed of the convergence renders themselves (all their samples over all their seconds, one run",
               "each, on the busy machine); for the other scenes the latter only. spp outside",
               f"[{counts[0]}, {counts[-1]}] are extrapolated along the fit (marked *).", "",
@@ -495,7 +536,7 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary):
         need = {s: math.exp((target - p[s]["fit"][0]) / p[s]["fit"][1]) for s in SAMPLERS}
         sources = [("convergence renders", {s: p[s]["speed"] for s in SAMPLERS})]
         if key.startswith("cornell"):
-            sources.insert(0, ("section 2", med))
+            sources[:0] = [("section 2, CPU", cpu), ("section 2, wall", med)]
         for name, sp in sources:
             tr = {s: (need[s] / sp[s]) / (need["independent"] / sp["independent"]) for s in SAMPLERS}
             tte.setdefault(key, tr)
@@ -573,13 +614,25 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary):
     goal("correlated relMSE within 10 % of independent", abs(worst[2] - 1) <= 0.10,
          f"correlated / independent at {counts[1]} spp: " + ", ".join(f"{k} {v:.3f}" for k, v in at64)
          + f"; furthest from 1: {worst[0]} at {counts[worst[1]]} spp, {worst[2]:.3f}.")
-    rs = med["sobol"] / med["independent"]
-    goal("sobol samples/s >= 95 % of independent (Cornell 512 x 512)", rs >= 0.95,
-         f"{100 * rs:.1f} %" + ("." if rs >= 0.95 else f", {100 * (0.95 - rs):.1f} points short."))
+    for name, sp in [("per CPU second", cpu), ("wall clock", med)]:
+        rs = sp["sobol"] / sp["independent"]
+        goal(f"sobol samples/s >= 95 % of independent (Cornell 512 x 512, {name})", rs >= 0.95,
+             f"{100 * rs:.1f} %" + ("." if rs >= 0.95 else f", {100 * (0.95 - rs):.1f} points short."))
     os.makedirs(DOCS, exist_ok=True)
     with open(os.path.join(DOCS, "sampling.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("wrote docs/measurements/sampling.md")
+
+
+def ref_seconds(conv):
+    refs = [(k, r["ref"]) for k, r in conv.items()] + [("cornell 256 x 256", ref_path("cornell", 256, 256, spp(1024)))]
+    got = []
+    for k, path in refs:
+        try:
+            got.append(f"{k} {open(path[:-4] + '.seconds').read().strip()} s")
+        except OSError:
+            got.append(f"{k} (not recorded)")
+    return ", ".join(got)
 
 
 def machine():
@@ -594,12 +647,18 @@ def machine():
     return f"{os.cpu_count()}-core VM ({model})"
 
 
+def built_after(mtime):
+    out = subprocess.run(["git", "log", f"--since={mtime} +0000", "--format=%h"], cwd=ROOT,
+                         capture_output=True, text=True).stdout.split()
+    return f"{len(out)} (oldest {out[-1]})" if out else "none"
+
+
 def loadavg():
     return " / ".join(open("/proc/loadavg").read().split()[:3])
 
 
 def binary_info():
-    t = time.strftime("%Y-%m-%d %H:%M", time.gmtime(os.path.getmtime(PAPRSEK)))
+    t = time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime(os.path.getmtime(PAPRSEK)))
     head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
                           text=True).stdout.strip()
     return t, head
@@ -623,7 +682,7 @@ if __name__ == "__main__":
     light = light_sampling(conv)
     print("light sampling:", light.get("skip", "measured"), flush=True)
     imgs = images()
-    if binary_info() != binary:
+    if binary_info()[0] != binary[0]:
         print("warning: the binary changed during the run", file=sys.stderr)
         binary = (binary[0] + " (rebuilt during the run, to " + binary_info()[0] + ")", binary[1])
     wall, load1 = time.time() - t_start, loadavg()
