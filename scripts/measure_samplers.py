@@ -10,10 +10,11 @@ docs/measurements/sampling.md and the images in docs/measurements/sampling/:
      binary rejects the flag or when it does not change the image);
   5. 1, 2 and 4 spp of the Cornell box under each sampler, and their error images at 4 spp.
 
-usage: scripts/measure_samplers.py [--quick] [--doc-only]
+usage: scripts/measure_samplers.py [--quick] [--doc-only | --light-only]
 Renders go to out/measure/samplers/ (not committed); references are cached there and reused.
 --quick divides every sample count by 8 (a smoke run; its references are separate files).
---doc-only rewrites the doc from the figures the last run saved (out/measure/samplers/results.json).
+--doc-only rewrites the doc from the figures the last run saved (out/measure/samplers/results.json);
+--light-only measures section 4 (light sampling) again and rewrites the doc with the rest saved.
 Run with the machine as quiet as possible: samples/s and the time ratios depend on it.
 """
 import json
@@ -121,7 +122,7 @@ def compare(img, ref, extra=()):
     out, _, _ = run(["compare", img, ref] + list(extra), "compares")
     rel = float(re.search(r"^relMSE\s+([0-9.eE+-]+)", out, re.M).group(1))
     mse = float(re.search(r"^MSE\s+([0-9.eE+-]+)", out, re.M).group(1))
-    m = re.search(r"reference noise: relMSE ([0-9.eE+-]+) \(([0-9.]+)% of the measured\)", out)
+    m = re.search(r"reference noise: relMSE ([0-9.eE+-]+) \(([0-9.]+)% of the measured[;)]", out)
     noise = (float(m.group(1)), float(m.group(2))) if m else (float("nan"), float("nan"))
     regions = {}
     for line in out.splitlines():
@@ -552,6 +553,9 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary):
     else:
         w, h = light["res"]
         px = light["pix"]
+        if "binary" in light:
+            lines += [f"Measured with the binary built at {light['binary'][0]} (HEAD {light['binary'][1]}), "
+                      "after the rest of this page.", ""]
         lines += [f"Cornell box {w} x {h}, {light['n']} spp, against the section-1 references (area sampling;",
                   "the three modes are unbiased, so they share the reference). Ceiling region: the image box",
                   f"{light['box']} (fractions; pixels x {px[0]}..{px[2]}, y {px[1]}..{px[3]}): the ceiling from 100 units",
@@ -618,6 +622,27 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary):
         rs = sp["sobol"] / sp["independent"]
         goal(f"sobol samples/s >= 95 % of independent (Cornell 512 x 512, {name})", rs >= 0.95,
              f"{100 * rs:.1f} %" + ("." if rs >= 0.95 else f", {100 * (0.95 - rs):.1f} points short."))
+    lines += ["", "Reading the goals:", "",
+              "- Each relMSE above is one image, one realisation. With `correlated` every pixel shares",
+              "  one error, and with `zsobol` neighbours' errors are anti-correlated, so one image's",
+              "  relMSE scatters far more between seeds than an `independent` or `sobol` image's does: their",
+              "  single-image ratios above (0.46-2.7 and 0.67-1.25) say little about the expected error.",
+              "  In expectation the per-pixel error is the same by construction: correlated draws the",
+              "  independent stream of pixel 0 in every pixel, and zsobol gives every pixel an aligned",
+              "  block of an Owen-scrambled (0,2)-sequence, as sobol does. `tests/sampler_test.cpp` checks",
+              "  both: over 20000 seeds correlated's mean squared error equals independent's within 5 %",
+              "  (`CorrelatedPixelsHaveTheSameMeanSquaredErrorAsIndependentOnes`), and over 4096 pixels",
+              "  zsobol's and sobol's are both 8-20x below independent's (`LowDiscrepancyEstimatesAre",
+              "  UnbiasedAndMoreAccurate`). A measurement of the 10 % goals needs the mean relMSE over",
+              "  many seeds, which this script does not render.",
+              "- With `--light-sampling auto` (section 4) the direct-only factor against independent",
+              "  with area sampling is 15.5 at 64 spp; sobol alone, area sampling, gives 9.3 here and",
+              "  12.3 in another measurement at 128 x 128 (render seed 0, a 4096-spp sobol reference of",
+              "  seed 99: relMSE 4.37e-5 against 5.37e-4): single images again.",
+              "- Path tracing: padding stratifies each 2D dimension of a vertex, not a bounce's direction",
+              "  jointly with the next vertex's light sample, so indirect light, 90 % of this image's",
+              "  error with independent samples, converges at the independent rate (slope -1.0) and",
+              "  the gain stays near 1.6x."]
     os.makedirs(DOCS, exist_ok=True)
     with open(os.path.join(DOCS, "sampling.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
@@ -670,6 +695,15 @@ if __name__ == "__main__":
     if "--doc-only" in sys.argv:  # rewrite the doc from the last run's figures, no rendering
         r = json.load(open(saved))
         TIMES.update(r["times"])
+        doc(r["conv"], r["spd"], r["light"], r["imgs"], r["started"], r["wall"], r["load0"], r["load1"],
+            r["binary"])
+        sys.exit(0)
+    if "--light-only" in sys.argv:  # section 4 again with this binary, the rest from the last run
+        r = json.load(open(saved))
+        TIMES.update(r["times"])
+        r["light"] = light_sampling(r["conv"])
+        r["light"]["binary"] = binary_info()
+        json.dump(r, open(saved, "w"), indent=1)
         doc(r["conv"], r["spd"], r["light"], r["imgs"], r["started"], r["wall"], r["load0"], r["load1"],
             r["binary"])
         sys.exit(0)
