@@ -265,7 +265,8 @@ void expectAllTechniquesMatch(const PointProbe& p, int spp,
   }
 }
 
-TEST(Analytic, SphereLightIrradiance) {
+// A sphere light of radius 0.5 at distance 3, 35 degrees off the receiver's normal.
+PointProbe sphereLightProbe() {
   // E = pi L (r/d)^2 cos(theta) for a fully visible sphere; L_out = rho / pi * E.
   const double r = 0.5, d = 3.0, theta = glm::radians(35.0);
   PointProbe p = probe({0.2, 0, 0.1}, {0.2 - 2, 3, 0.1 + 1});
@@ -279,8 +280,13 @@ TEST(Analytic, SphereLightIrradiance) {
   s.center = {0.2 + d * std::sin(theta), d * std::cos(theta), 0.1};
   p.desc.spheres.push_back(s);
   p.expected = 0.5 / M_PI * M_PI * 4.0 * (r / d) * (r / d) * std::cos(theta);
-  expectAllTechniquesMatch(
-      p, 100000, {DirectTechnique::Bsdf, DirectTechnique::Light, DirectTechnique::Mis}, "sphere");
+  return p;
+}
+
+TEST(Analytic, SphereLightIrradiance) {
+  expectAllTechniquesMatch(sphereLightProbe(), 100000,
+                           {DirectTechnique::Bsdf, DirectTechnique::Light, DirectTechnique::Mis},
+                           "sphere");
 }
 
 // Lambert's formula for a polygon: E = L/2 sum_i angle_i (n . unit(v_i x v_{i+1})), v_i the
@@ -297,23 +303,28 @@ double polygonIrradiance(const std::vector<dvec3>& verts, const dvec3& x, const 
   return 0.5 * L * std::abs(sum);
 }
 
+// A tilted quad (or its first triangle) emitter facing the receiver point.
+PointProbe polygonLightProbe(bool triangle) {
+  PointProbe p = probe({0, 0, 0}, {-2, 3, 2});
+  MaterialDesc e;
+  e.name = "light";
+  e.emission = vec3(3.f);
+  p.desc.materials.push_back(e);
+  MeshDesc m;
+  m.material = 1;
+  m.positions = {{0.5, 2.0, -0.5}, {1.5, 1.5, -0.5}, {1.5, 1.5, 0.7}, {0.5, 2.0, 0.7}};
+  if (triangle) m.positions.pop_back();
+  // Front, (v1 - v0) x (v2 - v0), faces down towards the receiver.
+  m.triangles = triangle ? std::vector<glm::uvec3>{{0, 1, 2}}
+                         : std::vector<glm::uvec3>{{0, 1, 2}, {0, 2, 3}};
+  p.desc.meshes.push_back(m);
+  p.expected = 0.5 / M_PI * polygonIrradiance(m.positions, {0, 0, 0}, {0, 1, 0}, 3.0);
+  return p;
+}
+
 TEST(Analytic, QuadAndTriangleLightIrradiance) {
   for (const bool triangle : {false, true}) {
-    PointProbe p = probe({0, 0, 0}, {-2, 3, 2});
-    MaterialDesc e;
-    e.name = "light";
-    e.emission = vec3(3.f);
-    p.desc.materials.push_back(e);
-    MeshDesc m;
-    m.material = 1;
-    // Tilted, facing the receiver point.
-    m.positions = {{0.5, 2.0, -0.5}, {1.5, 1.5, -0.5}, {1.5, 1.5, 0.7}, {0.5, 2.0, 0.7}};
-    if (triangle) m.positions.pop_back();
-    // Front, (v1 - v0) x (v2 - v0), faces down towards the receiver.
-    m.triangles = triangle ? std::vector<glm::uvec3>{{0, 1, 2}}
-                           : std::vector<glm::uvec3>{{0, 1, 2}, {0, 2, 3}};
-    p.desc.meshes.push_back(m);
-    p.expected = 0.5 / M_PI * polygonIrradiance(m.positions, {0, 0, 0}, {0, 1, 0}, 3.0);
+    const PointProbe p = polygonLightProbe(triangle);
     expectAllTechniquesMatch(p, 100000,
                              {DirectTechnique::Bsdf, DirectTechnique::Light, DirectTechnique::Mis},
                              triangle ? "triangle" : "quad");
@@ -438,19 +449,7 @@ TEST(Analytic, MirrorInFrontOfAnEmitterIsExact) {
 // kAutoMinBoundSine: `auto` samples both by solid angle too.
 TEST(Analytic, QuadAndTriangleLightIrradianceUnderSolidAngleSampling) {
   for (const bool triangle : {false, true}) {
-    PointProbe p = probe({0, 0, 0}, {-2, 3, 2});
-    MaterialDesc e;
-    e.name = "light";
-    e.emission = vec3(3.f);
-    p.desc.materials.push_back(e);
-    MeshDesc m;
-    m.material = 1;
-    m.positions = {{0.5, 2.0, -0.5}, {1.5, 1.5, -0.5}, {1.5, 1.5, 0.7}, {0.5, 2.0, 0.7}};
-    if (triangle) m.positions.pop_back();
-    m.triangles = triangle ? std::vector<glm::uvec3>{{0, 1, 2}}
-                           : std::vector<glm::uvec3>{{0, 1, 2}, {0, 2, 3}};
-    p.desc.meshes.push_back(m);
-    p.expected = 0.5 / M_PI * polygonIrradiance(m.positions, {0, 0, 0}, {0, 1, 0}, 3.0);
+    const PointProbe p = polygonLightProbe(triangle);
     for (const LightSampling ls : {LightSampling::SolidAngle, LightSampling::Auto})
       expectAllTechniquesMatch(p, 40000, {DirectTechnique::Light, DirectTechnique::Mis},
                                triangle ? "triangle" : "quad", ls);
@@ -517,38 +516,11 @@ void expectUnbiasedUnderLowDiscrepancy(const PointProbe& p, int spp, const char*
 }
 
 TEST(Analytic, LightIrradianceIsUnbiasedUnderLowDiscrepancySamplers) {
-  {  // the sphere of SphereLightIrradiance
-    const double r = 0.5, d = 3.0, theta = glm::radians(35.0);
-    PointProbe p = probe({0.2, 0, 0.1}, {0.2 - 2, 3, 0.1 + 1});
-    MaterialDesc e;
-    e.name = "light";
-    e.emission = vec3(4.f);
-    p.desc.materials.push_back(e);
-    SphereDesc s;
-    s.material = 1;
-    s.radius = r;
-    s.center = {0.2 + d * std::sin(theta), d * std::cos(theta), 0.1};
-    p.desc.spheres.push_back(s);
-    p.expected = 0.5 / M_PI * M_PI * 4.0 * (r / d) * (r / d) * std::cos(theta);
-    expectUnbiasedUnderLowDiscrepancy(p, 256, "sphere");
-  }
-  for (const bool triangle : {false, true}) {  // the quad and triangle of the tests above
-    PointProbe p = probe({0, 0, 0}, {-2, 3, 2});
-    MaterialDesc e;
-    e.name = "light";
-    e.emission = vec3(3.f);
-    p.desc.materials.push_back(e);
-    MeshDesc m;
-    m.material = 1;
-    m.positions = {{0.5, 2.0, -0.5}, {1.5, 1.5, -0.5}, {1.5, 1.5, 0.7}, {0.5, 2.0, 0.7}};
-    if (triangle) m.positions.pop_back();
-    m.triangles = triangle ? std::vector<glm::uvec3>{{0, 1, 2}}
-                           : std::vector<glm::uvec3>{{0, 1, 2}, {0, 2, 3}};
-    p.desc.meshes.push_back(m);
-    p.expected = 0.5 / M_PI * polygonIrradiance(m.positions, {0, 0, 0}, {0, 1, 0}, 3.0);
+  expectUnbiasedUnderLowDiscrepancy(sphereLightProbe(), 256, "sphere");
+  for (const bool triangle : {false, true})
     for (const LightSampling ls : {LightSampling::Area, LightSampling::SolidAngle})
-      expectUnbiasedUnderLowDiscrepancy(p, 256, triangle ? "triangle" : "quad", ls);
-  }
+      expectUnbiasedUnderLowDiscrepancy(polygonLightProbe(triangle), 256,
+                                        triangle ? "triangle" : "quad", ls);
 }
 
 // The three direct techniques still estimate one image under sobol (region z-scores from the
