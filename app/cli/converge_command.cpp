@@ -123,6 +123,7 @@ int convergeCommand(Args& args) {
   info.timeBudget = settingsFor(*loaded.scene, common).timeLimit;
   info.threads = threads;
   info.referenceNoiseRelMse = referenceNoiseRelMse(ref);
+  info.referenceNoiseBasis = referenceNoiseBasis(refFile.image);
 
   const std::string png = prefix + ".png", gp = prefix + ".gp";
   writeFileAtomic(prefix + ".csv", convergenceCsv(curves));

@@ -20,4 +20,21 @@ void checkWritableFolder(const std::string& file, const std::string& flag) {
   if (fs::is_directory(file, ec)) throw UsageError(flag + " " + file + ": is a folder");
 }
 
+// What the reference-noise figure rests on (metrics/reference_noise.h).
+std::string referenceNoiseBasis(const ExrImage& ref) {
+  const std::string* k = ref.attribute("paprsek.replicates");
+  if (k && ref.layer("mean_variance"))
+    return "from the spread of " + *k + " independently scrambled replicates";
+  const std::string* sampler = ref.attribute("paprsek.setting.sampler");
+  const std::string name = sampler ? *sampler : "independent";
+  if (name == "sobol" || name == "zsobol")
+    return "an independent-samples estimate, but the reference used " + name +
+           ", whose real noise is usually far lower: this overstates it (merge independently "
+           "seeded replicates for a direct estimate)";
+  if (name == "correlated")
+    return "per pixel; the reference's pixels share one sequence, so its errors are "
+           "correlated across the image";
+  return "from its per-pixel sample variance (independent samples)";
+}
+
 }  // namespace paprsek::cli

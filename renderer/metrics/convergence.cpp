@@ -86,7 +86,8 @@ std::string efficiencyMarkdown(const std::vector<ConvergenceCurve>& curves,
                     info.referenceSpp + " spp), " + num(info.timeBudget, "%g") +
                     " s per configuration, " + std::to_string(info.threads) + " thread(s)";
   if (info.referenceNoiseRelMse)
-    out += "; the reference's own noise is relMSE " + num(*info.referenceNoiseRelMse, "%.2e");
+    out += "; the reference's own noise is relMSE " + num(*info.referenceNoiseRelMse, "%.2e") +
+           (info.referenceNoiseBasis.empty() ? "" : " (" + info.referenceNoiseBasis + ")");
   out += ".\n\n";
   out += "| configuration | spp | seconds | relMSE | MSE | relAE | NaN/Inf | relMSE x spp | "
          "efficiency 1/(relMSE s) | vs best |\n";

@@ -43,6 +43,7 @@ struct ConvergenceInfo {
   double timeBudget = 0;
   int threads = 0;
   std::optional<double> referenceNoiseRelMse;  ///< the floor the curves flatten at
+  std::string referenceNoiseBasis;             ///< what that figure rests on (may be empty)
 };
 
 /// Columns: config, seconds, spp, mse, relmse, relae, ae, nonfinite_pixels, invalid_samples.
