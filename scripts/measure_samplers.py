@@ -340,7 +340,42 @@ def light_sampling(conv):
                                                         str(300 + li), "--light-sampling", ls])
                 c = compare(img, conv[key]["ref"], ["--regions", regions])
                 rows.append((key, s, ls, c["relmse"], c["regions"]["ceiling"], msps))
-    return {"rows": rows, "box": box, "pix": pix, "n": n, "res": (w, h)}
+    # A large emitter close to a surface: a 1 x 1 emitting square 0.1 above a diffuse floor,
+    # seen from above at an angle; direct light only, where solid-angle sampling matters most.
+    scene = large_emitter_scene()
+    ref = os.path.join(OUT, "large-emitter-ref.exr")
+    lw, lh, ln = 128, 96, spp(8192)
+    reference(scene, ref, ln, ["--width", str(lw), "--height", str(lh), "--max-depth", "1"])
+    for s in ["sobol", "independent"]:
+        for li, ls in enumerate(["area", "solid-angle", "auto"]):
+            img = os.path.join(OUT, f"light-large-{s}-{ls}.exr")
+            t, msps = render(scene, img, ["--width", str(lw), "--height", str(lh), "--max-depth", "1",
+                                          "--sampler", s, "--spp", str(n), "--seed", str(400 + li),
+                                          "--light-sampling", ls])
+            c = compare(img, ref)
+            rows.append(("large-emitter", s, ls, c["relmse"], None, msps))
+    return {"rows": rows, "box": box, "pix": pix, "n": n, "res": (w, h), "large": (lw, lh, ln)}
+
+
+def large_emitter_scene():
+    path = os.path.join(OUT, "large-emitter.json")
+    scene = {
+        "camera": {"eye": [0.0, 2.2, -2.6], "look_at": [0.0, 0.0, 0.0], "up": [0.0, 1.0, 0.0],
+                   "vfov": 40.0, "width": 128, "height": 96},
+        "background": [0.0, 0.0, 0.0],
+        "materials": [{"name": "white", "type": "lambert", "albedo": [0.8, 0.8, 0.8]},
+                      {"name": "lamp", "type": "emitter", "emission": [4.0, 4.0, 4.0]}],
+        "shapes": [
+            {"type": "quad", "material": "white",
+             "vertices": [[-3, 0, -3], [-3, 0, 3], [3, 0, 3], [3, 0, -3]]},
+            # Wound so that its front (the emitting side) faces down, towards the floor.
+            {"type": "quad", "material": "lamp",
+             "vertices": [[-0.5, 0.1, -0.5], [0.5, 0.1, -0.5], [0.5, 0.1, 0.5], [-0.5, 0.1, 0.5]]},
+        ],
+    }
+    with open(path, "w") as f:
+        json.dump(scene, f, indent=1)
+    return path
 
 
 def images():
@@ -566,8 +601,19 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary):
                   "| paths | sampler | light sampling | relMSE whole image | relMSE ceiling | Msamples/s |",
                   "|---|---|---|---|---|---|"]
         for row in light["rows"]:
+            if row[0] == "large-emitter":
+                continue
             lines.append(f"| {'direct only' if row[0] == 'cornell-direct' else 'full'} | {row[1]} | {row[2]} | "
                          f"{fmt(row[3])} | {fmt(row[4])} | {row[5]:.2f} |")
+        large = [r for r in light["rows"] if r[0] == "large-emitter"]
+        if large:
+            lw, lh, ln = light["large"]
+            lines += ["", f"A large emitter close to a surface (`out/measure/samplers/large-emitter.json`, written by",
+                      "this script): a 1 x 1 emitting square 0.1 above a diffuse floor, seen from above at an",
+                      f"angle, direct light only, {lw} x {lh}, {light['n']} spp, against a {ln}-spp sobol reference:", "",
+                      "| sampler | light sampling | relMSE whole image | Msamples/s |", "|---|---|---|---|"]
+            for row in large:
+                lines.append(f"| {row[1]} | {row[2]} | {fmt(row[3])} | {row[5]:.2f} |")
 
     lines += ["", "## 5. Images", "",
               "Cornell box 256 x 256 at 1, 2 and 4 spp (rows, top to bottom); columns left to right:",
