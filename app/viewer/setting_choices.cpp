@@ -29,6 +29,7 @@ std::vector<const char*> settingChoices(const std::string& key) {
 bool settingMatters(const RenderSettings& s, const std::string& key) {
   if (key == "heuristic") return s.direct == DirectTechnique::Mis;
   if (key == "threshold") return s.survival == Survival::Threshold;
+  if (key == "sampler-spp") return s.sampler == SamplerType::ZSobol;
   if (key == "rr-start")
     return s.survival == Survival::RrAlbedo || s.survival == Survival::RrRatio ||
            s.survival == Survival::RrThroughput;
@@ -58,6 +59,10 @@ const char* settingHelp(const std::string& key) {
   if (key == "sampler")
     return "random numbers: independent PCG32, Owen-scrambled Sobol', Sobol' with blue-noise "
            "pixel order, or one sequence for all pixels";
+  if (key == "sampler-spp")
+    return "zsobol: the spp its blue noise is laid out for (0: the spp target)";
+  if (key == "sampler-spp")
+    return "zsobol: the spp its blue noise is laid out for (0: the spp target)";
   if (key == "light-sampling")
     return "emitting triangles sampled by area, by solid angle, or by solid angle where large";
   if (key == "max-depth")

@@ -29,6 +29,9 @@ TEST(SettingChoices, ParametersMatterOnlyForTheirStrategy) {
   EXPECT_TRUE(settingMatters(s, "rr-start"));
   s.survival = Survival::Threshold;
   EXPECT_TRUE(settingMatters(s, "threshold"));
+  EXPECT_FALSE(settingMatters(s, "sampler-spp"));
+  s.sampler = SamplerType::ZSobol;
+  EXPECT_TRUE(settingMatters(s, "sampler-spp"));
   EXPECT_FALSE(settingMatters(s, "rr-start"));
   s.direct = DirectTechnique::Bsdf;
   EXPECT_FALSE(settingMatters(s, "heuristic"));
