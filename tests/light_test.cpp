@@ -532,7 +532,7 @@ TEST_P(MeshLightSolidAngleSampling, MatchesTheStrategyDensityAndLightPdf) {
     }
     return -1;
   };
-  Pcg32 rng(31, uint64_t(c.ref.x * 1000 + c.grid));
+  Pcg32 rng(31, uint64_t(int64_t(c.ref.x * 1000 + c.grid)));
   int mismatches = 0, otherTriangle = 0, traced = 0;
   for (int i = 0; i < kN; ++i) {
     const LightSample ls = sampleLight(*scene, light, ref, rng.next2D(), c.mode);
@@ -636,7 +636,7 @@ TEST(MeshLightSolidAngle, FallbackAndAutoReproduceTheChosenSamplerBitForBit) {
       EXPECT_GE(light.boundRadius, kAutoMinBoundSine * D);
       EXPECT_GT(total, 0.0);
     }
-    Pcg32 rng(9, uint64_t(c.ref.y * 100));
+    Pcg32 rng(9, uint64_t(int64_t(c.ref.y * 100)));  // via int64_t: y may be negative
     int differ = 0, finite = 0;
     for (int i = 0; i < 2000; ++i) {
       const vec2 u = rng.next2D();
