@@ -107,6 +107,30 @@ TEST(Convergence, MeasuresAtDoublingSppAndStopsAtTheCap) {
   EXPECT_LT(c.points[4].error.mse, 0.25 * c.points[0].error.mse);
 }
 
+// measureConvergence starts its session at 1 spp and doubles: zsobol must still be laid out for
+// the curve's final count (a layout for one sample would give every sample fresh scrambles, an
+// error near independent samples', ~10x sobol's with direct light only).
+TEST(Convergence, ZSobolIsLaidOutForTheCurvesFinalCount) {
+  const auto scene = cornell();
+  RenderSettings r = small(1024);
+  r.sampler = SamplerType::Sobol;
+  r.maxDepth = 1;
+  r.seed = 77;
+  const FilmSnapshot ref = test::render(scene, r);
+  double finalMse[2];
+  for (const SamplerType t : {SamplerType::Sobol, SamplerType::ZSobol}) {
+    RenderSettings s = small(0);
+    s.sampler = t;
+    s.maxDepth = 1;
+    s.seed = 3;
+    s.timeLimit = 600;  // the cap ends it first
+    const ConvergenceCurve c = measureConvergence(scene, s, scene->camera(), ref.mean, 64);
+    ASSERT_EQ(c.points.back().spp, 64);
+    finalMse[t == SamplerType::ZSobol] = c.points.back().error.mse;
+  }
+  EXPECT_LT(finalMse[1], 2.0 * finalMse[0]) << "zsobol " << finalMse[1] << ", sobol " << finalMse[0];
+}
+
 TEST(Convergence, StopsWhenTheTimeRunsOut) {
   const auto scene = cornell();
   const FilmSnapshot ref = test::render(scene, small(4));
