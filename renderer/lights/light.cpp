@@ -149,8 +149,9 @@ LightSample sampleMesh(const Scene& scene, const Light& light, const vec3& ref, 
   return meshPoint(light, m, ti, squareToUniformTriangle(vec2(ux, u.y)), ref, true);
 }
 
-float meshAreaPdf(const Light& light, const vec3& ref, const vec3& wi, const vec3& hitPoint,
-                  const vec3& hitNg) {
+// The area density of a light (mesh, or a sphere seen from inside) converted to solid angle.
+float areaPdf(const Light& light, const vec3& ref, const vec3& wi, const vec3& hitPoint,
+              const vec3& hitNg) {
   const vec3 d = hitPoint - ref;
   const float cosL = std::abs(glm::dot(hitNg, wi));
   if (cosL == 0.f) return 0.f;
@@ -170,7 +171,7 @@ float meshPdf(const Scene& scene, const Light& light, const vec3& ref, const vec
     if (bySolidAngle(info, m, ti, ref, mode))
       return float(double(light.triangles.pmf(ti)) / info.solidAngle);
   }
-  return meshAreaPdf(light, ref, wi, hitPoint, hitNg);
+  return areaPdf(light, ref, wi, hitPoint, hitNg);
 }
 
 LightSample sampleSphere(const Scene& scene, const Light& light, const vec3& ref, vec2 u) {
@@ -272,13 +273,7 @@ float lightPdf(const Scene& scene, const Light& light, const vec3& ref, const ve
       const vec3 toC = s.center - ref;
       const float d2 = glm::dot(toC, toC);
       const float r2 = s.radius * s.radius;
-      if (d2 <= r2 * (1.f + 1e-5f)) {
-        const vec3 d = hitPoint - ref;
-        const float cosL = std::abs(glm::dot(hitNg, wi));
-        if (cosL == 0.f) return 0.f;
-        const float pdf = glm::dot(d, d) / (cosL * light.area);
-        return std::isfinite(pdf) ? pdf : 0.f;
-      }
+      if (d2 <= r2 * (1.f + 1e-5f)) return areaPdf(light, ref, wi, hitPoint, hitNg);
       return uniformConePdf(sphereCone(r2, d2).oneMinusCosMax);
     }
     case LightType::Environment:
