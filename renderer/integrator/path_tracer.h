@@ -10,9 +10,9 @@
 
 #include "core/path_sample.h"
 #include "core/rng.h"
+#include "core/settings.h"
 #include "integrator/light_selection.h"
 #include "sampling/sampler.h"
-#include "core/settings.h"
 #include "scene/scene.h"
 
 namespace paprsek {

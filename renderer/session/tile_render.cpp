@@ -1,6 +1,5 @@
 #include "session/tile_render.h"
 
-
 namespace paprsek {
 
 bool renderTile(const PathTracer& tracer, const Camera& camera, int firstSample, int spp,
