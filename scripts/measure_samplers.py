@@ -28,6 +28,7 @@ import sys
 import time
 import zlib
 
+from measure_techniques import progress_figures
 from pinhole import Pinhole
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -87,15 +88,8 @@ def try_run(args):
 def render(scene, out, flags):
     """Returns (seconds, Msamples/s) from the render's final progress line."""
     _, err, _ = run(["render", scene, "-o", out] + THREADS + flags)
-    line = [l for l in err.splitlines() if l.startswith("spp ")][-1]
-    m = re.search(r"\| ([0-9.]+) Msamples/s \| ([0-9.]+) Mrays/s \| (.*?)( \||$)", line)
-    secs = m.group(3).strip()
-    if secs.endswith(" s"):
-        seconds = float(secs[:-2])
-    else:
-        mm = re.match(r"(\d+)m (\d+)s", secs)
-        seconds = 60 * int(mm.group(1)) + int(mm.group(2))
-    return seconds, float(m.group(1))
+    seconds, msps, _ = progress_figures(err)
+    return seconds, msps
 
 
 def reference(scene, out, n, flags):

@@ -42,9 +42,14 @@ def run(args):
 
 
 def render(scene, out, flags):
-    """Returns (seconds, Msamples/s) from the render's final progress line."""
+    """Returns (seconds, Msamples/s, Mrays/s) from the render's final progress line."""
     _, err, _ = run(["render", scene, "-o", out] + flags)
-    line = [l for l in err.splitlines() if l.startswith("spp ")][-1]
+    return progress_figures(err)
+
+
+def progress_figures(stderr):
+    """(seconds, Msamples/s, Mrays/s) of the last progress line `paprsek render` printed."""
+    line = [l for l in stderr.splitlines() if l.startswith("spp ")][-1]
     m = re.search(r"\| ([0-9.]+) Msamples/s \| ([0-9.]+) Mrays/s \| (.*?)( \||$)", line)
     secs = m.group(3).strip()
     if secs.endswith(" s"):
