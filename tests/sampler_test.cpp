@@ -123,6 +123,22 @@ TEST_P(LowDiscrepancy, EveryPrefixOfEveryDimensionIsStratified) {
   }
 }
 
+// zsobol's layout rounds the count up to a power of two, and shrinks where the Morton code and
+// the sample index would not fit the 32-bit Sobol' index; draws stay in [0, 1) up to the last
+// pixel and past the layout.
+TEST(Samplers, ZSobolLayoutFitsTheIndex) {
+  EXPECT_EQ(Sampler(SamplerType::ZSobol, 0, 128, 128, 1000).log2SamplesPerPixel(), 10);
+  EXPECT_EQ(Sampler(SamplerType::ZSobol, 0, 128, 96, 1024).log2SamplesPerPixel(), 10);
+  EXPECT_EQ(Sampler(SamplerType::ZSobol, 0, 512, 512, 1).log2SamplesPerPixel(), 0);
+  const Sampler big(SamplerType::ZSobol, 0, 4096, 4096, 1024);
+  EXPECT_EQ(big.log2SamplesPerPixel(), 8);  // 24 Morton bits + 8
+  for (uint32_t i : {0u, 255u, 256u, 5000u}) {
+    PathSampler p = big.start(4095, 4095, i);
+    const vec2 u = p.get2D(dims::bsdf(3));
+    EXPECT_TRUE(u.x >= 0.f && u.x < 1.f && u.y >= 0.f && u.y < 1.f) << i;
+  }
+}
+
 // Points are in [0, 1) and differ between dimensions and (for sobol) between pixels and seeds.
 TEST_P(LowDiscrepancy, DimensionsPixelsAndSeedsGetDifferentPoints) {
   const Sampler s(GetParam(), 3, 64, 64, 64), t(GetParam(), 4, 64, 64, 64);

@@ -216,7 +216,7 @@ class Sampler {
     return p;
   }
 
-  SamplerType type() const { return type_; }
+  /// zsobol's layout: log2 of the samples per pixel it is laid out for.
   int log2SamplesPerPixel() const { return log2Spp_; }
 
  private:
