@@ -39,10 +39,18 @@ view options (keys: press H in the viewer):
   --max-fps F             frame-rate cap (default 30)
   --script "CMD; CMD"     scripted input, or a file of commands (see app/viewer/script.h)
   --log                   machine-readable "[viewer] ..." lines on stdout
+  --layers SET            optional film layers from the start (as render; a view adds
+                          its own when opened)
 
 render options:
   -o, --output FILE.exr   output (default: <scene name>.exr); a PNG is written beside it
   --exposure E            PNG exposure in stops (default 0)
+  --layers SET            optional layers to keep and write: parts (emitted, direct_light,
+                          direct_bsdf, indirect), aovs (albedo, normal), all, or none
+                          (default: the mean, variance and spp only; 56 bytes per pixel,
+                          +104 for parts, +28 for aovs)
+  --exr-compression C     zip, zips, piz, rle (default: lossless, fastest to write at
+                          high resolutions) or none
   --quiet                 no progress bar
 
 reference options:
@@ -51,6 +59,7 @@ reference options:
   --job J --jobs K        render only job J's share (0 <= J < K) of the samples; merge the
                           K outputs with paprsek merge
   --resume                continue FILE.exr from its last checkpoint
+  --layers SET            as render
 
 merge options:  -o OUT.exr (a PNG is written beside), --exposure E
 

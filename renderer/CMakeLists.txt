@@ -57,4 +57,4 @@ target_compile_definitions(paprsek_renderer PUBLIC GLM_FORCE_XYZW_ONLY
 target_link_libraries(paprsek_renderer
   PUBLIC embree glm::glm Threads::Threads
   PRIVATE OpenEXR::OpenEXR Imath::Imath nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader
-          PkgConfig::STB TBB::tbb)
+          PkgConfig::STB PNG::PNG TBB::tbb)

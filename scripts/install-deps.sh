@@ -7,7 +7,7 @@ packages=(
   # toolchain
   build-essential cmake pkg-config git clang libclang-rt-14-dev
   # renderer
-  libembree-dev libtbb-dev libopenexr-dev libglm-dev libstb-dev
+  libembree-dev libtbb-dev libopenexr-dev libglm-dev libstb-dev libpng-dev
   nlohmann-json3-dev libtinyobjloader-dev
   # viewer
   libglfw3-dev libimgui-dev python3-glad

@@ -92,7 +92,7 @@ TEST(Accumulation, ManySmallMergesEqualOneBigAccumulation) {
     }
     merged.merge(0, buf, [] { return true; });
   }
-  const PixelAccum& p = merged.pixel(0, 0);
+  const FilmPixel& p = merged.pixel(0, 0);
   EXPECT_EQ(p.count, direct.count);
   EXPECT_EQ(p.sum, direct.sum);
   EXPECT_EQ(merged.pixel(1, 0).count, 0u);

@@ -13,6 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
 #include <functional>
 #include <string>
@@ -199,6 +200,48 @@ TEST(CliLimits, FullDiskAtTheEndSavesTheRenderInTheTemporaryFolder) {
   EXPECT_EQ(saved, 1);
 }
 
+TEST(CliOutput, LayersAreWrittenExactlyAsAskedFor) {
+  test::TempDir dir;
+  const std::vector<std::string> base = {"", "variance", "spp"};
+  const std::vector<std::string> parts = {"emitted", "direct_light", "direct_bsdf", "indirect"};
+  const std::vector<std::string> aovs = {"albedo", "normal"};
+  const auto concat = [](std::vector<std::string> a, const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+  };
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
+      {"", base},
+      {"none", base},
+      {"parts", concat(base, parts)},
+      {"aovs", concat(base, aovs)},
+      {"aovs,parts", concat(concat(base, parts), aovs)},
+      {"all", concat(concat(base, parts), aovs)}};
+  for (const auto& [flag, want] : cases) {
+    std::vector<std::string> args = quickRender(dir.file("l.exr"));
+    if (!flag.empty()) args.insert(args.end(), {"--layers", flag});
+    const RunResult r = runPaprsek(dir, args);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const ExrImage img = readExr(dir.file("l.exr"));
+    std::vector<std::string> got;
+    for (const ExrLayer& l : img.layers) got.push_back(l.name);
+    std::sort(got.begin(), got.end());
+    std::vector<std::string> sorted = want;
+    std::sort(sorted.begin(), sorted.end());
+    EXPECT_EQ(got, sorted) << "--layers " << flag;
+  }
+  std::vector<std::string> bad = quickRender(dir.file("b.exr"));
+  bad.insert(bad.end(), {"--layers", "parts,beauty"});
+  RunResult r = runPaprsek(dir, bad);
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_TRUE(contains(r.err, "--layers: 'beauty' is not a layer set")) << r.err;
+  bad = quickRender(dir.file("b.exr"));
+  bad.insert(bad.end(), {"--exr-compression", "b44"});
+  r = runPaprsek(dir, bad);
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_TRUE(contains(r.err, "--exr-compression: 'b44'")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("b.exr")));
+}
+
 TEST(CliLimits, AbsurdResolutionsAreRefusedBeforeAllocating) {
   test::TempDir dir;
   std::vector<std::string> args = quickRender(dir.file("big.exr"));
@@ -207,12 +250,21 @@ TEST(CliLimits, AbsurdResolutionsAreRefusedBeforeAllocating) {
   EXPECT_EQ(r.exitCode, 2) << r.err;
   EXPECT_TRUE(contains(r.err, "--width")) << r.err;
   EXPECT_TRUE(contains(r.err, "out of range")) << r.err;
-  // Within the limit per side, but 16384^2 pixels need about 100 GiB.
-  args[4] = args[6] = "16384";
-  r = runPaprsek(dir, args);
-  EXPECT_EQ(r.exitCode, 2) << r.err;
-  EXPECT_TRUE(contains(r.err, "16384 x 16384 render needs about")) << r.err;
-  EXPECT_TRUE(contains(r.err, "GiB of memory")) << r.err;
+  // Within the limit per side, but 16384^2 pixels with every layer need about 50 GiB: more
+  // than a 24 GiB machine has (more than any machine the tests run on with --layers all).
+  const double ram = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE));
+  if (ram < 48e9) {
+    args[4] = args[6] = "16384";
+    args.push_back("--layers");
+    args.push_back("all");
+    r = runPaprsek(dir, args);
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_TRUE(contains(r.err, "16384 x 16384 render needs about")) << r.err;
+    EXPECT_TRUE(contains(r.err, "GiB of memory (188 bytes per pixel")) << r.err;
+    EXPECT_TRUE(contains(r.err, "drop --layers")) << r.err;
+  } else {
+    GTEST_SKIP() << "this machine has the memory for a 16384 x 16384 film with every layer";
+  }
   EXPECT_FALSE(std::filesystem::exists(dir.file("big.exr")));
 }
 
@@ -225,10 +277,10 @@ int limitMemory(size_t bytes) {
 }
 
 TEST(CliLimits, AllocationFailureIsReportedNotACrash) {
-  // A 4096 x 4096 film needs about 3 GB; the process may have 2 GB.
+  // An 8192 x 8192 film needs about 3.8 GB; the process may have 2 GB.
   test::TempDir dir;
   std::vector<std::string> args = quickRender(dir.file("oom.exr"));
-  args[4] = args[6] = "4096";
+  args[4] = args[6] = "8192";
   const RunResult r = runPaprsek(dir, args, [] { return limitMemory(size_t(2) << 30); });
   EXPECT_EQ(r.exitCode, 1) << r.err;
   EXPECT_TRUE(contains(r.err, "out of memory")) << r.err;

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "core/rng.h"
+#include "film/film.h"
 #include "io/atomic_file.h"
 #include "io/exr.h"
 #include "io/io_error.h"
@@ -71,8 +72,9 @@ std::vector<std::string> tempFiles(const test::TempDir& dir, const std::string& 
   return out;
 }
 
-/// Runs `fn` in a child process and returns its exit code (for rlimits and lowered privileges
-/// that must not leak into the test process).
+/// Runs `fn` in a child process and returns its exit code (for lowered privileges that must
+/// not leak into the test process). Not for writing pixels: OpenEXR's thread pool, started by
+/// an earlier test, has no threads in a forked child, which would wait for them forever.
 int inChild(const std::function<int()>& fn) {
   const pid_t pid = ::fork();
   if (pid == 0) {
@@ -89,7 +91,26 @@ int inChild(const std::function<int()>& fn) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 200 + WTERMSIG(status);
 }
 
-/// Exit codes of the write attempts run in children.
+/// Runs `fn` with writes beyond `bytes` failing (EFBIG, as a full disk fails them): the soft
+/// file-size limit is lowered in this process and restored after.
+int withFileSizeLimit(rlim_t bytes, const std::function<int()>& fn) {
+  rlimit old{};
+  if (::getrlimit(RLIMIT_FSIZE, &old) != 0) return 50;
+  const auto oldSignal = ::signal(SIGXFSZ, SIG_IGN);
+  const rlimit lim{bytes, old.rlim_max};
+  if (::setrlimit(RLIMIT_FSIZE, &lim) != 0) return 51;
+  int code = 100;
+  try {
+    code = fn();
+  } catch (...) {
+    code = 101;
+  }
+  ::setrlimit(RLIMIT_FSIZE, &old);
+  ::signal(SIGXFSZ, oldSignal);
+  return code;
+}
+
+/// Exit codes of the write attempts.
 constexpr int kThrewIoError = 7, kWrote = 8;
 int tryWriteExr(const std::string& path, const ExrImage& img) {
   try {
@@ -120,6 +141,56 @@ TEST(Exr, OverwritingReplacesTheFile) {
   writeExr(path, second);
   expectSameImage(second, readExr(path));
   EXPECT_EQ(dir.list().size(), 1u);
+}
+
+TEST(Exr, EveryCompressionRoundTripsExactly) {
+  test::TempDir dir;
+  const ExrImage img = testImage(83, 45);
+  for (ExrCompression c : {ExrCompression::Zip, ExrCompression::Zips, ExrCompression::Piz,
+                           ExrCompression::Rle, ExrCompression::None}) {
+    const std::string path = dir.file(std::string(name(c)) + ".exr");
+    writeExr(path, img, c);
+    expectSameImage(img, readExr(path));
+    ExrCompression parsed;
+    ASSERT_TRUE(parseExrCompression(name(c), parsed));
+    EXPECT_EQ(parsed, c);
+  }
+  ExrCompression parsed;
+  EXPECT_FALSE(parseExrCompression("b44", parsed));
+}
+
+TEST(Exr, AFilmStreamedBandByBandEqualsItsWholeSnapshot) {
+  // 150 rows: bands of 128 and 22, not a multiple of the film's 32-row tiles.
+  for (unsigned layers : {0u, kOptionalLayers}) {
+    Film film(70, 150, 32, layers);
+    Pcg32 rng(1, 2);
+    for (int t = 0; t < film.tileCount(); ++t) {
+      TileBuffer buf;
+      buf.reset(film.tile(t));
+      for (PixelAccum& p : buf.px)
+        for (int k = 0; k < 3; ++k) {
+          PathSample s;
+          s.L = vec3(rng.next1D(), rng.next1D(), 5.f * rng.next1D());
+          s.parts[1] = s.L;
+          s.albedo = vec3(rng.next1D());
+          p.add(s);
+        }
+      ASSERT_TRUE(film.merge(t, buf, [] { return true; }));
+    }
+    const Metadata meta = {{"paprsek.spp", "3"}, {"paprsek.version", "test"}};
+    test::TempDir dir;
+    writeExr(dir.file("whole.exr"), snapshotToExr(film.snapshot(kLayerAll), meta));
+    int bands = 0;
+    const uint64_t bytes = writeFilmExr(
+        dir.file("bands.exr"), film.width(), film.height(), meta,
+        [&](int y0, int y1) { return film.snapshot(kLayerAll, film.generation(), y0, y1); },
+        [&](const FilmSnapshot& band) { bands += band.height > 0; }, ExrCompression::Rle);
+    EXPECT_EQ(bands, 2);
+    EXPECT_EQ(bytes, std::filesystem::file_size(dir.file("bands.exr")));
+    const ExrImage whole = readExr(dir.file("whole.exr")), streamed = readExr(dir.file("bands.exr"));
+    expectSameImage(whole, streamed);
+    EXPECT_EQ(streamed.layers.size(), layers ? 9u : 3u);  // + 4 parts, albedo, normal
+  }
 }
 
 FilmSnapshot testSnapshot(int w, int h) {
@@ -366,14 +437,54 @@ TEST(AtomicWrite, FullDiskLeavesNoPartialFile) {
   const std::string before = "an earlier render";
   dir.write("big.exr", before);
   const ExrImage img = testImage(256, 256);  // noise: megabytes even compressed
-  const int code = inChild([&] {
-    ::signal(SIGXFSZ, SIG_IGN);
-    const rlimit lim{4096, 4096};
-    if (::setrlimit(RLIMIT_FSIZE, &lim) != 0) return 51;
-    return tryWriteExr(path, img);
-  });
+  const int code = withFileSizeLimit(4096, [&] { return tryWriteExr(path, img); });
   EXPECT_EQ(code, kThrewIoError);
   EXPECT_EQ(test::readAll(path), before);
+  EXPECT_TRUE(tempFiles(dir).empty());
+}
+
+TEST(AtomicWrite, FullDiskDuringAPngLeavesNoPartialFile) {
+  test::TempDir dir;
+  const std::string path = dir.file("big.png");
+  dir.write("big.png", "an earlier image");
+  std::vector<vec3> noise(512 * 512);
+  Pcg32 rng(3, 3);
+  for (vec3& v : noise) v = vec3(rng.next1D(), rng.next1D(), rng.next1D());
+  const int code = withFileSizeLimit(4096, [&] {
+    try {
+      writePng(path, 512, 512, noise);
+      return kWrote;
+    } catch (const IoError& e) {
+      return e.path() == path ? kThrewIoError : 9;
+    }
+  });
+  EXPECT_EQ(code, kThrewIoError);
+  EXPECT_EQ(test::readAll(path), "an earlier image");
+  EXPECT_TRUE(tempFiles(dir).empty());
+}
+
+TEST(AtomicWrite, AStreamThatFailsPartWayLeavesTheOldFile) {
+  // A band that cannot be produced (e.g. a film that changed) aborts the EXR after some bands
+  // were written; an unfinished PNG stream is dropped.
+  test::TempDir dir;
+  const std::string path = dir.file("x.exr");
+  const ExrImage old = testImage(6, 5);
+  writeExr(path, old);
+  EXPECT_THROW(writeExrBands(path, 64, 64, {{"", 3}}, {},
+                             [&](int y0, int, std::vector<ExrLayer>& band) {
+                               if (y0 >= 32) throw IoError(path, "no such band");
+                               std::fill(band[0].data.begin(), band[0].data.end(), 1.f);
+                             },
+                             16),
+               IoError);
+  expectSameImage(old, readExr(path));
+  {
+    PngStream png(dir.file("y.png"), 4, 4);
+    const std::vector<unsigned char> row(4 * 3, 200);
+    png.writeRows(row.data(), 1);
+    EXPECT_THROW(png.commit(), IoError) << "3 rows are missing";
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.file("y.png")));
   EXPECT_TRUE(tempFiles(dir).empty());
 }
 

@@ -34,8 +34,9 @@ RenderSettings small(int first, int spp, uint64_t seed = 0) {
 
 /// A render and its EXR (in memory, with metadata), as `paprsek render` would write it.
 RenderFile renderFile(const std::shared_ptr<const Scene>& scene, const RenderSettings& s,
-                      const std::string& name) {
+                      const std::string& name, unsigned layers = kOptionalLayers) {
   RenderSession session(scene, s, scene->camera());
+  session.enableLayers(layers);
   session.start();
   session.wait();
   session.stop();
@@ -156,6 +157,41 @@ TEST(RenderMerge, MergesFilesAndAddsUpTheirStatistics) {
   EXPECT_EQ(*mm.image.attribute("paprsek.sample_ranges"), "0:0+8,9:0+4");
   EXPECT_EQ(*mm.image.attribute("paprsek.spp"), "12");
   EXPECT_EQ(*mm.image.attribute("paprsek.merged_from"), "3");
+}
+
+TEST(RenderMerge, DifferentLayerSetsMergeIntoTheLayersAllHaveWithAWarning) {
+  const auto scene = cornell();
+  const RenderFile a = renderFile(scene, small(0, 2), "a.exr", kOptionalLayers);
+  const RenderFile b = renderFile(scene, small(2, 2), "b.exr", kLayerAovs);
+  const RenderFile c = renderFile(scene, small(4, 2), "c.exr", 0);
+  const MergedRender ab = mergeRenders({a, b});
+  EXPECT_EQ(ab.image.layer("emitted"), nullptr);
+  EXPECT_NE(ab.image.layer("albedo"), nullptr);
+  ASSERT_EQ(ab.warnings.size(), 4u);  // the four parts
+  EXPECT_NE(ab.warnings[0].find("not in every input"), std::string::npos) << ab.warnings[0];
+  const MergedRender all = mergeRenders({a, b, c});
+  EXPECT_EQ(all.image.layers.size(), 3u);  // mean, variance, spp
+  EXPECT_EQ(all.warnings.size(), 6u);
+  // The image is the same merge whatever the optional layers.
+  const MergedRender plain = mergeRenders({renderFile(scene, small(0, 2), "a0.exr", 0),
+                                           renderFile(scene, small(2, 2), "b0.exr", 0), c});
+  EXPECT_TRUE(plain.warnings.empty());
+  EXPECT_EQ(plain.image.layer("")->data, all.image.layer("")->data);
+  EXPECT_EQ(plain.image.layer("variance")->data, all.image.layer("variance")->data);
+}
+
+TEST(RenderMerge, LayersEnabledPartWayAreLeftOutWithAWarning) {
+  const auto scene = cornell();
+  RenderFile a = renderFile(scene, small(0, 2), "a.exr", kOptionalLayers);
+  const RenderFile b = renderFile(scene, small(2, 2), "b.exr", kOptionalLayers);
+  a.image.attributes.emplace_back("paprsek.partial_layers", partialLayerNames(kLayerAovs));
+  const MergedRender m = mergeRenders({a, b});
+  EXPECT_EQ(m.image.layer("albedo"), nullptr);
+  EXPECT_EQ(m.image.layer("normal"), nullptr);
+  EXPECT_NE(m.image.layer("indirect"), nullptr);
+  EXPECT_EQ(m.image.attribute("paprsek.partial_layers"), nullptr);
+  ASSERT_EQ(m.warnings.size(), 2u);
+  EXPECT_NE(m.warnings[0].find("fewer samples"), std::string::npos) << m.warnings[0];
 }
 
 std::string mergeError(const std::vector<RenderFile>& in) {

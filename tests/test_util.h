@@ -13,10 +13,12 @@
 
 namespace paprsek::test {
 
-/// Renders `settings.spp` samples per pixel synchronously and returns the film.
+/// Renders `settings.spp` samples per pixel synchronously and returns the film, with the
+/// optional layers `layers` (every layer unless told).
 inline FilmSnapshot render(std::shared_ptr<const Scene> scene, RenderSettings settings,
-                           const CameraDesc& camera) {
+                           const CameraDesc& camera, unsigned layers = kOptionalLayers) {
   RenderSession session(std::move(scene), settings, camera);
+  session.enableLayers(layers);
   session.start();
   session.wait();
   session.stop();

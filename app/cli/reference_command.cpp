@@ -39,6 +39,7 @@ int referenceCommand(Args& args) {
   const int job = parseCount(args.take("--job"), "--job", 0, 0);
   const bool resume = args.takeFlag("--resume");
   const bool quiet = args.takeFlag("--quiet");
+  const unsigned layers = parseLayers(args.take("--layers").value_or("none"));
   const std::vector<SettingField> flags = args.takeSettingFlags();
   const std::vector<std::string> pos = args.positionals();
   if (pos.size() > 1)
@@ -95,7 +96,13 @@ int referenceCommand(Args& args) {
   const int spp = jobEnd - start;
   const int step = checkpoint > 0 ? checkpoint : std::max(1, spp / 16);
   settings.spp = std::min(step, spp);
+  {
+    const CameraDesc cam = loaded.scene->camera();
+    checkFilmMemory(settings.width > 0 ? settings.width : cam.width,
+                    settings.height > 0 ? settings.height : cam.height, layers);
+  }
   RenderSession session(loaded.scene, settings, loaded.scene->camera());
+  session.enableLayers(layers);
   session.start();
   for (;;) {
     session.wait();

@@ -1,10 +1,13 @@
 // `paprsek render [SCENE] [--spp N | --time S] [-o out.exr] [settings flags]`: a headless
-// progressive render with a progress bar, written as EXR (all layers, full metadata) + PNG.
+// progressive render with a progress bar, written as EXR (the mean, variance and sample counts,
+// plus the layers --layers asks for; full metadata) and PNG, streamed from the film band by
+// band (no copy of a large film).
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <thread>
 
 #include "cli/args.h"
@@ -12,7 +15,6 @@
 #include "film/film.h"
 #include "cli/output.h"
 #include "io/io_error.h"
-#include "io/png.h"
 #include "io/snapshot.h"
 #include "session/render_session.h"
 
@@ -20,23 +22,6 @@ namespace paprsek::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-/// Refuses a render whose film and outputs would not fit in this machine's memory (rather than
-/// letting the allocation succeed lazily and the system kill the process part-way).
-void checkMemory(int width, int height) {
-  // Film sums, the snapshot's float images, their copy in the EXR layers, and the PNG bytes.
-  const double perPixel = double(sizeof(PixelAccum)) + 2.0 * (9 * sizeof(vec3) + 4) + 3;
-  const double need = perPixel * double(width) * double(height);
-  const double have = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE));
-  if (have > 0 && need > 0.8 * have) {
-    char buf[256];
-    std::snprintf(buf, sizeof buf,
-                  "a %d x %d render needs about %.1f GiB of memory; this machine has %.1f GiB "
-                  "(lower --width/--height)",
-                  width, height, need / double(1ull << 30), have / double(1ull << 30));
-    throw UsageError(buf);
-  }
-}
 
 void printProgress(const SessionStats& st, bool tty, bool final) {
   const double sps = st.seconds > 0 ? double(st.samples) / st.seconds : 0.0;
@@ -60,6 +45,10 @@ int renderCommand(Args& args) {
   const std::string out = args.take("--output", "-o").value_or("");
   const float exposure = parseFloat(args.take("--exposure").value_or("0"), "--exposure");
   const bool quiet = args.takeFlag("--quiet");
+  const unsigned layers = parseLayers(args.take("--layers").value_or("none"));
+  const std::optional<std::string> compressionFlag = args.take("--exr-compression");
+  const ExrCompression compression =
+      compressionFlag ? parseCompression(*compressionFlag) : kDefaultCompression;
   const std::vector<SettingField> flags = args.takeSettingFlags();
   const std::vector<std::string> pos = args.positionals();
   if (pos.size() > 1)
@@ -74,11 +63,12 @@ int renderCommand(Args& args) {
   if (fs::is_directory(pngPath)) throw UsageError(pngPath + " (the PNG beside -o) is a folder");
   {
     const CameraDesc cam = loaded.scene->camera();
-    checkMemory(settings.width > 0 ? settings.width : cam.width,
-                settings.height > 0 ? settings.height : cam.height);
+    checkFilmMemory(settings.width > 0 ? settings.width : cam.width,
+                    settings.height > 0 ? settings.height : cam.height, layers);
   }
 
   RenderSession session(loaded.scene, settings, loaded.scene->camera());
+  session.enableLayers(layers);
   const bool tty = ::isatty(STDERR_FILENO);
   session.start();
   auto lastPrint = std::chrono::steady_clock::now();
@@ -96,12 +86,30 @@ int renderCommand(Args& args) {
   const SessionStats st = session.stats();
   if (!quiet) printProgress(st, tty, true);
 
-  const FilmSnapshot snap = session.snapshot();
-  const ExrImage exr =
-      snapshotToExr(snap, renderMetadata(*loaded.scene, settings, session.camera(), st));
+  // The EXR and the PNG in one pass over the film, band by band (no copy of the whole film):
+  // the PNG's bands are tone mapped and compressed on a thread of their own meanwhile.
+  const Metadata meta = renderMetadata(*loaded.scene, settings, session.camera(), st);
+  const CameraDesc cam = session.camera();
+  const FilmRows rows = [&](int y0, int y1) { return session.snapshotRows(kLayerAll, y0, y1); };
+  const auto t0 = std::chrono::steady_clock::now();
+  uint64_t exrBytes = 0;
+  double pngSeconds = 0;
+  std::string pngError;
+  std::unique_ptr<PngBands> png;
   try {
-    writeExr(exrPath, exr);
+    png = std::make_unique<PngBands>(pngPath, cam.width, cam.height, exposure);
   } catch (const IoError& e) {
+    pngError = e.what();
+  }
+  try {
+    exrBytes = writeFilmExr(
+        exrPath, cam.width, cam.height, meta, rows,
+        [&](const FilmSnapshot& band) {
+          if (png) png->push(band);
+        },
+        compression);
+  } catch (const IoError& e) {
+    png.reset();
     // Never lose a finished render: fall back to the temporary folder, then the working one.
     std::fprintf(stderr, "paprsek: %s\n", e.what());
     const std::string name = loaded.name + "-" + std::to_string(::getpid()) + ".exr";
@@ -109,7 +117,7 @@ int renderCommand(Args& args) {
     const fs::path tmp = fs::temp_directory_path(ec);
     for (const fs::path& fallback : {tmp.empty() ? fs::path(name) : tmp / name, fs::path(name)}) {
       try {
-        writeExr(fallback.string(), exr);
+        writeFilmExr(fallback.string(), cam.width, cam.height, meta, rows, {}, compression);
         std::fprintf(stderr, "paprsek: the render was saved to %s instead\n", fallback.c_str());
         return 1;
       } catch (const IoError& e2) {
@@ -119,12 +127,23 @@ int renderCommand(Args& args) {
     throw IoError(exrPath, "the render could not be saved anywhere");
   }
   try {
-    writePng(pngPath, snap.width, snap.height, snap.mean, exposure);
+    if (png) pngSeconds = png->finish();
   } catch (const IoError& e) {
-    std::fprintf(stderr, "paprsek: %s (the EXR %s was written)\n", e.what(), exrPath.c_str());
+    pngError = e.what();
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!pngError.empty()) {
+    std::fprintf(stderr, "paprsek: %s (the EXR %s was written)\n", pngError.c_str(),
+                 exrPath.c_str());
     return 1;
   }
-  if (!quiet) std::fprintf(stderr, "wrote %s and %s\n", exrPath.c_str(), pngPath.c_str());
+  if (!quiet)
+    std::fprintf(stderr,
+                 "wrote %s and %s (EXR %.1f MB %s; both written in %.2f s, the PNG %.2f s "
+                 "after the EXR)\n",
+                 exrPath.c_str(), pngPath.c_str(), double(exrBytes) * 1e-6, name(compression),
+                 seconds, pngSeconds);
   return 0;
 }
 

@@ -6,6 +6,7 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "cli/output.h"
 #include "io/atomic_file.h"
 #include "io/io_error.h"
 #include "viewer/script.h"
@@ -39,6 +40,7 @@ int viewCommand(Args& args, bool renderWithoutDisplay) {
     if (o.maxFps < 1 || o.maxFps > 1000) throw UsageError("--max-fps: must be in [1, 1000]");
   }
   o.log = args.takeFlag("--log");
+  if (auto l = args.take("--layers")) o.layers = cli::parseLayers(*l);
   const std::vector<SettingField> flags = args.takeSettingFlags();
   const std::vector<std::string> pos = args.positionals();
   if (pos.size() > 1)

@@ -121,6 +121,7 @@ void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
   previewBlock_ =
       options_.previewBlock >= 0 ? options_.previewBlock : autoPreviewBlock(cam.width, cam.height);
   session_ = std::make_unique<RenderSession>(scene_.scene, s, orbit_.desc());
+  session_->enableLayers(options_.layers | (layersFor(view_) & kOptionalLayers));
   session_->setPreview(previewBlock_);
   session_->setProgressCallback([](const SessionStats&) { Window::wake(); });
   session_->start();
@@ -259,6 +260,19 @@ void ViewerApp::changeView(View v) {
         true);
     return;
   }
+  // The film gets the layers this view needs on first use (they start empty; the image keeps
+  // its samples).
+  const unsigned add = layersFor(v) & kOptionalLayers & ~session_->filmLayers();
+  if (add) {
+    try {
+      session_->enableLayers(add);
+      log("layers-enabled layers=" + std::to_string(session_->filmLayers()) +
+          " spp=" + std::to_string(session_->stats().spp));
+    } catch (const std::bad_alloc&) {
+      setStatus(std::string(kViewLabels[int(v)]) + ": not enough memory for its film layer", true);
+      return;
+    }
+  }
   view_ = v;
   policy_.invalidate();  // refetch with the layers this view needs
   pacer_.request(2);
@@ -316,6 +330,8 @@ void ViewerApp::snapshot() {
   job.pngHeight = display_->height();
   job.metadata = renderMetadata(*scene_.scene, settings, camera, st);
   job.metadata.emplace_back("paprsek.viewer.view", kViewNames[int(view_)]);
+  if (const std::string partial = partialLayerNames(job.film.partialLayers); !partial.empty())
+    job.metadata.emplace_back("paprsek.partial_layers", partial);
   job.metadata.emplace_back("paprsek.viewer.exposure", fmt("%.9g", params_.exposure));
   job.metadata.emplace_back("paprsek.viewer.filmic", params_.filmic ? "1" : "0");
   if (!reference_.empty()) {

@@ -39,6 +39,7 @@ struct ViewerOptions {
   int previewBlock = -1;                  ///< -1: chosen from the resolution; 0: off
   double maxFps = 30.0;
   bool log = false;  ///< machine-readable "[viewer] ..." lines on stdout (on with a script)
+  unsigned layers = 0;  ///< optional film layers from the start (--layers); views add theirs
 };
 
 class ViewerApp final : public ScriptHost {

@@ -1,7 +1,15 @@
-// The film: per pixel, double-precision sums of the samples, of their squares and of each
-// contribution part, plus first-hit AOVs and the sample count. Non-finite samples are counted
-// per pixel and dropped, never averaged in. Workers accumulate a tile into a TileBuffer and
-// merge it under the tile's lock; readers copy a consistent snapshot tile by tile.
+// The film: per pixel, double-precision sums of the samples and of their squares and the
+// sample count (56 bytes), always; the contribution parts (104 bytes) and the first-hit AOVs
+// (28 bytes) only when enabled, each with a sample count of its own, so that a layer enabled
+// part-way (the viewer opening a contribution view) starts from nothing without touching the
+// image. Non-finite samples are counted per pixel and dropped, never averaged in. Workers
+// accumulate a tile into a TileBuffer (every layer, small) and merge it under the tile's lock;
+// readers copy a consistent snapshot tile by tile, of the whole film or of a band of rows (for
+// writing a large film out without a copy of it).
+//
+// Why doubles: ten million samples in one pixel must average without drift
+// (accumulation_test). Float sums stall long before; float sums with compensation take as
+// many bytes as doubles and more work per merge.
 //
 // Generations make a restart O(1): beginGeneration() only bumps a counter; a tile still
 // holding an older generation reads as empty and is cleared when it is next merged into. So a
@@ -11,6 +19,8 @@
 
 #include <atomic>
 #include <cstdint>
+#include <cstdlib>
+#include <new>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -20,6 +30,7 @@
 
 namespace paprsek {
 
+/// Every layer of a pixel's samples: what a TileBuffer accumulates.
 struct PixelAccum {
   dvec3 sum{0.0};
   dvec3 sumSq{0.0};
@@ -51,13 +62,35 @@ struct TileBuffer {
   PixelAccum& at(int x, int y) { return px[size_t(y - rect.y0) * rect.width() + (x - rect.x0)]; }
 };
 
-/// Layers a snapshot copies (the mean and sample count always).
+/// Layers a snapshot copies (the mean and sample count always), and the optional layers a
+/// film holds (parts and AOVs; the variance's sums are always there).
 enum SnapshotLayer : unsigned {
   kLayerVariance = 1u << 0,
   kLayerParts = 1u << 1,
   kLayerAovs = 1u << 2,
   kLayerAll = 0xffu,
 };
+inline constexpr unsigned kOptionalLayers = kLayerParts | kLayerAovs;
+
+/// What the film keeps of a pixel always.
+struct FilmPixel {
+  dvec3 sum{0.0};
+  dvec3 sumSq{0.0};
+  uint32_t count = 0;
+  uint32_t invalid = 0;
+};
+/// The optional layers, each with the count of samples it holds.
+struct FilmParts {
+  dvec3 parts[kPartCount] = {dvec3(0.0), dvec3(0.0), dvec3(0.0), dvec3(0.0)};
+  uint32_t count = 0;
+};
+struct FilmAovs {
+  vec3 albedo{0.f};
+  vec3 normal{0.f};
+  uint32_t count = 0;
+};
+/// Bytes per pixel of a film holding `layers` (kOptionalLayers bits).
+size_t filmBytesPerPixel(unsigned layers);
 
 /// A consistent copy of the film as float images. `variance` is the per-pixel sample variance
 /// (unbiased, 1/(n-1)); for independent samples the variance of a pixel's mean is
@@ -75,14 +108,28 @@ struct FilmSnapshot {
   std::vector<uint32_t> spp;
   uint64_t invalidSamples = 0;
   uint64_t totalSamples = 0;
+  /// Optional layers (kLayerParts, kLayerAovs) present here that hold fewer samples than the
+  /// image in some pixel: enabled after the accumulation began.
+  unsigned partialLayers = 0;
+  /// Rows [y0, y0 + height) of the film (a band; 0 for the whole film).
+  int y0 = 0;
   bool empty() const { return mean.empty(); }
 };
 
 class Film {
  public:
-  Film(int width, int height, int tileSize = 32);
+  /// `layers`: the optional layers to hold from the start (kOptionalLayers bits).
+  Film(int width, int height, int tileSize = 32, unsigned layers = 0);
 
   int width() const { return width_; }
+  int tileSize() const { return tileSize_; }
+  /// The optional layers held (kOptionalLayers bits).
+  unsigned layers() const { return layers_.load(); }
+  /// Adds optional layers (they are never removed). Every tile's new layers start empty, in
+  /// every generation: the mean and the other layers keep their samples. Not concurrently with
+  /// itself; merges and snapshots may run meanwhile. Throws std::bad_alloc.
+  void enableLayers(unsigned layers);
+  size_t bytes() const { return size_t(width_) * size_t(height_) * filmBytesPerPixel(layers()); }
   int height() const { return height_; }
   int tileCount() const { return int(tiles_.size()); }
   const TileRect& tile(int i) const { return tiles_[i]; }
@@ -109,28 +156,50 @@ class Film {
     mergeLocked(tileIndex, buf, generation);
     return true;
   }
-  /// The current generation's pixels.
+  /// The current generation's pixels. Layers the film does not hold stay empty.
   FilmSnapshot snapshot(unsigned layers = kLayerAll) const;
-  /// The pixels of `generation`; tiles already in a later generation read as empty.
-  FilmSnapshot snapshot(unsigned layers, uint64_t generation) const;
-  /// Direct access for tests and tools that fill a film synchronously (generation 0).
-  PixelAccum& pixel(int x, int y) { return px_[size_t(y) * width_ + x]; }
-  const PixelAccum& pixel(int x, int y) const { return px_[size_t(y) * width_ + x]; }
+  /// The pixels of `generation`; tiles already in a later generation read as empty. With
+  /// y1 > y0, only the rows [y0, y1) (bands aligned to tileSize() lock each tile once).
+  FilmSnapshot snapshot(unsigned layers, uint64_t generation, int y0 = 0, int y1 = -1) const;
+  /// Direct access for tests (generation 0).
+  const FilmPixel& pixel(int x, int y) const { return px_[size_t(y) * width_ + x]; }
 
  private:
   void mergeLocked(int tileIndex, const TileBuffer& buf, uint64_t generation);
   void clearTileLocked(int tileIndex);
 
-  int width_, height_;
+  /// Zeroed memory from calloc: a large block comes straight from the kernel's zero pages, so
+  /// a new film costs nothing until the workers first write to it (in parallel, as they
+  /// render), instead of a memset of the whole film on one thread.
+  template <typename T>
+  struct ZeroedArray {
+    struct Free {
+      void operator()(T* p) const { std::free(p); }
+    };
+    std::unique_ptr<T[], Free> p;
+    size_t n = 0;
+    void allocate(size_t count);  // throws std::bad_alloc
+    T& operator[](size_t i) const { return p[i]; }
+    size_t size() const { return n; }
+    explicit operator bool() const { return bool(p); }
+  };
+
+  int width_, height_, tileSize_;
   std::vector<TileRect> tiles_;
-  std::vector<PixelAccum> px_;
+  ZeroedArray<FilmPixel> px_;
+  // The optional layers: allocated by enableLayers() before any tile's bit in tileLayers_ is
+  // set (under its lock), and read only for tiles whose bit is set.
+  ZeroedArray<FilmParts> parts_;
+  ZeroedArray<FilmAovs> aovs_;
+  std::atomic<unsigned> layers_{0};
   mutable std::unique_ptr<std::mutex[]> locks_;
   std::atomic<uint64_t> generation_{0};
   std::unique_ptr<uint64_t[]> tileGeneration_;  ///< per tile, under its lock
+  std::unique_ptr<unsigned[]> tileLayers_;      ///< per tile, under its lock
 };
 
-/// Fills a snapshot's float images from accumulated pixels (used by Film and by tools that
-/// build films directly).
+/// Fills a snapshot's float images from a pixel's accumulated samples (every layer present);
+/// the tests' view of what the film does per pixel.
 void resolvePixel(const PixelAccum& a, size_t i, unsigned layers, FilmSnapshot& out);
 
 }  // namespace paprsek

@@ -1,5 +1,7 @@
 #include "io/exr.h"
 
+#include <unistd.h>
+
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
@@ -7,12 +9,15 @@
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 #include <ImfStringAttribute.h>
+#include <ImfThreading.h>
 
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <stdexcept>
+#include <thread>
 
 #include "io/atomic_file.h"
 #include "io/exr_header_check.h"
@@ -21,22 +26,57 @@
 namespace paprsek {
 namespace {
 
-class MemoryOStream : public Imf::OStream {
+/// OpenEXR's output into an AtomicFile. The first error is kept: OpenEXR writes its offset
+/// table from a destructor that swallows exceptions, so the caller checks failed() after it.
+class AtomicOStream : public Imf::OStream {
  public:
-  MemoryOStream() : Imf::OStream("<memory>") {}
+  explicit AtomicOStream(AtomicFile& file) : Imf::OStream(file.path().c_str()), f_(file) {}
   void write(const char c[], int n) override {
-    if (pos_ + size_t(n) > buf_.size()) buf_.resize(pos_ + size_t(n));
-    std::memcpy(&buf_[pos_], c, size_t(n));
-    pos_ += size_t(n);
+    guard([&] { f_.write(c, size_t(n)); });
   }
-  uint64_t tellp() override { return pos_; }
-  void seekp(uint64_t pos) override { pos_ = size_t(pos); }
-  const std::string& bytes() const { return buf_; }
+  uint64_t tellp() override { return f_.position(); }
+  void seekp(uint64_t pos) override {
+    guard([&] { f_.seek(pos); });
+  }
+  const std::optional<IoError>& failed() const { return error_; }
 
  private:
-  std::string buf_;
-  size_t pos_ = 0;
+  template <typename F>
+  void guard(F&& f) {
+    if (error_) throw *error_;
+    try {
+      f();
+    } catch (const IoError& e) {
+      error_ = e;
+      throw;
+    }
+  }
+  AtomicFile& f_;
+  std::optional<IoError> error_;
 };
+
+/// OpenEXR's thread pool on every core, started once; returns the threads to write with. A
+/// forked child (the tests' rlimit checks) has none of its parent's pool threads: it writes
+/// on its own thread rather than wait for them forever.
+int exrThreads() {
+  static const pid_t owner = [] {
+    const unsigned n = std::thread::hardware_concurrency();
+    Imf::setGlobalThreadCount(int(n > 1 ? n : 0));
+    return ::getpid();
+  }();
+  return ::getpid() == owner ? Imf::globalThreadCount() : 0;
+}
+
+Imf::Compression toImf(ExrCompression c) {
+  switch (c) {
+    case ExrCompression::Zip: return Imf::ZIP_COMPRESSION;
+    case ExrCompression::Zips: return Imf::ZIPS_COMPRESSION;
+    case ExrCompression::Piz: return Imf::PIZ_COMPRESSION;
+    case ExrCompression::Rle: return Imf::RLE_COMPRESSION;
+    case ExrCompression::None: return Imf::NO_COMPRESSION;
+  }
+  return Imf::ZIP_COMPRESSION;
+}
 
 /// Reads from bytes in memory: the file is read once, checked, then handed to OpenEXR.
 class MemoryIStream : public Imf::IStream {
@@ -96,36 +136,98 @@ const std::string* ExrImage::attribute(const std::string& name) const {
   return nullptr;
 }
 
-void writeExr(const std::string& path, const ExrImage& img) {
-  if (img.width <= 0 || img.height <= 0) throw IoError(path, "image has no pixels");
+const char* name(ExrCompression c) {
+  switch (c) {
+    case ExrCompression::Zip: return "zip";
+    case ExrCompression::Zips: return "zips";
+    case ExrCompression::Piz: return "piz";
+    case ExrCompression::Rle: return "rle";
+    case ExrCompression::None: return "none";
+  }
+  return "zip";
+}
+
+bool parseExrCompression(const std::string& text, ExrCompression& out) {
+  for (ExrCompression c : {ExrCompression::Zip, ExrCompression::Zips, ExrCompression::Piz,
+                           ExrCompression::Rle, ExrCompression::None})
+    if (text == name(c)) {
+      out = c;
+      return true;
+    }
+  return false;
+}
+
+void writeExrBands(const std::string& path, int width, int height,
+                   const std::vector<ExrLayerSpec>& layers,
+                   const std::vector<std::pair<std::string, std::string>>& attributes,
+                   const ExrBandFill& fill, int bandRows, ExrCompression compression) {
+  if (width <= 0 || height <= 0) throw IoError(path, "image has no pixels");
+  const int threads = exrThreads();
+  bandRows = std::clamp(bandRows, 1, height);
   try {
-    Imf::Header header(img.width, img.height);
-    header.compression() = Imf::ZIP_COMPRESSION;
-    for (const auto& [k, v] : img.attributes) header.insert(k, Imf::StringAttribute(v));
-    Imf::FrameBuffer fb;
-    const size_t n = size_t(img.width) * img.height;
-    for (const ExrLayer& l : img.layers) {
-      if (l.data.size() != n * size_t(l.channels))
-        throw IoError(path, "layer '" + l.name + "' has the wrong size");
-      for (int c = 0; c < l.channels; ++c) {
-        const std::string ch = channelName(l, c);
-        header.channels().insert(ch, Imf::Channel(Imf::FLOAT));
-        fb.insert(ch, Imf::Slice(Imf::FLOAT, (char*)(l.data.data() + c), sizeof(float) * l.channels,
-                                 sizeof(float) * l.channels * img.width));
+    Imf::Header header(width, height);
+    header.compression() = toImf(compression);
+    for (const auto& [k, v] : attributes) header.insert(k, Imf::StringAttribute(v));
+    std::vector<ExrLayer> band(layers.size());
+    for (size_t k = 0; k < layers.size(); ++k) {
+      band[k].name = layers[k].name;
+      band[k].channels = layers[k].channels;
+      band[k].data.resize(size_t(width) * size_t(bandRows) * size_t(layers[k].channels));
+      for (int c = 0; c < band[k].channels; ++c)
+        header.channels().insert(channelName(band[k], c), Imf::Channel(Imf::FLOAT));
+    }
+    AtomicFile out(path);
+    AtomicOStream os(out);
+    {
+      Imf::OutputFile file(os, header, threads);
+      for (int y0 = 0; y0 < height; y0 += bandRows) {
+        const int y1 = std::min(height, y0 + bandRows);
+        fill(y0, y1, band);
+        // The slices address the band as if it held the whole image from row 0.
+        Imf::FrameBuffer fb;
+        for (const ExrLayer& l : band) {
+          const size_t xStride = sizeof(float) * size_t(l.channels);
+          const size_t yStride = xStride * size_t(width);
+          if (l.data.size() < size_t(y1 - y0) * size_t(width) * size_t(l.channels))
+            throw IoError(path, "layer '" + l.name + "' has the wrong size");
+          for (int c = 0; c < l.channels; ++c) {
+            char* base = (char*)(l.data.data() + c) - ptrdiff_t(y0) * ptrdiff_t(yStride);
+            fb.insert(channelName(l, c), Imf::Slice(Imf::FLOAT, base, xStride, yStride));
+          }
+        }
+        file.setFrameBuffer(fb);
+        file.writePixels(y1 - y0);
       }
     }
-    MemoryOStream os;
-    {
-      Imf::OutputFile file(os, header);
-      file.setFrameBuffer(fb);
-      file.writePixels(img.height);
-    }
-    writeFileAtomic(path, os.bytes());
+    if (os.failed()) throw *os.failed();
+    out.commit();
   } catch (const IoError&) {
     throw;
   } catch (const std::exception& e) {
     throw IoError(path, std::string("cannot write OpenEXR: ") + e.what());
   }
+}
+
+void writeExr(const std::string& path, const ExrImage& img, ExrCompression compression) {
+  if (img.width <= 0 || img.height <= 0) throw IoError(path, "image has no pixels");
+  const size_t n = size_t(img.width) * img.height;
+  std::vector<ExrLayerSpec> specs;
+  for (const ExrLayer& l : img.layers) {
+    if (l.data.size() != n * size_t(l.channels))
+      throw IoError(path, "layer '" + l.name + "' has the wrong size");
+    specs.push_back({l.name, l.channels});
+  }
+  const int bandRows = std::max(16, (1 << 20) / img.width);
+  writeExrBands(
+      path, img.width, img.height, specs, img.attributes,
+      [&](int y0, int y1, std::vector<ExrLayer>& band) {
+        for (size_t k = 0; k < band.size(); ++k) {
+          const size_t row = size_t(img.width) * size_t(band[k].channels);
+          std::copy(img.layers[k].data.begin() + ptrdiff_t(row * y0),
+                    img.layers[k].data.begin() + ptrdiff_t(row * y1), band[k].data.begin());
+        }
+      },
+      bandRows, compression);
 }
 
 ExrImage readExr(const std::string& path) {

@@ -20,7 +20,7 @@ const char* const kPerJob[] = {"paprsek.seconds",        "paprsek.sample_ranges"
                                "paprsek.scene",  // a path: the fingerprint says what it is
                                "paprsek.setting.seed",   "paprsek.setting.first-sample",
                                "paprsek.setting.spp",    "paprsek.setting.time",
-                               "paprsek.setting.threads"};
+                               "paprsek.setting.threads", "paprsek.partial_layers"};
 
 uint64_t attrU64(const RenderFile& f, const std::string& key, uint64_t fallback) {
   const std::string* v = f.image.attribute(key);
@@ -161,15 +161,52 @@ MergedRender mergeRenders(const std::vector<RenderFile>& in) {
   if (scenePaths.size() > 1)
     out.warnings.push_back("the parts were loaded from different scene paths (same content)");
 
+  // Layers that are not in every input, or hold fewer samples than the image in one (enabled
+  // part-way, paprsek.partial_layers), are left out, and the merge says so.
+  std::set<std::string> partial, everywhere, somewhere;
+  for (const RenderFile& f : in) {
+    std::set<std::string> names;
+    for (const ExrLayer& l : f.image.layers) names.insert(l.name), somewhere.insert(l.name);
+    if (&f == &in[0])
+      everywhere = names;
+    else
+      for (auto it = everywhere.begin(); it != everywhere.end();)
+        it = names.count(*it) ? std::next(it) : everywhere.erase(it);
+    if (const std::string* p = f.image.attribute("paprsek.partial_layers")) {
+      size_t a = 0;
+      while (a < p->size()) {
+        const size_t b = std::min(p->find(' ', a), p->size());
+        if (b > a) partial.insert(p->substr(a, b - a));
+        a = b + 1;
+      }
+    }
+  }
+  for (const std::string& l : somewhere)
+    if (!everywhere.count(l) && l != "mean_variance")
+      out.warnings.push_back("layer '" + l + "' is not in every input: left out of the merge");
+  for (const std::string& l : partial)
+    if (everywhere.count(l))
+      out.warnings.push_back("layer '" + l +
+                             "' holds fewer samples than its image in an input "
+                             "(paprsek.partial_layers): left out of the merge");
   std::vector<FilmSnapshot> snaps;
   snaps.reserve(in.size());
-  for (const RenderFile& f : in) snaps.push_back(exrToSnapshot(f.image));
+  for (const RenderFile& f : in) {
+    FilmSnapshot s = exrToSnapshot(f.image);
+    for (int p = 0; p < kPartCount; ++p)
+      if (partial.count(kPartNames[p])) s.parts[p].clear();
+    if (partial.count("albedo")) s.albedo.clear();
+    if (partial.count("normal")) s.normal.clear();
+    snaps.push_back(std::move(s));
+  }
   std::vector<const FilmSnapshot*> ptrs;
   for (const FilmSnapshot& s : snaps) ptrs.push_back(&s);
   FilmSnapshot merged = mergeSnapshots(ptrs);
   const int replicates = addReplicateVariance(each, snaps, merged);
 
-  Metadata meta = in[0].image.attributes;
+  Metadata meta;
+  for (const auto& kv : in[0].image.attributes)
+    if (kv.first != "paprsek.partial_layers") meta.push_back(kv);
   const auto set = [&](const std::string& key, const std::string& value) {
     for (auto& [k, v] : meta)
       if (k == key) return void(v = value);

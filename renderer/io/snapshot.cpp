@@ -1,7 +1,9 @@
 #include "io/snapshot.h"
 
 #include <cstdio>
+#include <filesystem>
 
+#include "io/io_error.h"
 #include "io/sample_ranges.h"
 #include "scene/scene_fingerprint.h"
 
@@ -14,16 +16,6 @@ std::string fmt(double v) {
   return buf;
 }
 std::string fmt(const dvec3& v) { return fmt(v.x) + " " + fmt(v.y) + " " + fmt(v.z); }
-
-ExrLayer rgbLayer(const std::string& name, const std::vector<vec3>& px) {
-  ExrLayer l;
-  l.name = name;
-  l.channels = 3;
-  l.data.resize(px.size() * 3);
-  for (size_t i = 0; i < px.size(); ++i)
-    for (int c = 0; c < 3; ++c) l.data[3 * i + c] = px[i][c];
-  return l;
-}
 
 /// The pixels of a layer; empty when the layer does not have width x height pixels.
 std::vector<vec3> rgbPixels(const ExrLayer& l, size_t pixels) {
@@ -66,24 +58,98 @@ Metadata renderMetadata(const Scene& scene, const RenderSettings& settings,
   return m;
 }
 
+namespace {
+
+/// The layers of a snapshot in file order, each with its pixels (nullptr for spp).
+struct SnapshotLayerRef {
+  ExrLayerSpec spec;
+  const std::vector<vec3>* rgb;
+};
+std::vector<SnapshotLayerRef> layerRefs(const FilmSnapshot& s) {
+  std::vector<SnapshotLayerRef> out;
+  out.push_back({{"", 3}, &s.mean});
+  if (!s.variance.empty()) out.push_back({{"variance", 3}, &s.variance});
+  if (!s.meanVariance.empty()) out.push_back({{"mean_variance", 3}, &s.meanVariance});
+  out.push_back({{"spp", 1}, nullptr});
+  for (int p = 0; p < kPartCount; ++p)
+    if (!s.parts[p].empty()) out.push_back({{kPartNames[p], 3}, &s.parts[p]});
+  if (!s.albedo.empty()) out.push_back({{"albedo", 3}, &s.albedo});
+  if (!s.normal.empty()) out.push_back({{"normal", 3}, &s.normal});
+  return out;
+}
+
+void copyLayer(const FilmSnapshot& s, const SnapshotLayerRef& ref, float* out) {
+  if (!ref.rgb) {
+    for (size_t i = 0; i < s.spp.size(); ++i) out[i] = float(s.spp[i]);
+    return;
+  }
+  const std::vector<vec3>& px = *ref.rgb;
+  for (size_t i = 0; i < px.size(); ++i)
+    for (int c = 0; c < 3; ++c) out[3 * i + c] = px[i][c];
+}
+
+}  // namespace
+
+std::string partialLayerNames(unsigned partial) {
+  std::string out;
+  const auto add = [&](const char* n) { out += (out.empty() ? "" : " ") + std::string(n); };
+  if (partial & kLayerParts)
+    for (const char* n : kPartNames) add(n);
+  if (partial & kLayerAovs) add("albedo"), add("normal");
+  return out;
+}
+
+std::vector<ExrLayerSpec> exrLayersOf(const FilmSnapshot& s) {
+  std::vector<ExrLayerSpec> out;
+  for (const SnapshotLayerRef& r : layerRefs(s)) out.push_back(r.spec);
+  return out;
+}
+
 ExrImage snapshotToExr(const FilmSnapshot& s, const Metadata& meta) {
   ExrImage img;
   img.width = s.width;
   img.height = s.height;
   img.attributes = meta;
-  img.layers.push_back(rgbLayer("", s.mean));
-  if (!s.variance.empty()) img.layers.push_back(rgbLayer("variance", s.variance));
-  if (!s.meanVariance.empty()) img.layers.push_back(rgbLayer("mean_variance", s.meanVariance));
-  ExrLayer spp;
-  spp.name = "spp";
-  spp.channels = 1;
-  spp.data.assign(s.spp.begin(), s.spp.end());
-  img.layers.push_back(std::move(spp));
-  for (int p = 0; p < kPartCount; ++p)
-    if (!s.parts[p].empty()) img.layers.push_back(rgbLayer(kPartNames[p], s.parts[p]));
-  if (!s.albedo.empty()) img.layers.push_back(rgbLayer("albedo", s.albedo));
-  if (!s.normal.empty()) img.layers.push_back(rgbLayer("normal", s.normal));
+  for (const SnapshotLayerRef& r : layerRefs(s)) {
+    ExrLayer l;
+    l.name = r.spec.name;
+    l.channels = r.spec.channels;
+    // Sized by the snapshot's own layer: writeExr refuses one of the wrong size.
+    l.data.resize((r.rgb ? r.rgb->size() : s.spp.size()) * size_t(l.channels));
+    copyLayer(s, r, l.data.data());
+    img.layers.push_back(std::move(l));
+  }
   return img;
+}
+
+uint64_t writeFilmExr(const std::string& path, int width, int height, const Metadata& meta,
+                      const FilmRows& rows,
+                      const std::function<void(const FilmSnapshot& band)>& onBand,
+                      ExrCompression compression) {
+  // Bands of 128 rows: four tile rows of the film, and eight of OpenEXR's 16-row ZIP chunks
+  // for its threads to compress at once.
+  constexpr int kBand = 128;
+  FilmSnapshot first = rows(0, std::min(height, kBand));
+  const std::vector<ExrLayerSpec> specs = exrLayersOf(first);
+  writeExrBands(
+      path, width, height, specs, meta,
+      [&](int y0, int y1, std::vector<ExrLayer>& band) {
+        FilmSnapshot b = y0 == 0 && first.height == y1 ? std::move(first) : rows(y0, y1);
+        const std::vector<SnapshotLayerRef> refs = layerRefs(b);
+        const size_t n = size_t(width) * size_t(y1 - y0);
+        if (b.width != width || b.height != y1 - y0 || refs.size() != band.size())
+          throw IoError(path, "the film changed its size or layers while it was written");
+        for (size_t k = 0; k < refs.size(); ++k) {
+          if ((refs[k].rgb ? refs[k].rgb->size() : b.spp.size()) != n)
+            throw IoError(path, "a band of layer '" + refs[k].spec.name + "' has the wrong size");
+          copyLayer(b, refs[k], band[k].data.data());
+        }
+        if (onBand) onBand(b);
+      },
+      kBand, compression);
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  return ec ? 0 : uint64_t(size);
 }
 
 FilmSnapshot exrToSnapshot(const ExrImage& img) {

@@ -56,7 +56,7 @@ struct RenderSession::Epoch {
 
   // Reuses `reuse` (the previous epoch's film) when it has the right size.
   Epoch(const Scene& scene, const RenderSettings& s, const CameraDesc& c,
-        std::shared_ptr<Film> reuse)
+        std::shared_ptr<Film> reuse, unsigned layers)
       : settings(s),
         cameraDesc(c),
         camera(c),
@@ -65,18 +65,21 @@ struct RenderSession::Epoch {
         tracer(scene, s),
         sampler(Sampler::forSettings(s, c.width, c.height)) {
     if (!film || film->width() != c.width || film->height() != c.height)
-      film = std::make_shared<Film>(c.width, c.height);
+      film = std::make_shared<Film>(c.width, c.height, 32, layers);
+    film->enableLayers(layers);
     tileNextPass = std::make_unique<std::atomic<int>[]>(film->tileCount());
     for (int i = 0; i < film->tileCount(); ++i) tileNextPass[i] = 0;
   }
-  void setPreview(int block, std::shared_ptr<Film> reuse = nullptr) {
+  void setPreview(int block, unsigned layers, std::shared_ptr<Film> reuse = nullptr) {
     previewBlock = block > 1 ? block : 0;
     preview.reset();
     if (!previewBlock) return;
     const int w = (film->width() + previewBlock - 1) / previewBlock;
     const int h = (film->height() + previewBlock - 1) / previewBlock;
-    preview = reuse && reuse->width() == w && reuse->height() == h ? std::move(reuse)
-                                                                   : std::make_shared<Film>(w, h);
+    preview = reuse && reuse->width() == w && reuse->height() == h
+                  ? std::move(reuse)
+                  : std::make_shared<Film>(w, h, 32, layers);
+    preview->enableLayers(layers);
   }
   bool issuedNothing() const { return nextPass == 0 && nextTile == 0 && previewNextTile == 0; }
   bool previewReady() const { return preview && previewMerged == preview->tileCount(); }
@@ -112,8 +115,10 @@ std::shared_ptr<RenderSession::Epoch> RenderSession::makeEpoch(const RenderSetti
   CameraDesc c = camera;
   if (settings.width > 0) c.width = settings.width;
   if (settings.height > 0) c.height = settings.height;
-  auto ep = std::make_shared<Epoch>(*scene_, settings, c, previous ? previous->film : nullptr);
-  ep->setPreview(previewBlock, previous ? previous->preview : nullptr);
+  const unsigned layers = filmLayers_.load();
+  auto ep = std::make_shared<Epoch>(*scene_, settings, c, previous ? previous->film : nullptr,
+                                    layers);
+  ep->setPreview(previewBlock, layers, previous ? previous->preview : nullptr);
   return ep;
 }
 
@@ -212,7 +217,7 @@ void RenderSession::setPreview(int block) {
   std::lock_guard lock(mutex_);
   previewBlock_ = block > 1 ? block : 0;
   if (!epoch_->issuedNothing()) return;
-  epoch_->setPreview(previewBlock_);
+  epoch_->setPreview(previewBlock_, filmLayers_.load());
   if (epoch_->preview) epoch_->preview->beginGeneration(epoch_->id);
 }
 
@@ -270,6 +275,34 @@ SessionStats RenderSession::statsLocked() const {
   s.previewReady = ep.previewReady();
   s.previewBlock = ep.previewBlock;
   return s;
+}
+
+void RenderSession::enableLayers(unsigned layers) {
+  // control_ keeps restart() from making an epoch meanwhile with the old layer set.
+  std::lock_guard control(control_);
+  const unsigned before = filmLayers_.fetch_or(layers & kOptionalLayers);
+  std::shared_ptr<Film> film, preview;
+  {
+    std::lock_guard lock(mutex_);
+    film = epoch_->film;
+    preview = epoch_->preview;
+  }
+  try {
+    film->enableLayers(layers);
+    if (preview) preview->enableLayers(layers);
+  } catch (const std::bad_alloc&) {
+    filmLayers_.store(before);
+    throw;
+  }
+}
+
+FilmSnapshot RenderSession::snapshotRows(unsigned layers, int y0, int y1) const {
+  std::shared_ptr<Epoch> ep;
+  {
+    std::lock_guard lock(mutex_);
+    ep = epoch_;
+  }
+  return ep->film->snapshot(layers, ep->id, y0, y1);
 }
 
 FilmSnapshot RenderSession::snapshot(unsigned layers) const {

@@ -89,8 +89,17 @@ class RenderSession {
   /// work yet); 0 or 1 turns the preview off.
   void setPreview(int block);
 
+  /// Adds optional film layers (kLayerParts, kLayerAovs) to the current film and to every
+  /// later one; they start empty (the image keeps its samples, see Film::enableLayers). A
+  /// session holds none unless asked: they cost 104 and 28 bytes per pixel. Throws
+  /// std::bad_alloc (the film is unchanged then).
+  void enableLayers(unsigned layers);
+  unsigned filmLayers() const { return filmLayers_.load(); }
+
   SessionStats stats() const;
   FilmSnapshot snapshot(unsigned layers = kLayerAll) const;
+  /// Rows [y0, y1) of the current film: for writing a large film out band by band.
+  FilmSnapshot snapshotRows(unsigned layers, int y0, int y1) const;
   SessionCapture capture(CaptureSource source, unsigned layers = kLayerAll) const;
   RenderSettings settings() const;
   CameraDesc camera() const;
@@ -130,6 +139,7 @@ class RenderSession {
   std::atomic<bool> quit_{false};  // read by workers between samples without the lock
   bool paused_ = false;
   int previewBlock_ = 0;
+  std::atomic<unsigned> filmLayers_{0};
   ProgressCallback progress_;
   std::vector<std::thread> workers_;
 };

@@ -11,6 +11,7 @@ FilmSnapshot renderWith(std::shared_ptr<const Scene> scene, const RenderSettings
                         int previewBlock, SessionStats* stats = nullptr,
                         FilmSnapshot* preview = nullptr) {
   RenderSession session(scene, s, scene->camera());
+  session.enableLayers(kOptionalLayers);
   session.setPreview(previewBlock);
   session.start();
   session.wait();
@@ -42,8 +43,10 @@ TEST(SessionPreview, FullResolutionFilmIsBitIdentical) {
     EXPECT_TRUE(plain.mean == withPreview.mean) << "threads " << threads;
     EXPECT_TRUE(plain.variance == withPreview.variance) << "threads " << threads;
     EXPECT_TRUE(plain.spp == withPreview.spp) << "threads " << threads;
-    for (int p = 0; p < kPartCount; ++p)
+    for (int p = 0; p < kPartCount; ++p) {
+      ASSERT_EQ(plain.parts[p].size(), plain.mean.size()) << kPartNames[p];
       EXPECT_TRUE(plain.parts[p] == withPreview.parts[p]) << kPartNames[p];
+    }
   }
 }
 

@@ -109,10 +109,11 @@ TEST(ViewerSmoke, ScriptedOrbitTechniqueSwitchAndSnapshot) {
   const fs::path dir = freshDir("smoke");
   const std::string script =
       "timeout 60; wait-spp 4; screenshot " + (dir / "start.png").string() +
-      "; orbit 60 -20; wait-preview; wait-spp 2; key 2; wait-spp 4; snapshot; wait-snapshots; "
+      "; orbit 60 -20; wait-preview; wait-spp 2; view direct-light; wait-frames 2; view colour; "
+      "key 2; wait-spp 4; snapshot; wait-snapshots; "
       "key H; wait-frames 2; screenshot " +
       (dir / "help.png").string() + "; key H; view rel-std-error; wait-spp 8; screenshot " +
-      (dir / "viewer.png").string() + "; quit";
+      (dir / "viewer.png").string() + "; view albedo; wait-frames 2; snapshot; wait-snapshots; quit";
   const ViewerRun run = underXvfb(dir, viewerCommand(dir, script));
   ASSERT_EQ(run.exitCode, 0) << run.log << run.errors;
 
@@ -126,18 +127,23 @@ TEST(ViewerSmoke, ScriptedOrbitTechniqueSwitchAndSnapshot) {
   EXPECT_NE(run.log.find("first-image epoch=2"), std::string::npos) << run.log;
   EXPECT_NE(run.log.find("first-film epoch=3"), std::string::npos) << run.log;
 
-  // The snapshot: EXR with every layer and the settings of epoch 3, PNG as displayed.
+  // The snapshot: EXR with the settings of epoch 3 and the layers asked for (the parts, which
+  // the direct-light view enabled before epoch 3 began), PNG as displayed.
   std::smatch snap;
   ASSERT_TRUE(std::regex_search(run.log, snap, std::regex(R"(snapshot exr=(\S+) png=(\S+))")))
       << run.log;
   const std::string exrPath = snap[1], pngPath = snap[2];
+  const std::string afterFirst = snap.suffix();
   EXPECT_NE(exrPath.find("_bsdf-"), std::string::npos) << "the name carries the settings";
   const ExrImage exr = readExr(exrPath);
   EXPECT_EQ(exr.width, 96);
   EXPECT_EQ(exr.height, 96);
   for (const char* layer : {"", "variance", "spp", "emitted", "direct_light", "direct_bsdf",
-                            "indirect", "albedo", "normal"})
+                            "indirect"})
     EXPECT_NE(exr.layer(layer), nullptr) << "layer '" << layer << "'";
+  for (const char* layer : {"albedo", "normal"})
+    EXPECT_EQ(exr.layer(layer), nullptr) << "layer '" << layer << "' was never asked for";
+  EXPECT_EQ(exr.attribute("paprsek.partial_layers"), nullptr);
   ASSERT_NE(exr.attribute("paprsek.setting.direct"), nullptr);
   EXPECT_EQ(*exr.attribute("paprsek.setting.direct"), "bsdf");
   ASSERT_NE(exr.attribute("paprsek.spp"), nullptr);
@@ -154,6 +160,20 @@ TEST(ViewerSmoke, ScriptedOrbitTechniqueSwitchAndSnapshot) {
   EXPECT_EQ(png.w, 96);
   EXPECT_EQ(png.h, 96);
   EXPECT_GT(distinctColours(png, 0, 0, png.w, png.h), 50u);
+
+  // Opening the albedo view part-way added the AOV layers without losing the image: no
+  // restart, the second snapshot holds more samples than the first, and says its AOVs hold
+  // fewer samples than its image.
+  EXPECT_EQ(run.log.find("restart epoch=4"), std::string::npos) << run.log;
+  ASSERT_TRUE(std::regex_search(afterFirst, snap, std::regex(R"(snapshot exr=(\S+) png=(\S+))")))
+      << run.log;
+  const ExrImage later = readExr(snap[1].str());
+  ASSERT_NE(later.attribute("paprsek.spp"), nullptr);
+  EXPECT_GE(std::stoi(*later.attribute("paprsek.spp")), 8);
+  EXPECT_NE(later.layer("albedo"), nullptr);
+  EXPECT_NE(later.layer("emitted"), nullptr);
+  ASSERT_NE(later.attribute("paprsek.partial_layers"), nullptr);
+  EXPECT_EQ(*later.attribute("paprsek.partial_layers"), "albedo normal");
 
   // Screenshots of the whole window: image and panel are drawn.
   for (const char* name : {"start.png", "help.png", "viewer.png"}) {
