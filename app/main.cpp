@@ -51,8 +51,11 @@ reference options:
   --job J --jobs K        render only job J's share (0 <= J < K) of the samples; merge the
                           K outputs with paprsek merge
   --resume                continue FILE.exr from its last checkpoint
+  --print-range           print the whole reference's samples (SEED:FIRST+COUNT), render nothing
 
 merge options:  -o OUT.exr (a PNG is written beside), --exposure E
+  --expect RANGES         refuse unless the renders hold these samples (SEED:FIRST+COUNT,...),
+                          naming the missing ones; a single render is then accepted
 
 compare options:
   --error-png FILE        false-colour relative squared error (log10; green = NaN/Inf)

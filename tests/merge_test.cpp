@@ -238,6 +238,19 @@ TEST(SampleRanges, FormatParseNormalizeOverlap) {
   EXPECT_TRUE(findOverlap({{0, 0, 4}}, {{0, 3, 1}}));
 }
 
+TEST(SampleRanges, MissingRangesNameTheGapsOfAnIncompleteSet) {
+  const std::vector<SampleRange> all = {{0, 0, 64}};
+  EXPECT_TRUE(missingSampleRanges(all, {{0, 0, 16}, {0, 16, 48}}).empty());
+  // Job 1 of 4 missing, job 3 stopped half-way, another seed does not count.
+  const auto gaps = missingSampleRanges(all, {{0, 0, 16}, {0, 32, 16}, {0, 48, 8}, {1, 16, 16}});
+  EXPECT_EQ(formatSampleRanges(gaps), "0:16+16,0:56+8");
+  EXPECT_EQ(formatSampleRanges(missingSampleRanges(all, {})), "0:0+64");
+  // Samples beyond the expected ones are not "missing".
+  EXPECT_TRUE(missingSampleRanges({{0, 8, 8}}, {{0, 0, 32}}).empty());
+  EXPECT_EQ(formatSampleRanges(missingSampleRanges({{0, 8, 8}, {2, 0, 4}}, {{0, 4, 8}})),
+            "0:12+4,2:0+4");
+}
+
 TEST(RenderMerge, AFailedWriteLeavesNoPartialFile) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("paprsek-merge-" + std::to_string(::getpid()));

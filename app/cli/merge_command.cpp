@@ -2,6 +2,9 @@
 // settings (e.g. the jobs of `paprsek reference --job J --jobs K`) into the render of all their
 // samples: spp-weighted mean, pooled variance, summed statistics. Refuses renders of different
 // scenes, cameras or settings, and renders that share samples. Writes OUT.exr and a PNG beside.
+// `--expect RANGES` (e.g. "0:0+256", what `paprsek reference ... --print-range` prints) refuses
+// a set that lacks some of those samples, naming them: the merge of a job array with a job
+// missing or cut short. With --expect a single render is accepted (a job array of one).
 #include <cstdio>
 #include <filesystem>
 
@@ -10,6 +13,7 @@
 #include "cli/output.h"
 #include "io/png.h"
 #include "io/render_merge.h"
+#include "io/sample_ranges.h"
 #include "io/snapshot.h"
 
 namespace paprsek::cli {
@@ -17,10 +21,18 @@ namespace paprsek::cli {
 int mergeCommand(Args& args) {
   const std::optional<std::string> out = args.take("--output", "-o");
   const float exposure = parseFloat(args.take("--exposure").value_or("0"), "--exposure");
+  const std::optional<std::string> expectText = args.take("--expect");
   const bool quiet = args.takeFlag("--quiet");
   const std::vector<std::string> inputs = args.positionals();
   if (!out) throw UsageError("merge needs -o OUT.exr");
-  if (inputs.size() < 2) throw UsageError("merge needs at least two renders");
+  std::optional<std::vector<SampleRange>> expected;
+  if (expectText) {
+    expected = parseSampleRanges(*expectText);
+    if (!expected || expected->empty())
+      throw UsageError("--expect: '" + *expectText +
+                       "' is not a list of sample ranges SEED:FIRST+COUNT[,...]");
+  }
+  if (inputs.size() < (expected ? 1u : 2u)) throw UsageError("merge needs at least two renders");
   checkWritableFolder(*out);
 
   std::vector<RenderFile> files;
@@ -31,6 +43,18 @@ int mergeCommand(Args& args) {
   } catch (const MergeError& e) {
     std::fprintf(stderr, "paprsek: cannot merge: %s\n", e.what());
     return 1;
+  }
+  if (expected) {
+    const std::vector<SampleRange> have = sampleRangesOf({*out, merged.image});
+    const std::vector<SampleRange> missing = missingSampleRanges(*expected, have);
+    if (!missing.empty()) {
+      std::fprintf(stderr,
+                   "paprsek: cannot merge: incomplete: samples %s are missing (expected %s, "
+                   "the %zu renders hold %s)\n",
+                   formatSampleRanges(missing).c_str(), expectText->c_str(), files.size(),
+                   formatSampleRanges(have).c_str());
+      return 1;
+    }
   }
   for (const std::string& w : merged.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   writeExr(*out, merged.image);

@@ -3,7 +3,9 @@
 // loses at most one checkpoint's work. The samples [first-sample, first-sample + N) can be
 // split into K jobs (a job array on many machines): job J renders its share of the range and
 // `paprsek merge` combines the parts exactly. --resume continues an interrupted reference from
-// its last checkpoint (same scene and settings, checked like merge does).
+// its last checkpoint (same scene and settings, checked like merge does). --print-range prints
+// the samples of the whole reference (all K jobs), e.g. "0:0+256", and renders nothing: what
+// `paprsek merge --expect` checks a job array's parts against.
 #include <unistd.h>
 
 #include <cstdio>
@@ -38,12 +40,13 @@ int referenceCommand(Args& args) {
   const int jobs = parseCount(args.take("--jobs"), "--jobs", 1, 1);
   const int job = parseCount(args.take("--job"), "--job", 0, 0);
   const bool resume = args.takeFlag("--resume");
+  const bool printRange = args.takeFlag("--print-range");
   const bool quiet = args.takeFlag("--quiet");
   const std::vector<SettingField> flags = args.takeSettingFlags();
   const std::vector<std::string> pos = args.positionals();
   if (pos.size() > 1)
     throw UsageError("reference takes one scene file, got " + std::to_string(pos.size()));
-  if (!out) throw UsageError("reference needs -o FILE.exr");
+  if (!out && !printRange) throw UsageError("reference needs -o FILE.exr");
   if (job >= jobs)
     throw UsageError("--job " + std::to_string(job) + " must be below --jobs " +
                      std::to_string(jobs));
@@ -54,10 +57,15 @@ int referenceCommand(Args& args) {
     sppGiven = sppGiven || f.key == "spp";
   }
   if (!sppGiven) throw UsageError("reference needs --spp N (the total of all jobs)");
-  checkWritableFolder(*out);
+  if (!printRange) checkWritableFolder(*out);
 
   const LoadedScene loaded = loadScene(pos.empty() ? "" : pos[0]);
   RenderSettings settings = settingsFor(*loaded.scene, flags);
+  if (printRange) {
+    const SampleRange all{settings.seed, uint64_t(settings.firstSample), uint64_t(settings.spp)};
+    std::printf("%s\n", formatSampleRanges({all}).c_str());
+    return 0;
+  }
   if (isBiased(settings.survival))
     std::fprintf(stderr, "warning: --survival %s is biased: the reference will be too\n",
                  name(settings.survival));

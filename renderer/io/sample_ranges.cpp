@@ -64,4 +64,20 @@ std::optional<std::pair<SampleRange, SampleRange>> findOverlap(const std::vector
   return std::nullopt;
 }
 
+std::vector<SampleRange> missingSampleRanges(const std::vector<SampleRange>& expected,
+                                             const std::vector<SampleRange>& have) {
+  const std::vector<SampleRange> got = normalizeSampleRanges(have);
+  std::vector<SampleRange> out;
+  for (const SampleRange& e : normalizeSampleRanges(expected)) {
+    uint64_t at = e.first;  // the expected samples before `at` are accounted for
+    for (const SampleRange& h : got) {
+      if (h.seed != e.seed || h.end() <= at || h.first >= e.end()) continue;
+      if (h.first > at) out.push_back({e.seed, at, h.first - at});
+      at = std::max(at, h.end());
+    }
+    if (at < e.end()) out.push_back({e.seed, at, e.end() - at});
+  }
+  return normalizeSampleRanges(out);
+}
+
 }  // namespace paprsek

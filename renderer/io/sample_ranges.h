@@ -30,4 +30,9 @@ std::vector<SampleRange> normalizeSampleRanges(std::vector<SampleRange> ranges);
 std::optional<std::pair<SampleRange, SampleRange>> findOverlap(const std::vector<SampleRange>& a,
                                                                const std::vector<SampleRange>& b);
 
+/// The parts of `expected` that `have` does not cover, normalised (e.g. the samples a merge of
+/// an incomplete set of jobs lacks). Empty when `have` holds every expected sample.
+std::vector<SampleRange> missingSampleRanges(const std::vector<SampleRange>& expected,
+                                             const std::vector<SampleRange>& have);
+
 }  // namespace paprsek
