@@ -28,6 +28,8 @@ usage:
   paprsek converge [SCENE] --ref REF.exr --time S --config 'k=v ...' [--config ...]
                                      error against time per configuration: CSV, plot and
                                      efficiency table
+  paprsek converge --combine PREFIX.part-*.json -o PREFIX
+                                     the same outputs from the parts of converge --only
   paprsek --help | --version
 
 view options (keys: press H in the viewer):
@@ -65,11 +67,13 @@ compare options:
 
 converge options:
   --ref REF.exr           the reference (a different seed is used for the configurations)
-  --time S                rendering seconds per configuration
+  --time S                rendering seconds per configuration (or --spp N alone)
   --config 'k=v ...'      one configuration: settings keys as below without "--", e.g.
                           'direct=mis survival=rr-albedo'; repeat for each (default direct=mis)
   -o PREFIX               PREFIX.csv, PREFIX.md, PREFIX.gp, PREFIX.png (default <scene>-converge)
   --spp N                 stop doubling at N spp
+  --only I                measure configuration I (0-based) only: PREFIX.part-I.json, for
+                          converge --combine (one job per configuration)
   other settings flags apply to every configuration
 
 settings (any command that renders; the scene file's "render" object sets defaults):

@@ -29,6 +29,7 @@ add_library(paprsek_renderer STATIC
   lights/light.cpp
   materials/ggx.cpp
   metrics/convergence.cpp
+  metrics/convergence_part.cpp
   metrics/error_metrics.cpp
   metrics/false_colour.cpp
   metrics/image_regions.cpp

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end run of the speed-against-error tools on a tiny render: reference as two jobs and
-# with resume, merge (and its refusals, an incomplete set), compare, converge.
-# Usage: cli_tools_test.sh PAPRSEK
+# with resume, merge (and its refusals, an incomplete set), compare, converge (and a sweep split
+# with --only and joined with --combine). Usage: cli_tools_test.sh PAPRSEK
 set -euo pipefail
 P=$1
 dir=$(mktemp -d)
@@ -61,5 +61,33 @@ if "$P" converge "${small[@]}" --ref whole.exr --time 0.1 --seed 0 -o x --quiet 
   fail "converge accepted the reference's seed"
 fi
 grep -q "reference's" err.txt || fail "unclear message: $(cat err.txt)"
+
+# The same sweep, one configuration per job, then combined: the same outputs but the seconds.
+sweep=(--ref whole.exr --spp 8 --threads 1 --config 'direct=mis survival=rr-albedo'
+  --config 'direct=bsdf' --config 'direct=light')
+"$P" converge "${small[@]}" "${sweep[@]}" -o whole-sweep --quiet > /dev/null
+for i in 2 0 1; do "$P" converge "${small[@]}" "${sweep[@]}" --only $i -o job --quiet; done
+[ -s job.part-1.json ] || fail "converge --only wrote no part"
+[ ! -e job.csv ] || fail "converge --only wrote the outputs of a whole sweep"
+"$P" converge --combine job.part-0.json job.part-2.json job.part-1.json -o combined --quiet >/dev/null
+for f in combined.csv combined.md combined.gp; do [ -s "$f" ] || fail "combine wrote no $f"; done
+if command -v gnuplot > /dev/null; then [ -s combined.png ] || fail "combine: no plot"; fi
+# Errors are deterministic (same seed, thread-count independent); seconds are not.
+cut -d, -f1,3- whole-sweep.csv > a.txt
+cut -d, -f1,3- combined.csv > b.txt
+cmp -s a.txt b.txt || fail "combined sweep differs from the one-machine sweep: $(diff a.txt b.txt)"
+[ "$(wc -l < b.txt)" -eq 13 ] || fail "expected 3 x 4 points: $(cat b.txt)"
+grep -q "8 spp per configuration, 1 thread(s)" combined.md || fail "table header: $(head -1 combined.md)"
+if "$P" converge --combine job.part-0.json job.part-2.json -o bad 2>err.txt; then
+  fail "combined an incomplete sweep"
+fi
+grep -q "incomplete: no part for configuration(s) 1 ('direct=bsdf') of 3" err.txt ||
+  fail "unclear message: $(cat err.txt)"
+[ ! -e bad.csv ] || fail "a refused combine left a file"
+if "$P" converge "${small[@]}" "${sweep[@]}" --only 3 -o job 2>err.txt; then fail "accepted --only 3"; fi
+grep -q -- "--only: '3' is not a configuration index 0..2" err.txt || fail "unclear: $(cat err.txt)"
+echo '{"format": "paprsek converge part", "version": 1}' > broken.json
+if "$P" converge --combine broken.json -o bad 2>err.txt; then fail "combined a broken part"; fi
+grep -q "broken.json: field 'index' is missing" err.txt || fail "unclear message: $(cat err.txt)"
 ls | grep -q '\.tmp' && fail "temporary files left: $(ls)"
 echo "cli tools: ok"

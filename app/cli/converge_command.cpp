@@ -1,9 +1,14 @@
-// `paprsek converge [SCENE] --ref REF.exr --time S --config 'k=v ...' [--config ...]
+// `paprsek converge [SCENE] --ref REF.exr (--time S | --spp N) --config 'k=v ...' [--config ...]
 //  [-o PREFIX] [settings flags for all configurations]`: for each configuration, renders
 // progressively and measures the error against the reference at 1, 2, 4, ... spp until S
-// seconds of rendering are spent (the last point is where the time ran out). Writes PREFIX.csv
-// (every point), PREFIX.md (efficiency table), PREFIX.gp and PREFIX.png (log-log plot, through
-// gnuplot when it is installed).
+// seconds of rendering are spent (the last point is where the time ran out) or N spp are
+// reached. Writes PREFIX.csv (every point), PREFIX.md (efficiency table), PREFIX.gp and
+// PREFIX.png (log-log plot, through gnuplot when it is installed).
+//
+// Spread over jobs (e.g. scripts/slurm/submit-converge.sh): `--only I` measures configuration I
+// (0-based) of the same command line and writes PREFIX.part-I.json (metrics/convergence_part.h)
+// instead; `paprsek converge --combine PART.json ... -o PREFIX` then writes the four files of
+// one converge over all of them, refusing parts of different sweeps and naming missing ones.
 //
 // Time is honest: the session is stopped while the error is computed (RenderSession::
 // continueTo), and its clock only runs while it renders. The configurations render with a seed
@@ -21,6 +26,7 @@
 #include "io/render_merge.h"
 #include "io/snapshot.h"
 #include "metrics/convergence.h"
+#include "metrics/convergence_part.h"
 #include "metrics/reference_noise.h"
 #include "scene/scene_fingerprint.h"
 #include "session/convergence_run.h"
@@ -34,6 +40,46 @@ bool hasKey(const std::vector<SettingField>& f, const std::string& key) {
   return false;
 }
 
+/// PREFIX.csv, .md, .gp and .png (through gnuplot); the table also goes to stdout.
+void writeOutputs(const std::string& prefix, const std::vector<ConvergenceCurve>& curves,
+                  const ConvergenceInfo& info, bool quiet) {
+  const std::string png = prefix + ".png", gp = prefix + ".gp";
+  writeFileAtomic(prefix + ".csv", convergenceCsv(curves));
+  const std::string table = efficiencyMarkdown(curves, info);
+  writeFileAtomic(prefix + ".md", table);
+  writeFileAtomic(gp, gnuplotScript(curves, info, std::filesystem::path(png).string()));
+  std::fputs(table.c_str(), stdout);
+  const std::string cmd = "gnuplot '" + gp + "' 2>&1";
+  if (gp.find('\'') == std::string::npos && std::system("command -v gnuplot >/dev/null") == 0 &&
+      std::system(cmd.c_str()) == 0) {
+    if (!quiet)
+      std::fprintf(stderr, "wrote %s.csv, %s.md, %s\n", prefix.c_str(), prefix.c_str(),
+                   png.c_str());
+  } else {
+    std::fprintf(stderr, "warning: no plot (gnuplot missing or failed); run gnuplot %s\n",
+                 gp.c_str());
+  }
+}
+
+/// `converge --combine PART.json ... -o PREFIX`.
+int combineParts(const std::vector<std::string>& paths, const std::optional<std::string>& prefix,
+                 bool quiet) {
+  if (!prefix) throw UsageError("converge --combine needs -o PREFIX");
+  if (paths.empty())
+    throw UsageError("converge --combine needs the part files (PREFIX.part-I.json)");
+  checkWritableFolder(*prefix + ".csv");
+  std::vector<ConvergencePart> parts;
+  try {
+    for (const std::string& p : paths) parts.push_back(parseConvergencePart(readFile(p), p));
+    const CombinedConvergence all = combineConvergenceParts(parts, paths);
+    writeOutputs(*prefix, all.curves, all.info, quiet);
+  } catch (const ConvergencePartError& e) {
+    std::fprintf(stderr, "paprsek: cannot combine: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int convergeCommand(Args& args) {
@@ -41,14 +87,34 @@ int convergeCommand(Args& args) {
   std::vector<std::string> configTexts;
   while (auto c = args.take("--config")) configTexts.push_back(*c);
   const std::optional<std::string> prefixArg = args.take("--output", "-o");
+  const std::optional<std::string> onlyArg = args.take("--only");
+  const bool combine = args.takeFlag("--combine");
   const bool quiet = args.takeFlag("--quiet");
   const std::vector<SettingField> common = args.takeSettingFlags();
   const std::vector<std::string> pos = args.positionals();
+  if (combine) {
+    if (refPath || !configTexts.empty() || onlyArg || !common.empty())
+      throw UsageError(
+          "converge --combine takes only part files and -o PREFIX (the parts hold "
+          "the sweep's settings)");
+    return combineParts(pos, prefixArg, quiet);
+  }
   if (pos.size() > 1)
     throw UsageError("converge takes one scene file, got " + std::to_string(pos.size()));
   if (!refPath) throw UsageError("converge needs --ref REF.exr (see paprsek reference)");
-  if (!hasKey(common, "time")) throw UsageError("converge needs --time S (per configuration)");
+  if (!hasKey(common, "time") && !hasKey(common, "spp"))
+    throw UsageError("converge needs --time S or --spp N (per configuration)");
   if (configTexts.empty()) configTexts.push_back("direct=mis");
+  std::optional<size_t> only;
+  if (onlyArg) {
+    char* end = nullptr;
+    const long i = std::strtol(onlyArg->c_str(), &end, 10);
+    if (onlyArg->empty() || *end || i < 0 || size_t(i) >= configTexts.size())
+      throw UsageError("--only: '" + *onlyArg + "' is not a configuration index 0.." +
+                       std::to_string(configTexts.size() - 1) + " (there are " +
+                       std::to_string(configTexts.size()) + " configurations)");
+    only = size_t(i);
+  }
   std::vector<std::vector<SettingField>> configs;
   for (const std::string& t : configTexts) {
     std::vector<SettingField> f;
@@ -61,7 +127,9 @@ int convergeCommand(Args& args) {
 
   const LoadedScene loaded = loadScene(pos.empty() ? "" : pos[0]);
   const std::string prefix = prefixArg.value_or(loaded.name + "-converge");
-  checkWritableFolder(prefix + ".csv");
+  const std::string partPath =
+      only ? prefix + ".part-" + std::to_string(*only) + ".json" : std::string();
+  checkWritableFolder(only ? partPath : prefix + ".csv");
   const RenderFile refFile{*refPath, readExr(*refPath)};
   const FilmSnapshot ref = exrToSnapshot(refFile.image);
 
@@ -86,6 +154,7 @@ int convergeCommand(Args& args) {
   std::vector<ConvergenceCurve> curves;
   int threads = 0;
   for (size_t i = 0; i < configs.size(); ++i) {
+    if (only && i != *only) continue;
     std::vector<SettingField> flags = common;
     flags.insert(flags.end(), configs[i].begin(), configs[i].end());
     RenderSettings s = settingsFor(*loaded.scene, flags);
@@ -121,26 +190,18 @@ int convergeCommand(Args& args) {
   const std::string* refSpp = refFile.image.attribute("paprsek.spp");
   info.referenceSpp = refSpp ? *refSpp : "?";
   info.timeBudget = settingsFor(*loaded.scene, common).timeLimit;
+  info.sppBudget = hasKey(common, "spp") ? settingsFor(*loaded.scene, common).spp : 0;
   info.threads = threads;
   info.referenceNoiseRelMse = referenceNoiseRelMse(ref);
   info.referenceNoiseBasis = referenceNoiseBasis(refFile.image);
 
-  const std::string png = prefix + ".png", gp = prefix + ".gp";
-  writeFileAtomic(prefix + ".csv", convergenceCsv(curves));
-  const std::string table = efficiencyMarkdown(curves, info);
-  writeFileAtomic(prefix + ".md", table);
-  writeFileAtomic(gp, gnuplotScript(curves, info, std::filesystem::path(png).string()));
-  std::fputs(table.c_str(), stdout);
-  const std::string cmd = "gnuplot '" + gp + "' 2>&1";
-  if (gp.find('\'') == std::string::npos && std::system("command -v gnuplot >/dev/null") == 0 &&
-      std::system(cmd.c_str()) == 0) {
-    if (!quiet)
-      std::fprintf(stderr, "wrote %s.csv, %s.md, %s\n", prefix.c_str(), prefix.c_str(),
-                   png.c_str());
-  } else {
-    std::fprintf(stderr, "warning: no plot (gnuplot missing or failed); run gnuplot %s\n",
-                 gp.c_str());
+  if (only) {
+    ConvergencePart part{int(*only), configTexts, info, curves.front()};
+    writeFileAtomic(partPath, convergencePartJson(part));
+    if (!quiet) std::fprintf(stderr, "wrote %s\n", partPath.c_str());
+    return 0;
   }
+  writeOutputs(prefix, curves, info, quiet);
   return 0;
 }
 

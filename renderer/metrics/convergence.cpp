@@ -82,9 +82,12 @@ std::string efficiencyMarkdown(const std::vector<ConvergenceCurve>& curves,
   }
   std::stable_sort(rows.begin(), rows.end(),
                    [](const Row& a, const Row& b) { return a.eff > b.eff; });
+  const std::string budget = info.timeBudget > 0 || info.sppBudget <= 0
+                                 ? num(info.timeBudget, "%g") + " s"
+                                 : std::to_string(info.sppBudget) + " spp";
   std::string out = "Scene `" + info.scene + "`, reference `" + info.reference + "` (" +
-                    info.referenceSpp + " spp), " + num(info.timeBudget, "%g") +
-                    " s per configuration, " + std::to_string(info.threads) + " thread(s)";
+                    info.referenceSpp + " spp), " + budget + " per configuration, " +
+                    std::to_string(info.threads) + " thread(s)";
   if (info.referenceNoiseRelMse)
     out += "; the reference's own noise is relMSE " + num(*info.referenceNoiseRelMse, "%.2e") +
            (info.referenceNoiseBasis.empty() ? "" : " (" + info.referenceNoiseBasis + ")");

@@ -40,7 +40,8 @@ struct ConvergenceInfo {
   std::string scene;
   std::string reference;
   std::string referenceSpp;
-  double timeBudget = 0;
+  double timeBudget = 0;  ///< seconds per configuration (0: none, see sppBudget)
+  int sppBudget = 0;      ///< spp per configuration when there is no time budget
   int threads = 0;
   std::optional<double> referenceNoiseRelMse;  ///< the floor the curves flatten at
   std::string referenceNoiseBasis;             ///< what that figure rests on (may be empty)
