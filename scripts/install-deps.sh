@@ -15,6 +15,8 @@ packages=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev python3
   # viewer tests (virtual display, software OpenGL) and convergence plots
   xvfb xauth libgl1-mesa-dri xdotool gnuplot-nox
+  # the Slurm test's private cluster (tests/slurm/): munged, slurmctld, slurmd, sbatch & co.
+  munge slurm-wlm
 )
 
 missing=()

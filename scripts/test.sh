@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The README's test command (what CI runs): installs what is missing, then builds and runs
 #   release  the whole suite, Release build (build/)
-#   asan     the whole suite under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/)
+#            (with the `slurm` test: scripts/slurm/ on a private Slurm cluster, tests/slurm/)
+#   asan     the whole suite but `slurm` under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/)
 #   tsan     the concurrency-labelled suites under ThreadSanitizer (build-tsan/)
 #   fuzz     the libFuzzer targets, a bounded number of executions each (in build-asan/)
 # and prints, per stage, its time and how many of its tests passed, failed and were skipped
@@ -13,7 +14,8 @@
 # the exit status is 1.
 # Environment: JOBS (default: cores); STAGES (default "release asan tsan fuzz") to run a subset;
 # BUILD_DIR (default build) for the release stage. With CI=true the tests that need a tool
-# scripts/install-deps.sh installs (Xvfb, xdotool) fail instead of skipping without it.
+# scripts/install-deps.sh installs (Xvfb, xdotool, munge, slurm-wlm) fail instead of skipping
+# without it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR=${BUILD_DIR:-build}
@@ -79,7 +81,7 @@ asan_build() {
 }
 asan() {
   asan_build
-  run_ctest --test-dir build-asan -LE fuzz
+  run_ctest --test-dir build-asan -LE 'fuzz|slurm'
 }
 tsan() {
   cmake --preset tsan

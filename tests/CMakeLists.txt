@@ -104,3 +104,10 @@ add_custom_target(concurrency_tests DEPENDS ${concurrency_tests})
 
 # The command-line tools end to end (reference, merge, compare, converge).
 add_test(NAME cli_tools COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_tools_test.sh $<TARGET_FILE:paprsek>)
+
+# scripts/slurm/ on a private single-node Slurm cluster (root; munge + slurm-wlm). Label
+# `slurm`: the release stage of scripts/test.sh runs it, the sanitizer stages do not (it tests
+# the scripts and the scheduler; the binary's code is covered by cli_tools there).
+add_test(NAME slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh
+  $<TARGET_FILE:paprsek> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 300)
