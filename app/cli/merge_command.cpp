@@ -32,7 +32,9 @@ int mergeCommand(Args& args) {
       throw UsageError("--expect: '" + *expectText +
                        "' is not a list of sample ranges SEED:FIRST+COUNT[,...]");
   }
-  if (inputs.size() < (expected ? 1u : 2u)) throw UsageError("merge needs at least two renders");
+  if (inputs.size() < (expected ? 1u : 2u))
+    throw UsageError(expected ? "merge needs at least one render"
+                              : "merge needs at least two renders");
   checkWritableFolder(*out);
 
   std::vector<RenderFile> files;
