@@ -54,6 +54,14 @@ bin=$(find_binary "$bin")
 prefix=$(absolute "$prefix")
 [[ -d $(dirname "$prefix") ]] || die "-o $prefix: folder $(dirname "$prefix") does not exist"
 read -r -a flag_words <<<"$flags"
+# paprsek itself checks the scene, the flags and every configuration (as settings flags:
+# 'direct=mis' is --direct mis) before anything is queued.
+for c in "${configs[@]}"; do
+  words=()
+  for kv in $c; do words+=("--${kv%%=*}" "${kv#*=}"); done
+  "$bin" reference "$scene" --spp 1 "${flag_words[@]}" "${words[@]}" --print-range >/dev/null ||
+    die "--config '$c': paprsek refused it or the scene or the flags (above)"
+done
 args=(${time:+--time "$time"} ${spp:+--spp "$spp"} "${flag_words[@]}")
 for c in "${configs[@]}"; do args+=(--config "$c"); done
 

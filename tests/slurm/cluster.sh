@@ -83,13 +83,12 @@ CONF
 # Pids of the processes started under this cluster (they inherit SLURM_CONF from it), other
 # than this shell and its ancestors: job steps and slurmstepd processes.
 _cluster_processes() {
-  local conf=$SLURM_CONF p
-  for p in /proc/[0-9]*; do
-    p=${p#/proc/}
-    [[ $p == "$$" || $p == "$BASHPID" || $p == "$PPID" ]] && continue
-    if { tr '\0' '\n' <"/proc/$p/environ"; } 2>/dev/null | grep -qxF "SLURM_CONF=$conf"; then
-      echo "$p"
-    fi
+  local f p
+  # (grep without SLURM_CONF, or it would find itself)
+  for f in $(env -u SLURM_CONF grep -lzxF "SLURM_CONF=$SLURM_CONF" /proc/[0-9]*/environ 2>/dev/null); do
+    p=${f#/proc/}
+    p=${p%/environ}
+    [[ $p == "$$" || $p == "$BASHPID" || $p == "$PPID" ]] || echo "$p"
   done
 }
 

@@ -69,6 +69,13 @@ expect_refusal "--direct: " \
   "$S/submit-reference.sh" "$scene" --spp 8 --jobs 2 -o bad.exr --paprsek "$P" --flags "--direct fast"
 expect_refusal "sbatch option --array=0-3 is set by this script" \
   "$S/submit-reference.sh" "$scene" --spp 8 --jobs 2 -o bad.exr --paprsek "$P" --array=0-3
+expect_refusal "--ref $dir/out/none.exr does not exist" \
+  "$S/submit-converge.sh" "$scene" --ref none.exr --spp 4 --config direct=mis -o bad --paprsek "$P"
+touch empty.exr
+expect_refusal "--config 'direct=fast': paprsek refused it" \
+  "$S/submit-converge.sh" "$scene" --ref empty.exr --spp 4 --config direct=fast -o bad --paprsek "$P"
+expect_refusal "no --config" \
+  "$S/submit-converge.sh" "$scene" --ref empty.exr --spp 4 -o bad --paprsek "$P"
 [[ -z $(squeue -h -o %i) ]] || fail "a refused submission queued jobs: $(squeue)"
 
 # ---- The reference: 4 tasks of 256 spp, a checkpoint every 16 spp, 1 CPU (thread) each.
