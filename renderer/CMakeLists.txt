@@ -27,6 +27,7 @@ add_library(paprsek_renderer STATIC
   io/snapshot.cpp
   lights/environment.cpp
   lights/light.cpp
+  lights/light_tree.cpp
   materials/ggx.cpp
   metrics/convergence.cpp
   metrics/error_metrics.cpp
