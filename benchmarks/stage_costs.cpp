@@ -167,10 +167,12 @@ void lights(benchmark::State& state, const std::string& name) {
       const Bsdf bsdf(scene.materials()[h.material]);
       const Frame frame(glm::dot(h.ng, w.wo[i]) < 0.f ? -h.ns : h.ns);
       const vec3 wo = frame.toLocal(w.wo[i]);
-      float pick = 1.f;
-      const uint32_t li =
-          picker.all() ? selector.sampledLights()[0] : picker.pick(rng.next1D(), &pick);
-      const LightSample ls = sampleLight(scene, scene.lights()[li], h.p, rng.next2D());
+      const vec3 ng = glm::dot(h.ng, w.wo[i]) < 0.f ? -h.ng : h.ng;
+      const LightPick pk = picker.all() ? LightPick{Emitter{selector.sampledLights()[0]}, 1.f}
+                                        : picker.pick(rng.next1D(), h.p, ng);
+      if (!(pk.pmf > 0.f)) continue;
+      const float pick = pk.pmf;
+      const LightSample ls = sampleEmitter(scene, pk.emitter, h.p, rng.next2D());
       if (!(ls.pdf > 0.f)) continue;
       const vec3 wi = frame.toLocal(ls.wi);
       const vec3 f = bsdf.eval(wo, wi);

@@ -261,7 +261,7 @@ TEST(LightSelection, PickFrequenciesMatchThePmf) {
   for (const Light& l : scene->lights()) total += l.power;
   const LightSelector power = selectorFor(*scene, LightSelection::Power);
   for (size_t i = 0; i < n; ++i) {
-    EXPECT_NEAR(power.powerDistribution().pmf(uint32_t(i)), scene->lights()[i].power / total, 1e-6);
+    EXPECT_NEAR(power.distribution().pmf(uint32_t(i)), scene->lights()[i].power / total, 1e-6);
     const Sphere& s = scene->spheres()[i];
     EXPECT_NEAR(scene->lights()[i].power,
                 kPi * 4 * kPi * s.radius * s.radius * luminance(scene->lights()[i].emission),
@@ -275,15 +275,17 @@ TEST(LightSelection, PickFrequenciesMatchThePmf) {
     std::vector<double> obs(n, 0.0), exp(n);
     Pcg32 rng(8, uint64_t(mode));
     constexpr int kN = 400000;
+    const vec3 p(0.f), nrm(0.f);  // unused by these strategies
     for (int i = 0; i < kN; ++i) {
-      float pmf;
-      const uint32_t k = picker.pick(rng.next1D(), &pmf);
-      ASSERT_FLOAT_EQ(pmf, picker.pmf(k)) << "pick and pmf disagree";
+      const LightPick pk = picker.pick(rng.next1D(), p, nrm);
+      const uint32_t k = pk.emitter.light;
+      ASSERT_EQ(pk.emitter.triangle, kWholeLight);
+      ASSERT_FLOAT_EQ(pk.pmf, picker.pmf(k, 0, p, nrm)) << "pick and pmf disagree";
       obs[k] += 1;
     }
     double sum = 0;
     for (size_t i = 0; i < n; ++i)
-      exp[i] = kN * picker.pmf(uint32_t(i)), sum += picker.pmf(uint32_t(i));
+      exp[i] = kN * picker.pmf(uint32_t(i), 0, p, nrm), sum += picker.pmf(uint32_t(i), 0, p, nrm);
     EXPECT_NEAR(sum, 1.0, 1e-6);
     const auto r = test::chiSquareTest(obs, exp);
     EXPECT_GT(r.pValue, test::sidak(kAlpha, 3)) << name(mode) << "\n" << r.report;
@@ -291,7 +293,8 @@ TEST(LightSelection, PickFrequenciesMatchThePmf) {
   // `all` and `heuristic` before the first non-glossy bounce shoot at every light, pmf 1.
   EXPECT_TRUE(selectorFor(*scene, LightSelection::All).picker(true).all());
   EXPECT_TRUE(selectorFor(*scene, LightSelection::Heuristic).picker(false).all());
-  EXPECT_EQ(selectorFor(*scene, LightSelection::Heuristic).picker(false).pmf(3), 1.f);
+  EXPECT_EQ(selectorFor(*scene, LightSelection::Heuristic).picker(false).pmf(3, 0, vec3(0.f), vec3(0.f)),
+            1.f);
   EXPECT_EQ(selectorFor(*scene, LightSelection::All).sampledLights().size(), n);
 }
 
@@ -322,7 +325,8 @@ TEST(LightSelection, LeavesOutLightsTheTechniqueNeverSamples) {
   EXPECT_EQ(count(DirectTechnique::Bsdf, EnvSampling::Bsdf), 0u);  // pure BSDF sampling
   const LightSelector sel =
       selectorFor(*scene, LightSelection::Power, DirectTechnique::Mis, EnvSampling::Bsdf);
-  EXPECT_EQ(sel.powerDistribution().pmf(uint32_t(scene->environmentLight())), 0.f);
+  EXPECT_EQ(sel.distribution().pmf(scene->emitterIndex(uint32_t(scene->environmentLight()), 0)),
+            0.f);
 }
 
 }  // namespace

@@ -53,7 +53,9 @@ const char* settingHelp(const std::string& key) {
   if (key == "direct")
     return "direct light: MIS of both techniques, BSDF sampling or light sampling";
   if (key == "heuristic") return "MIS weights: balance or power (exponent 2) heuristic";
-  if (key == "lights") return "which lights get a shadow ray at a vertex";
+  if (key == "lights")
+    return "which lights get a shadow ray at a vertex: all, or one emitter picked uniformly, by "
+           "power, by the lecture's heuristic, or by the light tree (power, distance, orientation)";
   if (key == "survival") return "how paths end (the rr-* strategies are unbiased)";
   if (key == "env-sampling") return "how the environment is sampled";
   if (key == "sampler")

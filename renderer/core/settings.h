@@ -22,13 +22,18 @@ inline constexpr std::array kDirectTechniqueNames = {"mis", "bsdf", "light"};
 enum class MisHeuristic : uint8_t { Balance, Power };
 inline constexpr std::array kMisHeuristicNames = {"balance", "power"};
 
-/// Which lights get a shadow ray at a vertex (lecture §9).
-///  all       a shadow ray to every light;
-///  uniform   one light picked uniformly;
-///  power     one light picked proportionally to emitted power;
-///  heuristic all lights until the path has made a non-glossy bounce, one power-picked after.
-enum class LightSelection : uint8_t { All, Uniform, Power, Heuristic };
-inline constexpr std::array kLightSelectionNames = {"all", "uniform", "power", "heuristic"};
+/// Which lights get a shadow ray at a vertex (lecture §9). The picking strategies pick among
+/// emitters: each triangle of an emissive mesh, each sphere, point light and the environment.
+///  all       a shadow ray to every light (a mesh is one light);
+///  uniform   one emitter picked uniformly;
+///  power     one emitter picked proportionally to emitted power;
+///  heuristic all lights until the path has made a non-glossy bounce, one power-picked after;
+///  tree      one emitter picked by walking the light tree (lights/light_tree.h) by an
+///            importance bound of power, distance and orientation from the shading point; the
+///            environment with a probability of its own, its share of the power.
+enum class LightSelection : uint8_t { All, Uniform, Power, Heuristic, Tree };
+inline constexpr std::array kLightSelectionNames = {"all", "uniform", "power", "heuristic",
+                                                    "tree"};
 
 /// How paths end (lecture §1, §3).
 ///  max-depth     a fixed number of bounces only (biased: longer paths are cut);

@@ -26,38 +26,96 @@ LightTechnique lightTechnique(const Light& light, const RenderSettings& s) {
 }
 
 LightSelector::LightSelector(const Scene& scene, const RenderSettings& settings)
-    : mode_(settings.lights) {
+    : scene_(&scene), mode_(settings.lights) {
   const auto& lights = scene.lights();
-  std::vector<double> ones(lights.size(), 0.0), power(lights.size(), 0.0);
+  std::vector<char> sampled(lights.size(), 0);
   for (uint32_t i = 0; i < lights.size(); ++i) {
     const Light& l = lights[i];
     // Under `bsdf`, point lights contribute nothing: the lecture's point (they are never hit).
-    const bool sampled = lightTechnique(l, settings) != LightTechnique::BsdfOnly &&
-                         !(l.isDelta() && settings.direct == DirectTechnique::Bsdf);
-    if (!sampled) continue;
-    sampled_.push_back(i);
-    ones[i] = 1.0;
-    // A light whose luminance is zero still gets a small share so that it can be picked.
-    power[i] = std::max(double(l.power), 1e-12);
+    sampled[i] = lightTechnique(l, settings) != LightTechnique::BsdfOnly &&
+                 !(l.isDelta() && settings.direct == DirectTechnique::Bsdf);
+    if (sampled[i]) sampled_.push_back(i);
   }
-  if (!sampled_.empty()) {
-    uniform_ = Distribution1D(ones);
-    power_ = Distribution1D(power);
+  if (sampled_.empty()) return;
+  const auto& emitters = scene.emitters();
+  const auto& powers = scene.emitterPowers();
+  if (mode_ == LightSelection::Tree) {
+    // Every light but the environment is sampled or none is (only `--direct` decides).
+    for (uint32_t i = 0; i < lights.size(); ++i)
+      if (!lights[i].isInfinite() && sampled[i]) treeSampled_ = true;
+    treeSampled_ = treeSampled_ && !scene.lightTree().empty();
+    const int32_t env = scene.environmentLight();
+    if (env >= 0 && sampled[env]) {
+      // The environment's share of the power, as under `power`.
+      double total = 0.0;
+      if (treeSampled_)
+        for (uint32_t e = 0; e + 1 < emitters.size(); ++e) total += powers[e];
+      const double pe = lights[env].power;
+      pEnv_ = treeSampled_ ? float(pe / std::max(pe + total, 1e-30)) : 1.f;
+    }
+    return;
   }
+  if (mode_ == LightSelection::All) return;
+  std::vector<double> w(emitters.size(), 0.0);
+  for (size_t e = 0; e < emitters.size(); ++e) {
+    if (!sampled[emitters[e].light]) continue;
+    // An emitter whose luminance is zero still gets a small share so that it can be picked.
+    w[e] = mode_ == LightSelection::Uniform ? 1.0 : std::max(double(powers[e]), 1e-12);
+  }
+  dist_ = Distribution1D(w);
 }
 
 LightPicker LightSelector::picker(bool afterNonGlossy) const {
   switch (mode_) {
     case LightSelection::All:
-      return LightPicker(nullptr);
+      return LightPicker(this, LightPicker::Kind::All);
     case LightSelection::Uniform:
-      return LightPicker(&uniform_);
     case LightSelection::Power:
-      return LightPicker(&power_);
+      return LightPicker(this, LightPicker::Kind::Distribution);
     case LightSelection::Heuristic:
-      return LightPicker(afterNonGlossy ? &power_ : nullptr);
+      return LightPicker(this, afterNonGlossy ? LightPicker::Kind::Distribution
+                                              : LightPicker::Kind::All);
+    case LightSelection::Tree:
+      return LightPicker(this, LightPicker::Kind::Tree);
   }
-  return LightPicker(nullptr);
+  return LightPicker(this, LightPicker::Kind::All);
+}
+
+bool LightPicker::single() const {
+  if (kind_ == Kind::Distribution) return sel_->dist_.size() == 1;
+  if (!sel_->treeSampled_) return true;  // the environment only
+  return sel_->pEnv_ == 0.f && sel_->scene_->lightTree().leafCount() == 1;
+}
+
+LightPick LightPicker::pick(float u, const vec3& p, const vec3& n) const {
+  const Scene& scene = *sel_->scene_;
+  if (kind_ == Kind::Distribution) {
+    const uint32_t i = sel_->dist_.sample(u);
+    return {scene.emitters()[i], sel_->dist_.pmf(i)};
+  }
+  const float pEnv = sel_->pEnv_;
+  if (pEnv > 0.f && (u < pEnv || !sel_->treeSampled_))
+    return {scene.emitters().back(), pEnv};
+  if (!sel_->treeSampled_) return {};
+  u = std::min((u - pEnv) / (1.f - pEnv), 0x1.fffffep-1f);
+  const LightTree::Pick t = scene.lightTree().sample(u, p, n);
+  return {scene.emitters()[t.id], t.pmf * (1.f - pEnv)};
+}
+
+float LightPicker::pmf(uint32_t light, uint32_t primitive, const vec3& p, const vec3& n) const {
+  if (kind_ == Kind::All) return 1.f;
+  const Scene& scene = *sel_->scene_;
+  switch (kind_) {
+    case Kind::All:
+      return 1.f;
+    case Kind::Distribution:
+      return sel_->dist_.pmf(scene.emitterIndex(light, primitive));
+    case Kind::Tree:
+      if (int32_t(light) == scene.environmentLight()) return sel_->pEnv_;
+      if (!sel_->treeSampled_) return 0.f;
+      return (1.f - sel_->pEnv_) * scene.lightTree().pmf(scene.emitterIndex(light, primitive), p, n);
+  }
+  return 1.f;
 }
 
 }  // namespace paprsek

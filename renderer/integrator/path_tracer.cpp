@@ -45,6 +45,7 @@ struct PathTracer::State {
   bool afterNonGlossy = false;
   // The previous scattering vertex, for weighting emission found by its BSDF ray.
   vec3 prevP{0.f};
+  vec3 prevN{0.f};          // its geometric normal, towards the side the path left by
   float prevPdfBsdf = 0.f;  // q * p_bsdf: the density of the path actually continuing there
   bool prevDelta = true;    // the camera, or a delta lobe: no light sample competed
   LightPicker prevPicker;
@@ -72,9 +73,10 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
   const auto& lights = scene_.lights();
   const int depth = st.depth;
   const Ray& ray = st.ray;
-  // MIS weight of emission from light `l` reached by the previous vertex's BSDF ray, given the
-  // light-sampling density of that direction (without the pick probability).
-  const auto emissionWeight = [&](int32_t l, auto&& pdfLight) -> float {
+  // MIS weight of emission from light `l` at primitive `prim` reached by the previous vertex's
+  // BSDF ray, given the light-sampling density of that direction: `pdfLight(whole)`, of the
+  // whole light (`all`) or of the picked emitter.
+  const auto emissionWeight = [&](int32_t l, uint32_t prim, auto&& pdfLight) -> float {
     if (st.prevDelta) return 1.f;
     switch (lightTechnique(lights[l], s_)) {
       case LightTechnique::BsdfOnly:
@@ -84,12 +86,16 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
       case LightTechnique::Mis:
         break;
     }
-    return misWeight(st.prevPdfBsdf, st.prevPicker.pmf(uint32_t(l)) * pdfLight(), s_.heuristic);
+    const LightPicker& pk = st.prevPicker;
+    const float pLight =
+        pk.all() ? pdfLight(true) : pk.pmf(uint32_t(l), prim, st.prevP, st.prevN) * pdfLight(false);
+    return misWeight(st.prevPdfBsdf, pLight, s_.heuristic);
   };
 
   if (!hitPtr) {
     if (const EnvironmentMap* env = scene_.environment()) {
-      const float w = emissionWeight(scene_.environmentLight(), [&] { return env->pdf(ray.d); });
+      const float w =
+          emissionWeight(scene_.environmentLight(), 0, [&](bool) { return env->pdf(ray.d); });
       if (w > 0.f) addPart(out, depth - 1, false, st.beta * env->eval(ray.d) * w);
     }
     return false;
@@ -100,11 +106,13 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
     const Light& light = lights[hit.light];
     const vec3 Le = emittedRadiance(light, hit.ng, -ray.d);
     if (!isBlack(Le)) {
-      const float w = emissionWeight(
-          hit.light, [&] {
-            return lightPdf(scene_, light, st.prevP, ray.d, hit.p, hit.ng, hit.primitive,
-                            s_.lightSampling);
-          });
+      const float w = emissionWeight(hit.light, hit.primitive, [&](bool whole) {
+        if (whole || light.type != LightType::Mesh)
+          return lightPdf(scene_, light, st.prevP, ray.d, hit.p, hit.ng, hit.primitive,
+                          s_.lightSampling);
+        return emitterPdf(scene_, Emitter{uint32_t(hit.light), hit.primitive}, st.prevP, ray.d,
+                          hit.p, hit.ng, s_.lightSampling);
+      });
       if (w > 0.f) addPart(out, depth - 1, false, st.beta * Le * w);
     }
   }
@@ -139,10 +147,11 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
   const LightPicker picker = selector_.picker(st.afterNonGlossy);
   if (!bsdf.isDelta() && selector_.anySampled()) {
     // `k`: the how-manieth light of this vertex (dimensions of their own under `all`).
-    const auto sampleOne = [&](uint32_t li, float pick, uint32_t k) {
-      const Light& light = lights[li];
-      const LightSample ls = sampleLight(
-          scene_, light, hit.p,
+    // `e`: a picked emitter, or a whole light under `all`.
+    const auto sampleOne = [&](const Emitter& e, float pick, uint32_t k) {
+      const Light& light = lights[e.light];
+      const LightSample ls = sampleEmitter(
+          scene_, e, hit.p,
           smp.get2D(k == 0 ? dims::lightSample(depth) : dims::extraLightSample(depth, k)),
           s_.lightSampling);
       if (!(ls.pdf > 0.f) || isBlack(ls.Li) || glm::dot(ls.wi, ng) <= 0.f) return;
@@ -164,15 +173,14 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
     };
     if (picker.all()) {
       uint32_t k = 0;
-      for (const uint32_t li : selector_.sampledLights()) sampleOne(li, 1.f, k++);
+      for (const uint32_t li : selector_.sampledLights()) sampleOne(Emitter{li}, 1.f, k++);
     } else {
-      float pick;
       // A single candidate needs no number (but the independent stream draws it regardless,
       // as it always has: its images stay bit for bit the same).
       const float u = picker.single() && smp.lowDiscrepancy() ? 0.5f
                                                                : smp.get1D(dims::lightPick(depth));
-      const uint32_t li = picker.pick(u, &pick);
-      sampleOne(li, pick, 0);
+      const LightPick pk = picker.pick(u, hit.p, ng);
+      if (pk.pmf > 0.f) sampleOne(pk.emitter, pk.pmf, 0);
     }
   }
 
@@ -187,6 +195,7 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
   st.beta *= bs->weight / q;
 
   st.prevP = hit.p;
+  st.prevN = ng;
   st.prevPdfBsdf = bs->pdf * q;
   st.prevDelta = bs->delta;
   st.prevPicker = picker;

@@ -23,10 +23,11 @@ Cone sphereCone(float r2, float d2) {
 }
 
 // The point with barycentrics b on triangle ti as a light sample: direction, radiance and the
-// shadow-ray end. `areaPdf` true: the pdf is the area density converted to solid angle (the
-// `area` sampler, bit for bit as it always was); false: the caller sets it.
+// shadow-ray end. `area` > 0: the pdf is the density 1 / area converted to solid angle (the
+// `area` sampler, bit for bit as it always was, with the whole light's area); 0: the caller
+// sets it.
 LightSample meshPoint(const Light& light, const TriangleMesh& m, uint32_t ti, vec2 b,
-                      const vec3& ref, bool areaPdf) {
+                      const vec3& ref, float area) {
   LightSample ls;
   const glm::uvec3 t = m.triangles[ti];
   const vec3 &p0 = m.positions[t.x], &p1 = m.positions[t.y], &p2 = m.positions[t.z];
@@ -39,7 +40,7 @@ LightSample meshPoint(const Light& light, const TriangleMesh& m, uint32_t ti, ve
   ls.wi = d / dist;
   const float cosL = -glm::dot(n, ls.wi);
   if (cosL == 0.f) return ls;
-  ls.pdf = areaPdf ? dist2 / (std::abs(cosL) * light.area) : 1.f;
+  ls.pdf = area > 0.f ? dist2 / (std::abs(cosL) * area) : 1.f;
   if (!std::isfinite(ls.pdf)) {
     ls.pdf = 0.f;
     return ls;
@@ -105,7 +106,7 @@ LightSample solidAngleMeshSample(const Light& light, const TriangleMesh& m, uint
                                  float pdf) {
   const SphericalTriangleSample st = sampleSphericalTriangle(tri, u);
   if (!(st.pdf > 0.0)) return {};
-  LightSample ls = meshPoint(light, m, ti, vec2(float(st.b1), float(st.b2)), ref, false);
+  LightSample ls = meshPoint(light, m, ti, vec2(float(st.b1), float(st.b2)), ref, 0.f);
   if (ls.pdf > 0.f) ls.pdf = pdf;
   return ls;
 }
@@ -146,16 +147,17 @@ LightSample sampleMesh(const Scene& scene, const Light& light, const vec3& ref, 
       return solidAngleMeshSample(light, m, ti, tri, ref, vec2(ux, u.y),
                                   float(double(light.triangles.pmf(ti)) / tri.info.solidAngle));
   }
-  return meshPoint(light, m, ti, squareToUniformTriangle(vec2(ux, u.y)), ref, true);
+  return meshPoint(light, m, ti, squareToUniformTriangle(vec2(ux, u.y)), ref, light.area);
 }
 
-// The area density of a light (mesh, or a sphere seen from inside) converted to solid angle.
-float areaPdf(const Light& light, const vec3& ref, const vec3& wi, const vec3& hitPoint,
+// The density 1 / area (a light, mesh or a sphere seen from inside, or one triangle)
+// converted to solid angle.
+float areaPdf(float area, const vec3& ref, const vec3& wi, const vec3& hitPoint,
               const vec3& hitNg) {
   const vec3 d = hitPoint - ref;
   const float cosL = std::abs(glm::dot(hitNg, wi));
   if (cosL == 0.f) return 0.f;
-  const float pdf = glm::dot(d, d) / (cosL * light.area);
+  const float pdf = glm::dot(d, d) / (cosL * area);
   return std::isfinite(pdf) ? pdf : 0.f;
 }
 
@@ -171,7 +173,7 @@ float meshPdf(const Scene& scene, const Light& light, const vec3& ref, const vec
     if (bySolidAngle(info, m, ti, ref, mode))
       return float(double(light.triangles.pmf(ti)) / info.solidAngle);
   }
-  return areaPdf(light, ref, wi, hitPoint, hitNg);
+  return areaPdf(light.area, ref, wi, hitPoint, hitNg);
 }
 
 LightSample sampleSphere(const Scene& scene, const Light& light, const vec3& ref, vec2 u) {
@@ -273,7 +275,7 @@ float lightPdf(const Scene& scene, const Light& light, const vec3& ref, const ve
       const vec3 toC = s.center - ref;
       const float d2 = glm::dot(toC, toC);
       const float r2 = s.radius * s.radius;
-      if (d2 <= r2 * (1.f + 1e-5f)) return areaPdf(light, ref, wi, hitPoint, hitNg);
+      if (d2 <= r2 * (1.f + 1e-5f)) return areaPdf(light.area, ref, wi, hitPoint, hitNg);
       return uniformConePdf(sphereCone(r2, d2).oneMinusCosMax);
     }
     case LightType::Environment:
@@ -282,6 +284,35 @@ float lightPdf(const Scene& scene, const Light& light, const vec3& ref, const ve
       return 0.f;
   }
   return 0.f;
+}
+
+LightSample sampleEmitter(const Scene& scene, const Emitter& e, const vec3& ref, vec2 u,
+                          LightSampling mode) {
+  const Light& light = scene.lights()[e.light];
+  if (e.triangle == kWholeLight) return sampleLight(scene, light, ref, u, mode);
+  const TriangleMesh& m = scene.meshes()[light.shape];
+  const uint32_t ti = e.triangle;
+  if (mode != LightSampling::Area) {
+    const SphericalTriangle tri = sphericalTriangle(m, ti, ref);
+    if (bySolidAngle(tri.info, m, ti, ref, mode))
+      return solidAngleMeshSample(light, m, ti, tri, ref, u, float(1.0 / tri.info.solidAngle));
+  }
+  return meshPoint(light, m, ti, squareToUniformTriangle(u), ref, light.triangleAreas[ti]);
+}
+
+float emitterPdf(const Scene& scene, const Emitter& e, const vec3& ref, const vec3& wi,
+                 const vec3& hitPoint, const vec3& hitNg, LightSampling mode) {
+  const Light& light = scene.lights()[e.light];
+  if (e.triangle == kWholeLight)
+    return lightPdf(scene, light, ref, wi, hitPoint, hitNg, 0, mode);
+  const TriangleMesh& m = scene.meshes()[light.shape];
+  const uint32_t ti = e.triangle;
+  if (ti >= m.triangles.size()) return 0.f;
+  if (mode != LightSampling::Area) {
+    const SphericalTriangleInfo info = sphericalTriangle(m, ti, ref).info;
+    if (bySolidAngle(info, m, ti, ref, mode)) return float(1.0 / info.solidAngle);
+  }
+  return areaPdf(light.triangleAreas[ti], ref, wi, hitPoint, hitNg);
 }
 
 }  // namespace paprsek

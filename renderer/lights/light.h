@@ -27,12 +27,22 @@ struct Light {
   vec3 intensity{0.f};       ///< point light, W/sr
   float area = 0.f;          ///< total emitting area (mesh, sphere)
   Distribution1D triangles;  ///< mesh: triangle by area
+  std::vector<float> triangleAreas;  ///< mesh: area of each triangle
   std::vector<vec3> normals;  ///< mesh: unit normal of each triangle (as Scene::intersect's)
   vec3 boundCenter{0.f};     ///< mesh: a sphere around every vertex, for `auto`
   float boundRadius = 0.f;
   float power = 0.f;         ///< emitted flux (luminance), for power-proportional selection
   bool isDelta() const { return type == LightType::Point; }
   bool isInfinite() const { return type == LightType::Environment; }
+};
+
+/// One entry of light selection under `--lights uniform|power|tree` (Scene::emitters()): a
+/// light, and for a mesh light one of its triangles, so that a mesh of many triangles is
+/// selected triangle by triangle like as many lights.
+inline constexpr uint32_t kWholeLight = ~0u;
+struct Emitter {
+  uint32_t light = 0;
+  uint32_t triangle = kWholeLight;  ///< a mesh light's triangle; kWholeLight otherwise
 };
 
 struct LightSample {
@@ -88,6 +98,16 @@ inline float lightPdf(const Scene& scene, const Light& light, const vec3& ref, c
                       const vec3& hitPoint, const vec3& hitNg) {
   return lightPdf(scene, light, ref, wi, hitPoint, hitNg, 0, LightSampling::Area);
 }
+
+/// sampleLight and lightPdf for an emitter: for a mesh triangle, the point is sampled on that
+/// triangle alone and the density is conditional on it (by area, or by its solid angle under
+/// `solid-angle`, and under `auto` where the triangle's own bounding sphere passes auto's test;
+/// the per-triangle strategy above without the pick); for any other emitter, the whole light's.
+/// `e.light` indexes scene.lights().
+LightSample sampleEmitter(const Scene& scene, const Emitter& e, const vec3& ref, vec2 u,
+                          LightSampling mode = LightSampling::Area);
+float emitterPdf(const Scene& scene, const Emitter& e, const vec3& ref, const vec3& wi,
+                 const vec3& hitPoint, const vec3& hitNg, LightSampling mode = LightSampling::Area);
 
 /// Radiance the light emits at a surface point with geometric normal `ng` towards direction
 /// `w` (pointing away from the light).

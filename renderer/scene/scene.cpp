@@ -1,5 +1,6 @@
 #include "scene/scene.h"
 
+#include <chrono>
 #include <cstdio>
 #include <limits>
 
@@ -274,6 +275,7 @@ void Scene::buildLights() {
       total += a;
     }
     l.triangles = Distribution1D(areas);
+    l.triangleAreas.assign(areas.begin(), areas.end());
     l.area = float(total);
     // Bounding sphere: centre of the vertices' box, radius to the farthest vertex (rounded up).
     dvec3 lo(INFINITY), hi(-INFINITY);
@@ -317,6 +319,67 @@ void Scene::buildLights() {
     envLight_ = int32_t(lights_.size());
     lights_.push_back(std::move(l));
   }
+  buildEmitters();
+}
+
+void Scene::buildEmitters() {
+  // One selection entry per triangle of a mesh light, per other light; and the light tree
+  // over all of them but the environment (which lights() holds last).
+  std::vector<LightBounds> bounds;
+  for (uint32_t li = 0; li < lights_.size(); ++li) {
+    const Light& l = lights_[li];
+    emitterBase_.push_back(uint32_t(emitters_.size()));
+    const double sides = l.twoSided ? 2.0 : 1.0;
+    switch (l.type) {
+      case LightType::Mesh: {
+        const TriangleMesh& m = meshes_[l.shape];
+        const float lum = luminance(l.emission);
+        for (uint32_t ti = 0; ti < m.triangles.size(); ++ti) {
+          emitters_.push_back({li, ti});
+          const float power = finitePower(M_PI * l.triangleAreas[ti] * lum * sides);
+          emitterPowers_.push_back(power);
+          const glm::uvec3 t = m.triangles[ti];
+          const vec3 &p0 = m.positions[t.x], &p1 = m.positions[t.y], &p2 = m.positions[t.z];
+          LightBounds b;
+          b.lo = glm::min(p0, glm::min(p1, p2));
+          b.hi = glm::max(p0, glm::max(p1, p2));
+          b.power = power;
+          b.twoSided = l.twoSided;
+          if (isFinite(l.normals[ti])) b.axis = l.normals[ti], b.cosTheta0 = 1.f;
+          bounds.push_back(b);
+        }
+        break;
+      }
+      case LightType::Sphere: {
+        const Sphere& sp = spheres_[l.shape];
+        emitters_.push_back({li, kWholeLight});
+        emitterPowers_.push_back(l.power);
+        LightBounds b;
+        b.lo = sp.center - vec3(sp.radius);
+        b.hi = sp.center + vec3(sp.radius);
+        b.power = l.power;
+        bounds.push_back(b);
+        break;
+      }
+      case LightType::Point: {
+        emitters_.push_back({li, kWholeLight});
+        emitterPowers_.push_back(l.power);
+        LightBounds b;
+        b.lo = b.hi = l.position;
+        b.power = l.power;
+        bounds.push_back(b);
+        break;
+      }
+      case LightType::Environment:
+        emitters_.push_back({li, kWholeLight});
+        emitterPowers_.push_back(l.power);
+        break;
+    }
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  lightTree_ = LightTree(bounds);
+  lightTreeSeconds_ =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void Scene::buildEmbree() {

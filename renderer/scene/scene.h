@@ -15,6 +15,7 @@
 
 #include "lights/environment.h"
 #include "lights/light.h"
+#include "lights/light_tree.h"
 #include "sampling/distribution1d.h"
 #include "scene/camera.h"
 #include "scene/scene_desc.h"
@@ -108,6 +109,19 @@ class Scene {
   const EnvironmentMap* environment() const { return env_.get(); }
   /// Index of the environment in lights(), or -1.
   int32_t environmentLight() const { return envLight_; }
+  /// The entries of light selection: one per triangle of a mesh light, one per other light,
+  /// in the order of lights(); the environment, if any, comes last.
+  const std::vector<Emitter>& emitters() const { return emitters_; }
+  /// Emitted flux (luminance) of each emitter, as Light::power.
+  const std::vector<float>& emitterPowers() const { return emitterPowers_; }
+  /// The emitter of light `light` (Hit::light) at primitive `primitive` (Hit::primitive).
+  uint32_t emitterIndex(uint32_t light, uint32_t primitive) const {
+    return emitterBase_[light] + (lights_[light].type == LightType::Mesh ? primitive : 0u);
+  }
+  /// The light tree over every emitter but the environment: its ids are emitter indices.
+  const LightTree& lightTree() const { return lightTree_; }
+  /// Seconds the light tree took to build.
+  double lightTreeSeconds() const { return lightTreeSeconds_; }
   /// Radius of the sphere bounding the geometry (around the local origin).
   float boundingRadius() const { return 0.5f * glm::length(boundsMax_ - boundsMin_); }
   const std::vector<SettingField>& renderDefaults() const { return renderDefaults_; }
@@ -121,6 +135,7 @@ class Scene {
   Scene() = default;
   void buildEmbree();
   void buildLights();
+  void buildEmitters();
   /// Fills `hit` from Embree's hit record (reconstructed on the surface, for precision).
   void reconstruct(unsigned geomID, unsigned primID, float u, float v, const vec3& embreeNg,
                    float t, Hit& hit) const;
@@ -135,6 +150,11 @@ class Scene {
   std::vector<Light> lights_;
   std::unique_ptr<EnvironmentMap> env_;
   int32_t envLight_ = -1;
+  std::vector<Emitter> emitters_;
+  std::vector<float> emitterPowers_;
+  std::vector<uint32_t> emitterBase_;  ///< per light: its first emitter
+  LightTree lightTree_;
+  double lightTreeSeconds_ = 0.0;
   std::vector<SettingField> renderDefaults_;
   std::vector<std::string> warnings_;
 
