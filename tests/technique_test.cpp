@@ -166,7 +166,8 @@ TEST(LightSelection, StrategiesAgreeOnTheManyLightsScene) {
                                       LightSelection::All, 20);
   uint64_t seed = 20;
   for (const LightSelection ls :
-       {LightSelection::Uniform, LightSelection::Power, LightSelection::Heuristic}) {
+       {LightSelection::Uniform, LightSelection::Power, LightSelection::Heuristic,
+        LightSelection::Tree}) {
     const FilmSnapshot f =
         renderWith(scene, 40, 25, 256, DirectTechnique::Mis, Survival::RrAlbedo, ls, ++seed);
     std::string r;

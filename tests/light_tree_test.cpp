@@ -1,0 +1,364 @@
+// The light tree (`--lights tree`) and per-emitter selection: the pick pmf sums to one over
+// every emitter, the tree's picks follow its pmf (chi-square), a light found by a BSDF ray gets
+// exactly the probability with which the tree picks it, a triangle's own sampler agrees with
+// its pdf, renders agree with `power`, and the edge cases (no light, one light, lights at one
+// point, zero-power lights, an environment only) work.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "core/rng.h"
+#include "integrator/light_selection.h"
+#include "sampling/warp.h"
+#include "stats.h"
+#include "test_util.h"
+
+namespace paprsek {
+namespace {
+
+constexpr double kAlpha = 1e-3;
+constexpr double kMaxZ = 4.5;  // region z-tests, as in technique_test.cpp
+
+LightSelector selectorFor(const Scene& scene, LightSelection mode) {
+  RenderSettings s;
+  s.lights = mode;
+  return LightSelector(scene, s);
+}
+
+// A random shading point inside the scene's bounds and a random unit normal.
+struct Shading {
+  vec3 p, n;
+};
+Shading randomShading(const Scene& scene, Pcg32& rng) {
+  const vec3 lo = scene.boundsMin(), hi = scene.boundsMax();
+  const vec3 t(rng.next1D(), rng.next1D(), rng.next1D());
+  return {lo + t * (hi - lo), squareToUniformSphere(rng.next2D())};
+}
+
+double pmfSum(const Scene& scene, const LightPicker& picker, const Shading& s) {
+  double sum = 0;
+  for (const Emitter& e : scene.emitters())
+    sum += picker.pmf(e.light, e.triangle == kWholeLight ? 0 : e.triangle, s.p, s.n);
+  return sum;
+}
+
+TEST(LightTree, PmfSumsToOneOverEveryEmitter) {
+  for (const char* asset :
+       {"assets/scenes/many-lights.json", "assets/scenes/many-lights-rooms.json"}) {
+    const auto scene = test::loadAsset(asset);
+    for (const LightSelection mode :
+         {LightSelection::Tree, LightSelection::Power, LightSelection::Uniform}) {
+      const LightSelector sel = selectorFor(*scene, mode);
+      const LightPicker picker = sel.picker(true);
+      Pcg32 rng(15, uint64_t(mode));
+      for (int i = 0; i < 24; ++i) {
+        const Shading s = randomShading(*scene, rng);
+        EXPECT_NEAR(pmfSum(*scene, picker, s), 1.0, 1e-4) << asset << " " << name(mode) << " point " << i;
+      }
+    }
+  }
+  // Per-triangle selection: uniform gives every triangle of a mesh light the same share.
+  const auto scene = test::loadAsset("assets/scenes/many-lights.json");
+  const LightSelector uni = selectorFor(*scene, LightSelection::Uniform);
+  EXPECT_EQ(scene->emitters().size(), 64u + 8u * 2u);
+  EXPECT_FLOAT_EQ(uni.distribution().pmf(0), 1.f / float(scene->emitters().size()));
+}
+
+// Picks at a few shading points against pmf(); every pick's own pmf equals pmf() of its
+// emitter bit for bit.
+TEST(LightTree, PicksFollowThePmf) {
+  const auto scene = test::loadAsset("assets/scenes/many-lights.json");
+  const LightSelector sel = selectorFor(*scene, LightSelection::Tree);
+  const LightPicker picker = sel.picker(true);
+  const size_t n = scene->emitters().size();
+  Pcg32 rng(16, 1);
+  constexpr int kPoints = 4, kN = 200000;
+  int tested = 0;
+  for (int pt = 0; tested < kPoints && pt < 100; ++pt) {
+    const Shading s = randomShading(*scene, rng);
+    ++tested;
+    std::vector<double> obs(n, 0.0), exp(n, 0.0);
+    for (int i = 0; i < kN; ++i) {
+      const LightPick pk = picker.pick(rng.next1D(), s.p, s.n);
+      ASSERT_GT(pk.pmf, 0.f);
+      const Emitter e = pk.emitter;
+      const uint32_t prim = e.triangle == kWholeLight ? 0 : e.triangle;
+      const uint32_t k = scene->emitterIndex(e.light, prim);
+      ASSERT_EQ(pk.pmf, picker.pmf(e.light, prim, s.p, s.n)) << "pick and pmf disagree";
+      obs[k] += 1;
+    }
+    for (size_t k = 0; k < n; ++k) {
+      const Emitter& e = scene->emitters()[k];
+      exp[k] = kN * double(picker.pmf(e.light, e.triangle == kWholeLight ? 0 : e.triangle, s.p, s.n));
+    }
+    const auto r = test::chiSquareTest(obs, exp);
+    EXPECT_GT(r.pValue, test::sidak(kAlpha, kPoints)) << "point " << pt << "\n" << r.report;
+  }
+  EXPECT_EQ(tested, kPoints);
+}
+
+// A BSDF ray that hits an emitter: pmf(hit.light, hit.primitive) at the shading point equals
+// the probability with which the tree picks that very emitter (triangle or sphere) there.
+TEST(LightTree, PmfOfALightABsdfRayHitsIsItsPickProbability) {
+  const auto scene = test::loadAsset("assets/scenes/many-lights-rooms.json");
+  const LightSelector sel = selectorFor(*scene, LightSelection::Tree);
+  const LightPicker picker = sel.picker(true);
+  Pcg32 rng(17, 2);
+  int hits = 0, checked = 0;
+  for (int pt = 0; pt < 40; ++pt) {
+    const Shading s = randomShading(*scene, rng);
+    // The picks' probabilities per emitter, for comparison with pmf() of the hits.
+    std::map<uint32_t, float> picked;
+    for (int i = 0; i < 20000; ++i) {
+      const LightPick pk = picker.pick(rng.next1D(), s.p, s.n);
+      if (!(pk.pmf > 0.f)) break;
+      const Emitter& e = pk.emitter;
+      picked[scene->emitterIndex(e.light, e.triangle == kWholeLight ? 0 : e.triangle)] = pk.pmf;
+    }
+    for (int i = 0; i < 200; ++i) {
+      Hit hit;
+      const vec3 d = squareToUniformSphere(rng.next2D());
+      if (glm::dot(d, s.n) <= 0.f || !scene->intersect(Ray{s.p, d}, hit) || hit.light < 0)
+        continue;
+      ++hits;
+      const uint32_t k = scene->emitterIndex(uint32_t(hit.light), hit.primitive);
+      const Emitter& e = scene->emitters()[k];
+      ASSERT_EQ(e.light, uint32_t(hit.light));
+      if (scene->lights()[e.light].type == LightType::Mesh) {
+        ASSERT_EQ(e.triangle, hit.primitive);
+      }
+      const float pmf = picker.pmf(uint32_t(hit.light), hit.primitive, s.p, s.n);
+      const auto it = picked.find(k);
+      if (it == picked.end()) {
+        // Never picked in 20000 tries: its probability must be small.
+        EXPECT_LT(pmf, 1e-3f);
+        continue;
+      }
+      ++checked;
+      EXPECT_EQ(pmf, it->second);
+    }
+  }
+  EXPECT_GT(hits, 100);
+  EXPECT_GT(checked, 50);
+}
+
+// The sampler of one triangle (the emitter of per-triangle selection) agrees with emitterPdf
+// at the point a ray along the sampled direction hits, under every light-sampling mode.
+TEST(LightTree, TriangleSamplesAgreeWithTheirPdf) {
+  const auto scene = test::loadAsset("assets/scenes/many-lights.json");
+  Pcg32 rng(18, 3);
+  for (const LightSampling mode :
+       {LightSampling::Area, LightSampling::SolidAngle, LightSampling::Auto}) {
+    int n = 0;
+    for (const Emitter& e : scene->emitters()) {
+      if (e.triangle == kWholeLight) continue;
+      for (int i = 0; i < 200; ++i) {
+        const vec3 ref(rng.next1D() * 20 - 10, rng.next1D() * 8, rng.next1D() * 10 - 5);
+        const LightSample ls = sampleEmitter(*scene, e, ref, rng.next2D(), mode);
+        if (!(ls.pdf > 0.f) || isBlack(ls.Li)) continue;
+        Hit hit;
+        if (!scene->intersect(Ray{ref, ls.wi}, hit) || hit.light != int32_t(e.light) ||
+            hit.primitive != e.triangle)
+          continue;
+        ++n;
+        const float p = emitterPdf(*scene, e, ref, ls.wi, hit.p, hit.ng, mode);
+        EXPECT_NEAR(p, ls.pdf, 2e-3f * ls.pdf) << name(mode);
+      }
+    }
+    EXPECT_GT(n, 1000) << name(mode);
+  }
+}
+
+// The importance bound rules out an emitter only where it cannot light the point: a light
+// sample that would count (radiance towards p, above p's horizon) always has a positive bound.
+TEST(LightTree, NeverRulesOutAnEmitterThatCanShine) {
+  const auto scene = test::loadAsset("assets/scenes/many-lights-rooms.json");
+  const LightTree& tree = scene->lightTree();
+  Pcg32 rng(20, 5);
+  int shining = 0, ruledOut = 0;
+  const size_t n = scene->emitters().size() - (scene->environmentLight() >= 0 ? 1 : 0);
+  ASSERT_EQ(tree.leafCount(), n);
+  for (int i = 0; i < 20000; ++i) {
+    const Shading s = randomShading(*scene, rng);
+    const uint32_t k = uint32_t(std::min(size_t(rng.next1D() * n), n - 1));
+    const Emitter& e = scene->emitters()[k];
+    const LightSample ls = sampleEmitter(*scene, e, s.p, rng.next2D());
+    const float imp = LightTree::importance(tree.leafBounds(k), s.p, s.n);
+    if (imp == 0.f) ++ruledOut;
+    if (!(ls.pdf > 0.f) || isBlack(ls.Li) || glm::dot(ls.wi, s.n) <= 0.f) continue;
+    ++shining;
+    EXPECT_GT(imp, 0.f) << "emitter " << e.light << "/" << e.triangle;
+  }
+  EXPECT_GT(shining, 3000);
+  EXPECT_GT(ruledOut, 3000);  // the bound does rule out (back faces, under the horizon)
+}
+
+FilmSnapshot renderWith(const std::shared_ptr<const Scene>& scene, int w, int h, int spp,
+                        LightSelection ls, uint64_t seed) {
+  RenderSettings s;
+  s.width = w;
+  s.height = h;
+  s.spp = spp;
+  s.lights = ls;
+  s.seed = seed;
+  return test::render(scene, s);
+}
+
+TEST(LightTree, AgreesWithPowerOnTheManyLightsScenes) {
+  {
+    const auto scene = test::loadAsset("assets/scenes/many-lights.json");
+    const FilmSnapshot p = renderWith(scene, 40, 25, 256, LightSelection::Power, 31);
+    const FilmSnapshot t = renderWith(scene, 40, 25, 256, LightSelection::Tree, 32);
+    std::string r;
+    EXPECT_LT(test::maxRegionZ(p, t, 4, 3, &r), kMaxZ) << r;
+  }
+  {
+    const auto scene = test::loadAsset("assets/scenes/many-lights-rooms.json");
+    const FilmSnapshot p = renderWith(scene, 32, 20, 512, LightSelection::Power, 33);
+    const FilmSnapshot t = renderWith(scene, 32, 20, 256, LightSelection::Tree, 34);
+    std::string r;
+    EXPECT_LT(test::maxRegionZ(p, t, 4, 2, &r), kMaxZ) << r;
+  }
+}
+
+// ---- edge scenes ---------------------------------------------------------------------------
+
+SceneDesc floorScene() {
+  SceneDesc d = test::emptyScene({0, 3, 6}, {0, 0, 0}, 8, 8);
+  test::addMaterial(d, test::lambert(vec3(0.6f)));
+  MeshDesc m;
+  m.positions = {{-5, 0, -5}, {-5, 0, 5}, {5, 0, 5}, {5, 0, -5}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  d.meshes.push_back(m);
+  return d;
+}
+
+bool finite(const FilmSnapshot& f) {
+  for (const vec3& m : f.mean)
+    if (!isFinite(m)) return false;
+  return true;
+}
+
+TEST(LightTreeEdges, NoLight) {
+  const auto scene = Scene::build(floorScene());
+  EXPECT_TRUE(scene->lightTree().empty());
+  EXPECT_FALSE(selectorFor(*scene, LightSelection::Tree).anySampled());
+  const FilmSnapshot f = renderWith(scene, 8, 8, 4, LightSelection::Tree, 1);
+  for (const vec3& m : f.mean) EXPECT_EQ(m, vec3(0.f));
+}
+
+TEST(LightTreeEdges, OneLight) {
+  SceneDesc d = floorScene();
+  const uint32_t e = test::addMaterial(d, test::lambert(vec3(0.f), vec3(4.f)));
+  SphereDesc s;
+  s.material = e;
+  s.center = {0, 2, 0};
+  s.radius = 0.3;
+  d.spheres.push_back(s);
+  const auto scene = Scene::build(d);
+  const LightSelector sel = selectorFor(*scene, LightSelection::Tree);
+  const LightPicker picker = sel.picker(true);
+  EXPECT_TRUE(picker.single());
+  const LightPick pk = picker.pick(0.7f, vec3(1, 0, 1), vec3(0, 1, 0));
+  EXPECT_EQ(pk.pmf, 1.f);
+  EXPECT_EQ(pk.emitter.light, 0u);
+  // Under the floor's horizon the sphere cannot light the point, but it is the only emitter.
+  EXPECT_EQ(picker.pick(0.7f, vec3(1, 0, 1), vec3(0, -1, 0)).pmf, 1.f);
+  const FilmSnapshot p = renderWith(scene, 16, 16, 256, LightSelection::Power, 2);
+  const FilmSnapshot t = renderWith(scene, 16, 16, 256, LightSelection::Tree, 3);
+  std::string r;
+  EXPECT_LT(test::maxRegionZ(p, t, 2, 2, &r), kMaxZ) << r;
+}
+
+// Point lights at one position (the build cannot split them in space) and zero-power lights
+// (never picked, pmf 0): the pmf is the power share and sums to one.
+TEST(LightTreeEdges, LightsAtOnePointAndZeroPowerLights) {
+  SceneDesc d = floorScene();
+  for (int i = 0; i < 9; ++i) {
+    PointLightDesc pl;
+    pl.position = {0.5, 2, 0.5};
+    pl.intensity = vec3(i % 3 == 0 ? 0.f : float(i));
+    d.pointLights.push_back(pl);
+  }
+  const auto scene = Scene::build(d);
+  ASSERT_EQ(scene->lightTree().leafCount(), 9u);
+  const LightSelector sel = selectorFor(*scene, LightSelection::Tree);
+  const LightPicker picker = sel.picker(true);
+  double total = 0;
+  for (const Light& l : scene->lights()) total += l.power;
+  Pcg32 rng(19, 4);
+  for (int i = 0; i < 20; ++i) {
+    const vec3 p(rng.next1D() * 8 - 4, 0.f, rng.next1D() * 8 - 4);
+    const vec3 n(0, 1, 0);
+    double sum = 0;
+    for (uint32_t l = 0; l < 9; ++l) {
+      const float pmf = picker.pmf(l, 0, p, n);
+      sum += pmf;
+      EXPECT_NEAR(pmf, scene->lights()[l].power / total, 1e-5);
+      if (scene->lights()[l].power == 0.f) {
+        EXPECT_EQ(pmf, 0.f);
+      }
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-5);
+    for (int k = 0; k < 100; ++k) {
+      const LightPick pk = picker.pick(rng.next1D(), p, n);
+      ASSERT_GT(pk.pmf, 0.f);
+      EXPECT_GT(scene->lights()[pk.emitter.light].power, 0.f);
+    }
+  }
+  // Only zero-power lights: nothing is picked and the image is black, without NaN.
+  SceneDesc z = floorScene();
+  PointLightDesc pl;
+  pl.position = {0, 2, 0};
+  z.pointLights.push_back(pl);
+  z.pointLights.push_back(pl);
+  const auto zs = Scene::build(z);
+  EXPECT_EQ(selectorFor(*zs, LightSelection::Tree).picker(true).pick(0.3f, vec3(0), vec3(0, 1, 0)).pmf,
+            0.f);
+  const FilmSnapshot f = renderWith(zs, 8, 8, 4, LightSelection::Tree, 5);
+  for (const vec3& m : f.mean) EXPECT_EQ(m, vec3(0.f));
+}
+
+TEST(LightTreeEdges, EnvironmentOnly) {
+  SceneDesc d = floorScene();
+  d.background = vec3(0.5f, 0.6f, 0.7f);
+  const auto scene = Scene::build(d);
+  EXPECT_TRUE(scene->lightTree().empty());
+  const LightSelector sel = selectorFor(*scene, LightSelection::Tree);
+  EXPECT_EQ(sel.environmentProbability(), 1.f);
+  const LightPick pk = sel.picker(true).pick(0.4f, vec3(0), vec3(0, 1, 0));
+  EXPECT_EQ(pk.pmf, 1.f);
+  EXPECT_EQ(int32_t(pk.emitter.light), scene->environmentLight());
+  const FilmSnapshot p = renderWith(scene, 16, 16, 128, LightSelection::Power, 6);
+  const FilmSnapshot t = renderWith(scene, 16, 16, 128, LightSelection::Tree, 7);
+  EXPECT_TRUE(finite(t));
+  std::string r;
+  EXPECT_LT(test::maxRegionZ(p, t, 2, 2, &r), kMaxZ) << r;
+}
+
+// An environment beside local lights takes its share of the power; the rest goes to the tree.
+TEST(LightTreeEdges, EnvironmentBesideTheTree) {
+  SceneDesc d = floorScene();
+  d.background = vec3(0.2f);
+  const uint32_t e = test::addMaterial(d, test::lambert(vec3(0.f), vec3(20.f)));
+  SphereDesc s;
+  s.material = e;
+  s.center = {1, 1, 0};
+  s.radius = 0.2;
+  d.spheres.push_back(s);
+  const auto scene = Scene::build(d);
+  const LightSelector sel = selectorFor(*scene, LightSelection::Tree);
+  const double pe = scene->lights()[scene->environmentLight()].power;
+  const double ps = scene->lights()[0].power;
+  EXPECT_NEAR(sel.environmentProbability(), pe / (pe + ps), 1e-6);
+  const LightPicker picker = sel.picker(true);
+  const Shading sh{vec3(0), vec3(0, 1, 0)};
+  EXPECT_NEAR(pmfSum(*scene, picker, sh), 1.0, 1e-6);
+  const FilmSnapshot p = renderWith(scene, 16, 16, 128, LightSelection::Power, 8);
+  const FilmSnapshot t = renderWith(scene, 16, 16, 128, LightSelection::Tree, 9);
+  std::string r;
+  EXPECT_LT(test::maxRegionZ(p, t, 2, 2, &r), kMaxZ) << r;
+}
+
+}  // namespace
+}  // namespace paprsek
