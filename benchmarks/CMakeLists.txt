@@ -19,6 +19,7 @@ endfunction()
 
 paprsek_add_benchmark(bench_tracer_vs_embree tracer_vs_embree.cpp)
 paprsek_add_benchmark(bench_stage_costs stage_costs.cpp)
+paprsek_add_benchmark(bench_light_tree light_tree_build.cpp)
 
 # scripts/bench-ab.sh alternates two builds' bench_tracer_vs_embree and tabulates medians: a smoke
 # run against this build twice, checking that it parses the benchmark's table.

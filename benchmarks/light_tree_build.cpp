@@ -1,0 +1,79 @@
+// The light tree's build time and memory for 10,000 and 1,000,000 emitters, and the cost of a
+// pick: synthetic emitters (small triangles in a 100 m box, random normals, powers over five
+// orders of magnitude; every tenth a sphere-like emitter with a full cone), built as
+// Scene::buildEmitters builds the tree. `--smoke`: 1,000 emitters, once.
+#include <chrono>
+#include <cstdio>
+
+#include "bench_main.h"
+#include "bench_scenes.h"
+#include "core/rng.h"
+#include "lights/light_tree.h"
+#include "sampling/warp.h"
+
+namespace paprsek::bench {
+namespace {
+
+std::vector<LightBounds> emitters(size_t n) {
+  Pcg32 rng(2018, 15);
+  std::vector<LightBounds> out(n);
+  for (size_t i = 0; i < n; ++i) {
+    LightBounds& b = out[i];
+    const vec3 c = 100.f * vec3(rng.next1D(), rng.next1D(), rng.next1D());
+    const float size = 0.01f + 0.1f * rng.next1D();
+    b.lo = c - vec3(size), b.hi = c + vec3(size);
+    b.power = std::pow(10.f, 5.f * rng.next1D());
+    if (i % 10 == 0) continue;  // full cone (a sphere)
+    b.axis = squareToUniformSphere(rng.next2D());
+    b.cosTheta0 = 1.f;
+  }
+  return out;
+}
+
+void build(benchmark::State& state) {
+  const size_t n = smokeMode() ? 1000 : size_t(state.range(0));
+  const std::vector<LightBounds> e = emitters(n);
+  size_t bytes = 0;
+  int depth = 0;
+  for (auto _ : state) {
+    const LightTree t(e);
+    bytes = t.memoryBytes();
+    depth = t.depth();
+    benchmark::DoNotOptimize(t.nodeCount());
+  }
+  state.counters["emitters"] = double(n);
+  state.counters["MB"] = double(bytes) / (1024.0 * 1024.0);
+  state.counters["bytes/emitter"] = double(bytes) / double(n);
+  state.counters["depth"] = depth;
+}
+
+void pick(benchmark::State& state) {
+  const size_t n = smokeMode() ? 1000 : size_t(state.range(0));
+  const LightTree t(emitters(n));
+  Pcg32 rng(7, 7);
+  float sum = 0.f;
+  for (auto _ : state) {
+    const vec3 p = 100.f * vec3(rng.next1D(), rng.next1D(), rng.next1D());
+    const vec3 nrm = squareToUniformSphere(rng.next2D());
+    const LightTree::Pick pk = t.sample(rng.next1D(), p, nrm);
+    sum += pk.pmf + t.pmf(pk.id, p, nrm);
+  }
+  benchmark::DoNotOptimize(sum);
+}
+
+}  // namespace
+}  // namespace paprsek::bench
+
+int main(int argc, char** argv) {
+  using namespace paprsek::bench;
+  return benchMain(
+      argc, argv,
+      [](const std::vector<std::string>&) {
+        benchmark::RegisterBenchmark("light-tree-build", build)
+            ->Arg(10000)
+            ->Arg(1000000)
+            ->Unit(benchmark::kMillisecond);
+        benchmark::RegisterBenchmark("light-tree-pick+pmf", pick)->Arg(10000)->Arg(1000000);
+      },
+      [](const Results&) {});
+}
