@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cassert>
 
+#include <tbb/parallel_invoke.h>
+
 namespace paprsek {
 namespace {
 
@@ -75,37 +77,48 @@ float LightTree::importance(const LightBounds& b, const vec3& p, const vec3& n, 
   const float r2 = 0.25f * glm::dot(diag, diag);
   const vec3 d = p - c;  // from the node towards p
   const float d2 = glm::dot(d, d);
-  if (!oriented) return std::min(b.power / std::max({d2, r2, 1e-12f}), 1e30f);
+  const float clamped = std::max({d2, r2, 1e-12f});
+  if (!oriented) return std::min(b.power / clamped, 1e30f);
   // theta_b: the half-angle the bounding sphere subtends from p (pi from inside it).
   float cosB = -1.f, sinB = 0.f;
+  float invD = 0.f;
   if (d2 > r2) {
-    const float sin2B = r2 / d2;
-    cosB = safeSqrt(1.f - sin2B);
-    sinB = std::sqrt(sin2B);
+    invD = 1.f / std::sqrt(d2);
+    sinB = std::sqrt(r2) * invD;
+    cosB = safeSqrt(1.f - sinB * sinB);
   }
-  const vec3 w = d2 > 0.f ? d * (1.f / std::sqrt(d2)) : vec3(0.f);
-  // theta_x = max(0, theta_w - theta_o), then theta' = max(0, theta_x - theta_b).
-  float cosW = glm::dot(b.axis, w);
-  if (b.twoSided) cosW = std::abs(cosW);
-  const float sinW = safeSqrt(1.f - cosW * cosW);
-  const float cosO = b.cosTheta0, sinO = safeSqrt(1.f - cosO * cosO);
-  float cosX = 1.f, sinX = 0.f;
-  if (cosW < cosO) {
-    cosX = cosW * cosO + sinW * sinO;
-    sinX = sinW * cosO - cosW * sinO;
-  }
-  const float cosP = cosX > cosB ? 1.f : cosX * cosB + sinX * sinB;
-  if (cosP <= 0.f) return 0.f;  // theta' >= theta_e = pi/2: nothing emits towards p
   float cosI = 1.f;
-  if (n != vec3(0.f)) {
-    const float c = -glm::dot(n, w);  // cos theta_i: n against the direction to the node
-    if (c <= cosB) {
-      cosI = c * cosB + safeSqrt(1.f - c * c) * sinB;
-      if (cosI <= 0.f) return 0.f;  // the node lies under p's horizon
+  if (cosB > -1.f) {  // outside the bounding sphere: the orientation bounds can cut
+    // theta_x = max(0, theta_w - theta_o), then theta' = max(0, theta_x - theta_b).
+    const float cosO = b.cosTheta0;
+    if (cosO > -1.f) {
+      float cosW = glm::dot(b.axis, d) * invD;
+      if (b.twoSided) cosW = std::abs(cosW);
+      float cosX = 1.f, sinX = 0.f;
+      if (cosW < cosO) {
+        const float sinW = safeSqrt(1.f - cosW * cosW);
+        if (cosO >= 1.f) {
+          cosX = cosW, sinX = sinW;
+        } else {
+          const float sinO = safeSqrt(1.f - cosO * cosO);
+          cosX = cosW * cosO + sinW * sinO;
+          sinX = sinW * cosO - cosW * sinO;
+        }
+      }
+      // theta' >= theta_e = pi/2: nothing below emits towards p.
+      if (cosX <= cosB && cosX * cosB + sinX * sinB <= 0.f) return 0.f;
+      if (cosX <= cosB) cosI = cosX * cosB + sinX * sinB;
+    }
+    if (n != vec3(0.f)) {
+      const float ci = -glm::dot(n, d) * invD;  // cos theta_i: n against the direction to the node
+      if (ci <= cosB) {
+        const float f = ci * cosB + safeSqrt(1.f - ci * ci) * sinB;
+        if (f <= 0.f) return 0.f;  // the node lies under p's horizon
+        cosI *= f;
+      }
     }
   }
-  const float imp = b.power * cosP * cosI / std::max({d2, r2, 1e-12f});
-  return std::min(imp, 1e30f);
+  return std::min(b.power * cosI / clamped, 1e30f);
 }
 
 LightTree::LightTree(const std::vector<LightBounds>& emitters) {
@@ -113,22 +126,19 @@ LightTree::LightTree(const std::vector<LightBounds>& emitters) {
   std::vector<Item> items(emitters.size());
   for (size_t i = 0; i < emitters.size(); ++i)
     items[i] = {emitters[i], 0.5f * (emitters[i].lo + emitters[i].hi), uint32_t(i)};
-  nodes_.reserve(2 * items.size() - 1);
-  parent_.reserve(2 * items.size() - 1);
-  theta_.reserve(2 * items.size() - 1);
+  // A subtree of m emitters takes 2m - 1 consecutive nodes, so every node's index is known
+  // before its subtree is built and large subtrees build in parallel, the same tree whatever
+  // the schedule.
+  nodes_.resize(2 * items.size() - 1);
+  parent_.assign(2 * items.size() - 1, 0);
+  theta_.resize(2 * items.size() - 1);
   leaf_.assign(items.size(), 0);
-  build(items.data(), items.data() + items.size(), 0);
-  parent_[0] = 0;
+  depth_ = build(items.data(), items.data() + items.size(), 0, 0);
   std::vector<float>().swap(theta_);
 }
 
-uint32_t LightTree::build(Item* begin, Item* end, int depth) {
+int LightTree::build(Item* begin, Item* end, int depth, uint32_t index) {
   assert(depth < kMaxDepth);
-  depth_ = std::max(depth_, depth + 1);
-  const uint32_t index = uint32_t(nodes_.size());
-  nodes_.emplace_back();
-  parent_.push_back(0);
-  theta_.push_back(0.f);
   const size_t count = size_t(end - begin);
   if (count == 1) {
     nodes_[index].b = begin->b;
@@ -136,7 +146,7 @@ uint32_t LightTree::build(Item* begin, Item* end, int depth) {
     nodes_[index].child = begin->id;
     nodes_[index].leaf = true;
     leaf_[begin->id] = index;
-    return index;
+    return 1;
   }
 
   vec3 clo(INFINITY), chi(-INFINITY), lo(INFINITY), hi(-INFINITY);
@@ -238,13 +248,21 @@ uint32_t LightTree::build(Item* begin, Item* end, int depth) {
     std::nth_element(begin, mid, end,
                      [a](const Item& x, const Item& y) { return x.centroid[a] < y.centroid[a]; });
   }
-  const uint32_t first = build(begin, mid, depth + 1);
-  const uint32_t second = build(mid, end, depth + 1);
+  const uint32_t first = index + 1, second = index + 2 * uint32_t(mid - begin);
+  int h1 = 0, h2 = 0;
+  const auto left = [&] { h1 = build(begin, mid, depth + 1, first); };
+  const auto right = [&] { h2 = build(mid, end, depth + 1, second); };
+  if (count >= kParallelCount) {
+    tbb::parallel_invoke(left, right);
+  } else {
+    left();
+    right();
+  }
   parent_[first] = parent_[second] = index;
   nodes_[index].child = second;
   theta_[index] =
       unite(nodes_[first].b, theta_[first], nodes_[second].b, theta_[second], nodes_[index].b);
-  return index;
+  return 1 + std::max(h1, h2);
 }
 
 size_t LightTree::memoryBytes() const {

@@ -84,7 +84,10 @@ class LightTree {
     bool leaf = false;
   };
   struct Item;
-  uint32_t build(Item* begin, Item* end, int depth);
+  /// Builds the subtree of [begin, end) at node `index`; returns its height.
+  int build(Item* begin, Item* end, int depth, uint32_t index);
+  /// Subtrees of at least this many emitters build their two children in parallel.
+  static constexpr size_t kParallelCount = 16384;
   /// The probability `pFirst` of taking the first child of inner node `i` from (p, n); false
   /// when neither child can light p.
   bool split(uint32_t i, const vec3& p, const vec3& n, float& pFirst) const;
