@@ -264,6 +264,12 @@ TEST(LightTreeEdges, OneLight) {
   EXPECT_EQ(pk.emitter.light, 0u);
   // Under the floor's horizon the sphere cannot light the point, but it is the only emitter.
   EXPECT_EQ(picker.pick(0.7f, vec3(1, 0, 1), vec3(0, -1, 0)).pmf, 1.f);
+  // Under power a lone light is picked whole, without a pick number.
+  const LightSelector pw = selectorFor(*scene, LightSelection::Power);
+  EXPECT_TRUE(pw.picker(true).single());
+  EXPECT_TRUE(pw.picker(true).wholeLights());
+  EXPECT_EQ(pw.picker(true).pick(0.3f, vec3(0), vec3(0, 1, 0)).emitter.triangle, kWholeLight);
+  EXPECT_FALSE(picker.wholeLights());
   const FilmSnapshot p = renderWith(scene, 16, 16, 256, LightSelection::Power, 2);
   const FilmSnapshot t = renderWith(scene, 16, 16, 256, LightSelection::Tree, 3);
   std::string r;

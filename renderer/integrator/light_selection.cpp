@@ -56,6 +56,10 @@ LightSelector::LightSelector(const Scene& scene, const RenderSettings& settings)
     return;
   }
   if (mode_ == LightSelection::All) return;
+  if (mode_ != LightSelection::Uniform && sampled_.size() == 1) {
+    wholeSingle_ = true;
+    return;
+  }
   std::vector<double> w(emitters.size(), 0.0);
   for (size_t e = 0; e < emitters.size(); ++e) {
     if (!sampled[emitters[e].light]) continue;
@@ -63,59 +67,6 @@ LightSelector::LightSelector(const Scene& scene, const RenderSettings& settings)
     w[e] = mode_ == LightSelection::Uniform ? 1.0 : std::max(double(powers[e]), 1e-12);
   }
   dist_ = Distribution1D(w);
-}
-
-LightPicker LightSelector::picker(bool afterNonGlossy) const {
-  switch (mode_) {
-    case LightSelection::All:
-      return LightPicker(this, LightPicker::Kind::All);
-    case LightSelection::Uniform:
-    case LightSelection::Power:
-      return LightPicker(this, LightPicker::Kind::Distribution);
-    case LightSelection::Heuristic:
-      return LightPicker(this, afterNonGlossy ? LightPicker::Kind::Distribution
-                                              : LightPicker::Kind::All);
-    case LightSelection::Tree:
-      return LightPicker(this, LightPicker::Kind::Tree);
-  }
-  return LightPicker(this, LightPicker::Kind::All);
-}
-
-bool LightPicker::single() const {
-  if (kind_ == Kind::Distribution) return sel_->dist_.size() == 1;
-  if (!sel_->treeSampled_) return true;  // the environment only
-  return sel_->pEnv_ == 0.f && sel_->scene_->lightTree().leafCount() == 1;
-}
-
-LightPick LightPicker::pick(float u, const vec3& p, const vec3& n) const {
-  const Scene& scene = *sel_->scene_;
-  if (kind_ == Kind::Distribution) {
-    const uint32_t i = sel_->dist_.sample(u);
-    return {scene.emitters()[i], sel_->dist_.pmf(i)};
-  }
-  const float pEnv = sel_->pEnv_;
-  if (pEnv > 0.f && (u < pEnv || !sel_->treeSampled_))
-    return {scene.emitters().back(), pEnv};
-  if (!sel_->treeSampled_) return {};
-  u = std::min((u - pEnv) / (1.f - pEnv), 0x1.fffffep-1f);
-  const LightTree::Pick t = scene.lightTree().sample(u, p, n);
-  return {scene.emitters()[t.id], t.pmf * (1.f - pEnv)};
-}
-
-float LightPicker::pmf(uint32_t light, uint32_t primitive, const vec3& p, const vec3& n) const {
-  if (kind_ == Kind::All) return 1.f;
-  const Scene& scene = *sel_->scene_;
-  switch (kind_) {
-    case Kind::All:
-      return 1.f;
-    case Kind::Distribution:
-      return sel_->dist_.pmf(scene.emitterIndex(light, primitive));
-    case Kind::Tree:
-      if (int32_t(light) == scene.environmentLight()) return sel_->pEnv_;
-      if (!sel_->treeSampled_) return 0.f;
-      return (1.f - sel_->pEnv_) * scene.lightTree().pmf(scene.emitterIndex(light, primitive), p, n);
-  }
-  return 1.f;
 }
 
 }  // namespace paprsek

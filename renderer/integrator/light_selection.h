@@ -43,6 +43,9 @@ class LightSelector {
   std::vector<uint32_t> sampled_;
   Distribution1D dist_;      // over emitters; zero for emitters of lights not sampled
   bool treeSampled_ = false;  // `tree`: the tree's emitters are sampled
+  // `power`, `heuristic` with one sampled light: it is picked whole (its triangles by area,
+  // the same distribution as by power, without a number drawn for the pick).
+  bool wholeSingle_ = false;
   float pEnv_ = 0.f;
 };
 
@@ -59,6 +62,8 @@ class LightPicker {
   bool all() const { return kind_ == Kind::All; }
   /// One candidate only (only when !all()): pick() ignores its number.
   bool single() const;
+  /// The picks are whole lights, sampled by sampleLight (all(), or a lone light under `power`).
+  bool wholeLights() const { return kind_ == Kind::All || sel_->wholeSingle_; }
   /// Picks one emitter for the shading point p with unit normal n (oriented to the side the
   /// light must arrive from); only when !all().
   LightPick pick(float u, const vec3& p, const vec3& n) const;
@@ -73,5 +78,61 @@ class LightPicker {
   const LightSelector* sel_ = nullptr;
   Kind kind_ = Kind::All;
 };
+
+// Inline: a vertex calls these once or twice, and for one light they are a few instructions.
+inline LightPicker LightSelector::picker(bool afterNonGlossy) const {
+  switch (mode_) {
+    case LightSelection::All:
+      return LightPicker(this, LightPicker::Kind::All);
+    case LightSelection::Uniform:
+    case LightSelection::Power:
+      return LightPicker(this, LightPicker::Kind::Distribution);
+    case LightSelection::Heuristic:
+      return LightPicker(this, afterNonGlossy ? LightPicker::Kind::Distribution
+                                              : LightPicker::Kind::All);
+    case LightSelection::Tree:
+      return LightPicker(this, LightPicker::Kind::Tree);
+  }
+  return LightPicker(this, LightPicker::Kind::All);
+}
+
+inline bool LightPicker::single() const {
+  if (kind_ == Kind::Distribution) return sel_->wholeSingle_ || sel_->dist_.size() == 1;
+  if (!sel_->treeSampled_) return true;  // the environment only
+  return sel_->pEnv_ == 0.f && sel_->scene_->lightTree().leafCount() == 1;
+}
+
+inline LightPick LightPicker::pick(float u, const vec3& p, const vec3& n) const {
+  const Scene& scene = *sel_->scene_;
+  if (kind_ == Kind::Distribution) {
+    if (sel_->wholeSingle_) return {Emitter{sel_->sampled_[0]}, 1.f};
+    const uint32_t i = sel_->dist_.sample(u);
+    return {scene.emitters()[i], sel_->dist_.pmf(i)};
+  }
+  const float pEnv = sel_->pEnv_;
+  if (pEnv > 0.f && (u < pEnv || !sel_->treeSampled_))
+    return {scene.emitters().back(), pEnv};
+  if (!sel_->treeSampled_) return {};
+  u = std::min((u - pEnv) / (1.f - pEnv), 0x1.fffffep-1f);
+  const LightTree::Pick t = scene.lightTree().sample(u, p, n);
+  return {scene.emitters()[t.id], t.pmf * (1.f - pEnv)};
+}
+
+inline float LightPicker::pmf(uint32_t light, uint32_t primitive, const vec3& p, const vec3& n) const {
+  if (kind_ == Kind::All) return 1.f;
+  const Scene& scene = *sel_->scene_;
+  switch (kind_) {
+    case Kind::All:
+      return 1.f;
+    case Kind::Distribution:
+      if (sel_->wholeSingle_) return light == sel_->sampled_[0] ? 1.f : 0.f;
+      return sel_->dist_.pmf(scene.emitterIndex(light, primitive));
+    case Kind::Tree:
+      if (int32_t(light) == scene.environmentLight()) return sel_->pEnv_;
+      if (!sel_->treeSampled_) return 0.f;
+      return (1.f - sel_->pEnv_) * scene.lightTree().pmf(scene.emitterIndex(light, primitive), p, n);
+  }
+  return 1.f;
+}
 
 }  // namespace paprsek

@@ -75,7 +75,7 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
   const Ray& ray = st.ray;
   // MIS weight of emission from light `l` at primitive `prim` reached by the previous vertex's
   // BSDF ray, given the light-sampling density of that direction: `pdfLight(whole)`, of the
-  // whole light (`all`) or of the picked emitter.
+  // whole light (`all`, a lone light under `power`) or of the picked emitter.
   const auto emissionWeight = [&](int32_t l, uint32_t prim, auto&& pdfLight) -> float {
     if (st.prevDelta) return 1.f;
     switch (lightTechnique(lights[l], s_)) {
@@ -87,8 +87,7 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
         break;
     }
     const LightPicker& pk = st.prevPicker;
-    const float pLight =
-        pk.all() ? pdfLight(true) : pk.pmf(uint32_t(l), prim, st.prevP, st.prevN) * pdfLight(false);
+    const float pLight = pk.pmf(uint32_t(l), prim, st.prevP, st.prevN) * pdfLight(pk.wholeLights());
     return misWeight(st.prevPdfBsdf, pLight, s_.heuristic);
   };
 
@@ -150,10 +149,10 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
     // `e`: a picked emitter, or a whole light under `all`.
     const auto sampleOne = [&](const Emitter& e, float pick, uint32_t k) {
       const Light& light = lights[e.light];
-      const LightSample ls = sampleEmitter(
-          scene_, e, hit.p,
-          smp.get2D(k == 0 ? dims::lightSample(depth) : dims::extraLightSample(depth, k)),
-          s_.lightSampling);
+      const vec2 u = smp.get2D(k == 0 ? dims::lightSample(depth) : dims::extraLightSample(depth, k));
+      const LightSample ls = e.triangle == kWholeLight
+                                 ? sampleLight(scene_, light, hit.p, u, s_.lightSampling)
+                                 : sampleEmitter(scene_, e, hit.p, u, s_.lightSampling);
       if (!(ls.pdf > 0.f) || isBlack(ls.Li) || glm::dot(ls.wi, ng) <= 0.f) return;
       const vec3 wi = frame.toLocal(ls.wi);
       const vec3 f = bsdf.eval(wo, wi);
