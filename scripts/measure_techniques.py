@@ -4,7 +4,8 @@ markdown tables to docs/measurements/:
 
   veach-mis.md     relMSE of bsdf / light / mis in each plate x light region of Veach's scene
                    (the lecture's figure 2) at equal spp and at equal time, and samples/s;
-  many-lights.md   light selection all / uniform / power / heuristic at equal time;
+  many-lights.md   light selection all / uniform / power / heuristic / tree at equal time on
+                   both many-lights scenes;
   environment.md   relMSE of env-sampling bsdf / map / mis on each surface of the figure 5-8
                    scenes at 300 spp, and samples/s.
 
@@ -138,33 +139,58 @@ def veach():
     write("veach-mis.md", lines)
 
 
+LIGHT_SCENES = [
+    # name, description, resolution, reference spp
+    ("many-lights", "72 lights whose powers span five orders of magnitude", (320, 200), 4096),
+    ("many-lights-rooms", "11,200 emitters in eight rooms, almost all occluded or far", (160, 100), 4096),
+]
+LIGHT_STRATEGIES = ["all", "uniform", "power", "heuristic", "tree"]
+
+
 def lights():
-    scene = "assets/scenes/many-lights.json"
-    res = ["--width", "320", "--height", "200"]
-    ref = os.path.join(OUT, "many-lights-ref.exr")
-    reference(scene, ref, spp(4096), res + ["--lights", "power"])
-    t = 20.0 if not QUICK else 3.0
-    rows = []
-    for i, ls in enumerate(["all", "uniform", "power", "heuristic"]):
-        img = os.path.join(OUT, f"many-lights-{ls}.exr")
-        secs, msps, mrps = render(scene, img, res + ["--time", str(t), "--lights", ls, "--seed", str(i + 1)])
-        out, _, _ = run(["compare", img, ref])
-        rel = float(re.search(r"relMSE\s+([0-9.e+-]+)", out).group(1))
-        got = int(re.search(r"\((\d+) spp\)", out).group(1))
-        rows.append((ls, got, msps, mrps, rel, 1.0 / (rel * secs)))
-    best = max(r[5] for r in rows)
+    t = 10.0 if not QUICK else 2.0
     lines = [
         "# Many lights: light-selection strategies at equal time",
         "",
-        f"`assets/scenes/many-lights.json` (72 lights whose powers span five orders of magnitude),",
-        f"320 x 200, MIS, {t:.0f} s each; reference {spp(4096)} spp. Efficiency = 1 / (relMSE x seconds).",
-        "Produced by `scripts/measure_techniques.py lights`.",
+        f"MIS, 2 threads, {t:.0f} s each, against a reference rendered with `--lights tree` (the",
+        "reference's own noise is part of every relMSE). Efficiency = 1 / (relMSE x seconds).",
+        "`uniform`, `power` and `tree` pick among emitters (each triangle of a mesh light is one);",
+        "`all` and `heuristic`'s first vertices shoot one ray per light (a mesh is one light).",
+        "Produced by `scripts/measure_techniques.py lights` (scenes: `scripts/make_many_lights_scene.py`).",
         "",
-        "| lights | spp in the time | Msamples/s | Mrays/s | relMSE | efficiency | vs best |",
-        "|---|---|---|---|---|---|---|",
     ]
-    for r in rows:
-        lines.append(f"| {r[0]} | {r[1]} | {r[2]:.2f} | {r[3]:.2f} | {fmt(r[4])} | {fmt(r[5])} | {r[5] / best:.2f} |")
+    for name, desc, (w, h), nref in LIGHT_SCENES:
+        scene = f"assets/scenes/{name}.json"
+        res = ["--width", str(w), "--height", str(h), "--threads", "2"]
+        ref = os.path.join(OUT, f"{name}-ref.exr")
+        reference(scene, ref, spp(nref), res + ["--lights", "tree"])
+        rows = []
+        for i, ls in enumerate(LIGHT_STRATEGIES):
+            img = os.path.join(OUT, f"{name}-{ls}.exr")
+            secs, msps, mrps = render(scene, img, res + ["--time", str(t), "--lights", ls, "--seed", str(i + 1)])
+            out, _, _ = run(["compare", img, ref])
+            rel = float(re.search(r"relMSE\s+([0-9.e+-]+)", out).group(1))
+            got = int(re.search(r"\((\d+) spp\)", out).group(1))
+            rows.append((ls, got, secs, msps, mrps, rel, 1.0 / (rel * secs)))
+        power = [r for r in rows if r[0] == "power"][0][6]
+        lines += [
+            f"## `{name}.json`: {desc}",
+            "",
+            f"{w} x {h}; reference {spp(nref)} spp.",
+            "",
+            "| lights | spp | seconds | Msamples/s | Mrays/s | relMSE | efficiency | vs power |",
+            "|---|---:|---:|---:|---:|---:|---:|---:|",
+        ]
+        for r in rows:
+            lines.append(f"| {r[0]} | {r[1]} | {r[2]:.1f} | {r[3]:.2f} | {r[4]:.2f} | {fmt(r[5])} | {fmt(r[6])} | {r[6] / power:.2f} |")
+        lines.append("")
+    # The notes below the marker (build time, memory, one-light cost, the default) are kept.
+    path = os.path.join(DOCS, "many-lights.md")
+    marker = "<!-- notes: kept by measure_techniques.py -->"
+    if os.path.exists(path):
+        text = open(path).read()
+        if marker in text:
+            lines += text[text.index(marker):].rstrip("\n").split("\n")
     write("many-lights.md", lines)
 
 
