@@ -293,8 +293,9 @@ TEST(LightSelection, PickFrequenciesMatchThePmf) {
   // `all` and `heuristic` before the first non-glossy bounce shoot at every light, pmf 1.
   EXPECT_TRUE(selectorFor(*scene, LightSelection::All).picker(true).all());
   EXPECT_TRUE(selectorFor(*scene, LightSelection::Heuristic).picker(false).all());
-  EXPECT_EQ(selectorFor(*scene, LightSelection::Heuristic).picker(false).pmf(3, 0, vec3(0.f), vec3(0.f)),
-            1.f);
+  EXPECT_EQ(
+      selectorFor(*scene, LightSelection::Heuristic).picker(false).pmf(3, 0, vec3(0.f), vec3(0.f)),
+      1.f);
   EXPECT_EQ(selectorFor(*scene, LightSelection::All).sampledLights().size(), n);
 }
 

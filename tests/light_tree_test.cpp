@@ -53,7 +53,8 @@ TEST(LightTree, PmfSumsToOneOverEveryEmitter) {
       Pcg32 rng(15, uint64_t(mode));
       for (int i = 0; i < 24; ++i) {
         const Shading s = randomShading(*scene, rng);
-        EXPECT_NEAR(pmfSum(*scene, picker, s), 1.0, 1e-4) << asset << " " << name(mode) << " point " << i;
+        EXPECT_NEAR(pmfSum(*scene, picker, s), 1.0, 1e-4)
+            << asset << " " << name(mode) << " point " << i;
       }
     }
   }
@@ -89,7 +90,8 @@ TEST(LightTree, PicksFollowThePmf) {
     }
     for (size_t k = 0; k < n; ++k) {
       const Emitter& e = scene->emitters()[k];
-      exp[k] = kN * double(picker.pmf(e.light, e.triangle == kWholeLight ? 0 : e.triangle, s.p, s.n));
+      exp[k] =
+          kN * double(picker.pmf(e.light, e.triangle == kWholeLight ? 0 : e.triangle, s.p, s.n));
     }
     const auto r = test::chiSquareTest(obs, exp);
     EXPECT_GT(r.pValue, test::sidak(kAlpha, kPoints)) << "point " << pt << "\n" << r.report;
@@ -118,8 +120,7 @@ TEST(LightTree, PmfOfALightABsdfRayHitsIsItsPickProbability) {
     for (int i = 0; i < 200; ++i) {
       Hit hit;
       const vec3 d = squareToUniformSphere(rng.next2D());
-      if (glm::dot(d, s.n) <= 0.f || !scene->intersect(Ray{s.p, d}, hit) || hit.light < 0)
-        continue;
+      if (glm::dot(d, s.n) <= 0.f || !scene->intersect(Ray{s.p, d}, hit) || hit.light < 0) continue;
       ++hits;
       const uint32_t k = scene->emitterIndex(uint32_t(hit.light), hit.primitive);
       const Emitter& e = scene->emitters()[k];
@@ -319,8 +320,9 @@ TEST(LightTreeEdges, LightsAtOnePointAndZeroPowerLights) {
   z.pointLights.push_back(pl);
   z.pointLights.push_back(pl);
   const auto zs = Scene::build(z);
-  EXPECT_EQ(selectorFor(*zs, LightSelection::Tree).picker(true).pick(0.3f, vec3(0), vec3(0, 1, 0)).pmf,
-            0.f);
+  EXPECT_EQ(
+      selectorFor(*zs, LightSelection::Tree).picker(true).pick(0.3f, vec3(0), vec3(0, 1, 0)).pmf,
+      0.f);
   const FilmSnapshot f = renderWith(zs, 8, 8, 4, LightSelection::Tree, 5);
   for (const vec3& m : f.mean) EXPECT_EQ(m, vec3(0.f));
 }

@@ -165,9 +165,8 @@ TEST(LightSelection, StrategiesAgreeOnTheManyLightsScene) {
   const FilmSnapshot ref = renderWith(scene, 40, 25, 256, DirectTechnique::Mis, Survival::RrAlbedo,
                                       LightSelection::All, 20);
   uint64_t seed = 20;
-  for (const LightSelection ls :
-       {LightSelection::Uniform, LightSelection::Power, LightSelection::Heuristic,
-        LightSelection::Tree}) {
+  for (const LightSelection ls : {LightSelection::Uniform, LightSelection::Power,
+                                  LightSelection::Heuristic, LightSelection::Tree}) {
     const FilmSnapshot f =
         renderWith(scene, 40, 25, 256, DirectTechnique::Mis, Survival::RrAlbedo, ls, ++seed);
     std::string r;

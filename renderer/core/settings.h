@@ -32,8 +32,7 @@ inline constexpr std::array kMisHeuristicNames = {"balance", "power"};
 ///            importance bound of power, distance and orientation from the shading point; the
 ///            environment with a probability of its own, its share of the power.
 enum class LightSelection : uint8_t { All, Uniform, Power, Heuristic, Tree };
-inline constexpr std::array kLightSelectionNames = {"all", "uniform", "power", "heuristic",
-                                                    "tree"};
+inline constexpr std::array kLightSelectionNames = {"all", "uniform", "power", "heuristic", "tree"};
 
 /// How paths end (lecture §1, §3).
 ///  max-depth     a fixed number of bounces only (biased: longer paths are cut);

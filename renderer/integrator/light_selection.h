@@ -41,7 +41,7 @@ class LightSelector {
   const Scene* scene_;
   LightSelection mode_;
   std::vector<uint32_t> sampled_;
-  Distribution1D dist_;      // over emitters; zero for emitters of lights not sampled
+  Distribution1D dist_;       // over emitters; zero for emitters of lights not sampled
   bool treeSampled_ = false;  // `tree`: the tree's emitters are sampled
   // `power`, `heuristic` with one sampled light: it is picked whole (its triangles by area,
   // the same distribution as by power, without a number drawn for the pick).
@@ -88,8 +88,8 @@ inline LightPicker LightSelector::picker(bool afterNonGlossy) const {
     case LightSelection::Power:
       return LightPicker(this, LightPicker::Kind::Distribution);
     case LightSelection::Heuristic:
-      return LightPicker(this, afterNonGlossy ? LightPicker::Kind::Distribution
-                                              : LightPicker::Kind::All);
+      return LightPicker(this,
+                         afterNonGlossy ? LightPicker::Kind::Distribution : LightPicker::Kind::All);
     case LightSelection::Tree:
       return LightPicker(this, LightPicker::Kind::Tree);
   }
@@ -110,15 +110,15 @@ inline LightPick LightPicker::pick(float u, const vec3& p, const vec3& n) const 
     return {scene.emitters()[i], sel_->dist_.pmf(i)};
   }
   const float pEnv = sel_->pEnv_;
-  if (pEnv > 0.f && (u < pEnv || !sel_->treeSampled_))
-    return {scene.emitters().back(), pEnv};
+  if (pEnv > 0.f && (u < pEnv || !sel_->treeSampled_)) return {scene.emitters().back(), pEnv};
   if (!sel_->treeSampled_) return {};
   u = std::min((u - pEnv) / (1.f - pEnv), 0x1.fffffep-1f);
   const LightTree::Pick t = scene.lightTree().sample(u, p, n);
   return {scene.emitters()[t.id], t.pmf * (1.f - pEnv)};
 }
 
-inline float LightPicker::pmf(uint32_t light, uint32_t primitive, const vec3& p, const vec3& n) const {
+inline float LightPicker::pmf(uint32_t light, uint32_t primitive, const vec3& p,
+                              const vec3& n) const {
   if (kind_ == Kind::All) return 1.f;
   const Scene& scene = *sel_->scene_;
   switch (kind_) {
@@ -130,7 +130,8 @@ inline float LightPicker::pmf(uint32_t light, uint32_t primitive, const vec3& p,
     case Kind::Tree:
       if (int32_t(light) == scene.environmentLight()) return sel_->pEnv_;
       if (!sel_->treeSampled_) return 0.f;
-      return (1.f - sel_->pEnv_) * scene.lightTree().pmf(scene.emitterIndex(light, primitive), p, n);
+      return (1.f - sel_->pEnv_) *
+             scene.lightTree().pmf(scene.emitterIndex(light, primitive), p, n);
   }
   return 1.f;
 }

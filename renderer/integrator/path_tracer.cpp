@@ -149,7 +149,8 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
     // `e`: a picked emitter, or a whole light under `all`.
     const auto sampleOne = [&](const Emitter& e, float pick, uint32_t k) {
       const Light& light = lights[e.light];
-      const vec2 u = smp.get2D(k == 0 ? dims::lightSample(depth) : dims::extraLightSample(depth, k));
+      const vec2 u =
+          smp.get2D(k == 0 ? dims::lightSample(depth) : dims::extraLightSample(depth, k));
       const LightSample ls = e.triangle == kWholeLight
                                  ? sampleLight(scene_, light, hit.p, u, s_.lightSampling)
                                  : sampleEmitter(scene_, e, hit.p, u, s_.lightSampling);

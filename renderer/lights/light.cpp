@@ -303,8 +303,7 @@ LightSample sampleEmitter(const Scene& scene, const Emitter& e, const vec3& ref,
 float emitterPdf(const Scene& scene, const Emitter& e, const vec3& ref, const vec3& wi,
                  const vec3& hitPoint, const vec3& hitNg, LightSampling mode) {
   const Light& light = scene.lights()[e.light];
-  if (e.triangle == kWholeLight)
-    return lightPdf(scene, light, ref, wi, hitPoint, hitNg, 0, mode);
+  if (e.triangle == kWholeLight) return lightPdf(scene, light, ref, wi, hitPoint, hitNg, 0, mode);
   const TriangleMesh& m = scene.meshes()[light.shape];
   const uint32_t ti = e.triangle;
   if (ti >= m.triangles.size()) return 0.f;

@@ -54,7 +54,8 @@ float orientationMeasure(float thetaO) {
   const float thetaW = std::min(thetaO + 0.5f * kPi, kPi);
   const float so = std::sin(thetaO), co = std::cos(thetaO);
   return 2.f * kPi * (1.f - co) +
-         0.5f * kPi * (2.f * thetaW * so - std::cos(thetaO - 2.f * thetaW) - 2.f * thetaO * so + co);
+         0.5f * kPi *
+             (2.f * thetaW * so - std::cos(thetaO - 2.f * thetaW) - 2.f * thetaO * so + co);
 }
 
 float surfaceArea(const vec3& lo, const vec3& hi) {
@@ -235,9 +236,8 @@ int LightTree::build(Item* begin, Item* end, int depth, uint32_t index) {
       }
     }
     if (bestAxis >= 0)
-      mid = std::partition(begin, end, [&](const Item& it) {
-        return bucketOf(it, bestAxis) < bestSplit;
-      });
+      mid = std::partition(begin, end,
+                           [&](const Item& it) { return bucketOf(it, bestAxis) < bestSplit; });
   }
   if (!mid || mid == begin || mid == end) {
     // The median along the widest centroid extent (or by order, when all centroids coincide).

@@ -67,8 +67,7 @@ class LightTree {
 
   /// The importance bound above of a box, power and cone, seen from (p, n); `oriented` false:
   /// power / max(d^2, r^2) alone.
-  static float importance(const LightBounds& b, const vec3& p, const vec3& n,
-                          bool oriented = true);
+  static float importance(const LightBounds& b, const vec3& p, const vec3& n, bool oriented = true);
 
   /// Deeper than this, the build splits at the median (so the depth stays bounded).
   static constexpr int kMaxSahDepth = 40;

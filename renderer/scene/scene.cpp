@@ -378,8 +378,7 @@ void Scene::buildEmitters() {
   }
   const auto t0 = std::chrono::steady_clock::now();
   lightTree_ = LightTree(bounds);
-  lightTreeSeconds_ =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  lightTreeSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void Scene::buildEmbree() {
