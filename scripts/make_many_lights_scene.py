@@ -8,7 +8,7 @@ heuristic, tree) differ most:
                           staggered doorways: in every room 1,000 small emissive triangles
                           facing every way and 200 small emissive spheres, their powers over
                           five orders of magnitude, and in the farthest room one large ceiling
-                          panel of 1,600 triangles with a third of the total power. The camera
+                          panel of 1,600 triangles with 37 % of the total power. The camera
                           looks round the first room: almost every light is behind a wall or
                           far away.
 
@@ -141,7 +141,7 @@ def rooms_scene():
             shapes.append({"type": "sphere", "material": f"glow_{k}",
                            "center": r3([cx + rng.uniform(-4.5, 4.5), rng.uniform(0.3, 3.8), rng.uniform(-4.5, 4.5)]),
                            "radius": round(rng.uniform(0.01, 0.04), 4)})
-    # The large panel in the farthest room: 40 x 20 quads facing down, a third of the power.
+    # The large panel in the farthest room: 40 x 20 quads facing down, 37 % of the power.
     px, pz, nx, nz = x1 - 9, -4, 40, 20
     verts, faces = [], []
     for i in range(nx + 1):

@@ -78,7 +78,7 @@ float LightTree::importance(const LightBounds& b, const vec3& p, const vec3& n, 
   const float r2 = 0.25f * glm::dot(diag, diag);
   const vec3 d = p - c;  // from the node towards p
   const float d2 = glm::dot(d, d);
-  const float clamped = std::max({d2, r2, 1e-12f});
+  const float clamped = std::max({d2, 0.25f * r2, 1e-12f});
   if (!oriented) return std::min(b.power / clamped, 1e30f);
   // theta_b: the half-angle the bounding sphere subtends from p (pi from inside it).
   float cosB = -1.f, sinB = 0.f;
