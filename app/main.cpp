@@ -79,7 +79,7 @@ settings (any command that renders; the scene file's "render" object sets defaul
   --width W --height H    override the camera's resolution
   --direct mis|bsdf|light                 direct-lighting technique (default mis)
   --heuristic balance|power               MIS heuristic (default balance)
-  --lights all|uniform|power|heuristic    light selection (default power)
+  --lights all|uniform|power|heuristic|tree   light selection (default power)
   --survival max-depth|threshold|rr-albedo|rr-ratio|rr-throughput   (default rr-albedo)
   --max-depth N           bounces; a safety cap for the unbiased strategies (default 64)
   --rr-start N            first vertex where roulette may end a path (default 1)
