@@ -184,7 +184,7 @@ TEST(LightTree, NeverRulesOutAnEmitterThatCanShine) {
     const uint32_t k = uint32_t(std::min(size_t(rng.next1D() * n), n - 1));
     const Emitter& e = scene->emitters()[k];
     const LightSample ls = sampleEmitter(*scene, e, s.p, rng.next2D());
-    const float imp = LightTree::importance(tree.leafBounds(k), s.p, s.n);
+    const float imp = tree.leafImportance(k, s.p, s.n);
     if (imp == 0.f) ++ruledOut;
     if (!(ls.pdf > 0.f) || isBlack(ls.Li) || glm::dot(ls.wi, s.n) <= 0.f) continue;
     ++shining;

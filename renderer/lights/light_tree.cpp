@@ -71,11 +71,26 @@ struct LightTree::Item {
   uint32_t id;
 };
 
-float LightTree::importance(const LightBounds& b, const vec3& p, const vec3& n, bool oriented) {
-  if (!(b.power > 0.f)) return 0.f;
-  const vec3 c = 0.5f * (b.lo + b.hi);
+LightTree::Node LightTree::compact(const LightBounds& b) {
+  Node nd;
+  nd.center = 0.5f * (b.lo + b.hi);
   const vec3 diag = b.hi - b.lo;
-  const float r2 = 0.25f * glm::dot(diag, diag);
+  nd.radius2 = 0.25f * glm::dot(diag, diag);
+  nd.axis = b.axis;
+  nd.cosTheta0 = b.cosTheta0;
+  nd.power = b.power;
+  nd.twoSided = b.twoSided;
+  return nd;
+}
+
+float LightTree::importance(const LightBounds& b, const vec3& p, const vec3& n, bool oriented) {
+  return bound(compact(b), p, n, oriented);
+}
+
+float LightTree::bound(const Node& b, const vec3& p, const vec3& n, bool oriented) {
+  if (!(b.power > 0.f)) return 0.f;
+  const vec3& c = b.center;
+  const float r2 = b.radius2;
   const vec3 d = p - c;  // from the node towards p
   const float d2 = glm::dot(d, d);
   const float clamped = std::max({d2, 0.25f * r2, 1e-12f});
@@ -133,8 +148,10 @@ LightTree::LightTree(const std::vector<LightBounds>& emitters) {
   nodes_.resize(2 * items.size() - 1);
   parent_.assign(2 * items.size() - 1, 0);
   theta_.resize(2 * items.size() - 1);
+  bounds_.resize(2 * items.size() - 1);
   leaf_.assign(items.size(), 0);
   depth_ = build(items.data(), items.data() + items.size(), 0, 0);
+  std::vector<LightBounds>().swap(bounds_);
   std::vector<float>().swap(theta_);
 }
 
@@ -142,8 +159,9 @@ int LightTree::build(Item* begin, Item* end, int depth, uint32_t index) {
   assert(depth < kMaxDepth);
   const size_t count = size_t(end - begin);
   if (count == 1) {
-    nodes_[index].b = begin->b;
+    bounds_[index] = begin->b;
     theta_[index] = coneOf(begin->b).theta;
+    nodes_[index] = compact(begin->b);
     nodes_[index].child = begin->id;
     nodes_[index].leaf = true;
     leaf_[begin->id] = index;
@@ -259,9 +277,10 @@ int LightTree::build(Item* begin, Item* end, int depth, uint32_t index) {
     right();
   }
   parent_[first] = parent_[second] = index;
-  nodes_[index].child = second;
   theta_[index] =
-      unite(nodes_[first].b, theta_[first], nodes_[second].b, theta_[second], nodes_[index].b);
+      unite(bounds_[first], theta_[first], bounds_[second], theta_[second], bounds_[index]);
+  nodes_[index] = compact(bounds_[index]);
+  nodes_[index].child = second;
   return 1 + std::max(h1, h2);
 }
 
@@ -271,13 +290,13 @@ size_t LightTree::memoryBytes() const {
 }
 
 bool LightTree::split(uint32_t i, const vec3& p, const vec3& n, float& pFirst) const {
-  const LightBounds &first = nodes_[i + 1].b, &second = nodes_[nodes_[i].child].b;
-  float a = importance(first, p, n), b = importance(second, p, n);
+  const Node &first = nodes_[i + 1], &second = nodes_[nodes_[i].child];
+  float a = bound(first, p, n, true), b = bound(second, p, n, true);
   if (!(a + b > 0.f)) {
     // A node's bound can be positive where both children's are zero: then by power and
     // distance alone, so that no pick ends without an emitter and the pmf sums to one.
-    a = importance(first, p, vec3(0.f), false);
-    b = importance(second, p, vec3(0.f), false);
+    a = bound(first, p, vec3(0.f), false);
+    b = bound(second, p, vec3(0.f), false);
     if (!(a + b > 0.f)) return false;
   }
   pFirst = a / (a + b);
@@ -302,7 +321,7 @@ LightTree::Pick LightTree::sample(float u, const vec3& p, const vec3& n) const {
       i = nodes_[i].child;
     }
   }
-  if (!(nodes_[i].b.power > 0.f)) return {};  // a lone leaf of no power
+  if (!(nodes_[i].power > 0.f)) return {};  // a lone leaf of no power
   return {nodes_[i].child, pmf};
 }
 
@@ -312,7 +331,7 @@ float LightTree::pmf(uint32_t id, const vec3& p, const vec3& n) const {
   uint32_t path[kMaxDepth];
   int len = 0;
   const uint32_t leaf = leaf_[id];
-  if (!(nodes_[leaf].b.power > 0.f)) return 0.f;
+  if (!(nodes_[leaf].power > 0.f)) return 0.f;
   for (uint32_t i = leaf; i != 0; i = parent_[i]) path[len++] = i;
   float pmf = 1.f;
   for (int k = len - 1; k >= 0; --k) {

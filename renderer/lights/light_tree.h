@@ -51,8 +51,10 @@ class LightTree {
   size_t leafCount() const { return leaf_.size(); }
   size_t nodeCount() const { return nodes_.size(); }
   int depth() const { return depth_; }
-  /// The bounds of emitter `id` as the tree holds them.
-  const LightBounds& leafBounds(uint32_t id) const { return nodes_[leaf_[id]].b; }
+  /// The importance bound of emitter `id`'s leaf alone, seen from (p, n).
+  float leafImportance(uint32_t id, const vec3& p, const vec3& n) const {
+    return bound(nodes_[leaf_[id]], p, n, true);
+  }
   /// Bytes held by the tree (nodes, parent links, leaf index).
   size_t memoryBytes() const;
 
@@ -78,11 +80,19 @@ class LightTree {
   static constexpr int kMaxDepth = 128;
 
  private:
+  /// What the traversal reads of a node: its bounding sphere, cone and power (44 bytes).
   struct Node {
-    LightBounds b;
+    vec3 center{0.f};
+    float radius2 = 0.f;
+    vec3 axis{0.f, 0.f, 1.f};
+    float cosTheta0 = -1.f;
+    float power = 0.f;
     uint32_t child = 0;  ///< inner node: the second child (the first follows it); leaf: the id
     bool leaf = false;
+    bool twoSided = false;
   };
+  static Node compact(const LightBounds& b);
+  static float bound(const Node& b, const vec3& p, const vec3& n, bool oriented);
   struct Item;
   /// Builds the subtree of [begin, end) at node `index`; returns its height.
   int build(Item* begin, Item* end, int depth, uint32_t index);
@@ -93,9 +103,10 @@ class LightTree {
   bool split(uint32_t i, const vec3& p, const vec3& n, float& pFirst) const;
 
   std::vector<Node> nodes_;
-  std::vector<uint32_t> parent_;  ///< per node; the root's is itself
-  std::vector<uint32_t> leaf_;    ///< per id: its leaf node
-  std::vector<float> theta_;      ///< during the build: each node's cone half-angle
+  std::vector<uint32_t> parent_;     ///< per node; the root's is itself
+  std::vector<uint32_t> leaf_;       ///< per id: its leaf node
+  std::vector<float> theta_;         ///< during the build: each node's cone half-angle
+  std::vector<LightBounds> bounds_;  ///< during the build: each node's box
   int depth_ = 0;
 };
 
