@@ -26,38 +26,47 @@ LightTechnique lightTechnique(const Light& light, const RenderSettings& s) {
 }
 
 LightSelector::LightSelector(const Scene& scene, const RenderSettings& settings)
-    : mode_(settings.lights) {
+    : scene_(&scene), mode_(settings.lights) {
   const auto& lights = scene.lights();
-  std::vector<double> ones(lights.size(), 0.0), power(lights.size(), 0.0);
+  std::vector<char> sampled(lights.size(), 0);
   for (uint32_t i = 0; i < lights.size(); ++i) {
     const Light& l = lights[i];
     // Under `bsdf`, point lights contribute nothing: the lecture's point (they are never hit).
-    const bool sampled = lightTechnique(l, settings) != LightTechnique::BsdfOnly &&
-                         !(l.isDelta() && settings.direct == DirectTechnique::Bsdf);
-    if (!sampled) continue;
-    sampled_.push_back(i);
-    ones[i] = 1.0;
-    // A light whose luminance is zero still gets a small share so that it can be picked.
-    power[i] = std::max(double(l.power), 1e-12);
+    sampled[i] = lightTechnique(l, settings) != LightTechnique::BsdfOnly &&
+                 !(l.isDelta() && settings.direct == DirectTechnique::Bsdf);
+    if (sampled[i]) sampled_.push_back(i);
   }
-  if (!sampled_.empty()) {
-    uniform_ = Distribution1D(ones);
-    power_ = Distribution1D(power);
+  if (sampled_.empty()) return;
+  const auto& emitters = scene.emitters();
+  const auto& powers = scene.emitterPowers();
+  if (mode_ == LightSelection::Tree) {
+    // Every light but the environment is sampled or none is (only `--direct` decides).
+    for (uint32_t i = 0; i < lights.size(); ++i)
+      if (!lights[i].isInfinite() && sampled[i]) treeSampled_ = true;
+    treeSampled_ = treeSampled_ && !scene.lightTree().empty();
+    const int32_t env = scene.environmentLight();
+    if (env >= 0 && sampled[env]) {
+      // The environment's share of the power, as under `power`.
+      double total = 0.0;
+      if (treeSampled_)
+        for (uint32_t e = 0; e + 1 < emitters.size(); ++e) total += powers[e];
+      const double pe = lights[env].power;
+      pEnv_ = treeSampled_ ? float(pe / std::max(pe + total, 1e-30)) : 1.f;
+    }
+    return;
   }
-}
-
-LightPicker LightSelector::picker(bool afterNonGlossy) const {
-  switch (mode_) {
-    case LightSelection::All:
-      return LightPicker(nullptr);
-    case LightSelection::Uniform:
-      return LightPicker(&uniform_);
-    case LightSelection::Power:
-      return LightPicker(&power_);
-    case LightSelection::Heuristic:
-      return LightPicker(afterNonGlossy ? &power_ : nullptr);
+  if (mode_ == LightSelection::All) return;
+  if (mode_ != LightSelection::Uniform && sampled_.size() == 1) {
+    wholeSingle_ = true;
+    return;
   }
-  return LightPicker(nullptr);
+  std::vector<double> w(emitters.size(), 0.0);
+  for (size_t e = 0; e < emitters.size(); ++e) {
+    if (!sampled[emitters[e].light]) continue;
+    // An emitter whose luminance is zero still gets a small share so that it can be picked.
+    w[e] = mode_ == LightSelection::Uniform ? 1.0 : std::max(double(powers[e]), 1e-12);
+  }
+  dist_ = Distribution1D(w);
 }
 
 }  // namespace paprsek
