@@ -23,6 +23,7 @@ add_library(paprsek_renderer STATIC
   io/radiance_hdr.cpp
   io/rgb_image.cpp
   io/render_merge.cpp
+  io/render_view.cpp
   io/sample_ranges.cpp
   io/snapshot.cpp
   lights/environment.cpp

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "io/exr.h"
+#include "io/snapshot.h"
 #include "temp_dir.h"
 
 namespace paprsek {
@@ -318,6 +319,29 @@ TEST(CliLimits, EnormousMeshIsReportedNotACrash) {
   EXPECT_EQ(ok.exitCode, 0) << ok.err;
 }
 #endif
+
+// compare warns when the image and the reference show different views.
+TEST(CliCompare, WarnsNamingTheDifferingCameraField) {
+  const test::TempDir dir;
+  const std::string a = dir.file("a.exr"), b = dir.file("b.exr");
+  ASSERT_EQ(runPaprsek(dir, quickRender(a)).exitCode, 0);
+  ExrImage moved = readExr(a);
+  for (auto& [k, v] : moved.attributes)
+    if (k == "paprsek.camera.vfov") v = "20";
+  writeExr(b, moved);
+  const RunResult same = runPaprsek(dir, {"compare", a, a});
+  ASSERT_EQ(same.exitCode, 0) << same.err;
+  EXPECT_FALSE(contains(same.err, "not comparable")) << same.err;
+  const RunResult run = runPaprsek(dir, {"compare", b, a});
+  ASSERT_EQ(run.exitCode, 0) << run.err;
+  EXPECT_TRUE(contains(run.err, "warning: " + b + " is not comparable with the reference " + a +
+                                    ": a different camera.vfov (20 against the reference's"))
+      << run.err;
+  for (auto& [k, v] : moved.attributes)
+    if (k == "paprsek.scene_fingerprint") v = "0123456789abcdef";
+  writeExr(b, moved);
+  EXPECT_TRUE(contains(runPaprsek(dir, {"compare", b, a}).err, "a different scene"));
+}
 
 }  // namespace
 }  // namespace paprsek

@@ -1,7 +1,10 @@
 // The numbers `paprsek compare` prints, on synthetic images with known answers: tev's metrics,
-// NaN counting, the reference-noise floor, and the false-colour ramp.
+// NaN counting, the reference-noise floor, the false-colour ramp, and whether an image and a
+// reference show the same view (scene and camera) at all.
 #include <gtest/gtest.h>
 
+#include "io/render_view.h"
+#include "io/snapshot.h"
 #include "metrics/error_metrics.h"
 #include "metrics/false_colour.h"
 #include "metrics/reference_noise.h"
@@ -78,6 +81,102 @@ TEST(Compare, FalseColourRampAndNaNs) {
   EXPECT_EQ(px[9], 0);                        // NaN: green
   EXPECT_EQ(px[10], 255);
   EXPECT_EQ(px[13], 255);  // above the range: clamped white
+}
+
+// The metadata renderMetadata writes reads back as the view it describes.
+Metadata cameraMetadata() {
+  return {{"paprsek.camera.eye", "278 273 -800"},   {"paprsek.camera.look_at", "278 273 0"},
+          {"paprsek.camera.up", "0 1 0"},           {"paprsek.camera.vfov", "39.3"},
+          {"paprsek.camera.resolution", "512 384"}, {"paprsek.scene_fingerprint", "00ab"}};
+}
+
+TEST(RenderView, ReadsTheCameraFromMetadata) {
+  std::string problem = "stale";
+  const auto v = renderViewFromMetadata(cameraMetadata(), &problem);
+  ASSERT_TRUE(v) << problem;
+  EXPECT_EQ(problem, "");
+  EXPECT_EQ(v->eye, dvec3(278, 273, -800));
+  EXPECT_EQ(v->lookAt, dvec3(278, 273, 0));
+  EXPECT_DOUBLE_EQ(v->vfovDeg, 39.3);
+  EXPECT_EQ(v->width, 512);
+  EXPECT_EQ(v->height, 384);
+  EXPECT_EQ(v->sceneFingerprint, "00ab");
+  // Not a paprsek render: no view, and no problem either.
+  EXPECT_FALSE(renderViewFromMetadata({{"owner", "someone"}}, &problem));
+  EXPECT_EQ(problem, "");
+}
+
+TEST(RenderView, BadCameraMetadataNamesTheAttribute) {
+  const auto problemWith = [](const std::string& key, const std::string* value) {
+    Metadata m;
+    for (auto kv : cameraMetadata()) {
+      if (kv.first == key && !value) continue;
+      if (kv.first == key) kv.second = *value;
+      m.push_back(kv);
+    }
+    std::string problem;
+    EXPECT_FALSE(renderViewFromMetadata(m, &problem)) << key;
+    return problem;
+  };
+  const std::string two = "1 2", word = "abc", flat = "0 0 1";
+  EXPECT_EQ(problemWith("paprsek.camera.eye", &two),
+            "paprsek.camera.eye = '1 2' is not three numbers");
+  EXPECT_EQ(problemWith("paprsek.camera.vfov", &word),
+            "paprsek.camera.vfov = 'abc' is not a field of view in (0, 180) degrees");
+  EXPECT_EQ(problemWith("paprsek.camera.resolution", nullptr),
+            "paprsek.camera.resolution is missing");
+  EXPECT_EQ(problemWith("paprsek.camera.up", &flat),
+            "paprsek.camera.up = '0 0 1' is not a direction across the view");
+}
+
+TEST(RenderView, NamesTheFirstDifference) {
+  const RenderView ref = *renderViewFromMetadata(cameraMetadata(), nullptr);
+  EXPECT_EQ(renderViewDifference(ref, ref), "");
+  RenderView v = ref;
+  v.sceneFingerprint = "00cd";
+  EXPECT_EQ(renderViewDifference(ref, v),
+            "a different scene (fingerprint 00cd against the reference's 00ab)");
+  v.sceneFingerprint = "";  // unknown: not compared
+  EXPECT_EQ(renderViewDifference(ref, v), "");
+  v = ref;
+  v.width = 256;
+  EXPECT_EQ(renderViewDifference(ref, v),
+            "a different camera.resolution (256x384 against the reference's 512x384)");
+  v = ref;
+  v.eye.x += 1.0;  // 1 unit at a view distance of 800: 1.25e-3 of it
+  v.lookAt.x += 1.0;
+  EXPECT_EQ(renderViewDifference(ref, v),
+            "a different camera.eye (279 273 -800 against the reference's 278 273 -800)");
+  v = ref;
+  v.eye.x += 1e-3;  // float rounding of a camera at this distance: inside the tolerance
+  EXPECT_EQ(renderViewDifference(ref, v), "");
+  v = ref;
+  v.lookAt = ref.eye + 0.5 * (ref.lookAt - ref.eye);  // same direction, nearer point
+  EXPECT_EQ(renderViewDifference(ref, v), "");
+  v.lookAt.y += 1.0;
+  EXPECT_NE(renderViewDifference(ref, v).find("a different camera.look_at"), std::string::npos);
+  v = ref;
+  v.up = dvec3(0, 2, -5);  // tilted towards the view: the same up axis
+  EXPECT_EQ(renderViewDifference(ref, v), "");
+  v.up = dvec3(0.01, 1, 0);
+  EXPECT_NE(renderViewDifference(ref, v).find("a different camera.up"), std::string::npos);
+  v = ref;
+  v.vfovDeg = 40;
+  EXPECT_EQ(renderViewDifference(ref, v),
+            "a different camera.vfov (40 against the reference's 39.3)");
+}
+
+TEST(RenderView, OfACameraInLocalCoordinatesIsInWorldCoordinates) {
+  CameraDesc c;
+  c.eye = vec3(1, 2, 3);
+  c.lookAt = vec3(1, 2, 0);
+  c.width = 64;
+  c.height = 32;
+  const RenderView v = renderViewOf("ff", dvec3(100, 0, 0), c);
+  EXPECT_EQ(v.eye, dvec3(101, 2, 3));
+  EXPECT_EQ(v.lookAt, dvec3(101, 2, 0));
+  EXPECT_EQ(v.width, 64);
+  EXPECT_EQ(v.sceneFingerprint, "ff");
 }
 
 }  // namespace

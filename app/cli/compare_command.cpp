@@ -2,7 +2,8 @@
 // of an image against a reference (tev's definitions, metrics/error_metrics.h), the part of
 // them the reference's own noise explains, optionally a false-colour PNG of the per-pixel
 // relative squared error on a log10 scale, and the metrics inside named regions
-// (metrics/image_regions.h).
+// (metrics/image_regions.h). Warns on stderr when the two are not of the same scene and camera
+// (io/render_view.h): the metrics then compare different pictures.
 #include <cstdio>
 
 #include "cli/args.h"
@@ -10,6 +11,7 @@
 #include "cli/output.h"
 #include "io/png.h"
 #include "io/render_merge.h"
+#include "io/render_view.h"
 #include "io/snapshot.h"
 #include "metrics/error_metrics.h"
 #include "metrics/false_colour.h"
@@ -22,6 +24,30 @@ namespace {
 std::string sppOf(const ExrImage& img) {
   const std::string* spp = img.attribute("paprsek.spp");
   return spp ? *spp + " spp" : "no paprsek metadata";
+}
+
+// The warning when IMG and REF do not show the same view, or when that cannot be checked.
+void warnIfNotComparable(const std::string& imgPath, const ExrImage& img,
+                         const std::string& refPath, const ExrImage& ref) {
+  std::string imgProblem, refProblem;
+  const auto iv = renderViewFromMetadata(img.attributes, &imgProblem);
+  const auto rv = renderViewFromMetadata(ref.attributes, &refProblem);
+  for (const auto& [path, problem] : {std::pair{&imgPath, &imgProblem}, {&refPath, &refProblem}})
+    if (!problem->empty())
+      std::fprintf(stderr, "warning: %s: %s; cannot check that both show the same view\n",
+                   path->c_str(), problem->c_str());
+  if (iv && rv) {
+    if (const std::string d = renderViewDifference(*rv, *iv); !d.empty())
+      std::fprintf(stderr,
+                   "warning: %s is not comparable with the reference %s: %s; the metrics below "
+                   "compare different pictures\n",
+                   imgPath.c_str(), refPath.c_str(), d.c_str());
+  } else if (imgProblem.empty() && refProblem.empty()) {
+    std::fprintf(stderr,
+                 "note: %s has no paprsek camera metadata; cannot check that both show the same "
+                 "scene and camera\n",
+                 (iv ? refPath : imgPath).c_str());
+  }
 }
 
 }  // namespace
@@ -52,6 +78,7 @@ int compareCommand(Args& args) {
                    "the error below is underestimated\n",
                    pos[0].c_str(), pos[1].c_str());
   }
+  warnIfNotComparable(pos[0], imgExr, pos[1], refExr);
   const FilmSnapshot img = exrToSnapshot(imgExr), ref = exrToSnapshot(refExr);
   const ErrorMetrics m = computeErrorMetrics(img.mean, ref.mean);
 

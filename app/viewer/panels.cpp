@@ -171,6 +171,16 @@ void ViewerApp::drawReferenceSection() {
     ImGui::TextDisabled("an EXR path, a dropped .exr, or --ref");
     return;
   }
+  if (!metricsPaused_.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.f, 0.75f, 0.3f, 1.f));
+    ImGui::TextWrapped("Metrics and plot paused: %s.", metricsPaused_.c_str());
+    ImGui::PopStyleColor();
+    ImGui::TextWrapped("%s", reference_.viewFromHeader
+                                 ? "R (camera reset) brings back the scene's camera."
+                                 : "The reference has no paprsek metadata: it counts as showing "
+                                   "the view it was loaded in (R: the scene's camera).");
+    return;
+  }
   if (!haveMetrics_) {
     ImGui::TextDisabled("waiting for the first full-resolution pass");
     return;

@@ -4,13 +4,20 @@
 #include <limits>
 
 #include "io/exr.h"
+#include "io/io_error.h"
 #include "io/snapshot.h"
 
 namespace paprsek::viewer {
 
-ReferenceImage loadReference(const std::string& path) {
-  const FilmSnapshot s = exrToSnapshot(readExr(path));
+ReferenceImage loadReference(const std::string& path, const RenderView& current) {
+  const ExrImage exr = readExr(path);
+  std::string problem;
+  const std::optional<RenderView> header = renderViewFromMetadata(exr.attributes, &problem);
+  if (!problem.empty()) throw IoError(path, problem);
+  const FilmSnapshot s = exrToSnapshot(exr);
   ReferenceImage r;
+  r.view = header ? *header : current;
+  r.viewFromHeader = header.has_value();
   r.path = path;
   r.width = s.width;
   r.height = s.height;
@@ -22,6 +29,11 @@ std::string referenceMismatch(const ReferenceImage& ref, int width, int height) 
   if (ref.width == width && ref.height == height) return {};
   return ref.path + " is " + std::to_string(ref.width) + "x" + std::to_string(ref.height) +
          ", the render is " + std::to_string(width) + "x" + std::to_string(height);
+}
+
+std::string referenceDifference(const ReferenceImage& ref, const RenderView& image) {
+  const std::string d = renderViewDifference(ref.view, image);
+  return d.empty() ? d : "the render has " + d;
 }
 
 void ConvergenceLog::begin(uint64_t epoch) {

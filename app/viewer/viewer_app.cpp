@@ -15,6 +15,7 @@
 #include "io/png.h"
 #include "metrics/error_metrics.h"
 #include "scene/scene_error.h"
+#include "scene/scene_fingerprint.h"
 
 namespace paprsek::viewer {
 
@@ -108,6 +109,7 @@ void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
   scene_ = std::move(loaded);
   scenePath_ = path;
   sceneField_ = path;
+  sceneFingerprint_.clear();
   const RenderSettings s = cli::settingsFor(*scene_.scene, options_.flags);
   const CameraDesc cam = resolved(scene_.scene->camera(), s);
   orbit_ = OrbitCamera(cam, orbitTarget(cam, scene_.scene->boundsMin(), scene_.scene->boundsMax()));
@@ -129,6 +131,8 @@ void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
   firstImageEpoch_ = firstFilmEpoch_ = session_->stats().epoch;
   convergence_.clear();
   haveMetrics_ = false;
+  metricsPaused_.clear();
+  metricsLoggedEpoch_ = 0;
   if (!reference_.empty() && !path.empty() && path != options_.scenePath) {
     reference_ = {};  // a reference belongs to the scene it was rendered from
     log("reference cleared=1");
@@ -233,17 +237,47 @@ bool ViewerApp::acceptCapture(Fetch what, SessionCapture& cap, double now) {
   shownStats_ = cap.stats;
   statsTime_ = now;
   shownSource_ = what;
-  if (what == Fetch::Film && !reference_.empty() &&
+  updateComparability(cap);
+  if (what == Fetch::Film && !reference_.empty() && metricsPaused_.empty() &&
       referenceMismatch(reference_, shown_.width, shown_.height).empty()) {
     metrics_ = computeErrorMetrics(shown_.mean, reference_.mean);
     haveMetrics_ = true;
     convergence_.add(cap.stats.epoch, cap.stats.seconds, cap.stats.spp, metrics_);
+    if (metricsLoggedEpoch_ != cap.stats.epoch) {
+      metricsLoggedEpoch_ = cap.stats.epoch;
+      log("metrics epoch=" + std::to_string(cap.stats.epoch) +
+          " spp=" + std::to_string(cap.stats.spp) + " relmse=" + fmt("%.6g", metrics_.relMse));
+    }
   } else if (what == Fetch::Film) {
     haveMetrics_ = false;
   }
   uploadView();
   pacer_.request(1);
   return true;
+}
+
+RenderView ViewerApp::renderViewOf(const CameraDesc& camera) {
+  if (sceneFingerprint_.empty())
+    sceneFingerprint_ = fingerprintHex(sceneFingerprint(*scene_.scene));
+  return paprsek::renderViewOf(sceneFingerprint_, scene_.scene->origin(), camera);
+}
+
+// The metrics of a reference mean something only for the view it shows: they pause (with the
+// reason in the panel and the log) while the render's camera or scene differs, and resume on
+// the first image of a comparable view (e.g. after R).
+void ViewerApp::updateComparability(const SessionCapture& cap) {
+  const std::string why = reference_.empty()
+                              ? std::string()
+                              : referenceDifference(reference_, renderViewOf(cap.camera));
+  if (why == metricsPaused_) return;
+  if (why.empty()) {
+    log("metrics-resumed epoch=" + std::to_string(cap.stats.epoch));
+  } else {
+    haveMetrics_ = false;
+    log("metrics-paused epoch=" + std::to_string(cap.stats.epoch) + " why=\"" + why + "\"");
+  }
+  metricsPaused_ = why;
+  pacer_.request(1);
 }
 
 void ViewerApp::uploadView() {
@@ -280,9 +314,9 @@ void ViewerApp::changeView(View v) {
 
 std::string ViewerApp::loadReference(const std::string& path) {
   try {
-    ReferenceImage r = viewer::loadReference(path);
     const CameraDesc c = restart_.camera();
     const RenderSettings& s = restart_.settings();
+    ReferenceImage r = viewer::loadReference(path, renderViewOf(resolved(c, s)));
     const std::string mismatch =
         referenceMismatch(r, s.width ? s.width : c.width, s.height ? s.height : c.height);
     if (!mismatch.empty()) {
@@ -294,9 +328,13 @@ std::string ViewerApp::loadReference(const std::string& path) {
     referenceField_ = path;
     selectReferenceTab_ = true;
     convergence_.clear();
+    haveMetrics_ = false;
+    metricsPaused_.clear();
+    metricsLoggedEpoch_ = 0;
     policy_.invalidate();
     setStatus("reference " + path, false);
-    log("reference path=" + path);
+    log("reference path=" + path +
+        " view=" + (reference_.viewFromHeader ? "header" : "camera-at-loading"));
     return "";
   } catch (const IoError& e) {
     setStatus(e.what(), true);

@@ -93,6 +93,8 @@ class ViewerApp final : public ScriptHost {
   Rect imageRect() const;
   void changeSettings(const RenderSettings& s);
   void changeView(View v);
+  RenderView renderViewOf(const CameraDesc& camera);
+  void updateComparability(const SessionCapture& cap);
 
   // viewer_input.cpp: events, keys, drags, drops.
   void handleEvents();
@@ -146,6 +148,11 @@ class ViewerApp final : public ScriptHost {
   ConvergenceLog convergence_;
   ErrorMetrics metrics_;
   bool haveMetrics_ = false;
+  /// Why the shown image is not comparable with the reference ("" when it is): the metrics
+  /// and the plot pause meanwhile.
+  std::string metricsPaused_;
+  uint64_t metricsLoggedEpoch_ = 0;  ///< the epoch whose first metrics were logged
+  std::string sceneFingerprint_;     ///< of scene_, computed when first needed
   std::string referenceField_, sceneField_, snapshotFolder_;
 
   // Background work and messages.

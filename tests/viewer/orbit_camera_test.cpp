@@ -3,6 +3,7 @@
 // without crossing the target, frames a box so that the box is in view, and resets.
 #include <gtest/gtest.h>
 
+#include "io/render_view.h"
 #include "viewer/orbit_camera.h"
 
 namespace paprsek::viewer {
@@ -34,6 +35,32 @@ TEST(OrbitCamera, StartsExactlyAtTheSceneCamera) {
   EXPECT_EQ(d.width, c.width);
   EXPECT_EQ(d.vfovDeg, c.vfovDeg);
   EXPECT_NEAR(o.distance(), 1080.f, 1e-3f);
+}
+
+// The reference check (io/render_view.h) against the orbit camera: the scene's camera rebuilt
+// by the orbit (its look_at moved to the target), a camera that went round and back, and one
+// after R all count as the reference's view; the smallest orbit, pan and dolly steps do not.
+TEST(OrbitCamera, TheReferenceCheckToleratesRoundingButNoMove) {
+  const CameraDesc c = cornellCamera();
+  const dvec3 origin(278.0, 273.0, 280.0);
+  const RenderView ref = renderViewOf("f", origin, c);
+  const auto differs = [&](const OrbitCamera& o) {
+    return renderViewDifference(ref, renderViewOf("f", origin, o.desc()));
+  };
+  OrbitCamera o(c, vec3(0.f, 0.f, 0.f));
+  EXPECT_EQ(differs(o), "");
+  for (int i = 0; i < 10; ++i) o.orbit(37.f, -11.f);
+  for (int i = 0; i < 10; ++i) o.orbit(-37.f, 11.f);
+  EXPECT_EQ(differs(o), "") << "round and back";
+  o.orbit(1.f, 0.f);
+  EXPECT_NE(differs(o).find("camera.eye"), std::string::npos);
+  o.reset();
+  EXPECT_EQ(differs(o), "");
+  o.pan(1.f, 0.f, 240.f);
+  EXPECT_NE(differs(o), "");
+  o.reset();
+  o.dolly(0.1f);
+  EXPECT_NE(differs(o).find("camera.eye"), std::string::npos);
 }
 
 TEST(OrbitCamera, StartsAtATiltedCameraToo) {

@@ -31,12 +31,59 @@ TEST(Reference, LoadsTheMainLayerAndChecksSize) {
   img.layers.push_back(l);
   const std::string path = dir + "/reference_test.exr";
   writeExr(path, img);
-  const ReferenceImage r = loadReference(path);
+  RenderView current;
+  current.width = 3;
+  current.height = 2;
+  current.sceneFingerprint = "0a";
+  const ReferenceImage r = loadReference(path, current);
   ASSERT_EQ(r.mean.size(), 6u);
   EXPECT_EQ(r.mean[4], vec3(4.f, 0.5f, 2.f));
   EXPECT_EQ(referenceMismatch(r, 3, 2), "");
   EXPECT_EQ(referenceMismatch(r, 4, 2), path + " is 3x2, the render is 4x2");
-  EXPECT_THROW(loadReference(dir + "/missing.exr"), IoError);
+  EXPECT_THROW(loadReference(dir + "/missing.exr", current), IoError);
+  // No paprsek metadata: it shows the view it was loaded in.
+  EXPECT_FALSE(r.viewFromHeader);
+  EXPECT_EQ(referenceDifference(r, current), "");
+  RenderView moved = current;
+  moved.eye.z += 0.5;
+  EXPECT_EQ(referenceDifference(r, moved).rfind("the render has a different camera.eye (", 0), 0u)
+      << referenceDifference(r, moved);
+}
+
+TEST(Reference, TakesItsViewFromThePaprsekHeader) {
+  const std::string dir = PAPRSEK_TEST_OUTPUT;
+  std::filesystem::create_directories(dir);
+  ExrImage img;
+  img.width = 2;
+  img.height = 1;
+  img.layers.push_back(ExrLayer{});
+  img.layers[0].data.assign(6, 1.f);
+  img.attributes = {{"paprsek.camera.eye", "0 0 5"},      {"paprsek.camera.look_at", "0 0 0"},
+                    {"paprsek.camera.up", "0 1 0"},       {"paprsek.camera.vfov", "40"},
+                    {"paprsek.camera.resolution", "2 1"}, {"paprsek.scene_fingerprint", "0b"}};
+  const std::string path = dir + "/reference_header_test.exr";
+  writeExr(path, img);
+  RenderView current;  // the viewer's view: ignored, the header says what the reference shows
+  current.width = 2;
+  current.height = 1;
+  const ReferenceImage r = loadReference(path, current);
+  EXPECT_TRUE(r.viewFromHeader);
+  EXPECT_EQ(r.view.eye, dvec3(0, 0, 5));
+  RenderView same = r.view;
+  EXPECT_EQ(referenceDifference(r, same), "");
+  same.sceneFingerprint = "0c";
+  EXPECT_EQ(referenceDifference(r, same),
+            "the render has a different scene (fingerprint 0c against the reference's 0b)");
+  // Camera metadata that does not parse: an error naming the file and the attribute.
+  img.attributes[3].second = "wide";
+  writeExr(path, img);
+  try {
+    loadReference(path, current);
+    ADD_FAILURE() << "a bad paprsek.camera.vfov loaded";
+  } catch (const IoError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              path + ": paprsek.camera.vfov = 'wide' is not a field of view in (0, 180) degrees");
+  }
 }
 
 TEST(ConvergenceLog, RestartsWithEachEpochAndKeepsTimeIncreasing) {

@@ -209,6 +209,71 @@ TEST(ViewerSmoke, ReferenceMetricsAndOpeningAScene) {
     EXPECT_GT(distinctColours(readPng(dir / name), 0, 0, 500, 560), 20u) << name;
 }
 
+// Metrics against a reference run only while the render shows the reference's view: an orbit
+// pauses them (the log and the panel say why), R brings them back. A reference with paprsek
+// metadata shows the camera of its header; one without shows the view it was loaded in.
+TEST(ViewerSmoke, MetricsPauseWhileTheCameraDiffersFromTheReference) {
+  REQUIRE_XVFB();
+  const fs::path dir = freshDir("smoke-comparable");
+  const std::string ref = (dir / "ref.exr").string();
+  ASSERT_EQ(std::system((std::string(PAPRSEK_EXE) +
+                         " render --width 96 --height 96 --spp 64 --seed 7 --quiet -o " + ref)
+                            .c_str()),
+            0);
+  const auto relMseAt = [](const std::string& log, const std::string& line) {
+    std::smatch m;
+    if (!std::regex_search(log, m, std::regex(line + R"( .*relmse=(\S+))"))) return -1.0;
+    return std::stod(m[1]);
+  };
+  {
+    const std::string script =
+        "timeout 60; wait-spp 4; orbit 60 -20; wait-spp 4; screenshot " +
+        (dir / "paused.png").string() + "; key r; wait-spp 4; quit";
+    const ViewerRun run = underXvfb(dir, viewerCommand(dir, script) + " --ref " + ref);
+    ASSERT_EQ(run.exitCode, 0) << run.log << run.errors;
+    EXPECT_NE(run.log.find("reference path=" + ref + " view=header"), std::string::npos) << run.log;
+    const size_t live = run.log.find("metrics epoch=1 ");
+    const size_t paused =
+        run.log.find("metrics-paused epoch=2 why=\"the render has a different camera.eye (");
+    const size_t resumed = run.log.find("metrics-resumed epoch=3");
+    const size_t liveAgain = run.log.find("metrics epoch=3 ");
+    ASSERT_NE(live, std::string::npos) << run.log;
+    ASSERT_NE(paused, std::string::npos) << run.log;
+    ASSERT_NE(resumed, std::string::npos) << run.log;
+    ASSERT_NE(liveAgain, std::string::npos) << run.log;
+    EXPECT_LT(live, paused);
+    EXPECT_LT(paused, resumed);
+    EXPECT_LT(resumed, liveAgain);
+    EXPECT_EQ(run.log.find("metrics epoch=2 "), std::string::npos) << "metrics of the orbited view";
+    // After R the metrics are of the reference's view again: the final relMSE (at 4 spp or
+    // more, against 64 spp; 0.01-0.2 measured) is far below that of two different pictures
+    // (about 10: the orbited view against the reference, measured below).
+    const double first = relMseAt(run.log, "metrics epoch=1"), last = relMseAt(run.log, "stats");
+    EXPECT_GT(first, 0.0) << run.log;
+    EXPECT_GT(last, 0.0) << run.log;
+    EXPECT_LT(last, 1.0) << run.log;
+  }
+  {
+    // The same pixels without paprsek metadata: loaded after the orbit, the reference counts
+    // as showing the orbited view, so there the metrics run, and R pauses them.
+    ExrImage bare = readExr(ref);
+    bare.attributes.clear();
+    const std::string bareRef = (dir / "bare.exr").string();
+    writeExr(bareRef, bare);
+    const std::string script = "timeout 60; orbit 60 -20; wait-spp 2; ref " + bareRef +
+                               "; wait-frames 2; key r; wait-spp 2; quit";
+    const ViewerRun run = underXvfb(dir, viewerCommand(dir, script));
+    ASSERT_EQ(run.exitCode, 0) << run.log << run.errors;
+    EXPECT_NE(run.log.find("view=camera-at-loading"), std::string::npos) << run.log;
+    // What the metrics say of a reference that does not show the view: nonsense (the bug of
+    // issue 13), which is why a reference with metadata is checked against its header.
+    EXPECT_GT(relMseAt(run.log, "metrics epoch=2"), 1.0) << run.log;
+    EXPECT_NE(run.log.find("metrics-paused epoch=3 why=\"the render has a different camera.eye"),
+              std::string::npos)
+        << run.log;
+  }
+}
+
 // A reference of the same scene: the stats line carries its metrics, and a render at more spp
 // has a smaller relMSE than one at fewer (the error falls as the render converges).
 TEST(ViewerSmoke, MetricsFallAsTheRenderConverges) {
@@ -226,7 +291,7 @@ TEST(ViewerSmoke, MetricsFallAsTheRenderConverges) {
                             " --script \"timeout 60; wait-spp " + std::to_string(spp) + "; quit\"";
     const ViewerRun run = underXvfb(dir, cmd);
     std::smatch m;
-    EXPECT_TRUE(std::regex_search(run.log, m, std::regex(R"(relmse=(\S+))"))) << run.log;
+    EXPECT_TRUE(std::regex_search(run.log, m, std::regex(R"(stats .*relmse=(\S+))"))) << run.log;
     return m.size() > 1 ? std::stod(m[1]) : -1.0;
   };
   const double coarse = relMse(2), fine = relMse(32);
