@@ -54,6 +54,10 @@ render options:
   --exr-compression C     zip, zips, piz, rle (default: lossless, fastest to write at
                           high resolutions) or none
   --quiet                 no progress bar
+  --target-relmse X       stop once the relMSE estimated from the film's variance / spp is
+                          at most X (not before 16 spp); --spp and --time cap it. Unbiased
+                          for independent samples; overstates sobol's and zsobol's error
+                          (then it stops late, never early)
 
 reference options:
   -o FILE.exr             output, rewritten at every checkpoint
@@ -63,6 +67,7 @@ reference options:
   --resume                continue FILE.exr from its last checkpoint
   --layers SET            as render
   --print-range           print the whole reference's samples (SEED:FIRST+COUNT), render nothing
+  --target-relmse X       stop at the first checkpoint estimated at relMSE <= X (one job)
 
 merge options:  -o OUT.exr (a PNG is written beside), --exposure E
   --expect RANGES         refuse unless the renders hold these samples (SEED:FIRST+COUNT,...),

@@ -32,6 +32,7 @@ add_library(paprsek_renderer STATIC
   metrics/convergence.cpp
   metrics/convergence_part.cpp
   metrics/error_metrics.cpp
+  metrics/estimated_error.cpp
   metrics/false_colour.cpp
   metrics/image_regions.cpp
   metrics/reference_noise.cpp

@@ -21,6 +21,8 @@
 
 #include "io/exr.h"
 #include "io/snapshot.h"
+#include "metrics/error_metrics.h"
+#include "metrics/reference_noise.h"
 #include "temp_dir.h"
 
 namespace paprsek {
@@ -319,6 +321,70 @@ TEST(CliLimits, EnormousMeshIsReportedNotACrash) {
   EXPECT_EQ(ok.exitCode, 0) << ok.err;
 }
 #endif
+
+// --target-relmse: a render stops once the relMSE estimated from its own variance reaches the
+// target, and its relMSE against an independent reference is then near the target too. The
+// stopping point depends only on the seed (spp targets raised with continueTo, bit-identical
+// whatever the thread count), so the check cannot flake; the bound leaves room for the
+// estimate's own noise and the reference's.
+TEST(CliTarget, RenderStopsAtTheTargetErrorAgainstAReference) {
+  const test::TempDir dir;
+  const std::string ref = dir.file("ref.exr"), img = dir.file("img.exr");
+  const std::vector<std::string> common = {
+      "--width", "32", "--height", "32", "--sampler", "independent", "--threads", "2", "--quiet"};
+  std::vector<std::string> refArgs = {"reference", "--spp", "2048", "--seed", "1", "-o", ref};
+  refArgs.insert(refArgs.end(), common.begin(), common.end());
+  ASSERT_EQ(runPaprsek(dir, refArgs).exitCode, 0);
+  const double target = 0.02;
+  std::vector<std::string> args = {"render", "--target-relmse", "0.02", "--seed", "2", "-o", img};
+  args.insert(args.end(), common.begin(), common.end());
+  const RunResult run = runPaprsek(dir, args);
+  ASSERT_EQ(run.exitCode, 0) << run.err;
+  EXPECT_TRUE(contains(run.err, "reached the target 0.02")) << run.err;
+  ASSERT_TRUE(std::filesystem::exists(dir.file("img.png")));
+  const ExrImage exr = readExr(img);
+  ASSERT_NE(exr.attribute("paprsek.estimated_relmse"), nullptr);
+  const double estimated = std::stod(*exr.attribute("paprsek.estimated_relmse"));
+  const int spp = std::stoi(*exr.attribute("paprsek.spp"));
+  EXPECT_LE(estimated, target);
+  EXPECT_GE(spp, 16);
+  EXPECT_LT(spp, 2048) << "a target this loose is reached long before the reference's spp";
+  const FilmSnapshot a = exrToSnapshot(exr), r = exrToSnapshot(readExr(ref));
+  const double measured = computeErrorMetrics(a.mean, r.mean).relMse;
+  const double refNoise = referenceNoiseRelMse(r).value_or(0.0);
+  EXPECT_LT(measured, 1.5 * target + refNoise) << "estimated " << estimated << " at " << spp;
+  // It stopped near the target, not far past it: half the spp would have missed it.
+  EXPECT_GT(measured, 0.25 * target) << "estimated " << estimated << " at " << spp;
+}
+
+TEST(CliTarget, BadTargetsAreRefused) {
+  const test::TempDir dir;
+  for (const char* bad : {"0", "-1", "abc", "inf"}) {
+    const RunResult run =
+        runPaprsek(dir, {"render", "--target-relmse", bad, "-o", dir.file("x.exr")});
+    EXPECT_NE(run.exitCode, 0) << bad;
+    EXPECT_TRUE(contains(run.err, "--target-relmse")) << bad << ": " << run.err;
+  }
+  const RunResult jobs = runPaprsek(dir, {"reference", "--spp", "8", "--jobs", "2",
+                                          "--target-relmse", "0.1", "-o", dir.file("r.exr")});
+  EXPECT_NE(jobs.exitCode, 0);
+  EXPECT_TRUE(contains(jobs.err, "--target-relmse needs one job")) << jobs.err;
+}
+
+TEST(CliTarget, ReferenceStopsAtTheFirstCheckpointAtTheTarget) {
+  const test::TempDir dir;
+  const std::string ref = dir.file("ref.exr");
+  const RunResult run = runPaprsek(
+      dir, {"reference", "--spp", "4096", "--checkpoint", "16", "--target-relmse", "0.05",
+            "--width", "16", "--height", "16", "--sampler", "independent", "--quiet", "-o", ref});
+  ASSERT_EQ(run.exitCode, 0) << run.err;
+  const ExrImage exr = readExr(ref);
+  const int spp = std::stoi(*exr.attribute("paprsek.spp"));
+  EXPECT_LT(spp, 4096);
+  EXPECT_EQ(spp % 16, 0) << "at a checkpoint";
+  EXPECT_LE(std::stod(*exr.attribute("paprsek.estimated_relmse")), 0.05);
+  EXPECT_TRUE(std::filesystem::exists(dir.file("ref.png")));
+}
 
 // compare warns when the image and the reference show different views.
 TEST(CliCompare, WarnsNamingTheDifferingCameraField) {

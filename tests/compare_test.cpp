@@ -6,6 +6,7 @@
 #include "io/render_view.h"
 #include "io/snapshot.h"
 #include "metrics/error_metrics.h"
+#include "metrics/estimated_error.h"
 #include "metrics/false_colour.h"
 #include "metrics/reference_noise.h"
 
@@ -177,6 +178,38 @@ TEST(RenderView, OfACameraInLocalCoordinatesIsInWorldCoordinates) {
   EXPECT_EQ(v.lookAt, dvec3(101, 2, 0));
   EXPECT_EQ(v.width, 64);
   EXPECT_EQ(v.sceneFingerprint, "ff");
+}
+
+// The relMSE a film estimates of itself (what --target-relmse stops on), on known numbers.
+TEST(EstimatedRelMse, KnownFilmAndItsGuards) {
+  FilmSnapshot f;
+  f.width = 2;
+  f.height = 1;
+  f.mean = {vec3(1.f), vec3(0.f)};
+  f.variance = {vec3(2.f), vec3(0.5f)};
+  f.spp = {4, 16};
+  RelMseEstimate e = estimateRelMse(f);
+  // Pixel 0: Var(m) = 2/4, r^2 estimated as 1 - 0.5; pixel 1: Var(m) = 0.5/16, r^2 as 0.
+  const double p0 = 0.5 / (0.5 + 0.01), p1 = (0.5 / 16) / 0.01;
+  EXPECT_NEAR(e.relMse(), (p0 + p1) / 2, 1e-9);
+  EXPECT_EQ(e.minSpp(), 4u);
+  EXPECT_FALSE(e.valid()) << "below kMinSpp samples";
+  f.spp = {RelMseEstimate::kMinSpp, 64};
+  EXPECT_TRUE(estimateRelMse(f).valid());
+  // Bands add up to the whole film; non-finite pixels are skipped.
+  FilmSnapshot a = f, b = f;
+  a.mean.resize(1), a.variance.resize(1), a.spp.resize(1);
+  b.mean.erase(b.mean.begin()), b.variance.erase(b.variance.begin()), b.spp.erase(b.spp.begin());
+  RelMseEstimate sum;
+  sum.add(a);
+  sum.add(b);
+  EXPECT_NEAR(sum.relMse(), estimateRelMse(f).relMse(), 1e-12);
+  f.mean[1] = vec3(NAN);
+  EXPECT_EQ(estimateRelMse(f).pixels(), 1u);
+  f.variance.clear();
+  EXPECT_THROW(estimateRelMse(f), std::invalid_argument);
+  EXPECT_TRUE(relMseEstimateIsUnbiased(SamplerType::Independent));
+  EXPECT_FALSE(relMseEstimateIsUnbiased(SamplerType::Sobol));
 }
 
 }  // namespace

@@ -5,9 +5,12 @@
 // `paprsek merge` combines the parts exactly. --resume continues an interrupted reference from
 // its last checkpoint (same scene and settings, checked like merge does). --print-range prints
 // the samples of the whole reference (all K jobs), e.g. "0:0+256", and renders nothing: what
-// `paprsek merge --expect` checks a job array's parts against.
+// `paprsek merge --expect` checks a job array's parts against. --target-relmse X ends it early
+// at the first checkpoint whose relMSE estimated from its own variance
+// (metrics/estimated_error.h) is at most X (one job only: a part's error is not the merge's).
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -18,6 +21,7 @@
 #include "io/png.h"
 #include "io/render_merge.h"
 #include "io/snapshot.h"
+#include "metrics/estimated_error.h"
 #include "session/render_session.h"
 
 namespace paprsek::cli {
@@ -42,6 +46,7 @@ int referenceCommand(Args& args) {
   const bool resume = args.takeFlag("--resume");
   const bool printRange = args.takeFlag("--print-range");
   const bool quiet = args.takeFlag("--quiet");
+  const std::optional<std::string> targetFlag = args.take("--target-relmse");
   const unsigned layers = parseLayers(args.take("--layers").value_or("none"));
   const std::vector<SettingField> flags = args.takeSettingFlags();
   const std::vector<std::string> pos = args.positionals();
@@ -58,6 +63,16 @@ int referenceCommand(Args& args) {
     sppGiven = sppGiven || f.key == "spp";
   }
   if (!sppGiven) throw UsageError("reference needs --spp N (the total of all jobs)");
+  double target = 0;
+  if (targetFlag) {
+    target = parseFloat(*targetFlag, "--target-relmse");
+    if (!(target > 0) || !std::isfinite(target))
+      throw UsageError("--target-relmse: '" + *targetFlag + "' is not a positive number");
+    if (jobs > 1)
+      throw UsageError(
+          "--target-relmse needs one job: the error of a part is not that of the "
+          "merged reference (give --jobs 1)");
+  }
   if (!printRange) checkWritableFolder(*out);
 
   const LoadedScene loaded = loadScene(pos.empty() ? "" : pos[0]);
@@ -119,7 +134,19 @@ int referenceCommand(Args& args) {
                                                    renderMetadata(*loaded.scene, session.settings(),
                                                                   session.camera(), st))};
     const ExrImage image = done ? mergeRenders({*done, std::move(part)}).image : part.image;
-    writeExr(*out, image);
+    RelMseEstimate estimate;
+    if (targetFlag) {
+      estimate = estimateRelMse(exrToSnapshot(image));
+      ExrImage marked = image;
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.9g", target);
+      marked.attributes.emplace_back("paprsek.target_relmse", buf);
+      std::snprintf(buf, sizeof buf, "%.9g", estimate.relMse());
+      marked.attributes.emplace_back("paprsek.estimated_relmse", buf);
+      writeExr(*out, marked);
+    } else {
+      writeExr(*out, image);
+    }
     if (!quiet) {
       const double eta = st.spp > 0 ? st.seconds * (double(spp) / st.spp - 1.0) : 0.0;
       std::fprintf(stderr, "checkpoint %s: samples %d..%d | %.2f Mrays/s | %s | ETA %s\n",
@@ -127,7 +154,24 @@ int referenceCommand(Args& args) {
                    st.seconds > 0 ? st.rays / st.seconds * 1e-6 : 0.0,
                    formatSeconds(st.seconds).c_str(), formatSeconds(eta).c_str());
     }
-    if (st.spp >= spp) break;
+    if (targetFlag && estimate.valid() && estimate.relMse() <= target) {
+      if (!quiet)
+        std::fprintf(stderr, "estimated relMSE %.4g reached the target %.4g at sample %d%s\n",
+                     estimate.relMse(), target, start + st.spp - 1,
+                     relMseEstimateIsUnbiased(settings.sampler)
+                         ? ""
+                         : " (an independent-samples estimate: it overstates the error of this "
+                           "low-discrepancy sampler)");
+      break;
+    }
+    if (st.spp >= spp) {
+      if (targetFlag)
+        std::fprintf(stderr,
+                     "warning: estimated relMSE %.4g has not reached the target %.4g "
+                     "in --spp %d\n",
+                     estimate.relMse(), target, total);
+      break;
+    }
     session.continueTo(std::min(spp, st.spp + step));
   }
   session.stop();

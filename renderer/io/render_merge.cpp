@@ -20,7 +20,8 @@ const char* const kPerJob[] = {"paprsek.seconds",        "paprsek.sample_ranges"
                                "paprsek.scene",  // a path: the fingerprint says what it is
                                "paprsek.setting.seed",   "paprsek.setting.first-sample",
                                "paprsek.setting.spp",    "paprsek.setting.time",
-                               "paprsek.setting.threads", "paprsek.partial_layers"};
+                               "paprsek.setting.threads", "paprsek.partial_layers",
+                               "paprsek.target_relmse",  "paprsek.estimated_relmse"};
 
 uint64_t attrU64(const RenderFile& f, const std::string& key, uint64_t fallback) {
   const std::string* v = f.image.attribute(key);
