@@ -53,6 +53,14 @@ endif()
 add_subdirectory(renderer)
 add_subdirectory(app)
 
+# `cmake --install build --prefix P`: P/bin/paprsek and its assets under P/share/paprsek. Scenes
+# name their environment maps relative to themselves (../envmaps/...), so the folders keep the
+# source tree's layout and an installed tree works wherever it is moved.
+include(GNUInstallDirs)
+install(TARGETS paprsek RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY assets/scenes assets/envmaps assets/regions
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/paprsek)
+
 if(PAPRSEK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

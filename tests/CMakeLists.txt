@@ -105,6 +105,11 @@ add_custom_target(concurrency_tests DEPENDS ${concurrency_tests})
 # The command-line tools end to end (reference, merge, compare, converge).
 add_test(NAME cli_tools COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_tools_test.sh $<TARGET_FILE:paprsek>)
 
+# cmake --install into a temporary prefix, moved elsewhere; the installed binary renders the
+# installed scenes (with their environment maps) and compares with the installed regions.
+add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(install PROPERTIES TIMEOUT 300)
+
 # scripts/slurm/ on a private single-node Slurm cluster (root; munge + slurm-wlm). Label
 # `slurm`: the release stage of scripts/test.sh runs it, the sanitizer stages do not (it tests
 # the scripts and the scheduler; the binary's code is covered by cli_tools there).
