@@ -41,6 +41,8 @@ view options (keys: press H in the viewer):
   --max-fps F             frame-rate cap (default 30)
   --script "CMD; CMD"     scripted input, or a file of commands (see app/viewer/script.h)
   --log                   machine-readable "[viewer] ..." lines on stdout
+  --target-relmse X       pause each view once its estimated relMSE is at most X (as render;
+                          the panel shows the estimate and the predicted time to reach X)
   --layers SET            optional film layers from the start (as render; a view adds
                           its own when opened)
 

@@ -97,6 +97,14 @@ float parseFloat(const std::string& text, const std::string& flag) {
   return v;
 }
 
+double parseTargetRelMse(const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v) || !(v > 0))
+    throw UsageError("--target-relmse: '" + text + "' is not a positive number");
+  return v;
+}
+
 std::string formatSeconds(double s) {
   char buf[64];
   if (s < 60)

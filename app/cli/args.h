@@ -60,6 +60,9 @@ RenderSettings settingsFor(const Scene& scene, const std::vector<SettingField>& 
 /// A float command-line value; throws UsageError naming `flag`.
 float parseFloat(const std::string& text, const std::string& flag);
 
+/// The value of --target-relmse: a positive finite number; throws UsageError naming the flag.
+double parseTargetRelMse(const std::string& text);
+
 /// Human-readable duration, e.g. "1m 05s" or "3.2 s".
 std::string formatSeconds(double s);
 

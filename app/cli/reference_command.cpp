@@ -63,11 +63,8 @@ int referenceCommand(Args& args) {
     sppGiven = sppGiven || f.key == "spp";
   }
   if (!sppGiven) throw UsageError("reference needs --spp N (the total of all jobs)");
-  double target = 0;
+  const double target = targetFlag ? parseTargetRelMse(*targetFlag) : 0.0;
   if (targetFlag) {
-    target = parseFloat(*targetFlag, "--target-relmse");
-    if (!(target > 0) || !std::isfinite(target))
-      throw UsageError("--target-relmse: '" + *targetFlag + "' is not a positive number");
     if (jobs > 1)
       throw UsageError(
           "--target-relmse needs one job: the error of a part is not that of the "

@@ -75,12 +75,7 @@ int renderCommand(Args& args) {
   const std::vector<std::string> pos = args.positionals();
   if (pos.size() > 1)
     throw UsageError("render takes one scene file, got " + std::to_string(pos.size()));
-  double target = 0;
-  if (targetFlag) {
-    target = parseFloat(*targetFlag, "--target-relmse");
-    if (!(target > 0) || !std::isfinite(target))
-      throw UsageError("--target-relmse: '" + *targetFlag + "' is not a positive number");
-  }
+  const double target = targetFlag ? parseTargetRelMse(*targetFlag) : 0.0;
   const LoadedScene loaded = loadScene(pos.empty() ? "" : pos[0]);
   RenderSettings settings = settingsFor(*loaded.scene, flags);
   int cap = settings.spp;  // --target-relmse: the spp cap (0: none)

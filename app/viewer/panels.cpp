@@ -78,11 +78,37 @@ void ViewerApp::drawPanel() {
   ImGui::End();
 }
 
+void ViewerApp::drawTargetSection() {
+  if (!(options_.targetRelMse > 0) || !session_) return;
+  heading("Target error");
+  const SessionStats st = session_->stats();
+  row("target relMSE", "%.4g", options_.targetRelMse);
+  if (estimateEpoch_ != st.epoch || !estimate_.valid()) {
+    ImGui::TextDisabled("estimated from %u spp on (now %d)", RelMseEstimate::kMinSpp, st.spp);
+    return;
+  }
+  const double est = estimate_.relMse();
+  row("estimated", "%.4g", est);
+  if (targetReachedEpoch_ == st.epoch) {
+    ImGui::Text("reached at %.1f s", estimateSeconds_);
+  } else {
+    // The estimate is a variance over spp: it falls as 1 / time.
+    row("predicted", "%s more",
+        cli::formatSeconds(estimateSeconds_ * (est / options_.targetRelMse - 1.0)).c_str());
+  }
+  if (!relMseEstimateIsUnbiased(restart_.activeSettings().sampler))
+    ImGui::TextWrapped(
+        "%s: an independent-samples estimate, too high for this sampler (stops "
+        "late, never early)",
+        name(restart_.activeSettings().sampler));
+}
+
 void ViewerApp::drawRenderSection() {
   const bool paused = session_ && session_->stats().paused;
   if (ImGui::Button(paused ? "Resume (Space)" : "Pause (Space)")) apply(Action::TogglePause);
   ImGui::SameLine();
   ImGui::TextDisabled("every change restarts accumulation");
+  drawTargetSection();
   RenderSettings s = restart_.settings();
   if (settingsEditor_.draw(s)) changeSettings(s);
 }

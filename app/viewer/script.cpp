@@ -21,7 +21,7 @@ constexpr Signature kCommands[] = {
     {"dolly", 1, 1, "STEPS"},      {"key", 1, 0, "CHORD"},      {"set", 2, 0, "KEY VALUE"},
     {"view", 1, 0, "NAME"},        {"exposure", 1, 1, "STOPS"}, {"ref", -1, 0, "FILE.exr"},
     {"open", -1, 0, "SCENE.json"}, {"snapshot", 0, 0, ""},      {"screenshot", -1, 0, "FILE.png"},
-    {"timeout", 1, 1, "SECONDS"},  {"quit", 0, 0, ""},
+    {"timeout", 1, 1, "SECONDS"},  {"quit", 0, 0, ""},          {"wait-paused", 0, 0, ""},
 };
 
 bool isNumber(const std::string& s) {
@@ -138,6 +138,7 @@ bool ScriptRunner::run(const ScriptCommand& c, ScriptHost& host, double now) {
   if (n == "wait-preview") return !host.busy() && host.showsCurrentEpoch();
   if (n == "wait-frames") return host.framesDrawn() >= startFrame_ + uint64_t(num(c, 0));
   if (n == "wait-snapshots") return host.pendingSnapshots() == 0;
+  if (n == "wait-paused") return !host.busy() && host.stats().paused;
   if (n == "sleep") return now - startTime_ >= num(c, 0);
   if (n == "orbit")
     host.orbit(float(num(c, 0)), float(num(c, 1)));

@@ -7,6 +7,7 @@
 //   wait-setting K V    until the session renders with setting K = V (e.g. after a key)
 //   wait-frames N       until N more frames were drawn
 //   wait-snapshots      until every snapshot is written
+//   wait-paused         until the session is paused (e.g. by --target-relmse)
 //   sleep S             seconds
 //   orbit DX DY         a left drag of (DX, DY) pixels      pan DX DY   a middle drag
 //   dolly STEPS         wheel steps (positive: towards the target)

@@ -40,6 +40,7 @@ int viewCommand(Args& args, bool renderWithoutDisplay) {
     if (o.maxFps < 1 || o.maxFps > 1000) throw UsageError("--max-fps: must be in [1, 1000]");
   }
   o.log = args.takeFlag("--log");
+  if (auto t = args.take("--target-relmse")) o.targetRelMse = parseTargetRelMse(*t);
   if (auto l = args.take("--layers")) o.layers = cli::parseLayers(*l);
   const std::vector<SettingField> flags = args.takeSettingFlags();
   const std::vector<std::string> pos = args.positionals();

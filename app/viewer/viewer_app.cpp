@@ -202,6 +202,10 @@ void ViewerApp::applyRestart(double now) {
   }
   restartMs_ = (nowSeconds() - t0) * 1e3;
   restartTime_ = now;
+  if (pausedByTarget_) {  // the new view renders towards the target again
+    session_->setPaused(false);
+    pausedByTarget_ = false;
+  }
   const SessionStats st = session_->stats();
   firstImageEpoch_ = firstFilmEpoch_ = st.epoch;
   log("restart epoch=" + std::to_string(st.epoch) + " cause=" + cause +
@@ -238,6 +242,7 @@ bool ViewerApp::acceptCapture(Fetch what, SessionCapture& cap, double now) {
   statsTime_ = now;
   shownSource_ = what;
   updateComparability(cap);
+  if (what == Fetch::Film) checkTarget(cap);
   if (what == Fetch::Film && !reference_.empty() && metricsPaused_.empty() &&
       referenceMismatch(reference_, shown_.width, shown_.height).empty()) {
     metrics_ = computeErrorMetrics(shown_.mean, reference_.mean);
@@ -278,6 +283,30 @@ void ViewerApp::updateComparability(const SessionCapture& cap) {
   }
   metricsPaused_ = why;
   pacer_.request(1);
+}
+
+// --target-relmse: the estimate of the film just fetched; the epoch pauses once it reaches the
+// target (Space resumes it; a restart resumes too, towards the target again).
+void ViewerApp::checkTarget(const SessionCapture& cap) {
+  if (!(options_.targetRelMse > 0) || shown_.variance.empty()) return;
+  estimate_ = estimateRelMse(shown_);
+  estimateSeconds_ = cap.stats.seconds;
+  estimateEpoch_ = cap.stats.epoch;
+  if (!estimate_.valid() || estimate_.relMse() > options_.targetRelMse ||
+      targetReachedEpoch_ == cap.stats.epoch)
+    return;
+  targetReachedEpoch_ = cap.stats.epoch;
+  if (!cap.stats.paused) {
+    session_->setPaused(true);
+    pausedByTarget_ = true;
+  }
+  log("target-reached epoch=" + std::to_string(cap.stats.epoch) +
+      " spp=" + std::to_string(cap.stats.spp) + " seconds=" + fmt("%.3f", cap.stats.seconds) +
+      " estimated_relmse=" + fmt("%.6g", estimate_.relMse()) +
+      " target=" + fmt("%.6g", options_.targetRelMse));
+  setStatus("estimated relMSE " + fmt("%.3g", estimate_.relMse()) + " reached the target at " +
+                std::to_string(cap.stats.spp) + " spp: paused (Space resumes)",
+            false);
 }
 
 void ViewerApp::uploadView() {

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "cli/args.h"
+#include "metrics/estimated_error.h"
 #include "session/render_session.h"
 #include "viewer/display.h"
 #include "viewer/display_policy.h"
@@ -38,8 +39,10 @@ struct ViewerOptions {
   int windowWidth = 0, windowHeight = 0;  ///< 0: fit the image
   int previewBlock = -1;                  ///< -1: chosen from the resolution; 0: off
   double maxFps = 30.0;
-  bool log = false;  ///< machine-readable "[viewer] ..." lines on stdout (on with a script)
+  bool log = false;     ///< machine-readable "[viewer] ..." lines on stdout (on with a script)
   unsigned layers = 0;  ///< optional film layers from the start (--layers); views add theirs
+  /// --target-relmse: pause each epoch once the film's estimated relMSE is at most this (0: off)
+  double targetRelMse = 0;
 };
 
 class ViewerApp final : public ScriptHost {
@@ -108,6 +111,8 @@ class ViewerApp final : public ScriptHost {
   void drawViewSection();
   void drawCameraSection();
   void drawReferenceSection();
+  void drawTargetSection();
+  void checkTarget(const SessionCapture& cap);
   void drawSnapshotSection();
   void drawSceneSection();
   void drawHelp();
@@ -131,7 +136,7 @@ class ViewerApp final : public ScriptHost {
   int previewBlock_ = 0;
 
   // What the screen shows.
-  FilmSnapshot shown_;  ///< film (or expanded preview) of the shown image
+  FilmSnapshot shown_;       ///< film (or expanded preview) of the shown image
   SessionStats shownStats_;  // of the image fetched for display (maybe not yet drawn)
   Fetch shownSource_ = Fetch::None;
   // Of the image last drawn on screen: what the script's waits see.
@@ -153,6 +158,13 @@ class ViewerApp final : public ScriptHost {
   std::string metricsPaused_;
   uint64_t metricsLoggedEpoch_ = 0;  ///< the epoch whose first metrics were logged
   std::string sceneFingerprint_;     ///< of scene_, computed when first needed
+
+  // --target-relmse: the film's own estimate (metrics/estimated_error.h) and the pause at it.
+  RelMseEstimate estimate_;
+  double estimateSeconds_ = 0;
+  uint64_t estimateEpoch_ = 0;
+  uint64_t targetReachedEpoch_ = 0;
+  bool pausedByTarget_ = false;  ///< a restart resumes rendering then
   std::string referenceField_, sceneField_, snapshotFolder_;
 
   // Background work and messages.

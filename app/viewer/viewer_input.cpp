@@ -86,6 +86,7 @@ void ViewerApp::apply(Action a) {
       break;
     case Action::TogglePause:
       if (session_) session_->setPaused(!session_->stats().paused);
+      pausedByTarget_ = false;
       break;
     case Action::DirectMis:
       s.direct = DirectTechnique::Mis;

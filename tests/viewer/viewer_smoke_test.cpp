@@ -274,6 +274,49 @@ TEST(ViewerSmoke, MetricsPauseWhileTheCameraDiffersFromTheReference) {
   }
 }
 
+// --target-relmse in the viewer: the epoch pauses once the film's estimated relMSE reaches the
+// target, the relMSE against a reference is then below the bound of cli_test's CliTarget, and
+// no samples are added after the pause. The viewer checks the films it fetches (up to 10 a
+// second), so on an image this small it pauses well past the target (54-166 spp, relMSE
+// 0.0028-0.0073 for 0.02 measured): no lower bound here; the command line's is exact.
+TEST(ViewerSmoke, TargetRelMsePausesTheRender) {
+  REQUIRE_XVFB();
+  const fs::path dir = freshDir("smoke-target");
+  const std::string ref = (dir / "ref.exr").string();
+  ASSERT_EQ(std::system((std::string(PAPRSEK_EXE) +
+                         " reference --width 48 --height 48 --spp 2048 --seed 9 --sampler "
+                         "independent --quiet -o " + ref)
+                            .c_str()),
+            0);
+  const std::string cmd = std::string(PAPRSEK_EXE) +
+                          " view --width 48 --height 48 --window 600x400 --spp 0 --sampler "
+                          "independent --target-relmse 0.02 --ref " + ref +
+                          " --script \"timeout 90; wait-paused; wait-frames 2; screenshot " +
+                          (dir / "target.png").string() + "; quit\"";
+  const ViewerRun run = underXvfb(dir, cmd);
+  ASSERT_EQ(run.exitCode, 0) << run.log << run.errors;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(
+      run.log, m, std::regex(R"(target-reached epoch=1 spp=(\d+) \S+ estimated_relmse=(\S+))")))
+      << run.log;
+  EXPECT_GE(std::stoi(m[1]), 16);
+  EXPECT_LE(std::stod(m[2]), 0.02);
+  std::smatch s;
+  ASSERT_TRUE(std::regex_search(run.log, s, std::regex(R"(stats .*relmse=(\S+))"))) << run.log;
+  const double measured = std::stod(s[1]);
+  EXPECT_LT(measured, 1.5 * 0.02 + 0.002) << run.log;  // + the 2048 spp reference's noise
+  std::smatch spp;
+  ASSERT_TRUE(std::regex_search(run.log, spp, std::regex(R"(stats epoch=1 spp=(\d+))")));
+  EXPECT_LE(std::stoi(spp[1]), std::stoi(m[1]) + 4) << "rendering went on after the pause";
+  // A new view renders towards the target again (the pause was the target's, not the user's).
+  const ViewerRun again = underXvfb(
+      dir, std::string(PAPRSEK_EXE) +
+               " view --width 48 --height 48 --window 600x400 --spp 0 --target-relmse 0.02 "
+               "--script \"timeout 90; wait-paused; orbit 20 0; wait-epoch 2; wait-paused; quit\"");
+  ASSERT_EQ(again.exitCode, 0) << again.log << again.errors;
+  EXPECT_NE(again.log.find("target-reached epoch=2 "), std::string::npos) << again.log;
+}
+
 // A reference of the same scene: the stats line carries its metrics, and a render at more spp
 // has a smaller relMSE than one at fewer (the error falls as the render converges).
 TEST(ViewerSmoke, MetricsFallAsTheRenderConverges) {
