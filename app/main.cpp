@@ -41,6 +41,8 @@ view options (keys: press H in the viewer):
   --max-fps F             frame-rate cap (default 30)
   --script "CMD; CMD"     scripted input, or a file of commands (see app/viewer/script.h)
   --log                   machine-readable "[viewer] ..." lines on stdout
+  --target-relmse X       pause each view once its estimated relMSE is at most X (as render;
+                          the panel shows the estimate and the predicted time to reach X)
   --layers SET            optional film layers from the start (as render; a view adds
                           its own when opened)
 
@@ -54,6 +56,10 @@ render options:
   --exr-compression C     zip, zips, piz, rle (default: lossless, fastest to write at
                           high resolutions) or none
   --quiet                 no progress bar
+  --target-relmse X       stop once the relMSE estimated from the film's variance / spp is
+                          at most X (not before 16 spp); --spp and --time cap it. Unbiased
+                          for independent samples; overstates sobol's and zsobol's error
+                          (then it stops late, never early)
 
 reference options:
   -o FILE.exr             output, rewritten at every checkpoint
@@ -63,6 +69,7 @@ reference options:
   --resume                continue FILE.exr from its last checkpoint
   --layers SET            as render
   --print-range           print the whole reference's samples (SEED:FIRST+COUNT), render nothing
+  --target-relmse X       stop at the first checkpoint estimated at relMSE <= X (one job)
 
 merge options:  -o OUT.exr (a PNG is written beside), --exposure E
   --expect RANGES         refuse unless the renders hold these samples (SEED:FIRST+COUNT,...),

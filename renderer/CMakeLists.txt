@@ -23,6 +23,7 @@ add_library(paprsek_renderer STATIC
   io/radiance_hdr.cpp
   io/rgb_image.cpp
   io/render_merge.cpp
+  io/render_view.cpp
   io/sample_ranges.cpp
   io/snapshot.cpp
   lights/environment.cpp
@@ -32,6 +33,7 @@ add_library(paprsek_renderer STATIC
   metrics/convergence.cpp
   metrics/convergence_part.cpp
   metrics/error_metrics.cpp
+  metrics/estimated_error.cpp
   metrics/false_colour.cpp
   metrics/image_regions.cpp
   metrics/reference_noise.cpp

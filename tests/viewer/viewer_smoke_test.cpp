@@ -209,6 +209,114 @@ TEST(ViewerSmoke, ReferenceMetricsAndOpeningAScene) {
     EXPECT_GT(distinctColours(readPng(dir / name), 0, 0, 500, 560), 20u) << name;
 }
 
+// Metrics against a reference run only while the render shows the reference's view: an orbit
+// pauses them (the log and the panel say why), R brings them back. A reference with paprsek
+// metadata shows the camera of its header; one without shows the view it was loaded in.
+TEST(ViewerSmoke, MetricsPauseWhileTheCameraDiffersFromTheReference) {
+  REQUIRE_XVFB();
+  const fs::path dir = freshDir("smoke-comparable");
+  const std::string ref = (dir / "ref.exr").string();
+  ASSERT_EQ(std::system((std::string(PAPRSEK_EXE) +
+                         " render --width 96 --height 96 --spp 64 --seed 7 --quiet -o " + ref)
+                            .c_str()),
+            0);
+  const auto relMseAt = [](const std::string& log, const std::string& line) {
+    std::smatch m;
+    if (!std::regex_search(log, m, std::regex(line + R"( .*relmse=(\S+))"))) return -1.0;
+    return std::stod(m[1]);
+  };
+  {
+    const std::string script =
+        "timeout 60; wait-spp 4; orbit 60 -20; wait-spp 4; screenshot " +
+        (dir / "paused.png").string() + "; key r; wait-spp 4; quit";
+    const ViewerRun run = underXvfb(dir, viewerCommand(dir, script) + " --ref " + ref);
+    ASSERT_EQ(run.exitCode, 0) << run.log << run.errors;
+    EXPECT_NE(run.log.find("reference path=" + ref + " view=header"), std::string::npos) << run.log;
+    const size_t live = run.log.find("metrics epoch=1 ");
+    const size_t paused =
+        run.log.find("metrics-paused epoch=2 why=\"the render has a different camera.eye (");
+    const size_t resumed = run.log.find("metrics-resumed epoch=3");
+    const size_t liveAgain = run.log.find("metrics epoch=3 ");
+    ASSERT_NE(live, std::string::npos) << run.log;
+    ASSERT_NE(paused, std::string::npos) << run.log;
+    ASSERT_NE(resumed, std::string::npos) << run.log;
+    ASSERT_NE(liveAgain, std::string::npos) << run.log;
+    EXPECT_LT(live, paused);
+    EXPECT_LT(paused, resumed);
+    EXPECT_LT(resumed, liveAgain);
+    EXPECT_EQ(run.log.find("metrics epoch=2 "), std::string::npos) << "metrics of the orbited view";
+    // After R the metrics are of the reference's view again: the final relMSE (at 4 spp or
+    // more, against 64 spp; 0.01-0.2 measured) is far below that of two different pictures
+    // (about 10: the orbited view against the reference, measured below).
+    const double first = relMseAt(run.log, "metrics epoch=1"), last = relMseAt(run.log, "stats");
+    EXPECT_GT(first, 0.0) << run.log;
+    EXPECT_GT(last, 0.0) << run.log;
+    EXPECT_LT(last, 1.0) << run.log;
+  }
+  {
+    // The same pixels without paprsek metadata: loaded after the orbit, the reference counts
+    // as showing the orbited view, so there the metrics run, and R pauses them.
+    ExrImage bare = readExr(ref);
+    bare.attributes.clear();
+    const std::string bareRef = (dir / "bare.exr").string();
+    writeExr(bareRef, bare);
+    const std::string script = "timeout 60; orbit 60 -20; wait-spp 2; ref " + bareRef +
+                               "; wait-frames 2; key r; wait-spp 2; quit";
+    const ViewerRun run = underXvfb(dir, viewerCommand(dir, script));
+    ASSERT_EQ(run.exitCode, 0) << run.log << run.errors;
+    EXPECT_NE(run.log.find("view=camera-at-loading"), std::string::npos) << run.log;
+    // What the metrics say of a reference that does not show the view: nonsense (the bug of
+    // issue 13), which is why a reference with metadata is checked against its header.
+    EXPECT_GT(relMseAt(run.log, "metrics epoch=2"), 1.0) << run.log;
+    EXPECT_NE(run.log.find("metrics-paused epoch=3 why=\"the render has a different camera.eye"),
+              std::string::npos)
+        << run.log;
+  }
+}
+
+// --target-relmse in the viewer: the epoch pauses once the film's estimated relMSE reaches the
+// target, the relMSE against a reference is then below the bound of cli_test's CliTarget, and
+// no samples are added after the pause. The viewer checks the films it fetches (up to 10 a
+// second), so on an image this small it pauses well past the target (54-166 spp, relMSE
+// 0.0028-0.0073 for 0.02 measured): no lower bound here; the command line's is exact.
+TEST(ViewerSmoke, TargetRelMsePausesTheRender) {
+  REQUIRE_XVFB();
+  const fs::path dir = freshDir("smoke-target");
+  const std::string ref = (dir / "ref.exr").string();
+  ASSERT_EQ(std::system((std::string(PAPRSEK_EXE) +
+                         " reference --width 48 --height 48 --spp 2048 --seed 9 --sampler "
+                         "independent --quiet -o " + ref)
+                            .c_str()),
+            0);
+  const std::string cmd = std::string(PAPRSEK_EXE) +
+                          " view --width 48 --height 48 --window 600x400 --spp 0 --sampler "
+                          "independent --target-relmse 0.02 --ref " + ref +
+                          " --script \"timeout 90; wait-paused; wait-frames 2; screenshot " +
+                          (dir / "target.png").string() + "; quit\"";
+  const ViewerRun run = underXvfb(dir, cmd);
+  ASSERT_EQ(run.exitCode, 0) << run.log << run.errors;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(
+      run.log, m, std::regex(R"(target-reached epoch=1 spp=(\d+) \S+ estimated_relmse=(\S+))")))
+      << run.log;
+  EXPECT_GE(std::stoi(m[1]), 16);
+  EXPECT_LE(std::stod(m[2]), 0.02);
+  std::smatch s;
+  ASSERT_TRUE(std::regex_search(run.log, s, std::regex(R"(stats .*relmse=(\S+))"))) << run.log;
+  const double measured = std::stod(s[1]);
+  EXPECT_LT(measured, 1.5 * 0.02 + 0.002) << run.log;  // + the 2048 spp reference's noise
+  std::smatch spp;
+  ASSERT_TRUE(std::regex_search(run.log, spp, std::regex(R"(stats epoch=1 spp=(\d+))")));
+  EXPECT_LE(std::stoi(spp[1]), std::stoi(m[1]) + 4) << "rendering went on after the pause";
+  // A new view renders towards the target again (the pause was the target's, not the user's).
+  const ViewerRun again = underXvfb(
+      dir, std::string(PAPRSEK_EXE) +
+               " view --width 48 --height 48 --window 600x400 --spp 0 --target-relmse 0.02 "
+               "--script \"timeout 90; wait-paused; orbit 20 0; wait-epoch 2; wait-paused; quit\"");
+  ASSERT_EQ(again.exitCode, 0) << again.log << again.errors;
+  EXPECT_NE(again.log.find("target-reached epoch=2 "), std::string::npos) << again.log;
+}
+
 // A reference of the same scene: the stats line carries its metrics, and a render at more spp
 // has a smaller relMSE than one at fewer (the error falls as the render converges).
 TEST(ViewerSmoke, MetricsFallAsTheRenderConverges) {
@@ -226,7 +334,7 @@ TEST(ViewerSmoke, MetricsFallAsTheRenderConverges) {
                             " --script \"timeout 60; wait-spp " + std::to_string(spp) + "; quit\"";
     const ViewerRun run = underXvfb(dir, cmd);
     std::smatch m;
-    EXPECT_TRUE(std::regex_search(run.log, m, std::regex(R"(relmse=(\S+))"))) << run.log;
+    EXPECT_TRUE(std::regex_search(run.log, m, std::regex(R"(stats .*relmse=(\S+))"))) << run.log;
     return m.size() > 1 ? std::stod(m[1]) : -1.0;
   };
   const double coarse = relMse(2), fine = relMse(32);
