@@ -2,6 +2,7 @@
 
 #include <glad/gl.h>
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -101,16 +102,6 @@ void Display::upload(const ViewImage& img) {
   else
     glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, img.width, img.height, GL_RGB, GL_FLOAT,
                     img.pixels.data());
-  if (resized) {
-    glBindTexture(GL_TEXTURE_2D, cacheTexture_);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, img.width, img.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-                 nullptr);
-    glBindFramebuffer(GL_FRAMEBUFFER, cacheFbo_);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, cacheTexture_, 0);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      throw std::runtime_error("the display's offscreen buffer is incomplete");
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  }
   glBindTexture(GL_TEXTURE_2D, 0);
   width_ = img.width;
   height_ = img.height;
@@ -118,13 +109,31 @@ void Display::upload(const ViewImage& img) {
   cacheValid_ = false;
 }
 
-// The display shader, run once per image pixel into the offscreen buffer.
-void Display::updateCache(const DisplayParams& p) {
-  if (cacheValid_ && p == cacheParams_) return;
+// The display shader, run once per cache pixel into the offscreen buffer. A cache smaller than
+// the image samples the float image bilinearly (tone mapping after the filter: the average of
+// radiance, not of display values).
+void Display::updateCache(const DisplayParams& p, int cw, int ch) {
+  if (cacheValid_ && p == cacheParams_ && cw == cacheWidth_ && ch == cacheHeight_) return;
   GLint previous = 0;
   glGetIntegerv(GL_FRAMEBUFFER_BINDING, &previous);
+  if (cw != cacheWidth_ || ch != cacheHeight_) {
+    glBindTexture(GL_TEXTURE_2D, cacheTexture_);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, cw, ch, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glBindFramebuffer(GL_FRAMEBUFFER, cacheFbo_);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, cacheTexture_, 0);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw std::runtime_error("the display's offscreen buffer is incomplete");
+    cacheWidth_ = cw;
+    cacheHeight_ = ch;
+  }
   glBindFramebuffer(GL_FRAMEBUFFER, cacheFbo_);
-  glViewport(0, 0, width_, height_);
+  glViewport(0, 0, cw, ch);
+  const bool shrink = cw < width_ || ch < height_;
+  glBindTexture(GL_TEXTURE_2D, texture_);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, shrink ? GL_LINEAR : GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, shrink ? GL_LINEAR : GL_NEAREST);
+  glBindTexture(GL_TEXTURE_2D, 0);
   glDisable(GL_BLEND);
   glDisable(GL_SCISSOR_TEST);
   glDisable(GL_DEPTH_TEST);
@@ -147,20 +156,21 @@ void Display::updateCache(const DisplayParams& p) {
 
 void Display::draw(int x, int y, int w, int h, const DisplayParams& p) {
   if (!hasImage() || w <= 0 || h <= 0) return;
-  updateCache(p);
+  // Shrunk: the cache is the drawn size, copied 1:1. Enlarged: the image's size, and pixels
+  // stay pixels.
+  const int cw = std::min(w, width_), ch = std::min(h, height_);
+  updateCache(p, cw, ch);
   GLint target = 0;
   glGetIntegerv(GL_FRAMEBUFFER_BINDING, &target);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, cacheFbo_);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, GLuint(target));
-  // Pixels stay pixels when enlarged; shrinking averages.
-  glBlitFramebuffer(0, 0, width_, height_, x, y, x + w, y + h, GL_COLOR_BUFFER_BIT,
-                    w >= width_ ? GL_NEAREST : GL_LINEAR);
+  glBlitFramebuffer(0, 0, cw, ch, x, y, x + w, y + h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   glBindFramebuffer(GL_FRAMEBUFFER, GLuint(target));
 }
 
 std::vector<unsigned char> Display::renderRgb8(const DisplayParams& p) {
   if (!hasImage()) return {};
-  updateCache(p);
+  updateCache(p, width_, height_);
   GLint previous = 0;
   glGetIntegerv(GL_FRAMEBUFFER_BINDING, &previous);
   glBindFramebuffer(GL_FRAMEBUFFER, cacheFbo_);

@@ -41,10 +41,14 @@ class Display {
   static std::vector<unsigned char> readFramebuffer(int w, int h);
 
  private:
-  void updateCache(const DisplayParams& p);
+  /// Runs the display shader into the cache at cw x ch pixels (the image's size, or the size
+  /// it is drawn at when that is smaller: a 2048 x 2048 film shown in 700 x 700 pixels costs
+  /// the software rasteriser 700 x 700 shader runs per new image, not 4 million).
+  void updateCache(const DisplayParams& p, int cw, int ch);
 
   unsigned program_ = 0, vao_ = 0, texture_ = 0;
-  unsigned cacheFbo_ = 0, cacheTexture_ = 0;  ///< the shader's output at the image's size
+  unsigned cacheFbo_ = 0, cacheTexture_ = 0;  ///< the shader's output
+  int cacheWidth_ = 0, cacheHeight_ = 0;
   bool cacheValid_ = false;
   DisplayParams cacheParams_;
   int width_ = 0, height_ = 0;

@@ -227,9 +227,9 @@ void ViewerApp::updateImage(double now) {
     return;
   }
   unsigned layers = kLayerVariance | layersFor(view_);
-  SessionCapture cap =
-      session_->capture(what == Fetch::Film ? CaptureSource::Film : CaptureSource::Preview, layers);
-  acceptCapture(what, cap, now);
+  session_->capture(what == Fetch::Film ? CaptureSource::Film : CaptureSource::Preview, layers,
+                    spareCapture_);
+  acceptCapture(what, spareCapture_, now);
 }
 
 bool ViewerApp::acceptCapture(Fetch what, SessionCapture& cap, double now) {
@@ -237,7 +237,7 @@ bool ViewerApp::acceptCapture(Fetch what, SessionCapture& cap, double now) {
   if (what == Fetch::Preview)
     shown_ = expandPreview(cap.image, cap.stats.previewBlock, cap.camera.width, cap.camera.height);
   else
-    shown_ = std::move(cap.image);
+    std::swap(shown_, cap.image);  // cap keeps the old image's memory for the next capture
   shownStats_ = cap.stats;
   statsTime_ = now;
   shownSource_ = what;
@@ -311,9 +311,9 @@ void ViewerApp::checkTarget(const SessionCapture& cap) {
 
 void ViewerApp::uploadView() {
   const std::vector<vec3>* ref = reference_.empty() ? nullptr : &reference_.mean;
-  ViewImage img = makeViewImage(view_, shown_, ref);
-  if (img.pixels.empty()) img = makeViewImage(View::Colour, shown_, nullptr);  // e.g. a preview
-  display_->upload(img);
+  if (!makeViewImage(view_, shown_, ref, viewImage_))
+    makeViewImage(View::Colour, shown_, nullptr, viewImage_);  // e.g. a preview
+  display_->upload(viewImage_);
 }
 
 void ViewerApp::changeView(View v) {

@@ -136,6 +136,8 @@ class ViewerApp final : public ScriptHost {
   int previewBlock_ = 0;
 
   // What the screen shows.
+  SessionCapture spareCapture_;  ///< refetches reuse its memory (see Film::snapshotInto)
+  ViewImage viewImage_;          ///< the uploaded view, its memory reused
   FilmSnapshot shown_;       ///< film (or expanded preview) of the shown image
   SessionStats shownStats_;  // of the image fetched for display (maybe not yet drawn)
   Fetch shownSource_ = Fetch::None;

@@ -66,15 +66,13 @@ float relativeStandardError(const vec3& mean, const vec3& variance, uint32_t n) 
 
 namespace {
 
-ViewImage radiance(const FilmSnapshot& s, const std::vector<vec3>& px,
-                   Encoding e = Encoding::Radiance) {
-  ViewImage v;
-  if (px.size() != size_t(s.width) * s.height) return v;
-  v.width = s.width;
-  v.height = s.height;
+/// `px` as the view's pixels, into `v` (reusing its memory).
+bool radiance(ViewImage& v, const FilmSnapshot& s, const std::vector<vec3>& px,
+              Encoding e = Encoding::Radiance) {
+  if (px.size() != size_t(s.width) * s.height) return false;
   v.encoding = e;
-  v.pixels = px;
-  return v;
+  v.pixels.assign(px.begin(), px.end());
+  return true;
 }
 
 int partIndex(View v) {
@@ -93,49 +91,61 @@ int partIndex(View v) {
 }  // namespace
 
 ViewImage makeViewImage(View view, const FilmSnapshot& s, const std::vector<vec3>* ref) {
-  const size_t n = size_t(s.width) * s.height;
-  if (needsReference(view) && (!ref || ref->size() != n || s.mean.size() != n)) return {};
   ViewImage v;
+  makeViewImage(view, s, ref, v);
+  return v;
+}
+
+bool makeViewImage(View view, const FilmSnapshot& s, const std::vector<vec3>* ref, ViewImage& v) {
+  const size_t n = size_t(s.width) * s.height;
   v.width = s.width;
   v.height = s.height;
-  switch (view) {
-    case View::Colour:
-      return radiance(s, s.mean);
-    case View::DirectLight:
-    case View::DirectBsdf:
-    case View::Indirect:
-    case View::Emitted:
-      return radiance(s, s.parts[partIndex(view)]);
-    case View::Albedo:
-      return radiance(s, s.albedo, Encoding::Direct);
-    case View::Normal: {
-      v = radiance(s, s.normal, Encoding::Direct);
-      for (vec3& p : v.pixels) p = p * 0.5f + 0.5f;
-      return v;
+  v.encoding = Encoding::Radiance;
+  const bool ok = [&] {
+    if (needsReference(view) && (!ref || ref->size() != n || s.mean.size() != n)) return false;
+    switch (view) {
+      case View::Colour:
+        return radiance(v, s, s.mean);
+      case View::DirectLight:
+      case View::DirectBsdf:
+      case View::Indirect:
+      case View::Emitted:
+        return radiance(v, s, s.parts[partIndex(view)]);
+      case View::Albedo:
+        return radiance(v, s, s.albedo, Encoding::Direct);
+      case View::Normal:
+        if (!radiance(v, s, s.normal, Encoding::Direct)) return false;
+        for (vec3& p : v.pixels) p = p * 0.5f + 0.5f;
+        return true;
+      case View::Reference:
+        return radiance(v, s, *ref);
+      case View::RelStdError:
+        if (s.variance.size() != n) return false;
+        v.encoding = Encoding::LogScalar;
+        v.pixels.resize(n);
+        for (size_t i = 0; i < n; ++i)
+          v.pixels[i] = vec3(relativeStandardError(s.mean[i], s.variance[i], s.spp[i]));
+        return true;
+      case View::Difference:
+        v.encoding = Encoding::Signed;
+        v.pixels.resize(n);
+        for (size_t i = 0; i < n; ++i) v.pixels[i] = s.mean[i] - (*ref)[i];
+        return true;
+      case View::RelSquaredError: {
+        v.encoding = Encoding::LogScalar;
+        const std::vector<float> e = relativeSquaredErrorImage(s.mean, *ref);
+        v.pixels.resize(n);
+        for (size_t i = 0; i < n; ++i) v.pixels[i] = vec3(e[i]);
+        return true;
+      }
     }
-    case View::Reference:
-      return radiance(s, *ref);
-    case View::RelStdError:
-      if (s.variance.size() != n) return {};
-      v.encoding = Encoding::LogScalar;
-      v.pixels.resize(n);
-      for (size_t i = 0; i < n; ++i)
-        v.pixels[i] = vec3(relativeStandardError(s.mean[i], s.variance[i], s.spp[i]));
-      return v;
-    case View::Difference:
-      v.encoding = Encoding::Signed;
-      v.pixels.resize(n);
-      for (size_t i = 0; i < n; ++i) v.pixels[i] = s.mean[i] - (*ref)[i];
-      return v;
-    case View::RelSquaredError: {
-      v.encoding = Encoding::LogScalar;
-      const std::vector<float> e = relativeSquaredErrorImage(s.mean, *ref);
-      v.pixels.resize(n);
-      for (size_t i = 0; i < n; ++i) v.pixels[i] = vec3(e[i]);
-      return v;
-    }
+    return false;
+  }();
+  if (!ok) {
+    v.width = v.height = 0;
+    v.pixels.clear();
   }
-  return {};
+  return ok;
 }
 
 FilmSnapshot expandPreview(const FilmSnapshot& p, int block, int width, int height) {

@@ -77,6 +77,10 @@ struct ViewImage {
 /// The image of `view` for a snapshot; `reference` (may be null) is the reference's mean, the
 /// snapshot's size. Missing data (no reference, layer absent) gives an empty image.
 ViewImage makeViewImage(View view, const FilmSnapshot& snap, const std::vector<vec3>* reference);
+/// The same into `out`, reusing its memory (no fresh pages per refetch of a large film); false
+/// (and `out` empty) for missing data.
+bool makeViewImage(View view, const FilmSnapshot& snap, const std::vector<vec3>* reference,
+                   ViewImage& out);
 
 /// Relative standard error of one pixel's mean: sqrt(mean over channels of
 /// (variance / n) / (mean^2 + 0.01)). Its square estimates the pixel's expected tev relative

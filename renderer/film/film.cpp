@@ -191,21 +191,36 @@ void resolvePixel(const PixelAccum& a, size_t i, unsigned layers, FilmSnapshot& 
 FilmSnapshot Film::snapshot(unsigned layers) const { return snapshot(layers, generation_.load()); }
 
 FilmSnapshot Film::snapshot(unsigned layers, uint64_t generation, int y0, int y1) const {
+  FilmSnapshot s;
+  snapshotInto(s, layers, generation, y0, y1);
+  return s;
+}
+
+void Film::snapshotInto(FilmSnapshot& s, unsigned layers, uint64_t generation, int y0,
+                        int y1) const {
   if (y1 <= y0) y0 = 0, y1 = height_;
   y0 = std::clamp(y0, 0, height_);
   y1 = std::clamp(y1, y0, height_);
   layers &= kLayerVariance | layers_.load();
-  FilmSnapshot s;
   s.width = width_;
   s.height = y1 - y0;
   s.y0 = y0;
+  s.invalidSamples = s.totalSamples = 0;
+  s.partialLayers = 0;
+  s.meanVariance.clear();
   const size_t n = size_t(width_) * size_t(y1 - y0);
-  s.mean.resize(n);
-  s.spp.resize(n);
-  if (layers & kLayerVariance) s.variance.resize(n);
-  if (layers & kLayerParts)
-    for (auto& p : s.parts) p.resize(n);
-  if (layers & kLayerAovs) s.albedo.resize(n), s.normal.resize(n);
+  const auto size = [&](auto& v, bool wanted) {
+    if (wanted)
+      v.resize(n);
+    else
+      v.clear();
+  };
+  size(s.mean, true);
+  size(s.spp, true);
+  size(s.variance, layers & kLayerVariance);
+  for (auto& p : s.parts) size(p, layers & kLayerParts);
+  size(s.albedo, layers & kLayerAovs);
+  size(s.normal, layers & kLayerAovs);
   const size_t tilesX = size_t(width_ + tileSize_ - 1) / size_t(tileSize_);
   const size_t firstTile = size_t(y0 / tileSize_) * tilesX;
   for (size_t t = firstTile; t < tiles_.size() && tiles_[t].y0 < y1; ++t) {
@@ -238,7 +253,6 @@ FilmSnapshot Film::snapshot(unsigned layers, uint64_t generation, int y0, int y1
         }
       }
   }
-  return s;
 }
 
 }  // namespace paprsek

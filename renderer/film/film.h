@@ -161,6 +161,10 @@ class Film {
   /// The pixels of `generation`; tiles already in a later generation read as empty. With
   /// y1 > y0, only the rows [y0, y1) (bands aligned to tileSize() lock each tile once).
   FilmSnapshot snapshot(unsigned layers, uint64_t generation, int y0 = 0, int y1 = -1) const;
+  /// The same into `out`, reusing its vectors' memory (a viewer refetching a large film
+  /// every tenth of a second then faults in no fresh pages).
+  void snapshotInto(FilmSnapshot& out, unsigned layers, uint64_t generation, int y0 = 0,
+                    int y1 = -1) const;
   /// Direct access for tests (generation 0).
   const FilmPixel& pixel(int x, int y) const { return px_[size_t(y) * width_ + x]; }
 

@@ -316,6 +316,11 @@ FilmSnapshot RenderSession::snapshot(unsigned layers) const {
 
 SessionCapture RenderSession::capture(CaptureSource source, unsigned layers) const {
   SessionCapture c;
+  capture(source, layers, c);
+  return c;
+}
+
+void RenderSession::capture(CaptureSource source, unsigned layers, SessionCapture& c) const {
   std::shared_ptr<Epoch> ep;
   bool previewReady = false;
   {
@@ -328,10 +333,11 @@ SessionCapture RenderSession::capture(CaptureSource source, unsigned layers) con
   }
   // The copy happens outside the session lock (tile by tile, under the tile locks).
   if (source == CaptureSource::Film)
-    c.image = ep->film->snapshot(layers, ep->id);
+    ep->film->snapshotInto(c.image, layers, ep->id);
   else if (previewReady)
-    c.image = ep->preview->snapshot(layers, ep->id);
-  return c;
+    ep->preview->snapshotInto(c.image, layers, ep->id);
+  else
+    c.image = FilmSnapshot{};
 }
 
 bool RenderSession::nextItem(std::unique_lock<std::mutex>& lock, Item& item,

@@ -101,6 +101,8 @@ class RenderSession {
   /// Rows [y0, y1) of the current film: for writing a large film out band by band.
   FilmSnapshot snapshotRows(unsigned layers, int y0, int y1) const;
   SessionCapture capture(CaptureSource source, unsigned layers = kLayerAll) const;
+  /// The same into `out`, reusing the memory of its image (see Film::snapshotInto).
+  void capture(CaptureSource source, unsigned layers, SessionCapture& out) const;
   RenderSettings settings() const;
   CameraDesc camera() const;
   const Scene& scene() const { return *scene_; }

@@ -132,7 +132,8 @@ TEST(FilmLayers, BandsOfRowsEqualTheRowsOfTheWholeSnapshot) {
   std::vector<PixelAccum> ref(size_t(w) * h);
   fill(film, ref, 9, 3);
   const FilmSnapshot whole = film.snapshot(kLayerAll);
-  for (auto [y0, y1] : {std::pair{0, 16}, {16, 48}, {5, 7}, {48, 70}, {64, 200}}) {
+  for (const auto& range : {std::pair{0, 16}, {16, 48}, {5, 7}, {48, 70}, {64, 200}}) {
+    const int y0 = range.first, y1 = range.second;  // (clang 14 cannot capture a binding)
     const FilmSnapshot band = film.snapshot(kLayerAll, film.generation(), y0, y1);
     const int end = std::min(y1, h);
     ASSERT_EQ(band.width, w);
