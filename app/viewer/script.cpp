@@ -136,7 +136,11 @@ bool ScriptRunner::run(const ScriptCommand& c, ScriptHost& host, double now) {
   if (n == "wait-epoch") return !host.busy() && host.stats().epoch >= uint64_t(num(c, 0));
   if (n == "wait-setting") return !host.busy() && host.renderedSetting(c.args[0]) == c.args[1];
   if (n == "wait-preview") return !host.busy() && host.showsCurrentEpoch();
-  if (n == "wait-frames") return host.framesDrawn() >= startFrame_ + uint64_t(num(c, 0));
+  if (n == "wait-frames") {
+    if (host.framesDrawn() >= startFrame_ + uint64_t(num(c, 0))) return true;
+    host.requestFrame();
+    return false;
+  }
   if (n == "wait-snapshots") return host.pendingSnapshots() == 0;
   if (n == "wait-paused") return !host.busy() && host.stats().paused;
   if (n == "sleep") return now - startTime_ >= num(c, 0);

@@ -60,6 +60,9 @@ class ScriptHost {
   /// The value of a RenderSettings field (describe()'s text) the session renders with.
   virtual std::string renderedSetting(const std::string& key) = 0;
   virtual uint64_t framesDrawn() = 0;
+  /// `wait-frames` wants frames drawn: a paused, finished or unchanging view draws none on
+  /// its own.
+  virtual void requestFrame() {}
   virtual int pendingSnapshots() = 0;
   virtual int pendingScreenshots() = 0;
   virtual void orbit(float dx, float dy) = 0;

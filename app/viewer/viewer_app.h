@@ -60,6 +60,7 @@ class ViewerApp final : public ScriptHost {
   bool busy() override { return loading_.valid(); }
   std::string renderedSetting(const std::string& key) override;
   uint64_t framesDrawn() override { return frames_; }
+  void requestFrame() override { pacer_.request(1); }
   int pendingSnapshots() override { return writer_.pending(); }
   int pendingScreenshots() override { return int(screenshots_.size()); }
   void orbit(float dx, float dy) override;
