@@ -110,6 +110,10 @@ add_test(NAME cli_tools COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_tools_test.
 # installed scenes (with their environment maps) and compares with the installed regions.
 add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(install PROPERTIES TIMEOUT 300)
+if(PAPRSEK_SANITIZE MATCHES "address")
+  # It opens the installed viewer under Xvfb: Mesa's leaks, as for viewer_smoke_test below.
+  set_tests_properties(install PROPERTIES ENVIRONMENT ASAN_OPTIONS=detect_leaks=0)
+endif()
 
 # scripts/slurm/ on a private single-node Slurm cluster (root; munge + slurm-wlm). Label
 # `slurm`: the release stage of scripts/test.sh runs it, the sanitizer stages do not (it tests
