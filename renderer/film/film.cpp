@@ -228,26 +228,26 @@ void Film::snapshotInto(FilmSnapshot& s, unsigned layers, uint64_t generation, i
     const TileRect& r = tiles_[t];
     const bool current = tileGeneration_[t] == generation;  // else: not yet (or no longer) ours
     const unsigned tileLayers = tileLayers_[t];
+    const PixelAccum emptyPixel;
+    const FilmParts emptyParts;  // a tile whose layer is being enabled right now reads as empty
+    const FilmAovs emptyAovs;
     for (int y = std::max(r.y0, y0); y < std::min(r.y1, y1); ++y)
       for (int x = r.x0; x < r.x1; ++x) {
         const size_t src = size_t(y) * width_ + x;
         const size_t i = size_t(y - y0) * width_ + x;
         if (!current) {
-          resolvePixel(PixelAccum{}, i, layers, s);
+          resolvePixel(emptyPixel, i, layers, s);
           continue;
         }
         const FilmPixel& p = px_[src];
         resolveMain(p.sum, p.sumSq, p.count, p.invalid, i, layers, s);
         if (layers & kLayerParts) {
-          // A tile whose layer is being enabled right now reads as empty.
-          const FilmParts empty;
-          const FilmParts& q = tileLayers & kLayerParts ? parts_[src] : empty;
+          const FilmParts& q = tileLayers & kLayerParts ? parts_[src] : emptyParts;
           resolveParts(q.parts, q.count, i, s);
           if (q.count != p.count) s.partialLayers |= kLayerParts;
         }
         if (layers & kLayerAovs) {
-          const FilmAovs empty;
-          const FilmAovs& q = tileLayers & kLayerAovs ? aovs_[src] : empty;
+          const FilmAovs& q = tileLayers & kLayerAovs ? aovs_[src] : emptyAovs;
           resolveAovs(q.albedo, q.normal, q.count, i, s);
           if (q.count != p.count) s.partialLayers |= kLayerAovs;
         }
