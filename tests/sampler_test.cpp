@@ -6,6 +6,7 @@
 // counts and merge exactly from sample ranges under every sampler.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -156,6 +157,62 @@ TEST_P(LowDiscrepancy, DimensionsPixelsAndSeedsGetDifferentPoints) {
   EXPECT_EQ(sameSeed, 0);
 }
 
+// The 2^m points of a pair (4 coordinates) form a (t, m, 4)-net: every elementary box of
+// volume 2^(t - m), of every shape, holds exactly 2^t of them.
+::testing::AssertionResult isNet4D(const std::vector<std::array<float, 4>>& pts, int m, int t) {
+  const int k = m - t;
+  for (int a = 0; a <= k; ++a)
+    for (int b = 0; a + b <= k; ++b)
+      for (int c = 0; a + b + c <= k; ++c) {
+        const int d = k - a - b - c, shape[4] = {a, b, c, d};
+        std::vector<int> count(size_t(1) << k, 0);
+        for (const auto& p : pts) {
+          size_t box = 0;
+          for (int j = 0; j < 4; ++j)
+            box = (box << shape[j]) | uint32_t(std::ldexp(double(p[size_t(j)]), shape[j]));
+          ++count[box];
+        }
+        for (size_t i = 0; i < count.size(); ++i)
+          if (count[i] != 1 << t)
+            return ::testing::AssertionFailure()
+                   << "box " << i << " of shape 2^-" << a << " x 2^-" << b << " x 2^-" << c
+                   << " x 2^-" << d << " holds " << count[i] << " of " << pts.size();
+      }
+  return ::testing::AssertionSuccess();
+}
+
+// The direction that leaves a vertex and the light sample at the next one are drawn as one 4D
+// point (dims::pairOf): every prefix of 2^m samples is a (t, m, 4)-net with the t of
+// qmc::kPairNetT, while two dimensions that are not a pair are only stratified one by one.
+TEST_P(LowDiscrepancy, PairsAreStratifiedJointly) {
+  constexpr int kMaxLog = 10;
+  const Sampler s(GetParam(), 11, 640, 480, 1 << kMaxLog);
+  const auto points = [&](glm::uvec2 px, uint32_t d1, uint32_t d2) {
+    std::vector<std::array<float, 4>> pts;
+    for (uint32_t i = 0; i < (1u << kMaxLog); ++i) {
+      PathSampler p = s.start(px.x, px.y, i);
+      const vec2 a = p.get2D(d1), b = p.get2D(d2);
+      pts.push_back({a.x, a.y, b.x, b.y});
+    }
+    return pts;
+  };
+  for (const glm::uvec2 px : {glm::uvec2(0, 0), glm::uvec2(333, 250)}) {
+    const std::pair<uint32_t, uint32_t> pairs[] = {{dims::kCamera, dims::lightSample(1)},
+                                                   {dims::bsdf(1), dims::lightSample(2)},
+                                                   {dims::bsdf(7), dims::lightSample(8)}};
+    for (const auto& [d1, d2] : pairs) {
+      EXPECT_EQ(dims::pairOf(d2).group, d1);
+      const auto pts = points(px, d1, d2);
+      for (int m = 0; m <= kMaxLog; ++m)
+        ASSERT_TRUE(isNet4D({pts.begin(), pts.begin() + (size_t(1) << m)}, m, qmc::kPairNetT[m]))
+            << "dims " << d1 << ", " << d2 << ", m " << m;
+    }
+    // Not a pair: at 2^6 samples far from a (t, 6, 4)-net with the pair's t.
+    const auto unpaired = points(px, dims::bsdf(1), dims::bsdf(2));
+    EXPECT_FALSE(isNet4D({unpaired.begin(), unpaired.begin() + 64}, 6, qmc::kPairNetT[6]));
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Samplers, LowDiscrepancy,
                          ::testing::Values(SamplerType::Sobol, SamplerType::ZSobol),
                          [](const auto& info) { return std::string(name(info.param)); });
@@ -197,18 +254,27 @@ double neighbourCorrelation(const std::vector<double>& e) {
   return sxy / std::sqrt(sxx * syy);
 }
 
+// zsobol's scrambles are shared by all pixels, so one image is one draw of its error pattern:
+// its neighbour correlation scatters from seed to seed (-0.03 to -0.5 for this integrand in
+// one image). The mean over 8 seeds is decisive either way.
 TEST(Samplers, SobolPixelsAreIndependentCorrelatedAreNotZSobolIsBlueNoise) {
-  const double chance = 4.5 / std::sqrt(2048.0);  // |r| of independent pairs, 4.5 sigma
-  const double rSobol = neighbourCorrelation(pixelErrors(SamplerType::Sobol, 16, 1));
-  const double rIndependent = neighbourCorrelation(pixelErrors(SamplerType::Independent, 16, 1));
+  constexpr int kSeeds = 8;
+  const double chance = 4.5 / std::sqrt(2048.0 * kSeeds);  // |mean r| of independent pairs
+  const auto meanR = [](SamplerType t) {
+    double r = 0;
+    for (uint64_t seed = 1; seed <= kSeeds; ++seed)
+      r += neighbourCorrelation(pixelErrors(t, 16, seed)) / kSeeds;
+    return r;
+  };
+  const double rSobol = meanR(SamplerType::Sobol), rIndependent = meanR(SamplerType::Independent);
+  const double rZ = meanR(SamplerType::ZSobol);
   const double rCorrelated = neighbourCorrelation(pixelErrors(SamplerType::Correlated, 16, 1));
-  const double rZ = neighbourCorrelation(pixelErrors(SamplerType::ZSobol, 16, 1));
   EXPECT_LT(std::abs(rSobol), chance);
   EXPECT_LT(std::abs(rIndependent), chance);
-  EXPECT_GT(rCorrelated, 0.99);    // the same numbers in every pixel
-  EXPECT_LT(rZ, -chance);          // neighbours cancel each other's error
-  std::printf("neighbour error correlation: sobol %.4f, zsobol %.4f (chance %.4f)\n", rSobol, rZ,
-              chance);
+  EXPECT_GT(rCorrelated, 0.99);  // the same numbers in every pixel
+  EXPECT_LT(rZ, -chance);        // neighbours cancel each other's error
+  std::printf("neighbour error correlation, mean of %d seeds: sobol %.4f, zsobol %.4f (chance %.4f)\n",
+              kSeeds, rSobol, rZ, chance);
   RecordProperty("r_sobol", std::to_string(rSobol));
   RecordProperty("r_zsobol", std::to_string(rZ));
 }

@@ -18,6 +18,19 @@ constexpr uint32_t reversedColumn(uint32_t j) {
   return c;
 }
 
+// kPairMatrix (sampler.h), column j: the image of index bit j, bit-reversed (bit p: output
+// index bit p). Upper triangular with a unit diagonal (bit j set, bits above j clear).
+constexpr uint32_t kPairColumns[32] = {
+    0x00000001u,0x00000003u,0x00000004u,0x0000000fu,0x00000011u,0x00000031u,0x00000066u,0x000000e0u,0x00000125u,0x000002c4u,0x000006cfu,0x00000e72u,0x0000134au,0x00002e6eu,0x00007616u,0x0000aa67u,0x0001bc04u,0x00028d89u,0x00048a7fu,0x000e4841u,0x001c00ccu,0x003399c3u,0x007f3a65u,0x00bb8fa7u,0x015f9eefu,0x036df0e1u,0x0635c31cu,0x0b56a734u,0x1c166590u,0x2b5ebb04u,0x6c195e4eu,0xb20eaffau};
+
+// Column j of dimension 1 at the index M i: the xor of dimension 1's columns of M's column j.
+constexpr uint32_t pairColumn1(uint32_t j) {
+  uint32_t c = 0;
+  for (uint32_t p = 0; p < 32; ++p)
+    if (kPairColumns[j] & (1u << p)) c ^= reversedColumn(p);
+  return c;
+}
+
 constexpr uint32_t reverse8(uint32_t v) {
   uint32_t r = 0;
   for (uint32_t k = 0; k < 8; ++k) r |= ((v >> k) & 1u) << (7 - k);
@@ -31,13 +44,15 @@ constexpr Tables makeTables() {
   Tables t{};
   for (uint32_t b = 0; b < 4; ++b)
     for (uint32_t v = 0; v < 256; ++v) {
-      uint64_t x = 0;
+      uint64_t x = 0, y = 0;
       for (uint32_t k = 0; k < 8; ++k)
         if (v & (1u << k)) {
           const uint32_t j = 31 - 8 * b - k;
           x ^= (uint64_t(1u << j) << 32) | reversedColumn(j);
+          y ^= (uint64_t(kPairColumns[j]) << 32) | pairColumn1(j);
         }
       t.digits[b][v] = x;
+      t.digitsSecond[b][v] = y;
     }
   for (uint32_t v = 0; v < 256; ++v) t.reverse8[v] = uint8_t(reverse8(v));
   return t;

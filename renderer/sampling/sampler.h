@@ -14,6 +14,13 @@
 //               seeds hashed from (seed, pixel, dimension). So every 2D draw of one pixel is a
 //               scrambled (0,2)-sequence in the sample index, whose prefixes of 2^m samples are
 //               (0,m,2)-nets; different dimensions and different pixels are independent.
+//               Except in pairs: the direction that leaves a vertex and the light sample at
+//               the next vertex (dims::pairOf) share the index shuffle, and the second takes
+//               dimensions 0 and 1 at the index M s (qmc::kPairNetT), so the pair is one 4D
+//               point of a (t, m, 4)-net (t <= 3 up to 4096 samples) whose two halves are
+//               each a (0,2)-sequence. The product a next vertex's direct light integrates is
+//               then stratified jointly, not only factor by factor (Burley 2020, section 5,
+//               pads in 4D with Sobol' dimensions 0-3, whose dimensions 2-3 are no (0,2)-pair).
 //  zsobol       the same points, but the sample index of pixel p is its sample index within a
 //               block of 2^L indices placed at the pixel's Morton index, the whole index then
 //               Owen-shuffled per dimension (a random permutation of every quadtree level, as in
@@ -66,13 +73,15 @@ inline uint32_t laineKarras32(uint32_t x, uint32_t seed) {
 /// entry per byte. reverse8: the bits of a byte reversed.
 struct Tables {
   uint64_t digits[4][256];
+  uint64_t digitsSecond[4][256];  ///< the same for the second half of a pair (kPairMatrix)
   uint8_t reverse8[256];
 };
 extern const Tables kTables;
 
 /// Dimensions 0 and 1 of the index reverse(t), bit-reversed: (w0, w1) in (high, low) halves.
-inline uint64_t sobolReversed(uint32_t t) {
-  const auto& d = kTables.digits;
+/// `second`: of the index M reverse(t) instead, M = kPairMatrix (the second half of a pair).
+inline uint64_t sobolReversed(uint32_t t, bool second = false) {
+  const auto& d = second ? kTables.digitsSecond : kTables.digits;
   return d[0][t & 255] ^ d[1][(t >> 8) & 255] ^ d[2][(t >> 16) & 255] ^ d[3][t >> 24];
 }
 
@@ -85,12 +94,26 @@ inline float reversedToUnitFloat(uint32_t w) {
   return float(v) * 0x1p-24f;
 }
 
-/// Seeds of one dimension: the index shuffle's and the two coordinates' scrambles.
+/// The second half of a pair draws Sobol' dimensions 0 and 1 at the index M s, for a fixed
+/// binary matrix M (sampler.cpp, kPairColumns) that is upper triangular with a unit diagonal:
+/// it maps every aligned block of 2^m indices onto itself, so each half is a (0,2)-sequence
+/// and sample ranges still split and merge exactly. M was chosen by a greedy random search
+/// (column by column, the one giving the smallest t) for the 4D net (dims 0, 1 at s; dims 0, 1
+/// at M s). kPairNetT[m]: its t at 2^m points (Sobol' dimensions 0-3 have 0 1 2 2 2 2 2 3 3 2
+/// for m = 1..10). Columns beyond 16 are random: t is not tabulated there.
+inline constexpr int kPairNetT[17] = {0, 0, 1, 1, 2, 2, 2, 3, 3, 3, 3, 3, 3, 4, 4, 4, 4};
+
+/// Seeds of one dimension: the index shuffle's and the two coordinates' scrambles. The
+/// second half of a pair shares the shuffle and scrambles its coordinates with seeds of its own.
 struct DimSeeds {
   uint32_t shuffle, x, y;
 };
-inline DimSeeds dimSeeds(uint64_t h) {
+inline DimSeeds dimSeeds(uint64_t h, bool second = false) {
   const uint64_t g = h * 0xd6e8feb86659fd93ull;
+  if (second) {
+    const uint64_t g2 = h * 0x9fb21c651e98df25ull;
+    return {uint32_t(h), uint32_t(g), uint32_t(g2 >> 32)};
+  }
   return {uint32_t(h), uint32_t(g >> 32), uint32_t(h >> 32)};
 }
 
@@ -98,9 +121,9 @@ inline DimSeeds dimSeeds(uint64_t h) {
 /// nested uniform shuffle of the index whose bit reversal is `revIndex` (Burley 2020, section
 /// 4: reverse, Laine-Karras, reverse), each coordinate Owen scrambled (Laine-Karras on the
 /// bit-reversed coordinate).
-inline void point2D(uint32_t revIndex, DimSeeds seeds, float* out) {
+inline void point2D(uint32_t revIndex, DimSeeds seeds, float* out, bool second = false) {
   // The shuffled index is s = reverse(t), t = laineKarras32(revIndex): the tables take t.
-  const uint64_t w = sobolReversed(laineKarras32(revIndex, seeds.shuffle));
+  const uint64_t w = sobolReversed(laineKarras32(revIndex, seeds.shuffle), second);
   out[0] = reversedToUnitFloat(laineKarras32(uint32_t(w >> 32), seeds.x));
   out[1] = reversedToUnitFloat(laineKarras32(uint32_t(w), seeds.y));
 }
@@ -140,6 +163,21 @@ inline uint32_t roulette(int depth) { return 4 + kPerVertex * uint32_t(depth - 1
 inline uint32_t extraLightSample(int depth, uint32_t k) {
   return 0x80000000u | ((uint32_t(depth) << 12) ^ k);
 }
+
+/// Low-discrepancy samplers draw the 2D dimensions in pairs, one 4D point per pair: the
+/// direction that leaves vertex d (the camera's position in the pixel for d = 0, the BSDF
+/// sample for d >= 1) with the light sample at vertex d + 1, the two draws whose product the
+/// next vertex's direct light integrates. `group`: the pair's first dimension (its hash keys
+/// the pair's scrambles); `second`: the draw is the pair's light sample.
+struct Pair {
+  uint32_t group;
+  bool second;
+};
+inline Pair pairOf(uint32_t dim) {
+  // lightSample(d) = 4d - 2 pairs with bsdf(d - 1) = 4d - 5, or with the camera for d = 1.
+  if (dim < 0x80000000u && (dim & 3u) == 2u) return {dim == 2u ? kCamera : dim - 3u, true};
+  return {dim, false};
+}
 }  // namespace dims
 
 /// The numbers of one path: sample `index` of one pixel. Cheap to copy.
@@ -156,7 +194,8 @@ class PathSampler {
   vec2 get2D(uint32_t dim) {
     if (!qmc_) return rng_.next2D();
     float p[2];
-    qmc::point2D(revIndex_, qmc::dimSeeds(dimHash(dim)), p);
+    const dims::Pair pair = dims::pairOf(dim);
+    qmc::point2D(revIndex_, qmc::dimSeeds(dimHash(pair.group), pair.second), p, pair.second);
     return vec2(p[0], p[1]);
   }
 
