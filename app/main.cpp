@@ -105,7 +105,8 @@ settings (any command that renders; the scene file's "render" object sets defaul
   --lights all|uniform|power|heuristic|tree   light selection (default power)
   --survival max-depth|threshold|rr-albedo|rr-ratio|rr-throughput   (default rr-albedo)
   --max-depth N           bounces; a safety cap for the unbiased strategies (default 64)
-  --rr-start N            first vertex where roulette may end a path (default 1)
+  --rr-start N            first vertex where roulette may end a path (default 3;
+                          the lecture plays it from the first hit: 1)
   --threshold X           throughput cut-off of --survival threshold (default 0.01)
   --env-sampling mis|bsdf|map             environment sampling (default mis)
   --sampler independent|sobol|zsobol|correlated   random numbers (default sobol)

@@ -77,6 +77,7 @@ LoadedScene loadScene(const std::string& path) {
 RenderSettings settingsFor(const Scene& scene, const std::vector<SettingField>& flags) {
   RenderSettings s;
   s.sampler = kDefaultSampler;
+  s.rrStartDepth = kDefaultRrStart;
   for (const SettingField& f : scene.renderDefaults()) setField(s, f.key, f.value);
   // --time without --spp means "for this long", not "for this long or the scene's spp".
   bool sppGiven = false, timeGiven = false;

@@ -53,7 +53,16 @@ LoadedScene loadScene(const std::string& path);
 /// RenderSettings{} keeps `independent`, the lecture's estimator, for the tests.
 inline constexpr SamplerType kDefaultSampler = SamplerType::Sobol;
 
-/// Settings: defaults (RenderSettings{} with kDefaultSampler), then the scene's "render"
+/// The first vertex at which Russian roulette may end a path, for the same commands: 3 (the
+/// lecture's pseudocode plays it from the first hit, RenderSettings{}'s 1). With albedo
+/// roulette from the first hit, 25-35 % of the paths on the Cornell box end at their first
+/// bounce, and the indirect light of the survivors carries their share: at equal work
+/// (instructions per sample), rr-start 3 is 1.6x as efficient on the Cornell box, 1.8x on
+/// env-courtyard and many-lights, and 0.9x on Veach's scene, where direct light dominates
+/// (docs/measurements/sampling.md, section 6). Still unbiased: roulette only starts later.
+inline constexpr int kDefaultRrStart = 3;
+
+/// Settings: defaults (RenderSettings{} with kDefaultSampler and kDefaultRrStart), then the scene's "render"
 /// object, then `flags` (command line wins).
 RenderSettings settingsFor(const Scene& scene, const std::vector<SettingField>& flags);
 
