@@ -5,9 +5,19 @@
 // image an uninterrupted render gives.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
 #include <thread>
+#include <vector>
+
+#ifdef __linux__
+#include <sys/resource.h>
+#endif
 
 #include "core/rng.h"
 #include "test_util.h"
@@ -224,6 +234,48 @@ TEST(SessionStress, ControlsHammeredFromOtherThreadsWhileRendering) {
   EXPECT_GT(callbacks.load(), 0);
   expectFinishedAndIdentical(session, ref, s.spp);
 }
+
+#ifdef __linux__
+// The nice values of this process's threads (/proc/self/task/*/stat, field 19).
+std::vector<int> threadNiceValues() {
+  std::vector<int> out;
+  for (const auto& e : std::filesystem::directory_iterator("/proc/self/task")) {
+    std::ifstream f(e.path() / "stat");
+    std::string stat((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    // After the ") " that closes the command name: state is field 3, nice field 19.
+    std::istringstream rest(stat.substr(stat.rfind(')') + 2));
+    std::string field;
+    for (int k = 3; k <= 19 && rest >> field; ++k)
+      if (k == 19) out.push_back(std::stoi(field));
+  }
+  return out;
+}
+
+// setWorkerNice lowers the workers it starts by its steps below the starting thread (capped
+// at 19), and nothing else.
+TEST(SessionPriority, WorkersRunBelowTheThreadThatStartsThem) {
+  const int own = getpriority(PRIO_PROCESS, 0);  // this thread's (ctest may run under nice)
+  const int target = std::min(own + 3, 19);
+  if (target == own) GTEST_SKIP() << "this thread already runs at nice 19";
+  const auto niceCount = [](int v) {
+    const std::vector<int> n = threadNiceValues();
+    return int(std::count(n.begin(), n.end(), v));
+  };
+  const int before = niceCount(target);
+  RenderSession session(furnace(), baseSettings(0), furnace()->camera());
+  session.setWorkerNice(3);
+  session.start();
+  bool seen = false;
+  for (int i = 0; i < 200 && !seen; ++i) {  // the workers lower themselves as they start
+    seen = niceCount(target) == before + 2;
+    if (!seen) std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_TRUE(seen) << "threads at nice " << target << ": " << niceCount(target) - before
+                    << " of 2 workers";
+  EXPECT_EQ(getpriority(PRIO_PROCESS, 0), own) << "the calling thread keeps its priority";
+  session.stop();
+}
+#endif
 
 TEST(SessionStress, DestroyedWhileRendering) {
   // The destructor stops and joins the workers, whatever state they are in. There is nothing

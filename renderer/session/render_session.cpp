@@ -6,6 +6,13 @@
 #include <algorithm>
 #include <chrono>
 
+#ifdef __linux__
+#include <cerrno>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
+
 #include "core/rng.h"
 #include "integrator/path_tracer.h"
 #include "session/tile_render.h"
@@ -424,6 +431,16 @@ void RenderSession::workerLoop(int) {
   // Flush denormals to zero in this thread (Embree's recommendation, and our shading's).
   _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
   _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+#ifdef __linux__
+  // Linux's nice is per thread: this lowers the worker only, not the process. The worker
+  // started at its creator's nice value.
+  if (const int steps = workerNice_.load(); steps > 0) {
+    const id_t tid = id_t(syscall(SYS_gettid));
+    errno = 0;
+    const int current = getpriority(PRIO_PROCESS, tid);
+    if (errno == 0) (void)setpriority(PRIO_PROCESS, tid, std::min(current + steps, 19));
+  }
+#endif
 
   TileBuffer buf;
   std::unique_lock lock(mutex_);

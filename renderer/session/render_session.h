@@ -96,6 +96,12 @@ class RenderSession {
   void enableLayers(unsigned layers);
   unsigned filmLayers() const { return filmLayers_.load(); }
 
+  /// Workers started from now on run `steps` nice levels below the thread that starts them
+  /// (0: at its priority; capped at 19). An interactive client keeps its own thread
+  /// responsive this way: the workers take every cycle it leaves idle and yield the ones it
+  /// needs. Linux only (elsewhere ignored).
+  void setWorkerNice(int nice) { workerNice_.store(nice); }
+
   SessionStats stats() const;
   FilmSnapshot snapshot(unsigned layers = kLayerAll) const;
   /// Rows [y0, y1) of the current film: for writing a large film out band by band.
@@ -142,6 +148,7 @@ class RenderSession {
   bool paused_ = false;
   int previewBlock_ = 0;
   std::atomic<unsigned> filmLayers_{0};
+  std::atomic<int> workerNice_{0};
   ProgressCallback progress_;
   std::vector<std::thread> workers_;
 };
