@@ -39,6 +39,8 @@ view options (keys: press H in the viewer):
   --window WxH            window size (default: fit the image beside the panel)
   --preview-block K       preview 1 sample per KxK pixels after each change (0: off)
   --max-fps F             frame-rate cap (default 30)
+  --worker-nice N         render workers N nice levels below the UI (default 10; 0: the
+                          same priority, more samples/s beside other busy jobs)
   --script "CMD; CMD"     scripted input, or a file of commands (see app/viewer/script.h)
   --log                   machine-readable "[viewer] ..." lines on stdout
   --target-relmse X       pause each view once its estimated relMSE is at most X (as render;

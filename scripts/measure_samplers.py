@@ -23,6 +23,7 @@ import os
 import re
 import resource
 import struct
+import shutil
 import subprocess
 import sys
 import time
@@ -47,6 +48,8 @@ CORNELL = "assets/scenes/cornell-box.json"
 # the issue's suggested resolutions, so that the references and all renders fit the time budget.
 CONFIGS = [
     ("cornell", "Cornell box, path tracing", CORNELL, 128, 128, [], 8192),
+    ("cornell-rr1", "Cornell box, path tracing, `--rr-start 1` (roulette from the first hit: the "
+     "lecture's, and the default before)", CORNELL, 128, 128, ["--rr-start", "1"], 8192),
     ("cornell-direct", "Cornell box, direct only (`--max-depth 1`)", CORNELL, 128, 128,
      ["--max-depth", "1"], 16384),
     ("veach", "Veach MIS (scene defaults)", "assets/scenes/veach-mis.json", 192, 128, [], 8192),
@@ -214,8 +217,11 @@ def png_grid(path, grid, gap=4):
 
 # ---------------------------------------------------------------------------------------------
 
+REF_KEY = {"cornell-rr1": "cornell"}  # the same expectation: one reference
+
+
 def ref_path(key, w, h, n):
-    return os.path.join(OUT, f"ref-{key}-{w}x{h}-{n}.exr")
+    return os.path.join(OUT, f"ref-{REF_KEY.get(key, key)}-{w}x{h}-{n}.exr")
 
 
 def convergence():
@@ -287,6 +293,43 @@ def speeds():
     med = {s: sorted(v[1] for v in got[s])[1] for s in SAMPLERS}
     cpu = {s: sorted(v[2] for v in got[s])[1] for s in SAMPLERS}
     return got, med, n, cpu
+
+
+ROULETTE_SCENES = [("cornell", CORNELL), ("veach", "assets/scenes/veach-mis.json"),
+                   ("env", "assets/scenes/env-courtyard.json"), ("many", "assets/scenes/many-lights.json")]
+
+
+def instructions_per_sample(scene, w, h, flags):
+    """Instructions of the render workers per sample (callgrind, 1 thread, 4 spp), or None."""
+    if not shutil.which("valgrind"):
+        return None
+    out = os.path.join(OUT, "callgrind.out")
+    p = subprocess.run(["valgrind", "--tool=callgrind", "--toggle-collect=*workerLoop*",
+                        f"--callgrind-out-file={out}", PAPRSEK, "render", scene, "--width", str(w),
+                        "--height", str(h), "--spp", "4", "--threads", "1", "--quiet", "--seed", "5",
+                        "-o", os.path.join(OUT, "callgrind.exr")] + flags,
+                       cwd=ROOT, capture_output=True, text=True)
+    m = re.search(r"Collected : ([0-9]+)", p.stderr)
+    return int(m.group(1)) / (w * h * 4) if m else None
+
+
+def roulette(conv):
+    """Section 6: where Russian roulette starts (--rr-start 1, 2, 3) against relMSE and cost."""
+    rows = []
+    for key, scene in ROULETTE_SCENES:
+        w, h = conv[key]["res"]
+        for st in [1, 2, 3]:
+            flags = ["--width", str(w), "--height", str(h), "--rr-start", str(st)]
+            rel = []
+            for seed in [21, 22]:
+                img = os.path.join(OUT, f"rr-{key}-{st}-{seed}.exr")
+                render(scene, img, flags + ["--spp", str(spp(64)), "--seed", str(seed)])
+                rel.append(compare(img, conv[key]["ref"])["relmse"])
+            ins = instructions_per_sample(scene, w, h, flags)
+            rows.append((key, st, sum(rel) / len(rel), ins))
+            print(f"roulette {key} rr-start {st}: relMSE {fmt(rows[-1][2])} instructions/sample {ins}",
+                  flush=True)
+    return {"rows": rows, "n": spp(64)}
 
 
 def ceiling_region(w, h):
@@ -449,7 +492,7 @@ OBSERVED = [
 ]
 
 
-def doc(conv, spd, light, imgs, started, wall, load0, load1, binary):
+def doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rstart=None):
     got, med, nspd, cpu = spd
     lines = [
         "# Samplers: independent, sobol, zsobol, correlated (issue 12 item 5)",
@@ -464,7 +507,7 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary):
         "`--threads 2`" + ("; with the other jobs running, the renders got part of the 2 cores, and the "
                            "share changed during the run (see the spread of the three runs in section 2)."
                            if max(float(load0.split()[0]), float(load1.split()[0])) > 2.5 else "."),
-        f"Binary: `build/app/paprsek` built at {binary[0]} (UTC)"
+        f"Binary: {binary_name()} built at {binary[0]} (UTC)"
         + ("" if "rebuilt" in binary[0] else ", not rebuilt during the run") + " (`--version`",
         f"gives no commit id). The branch's HEAD at the start of the run was {binary[1]}; commits made after",
         f"the build: {built_after(binary[0].split(' (')[0])}.",
@@ -633,6 +676,30 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary):
                      + " | ".join(f"{x[1]:.3f}" for x in v) + " |")
     lines += [""] + OBSERVED
 
+    if rstart:
+        lines += ["", "## 6. Where Russian roulette starts (`--rr-start`)", "",
+                  f"The default sampler (sobol), albedo roulette, {rstart['n']} spp, mean relMSE of two seeds against the",
+                  "section-1 references (roulette is unbiased wherever it starts: one reference serves",
+                  "all), and the work per sample in instructions of the render workers (callgrind, 1",
+                  "thread, 4 spp: the machine's other jobs do not change it). Efficiency 1 / (relMSE x",
+                  "instructions per sample), relative to `--rr-start 1`, the lecture's (roulette from the",
+                  "first hit).", "",
+                  "| scene | rr-start | relMSE | instructions per sample | efficiency / rr-start 1 |",
+                  "|---|---|---|---|---|"]
+        base = {}
+        for key, st, rel, ins in rstart["rows"]:
+            if st == 1:
+                base[key] = rel * ins if ins else None
+            eff = f"{base[key] / (rel * ins):.2f}" if ins and base.get(key) else "n/a (no valgrind)"
+            lines.append(f"| {key} | {st} | {fmt(rel)} | {ins:.0f} | {eff} |" if ins else
+                         f"| {key} | {st} | {fmt(rel)} | n/a | {eff} |")
+        lines += ["", "With albedo roulette from the first hit, a quarter to a third of the paths on the",
+                  "Cornell box end at their first bounce, and the survivors carry the indirect light of",
+                  "the others. Starting at the third vertex costs more rays per sample but removes that",
+                  "noise where indirect light matters; on Veach's scene, lit almost only directly, the",
+                  "extra bounces cost more than they return. `render`, `view`, `reference` and `converge`",
+                  "start at 3 (`cli::kDefaultRrStart`); `--rr-start 1` is the lecture's setting."]
+
     lines += ["", "## Goals", ""]
     cd, cf = ratios["cornell-direct"], ratios["cornell"]
     p = conv["cornell-direct"]["per"]["sobol"]
@@ -645,6 +712,15 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary):
          f"Factor {1 / cd['si'][1]:.2f}" + ("." if 1 / cd["si"][1] >= 10 else f", {10 - 1 / cd['si'][1]:.2f} short of 10."))
     goal(f"sobol relMSE >= 3x lower than independent, Cornell path tracing, {counts[1]} spp", 1 / cf["si"][1] >= 3,
          f"Factor {1 / cf['si'][1]:.2f}" + ("." if 1 / cf["si"][1] >= 3 else f", {3 - 1 / cf['si'][1]:.2f} short of 3."))
+    if "cornell-rr1" in conv:
+        old_default = conv["cornell-rr1"]["per"]["independent"]["rel"][1]
+        new_default = conv["cornell"]["per"]["sobol"]["rel"][1]
+        f_def = old_default / new_default
+        lines.append(f"- The same, but the product's defaults against its defaults before (sobol with "
+                     f"roulette from the third vertex against independent with roulette from the first "
+                     f"hit, the lecture's estimator): factor {f_def:.2f} ({fmt(old_default)} -> "
+                     f"{fmt(new_default)}). Sampler against sampler with roulette from the first hit "
+                     f"(`cornell-rr1`): {1 / ratios['cornell-rr1']['si'][1]:.2f}.")
     sl = p["fit"][1]
     goal(f"sobol slope steeper than -1.3, Cornell direct only, {counts[0]} to {counts[-1]} spp", sl < -1.3,
          f"Least-squares slope {sl:.2f}, endpoint slope {end_slope:.2f}.")
@@ -666,7 +742,7 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary):
               "- Each relMSE above is one image, one realisation. With `correlated` every pixel shares",
               "  one error, and with `zsobol` neighbours' errors are anti-correlated, so one image's",
               "  relMSE scatters far more between seeds than an `independent` or `sobol` image's does: their",
-              "  single-image ratios above (0.46-2.7 and 0.67-1.25) say little about the expected error.",
+              "  single-image ratios above say little about the expected error.",
               "  In expectation the per-pixel error is the same by construction: correlated draws the",
               "  independent stream of pixel 0 in every pixel, and zsobol gives every pixel an aligned",
               "  block of an Owen-scrambled (0,2)-sequence, as sobol does. `tests/sampler_test.cpp` checks",
@@ -675,14 +751,12 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary):
               "  zsobol's and sobol's are both 8-20x below independent's (`LowDiscrepancyEstimatesAre",
               "  UnbiasedAndMoreAccurate`). A measurement of the 10 % goals needs the mean relMSE over",
               "  many seeds, which this script does not render.",
-              "- With `--light-sampling auto` (section 4) the direct-only factor against independent",
-              "  with area sampling is 15.5 at 64 spp; sobol alone, area sampling, gives 9.3 here and",
-              "  12.3 in another measurement at 128 x 128 (render seed 0, a 4096-spp sobol reference of",
-              "  seed 99: relMSE 4.37e-5 against 5.37e-4): single images again.",
-              "- Path tracing: padding stratifies each 2D dimension of a vertex, not a bounce's direction",
-              "  jointly with the next vertex's light sample, so indirect light, 90 % of this image's",
-              "  error with independent samples, converges at the independent rate (slope -1.0) and",
-              "  the gain stays near 1.6x."]
+              "- Path tracing: the pairs (the direction leaving a vertex with the next vertex's light",
+              "  sample, one 4D point) stratify each bounce's direct light jointly, but a path of k",
+              "  vertices draws k pairs padded against each other, and the light a bounce brings back",
+              "  from further vertices converges near the independent rate: the sampler alone gains",
+              "  about 2x on the full Cornell box, against 10x and more with direct light only. The",
+              "  rest of the gap to a production renderer on this scene was the roulette (section 6)."]
     os.makedirs(DOCS, exist_ok=True)
     with open(os.path.join(DOCS, "sampling.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
@@ -718,6 +792,11 @@ def built_after(mtime):
     return f"{len(out)} (oldest {out[-1]})" if out else "none"
 
 
+def binary_name():
+    rel = os.path.relpath(PAPRSEK, ROOT)
+    return f"`{rel}`" if not rel.startswith("..") else "a copy of the build's `paprsek` (`PAPRSEK=`)"
+
+
 def loadavg():
     return " / ".join(open("/proc/loadavg").read().split()[:3])
 
@@ -736,7 +815,7 @@ if __name__ == "__main__":
         r = json.load(open(saved))
         TIMES.update(r["times"])
         doc(r["conv"], r["spd"], r["light"], r["imgs"], r["started"], r["wall"], r["load0"], r["load1"],
-            r["binary"])
+            r["binary"], r.get("rr"))
         sys.exit(0)
     if "--light-only" in sys.argv:  # section 4 again with this binary, the rest from the last run
         r = json.load(open(saved))
@@ -745,7 +824,7 @@ if __name__ == "__main__":
         r["light"]["binary"] = binary_info()
         json.dump(r, open(saved, "w"), indent=1)
         doc(r["conv"], r["spd"], r["light"], r["imgs"], r["started"], r["wall"], r["load0"], r["load1"],
-            r["binary"])
+            r["binary"], r.get("rr"))
         sys.exit(0)
     t_start = time.time()
     started = time.strftime("%Y-%m-%d %H:%M", time.gmtime())
@@ -756,11 +835,13 @@ if __name__ == "__main__":
     light = light_sampling(conv)
     print("light sampling:", light.get("skip", "measured"), flush=True)
     imgs = images()
+    rr = roulette(conv)
     if binary_info()[0] != binary[0]:
         print("warning: the binary changed during the run", file=sys.stderr)
         binary = (binary[0] + " (rebuilt during the run, to " + binary_info()[0] + ")", binary[1])
     wall, load1 = time.time() - t_start, loadavg()
     json.dump({"conv": conv, "spd": spd, "light": light, "imgs": imgs, "started": started, "wall": wall,
-               "load0": load0, "load1": load1, "binary": binary, "times": TIMES}, open(saved, "w"), indent=1)
-    doc(conv, spd, light, imgs, started, wall, load0, load1, binary)
+               "load0": load0, "load1": load1, "binary": binary, "times": TIMES, "rr": rr},
+              open(saved, "w"), indent=1)
+    doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rr)
     print(f"total {(time.time() - t_start) / 60:.1f} min", flush=True)

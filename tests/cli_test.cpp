@@ -371,6 +371,16 @@ TEST(CliTarget, BadTargetsAreRefused) {
   EXPECT_TRUE(contains(jobs.err, "--target-relmse needs one job")) << jobs.err;
 }
 
+// The viewer's options are checked before a window opens (so without a display too).
+TEST(CliView, BadWorkerNiceIsRefused) {
+  const test::TempDir dir;
+  for (const char* bad : {"-1", "20", "2.5", "x"}) {
+    const RunResult run = runPaprsek(dir, {"view", "--worker-nice", bad});
+    EXPECT_EQ(run.exitCode, 2) << bad;
+    EXPECT_TRUE(contains(run.err, "--worker-nice")) << bad << ": " << run.err;
+  }
+}
+
 TEST(CliTarget, ReferenceStopsAtTheFirstCheckpointAtTheTarget) {
   const test::TempDir dir;
   const std::string ref = dir.file("ref.exr");

@@ -39,6 +39,12 @@ int viewCommand(Args& args, bool renderWithoutDisplay) {
     o.maxFps = parseFloat(*f, "--max-fps");
     if (o.maxFps < 1 || o.maxFps > 1000) throw UsageError("--max-fps: must be in [1, 1000]");
   }
+  if (auto n = args.take("--worker-nice")) {
+    const float v = parseFloat(*n, "--worker-nice");
+    if (v < 0 || v > 19 || v != float(int(v)))
+      throw UsageError("--worker-nice: '" + *n + "' is not a whole number in [0, 19]");
+    o.workerNice = int(v);
+  }
   o.log = args.takeFlag("--log");
   if (auto t = args.take("--target-relmse")) o.targetRelMse = parseTargetRelMse(*t);
   if (auto l = args.take("--layers")) o.layers = cli::parseLayers(*l);

@@ -27,7 +27,6 @@ double nowSeconds() {
 namespace {
 
 constexpr float kPanelWidth = 360.f;
-constexpr int kWorkerNice = 10;  ///< render workers' nice value (RenderSession::setWorkerNice)
 
 // Preview blocks so the preview has about 128 x 128 pixels: 1/16 of a 512 x 512 pass.
 int autoPreviewBlock(int width, int height) {
@@ -129,7 +128,7 @@ void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
   session_->setProgressCallback([](const SessionStats&) { Window::wake(); });
   // The workers below the UI thread (and the GL driver's threads it starts): they take what
   // the UI leaves idle, and a frame never waits for a tile to let go of a core.
-  session_->setWorkerNice(kWorkerNice);
+  session_->setWorkerNice(options_.workerNice);
   session_->start();
   restartTime_ = nowSeconds();
   firstImageEpoch_ = firstFilmEpoch_ = session_->stats().epoch;

@@ -39,6 +39,10 @@ struct ViewerOptions {
   int windowWidth = 0, windowHeight = 0;  ///< 0: fit the image
   int previewBlock = -1;                  ///< -1: chosen from the resolution; 0: off
   double maxFps = 30.0;
+  /// --worker-nice: render workers this many nice levels below the UI thread (Linux), so a
+  /// frame never waits for a core; 0 renders at the UI's priority (more samples/s on a machine
+  /// busy with other jobs, slower frames).
+  int workerNice = 10;
   bool log = false;     ///< machine-readable "[viewer] ..." lines on stdout (on with a script)
   unsigned layers = 0;  ///< optional film layers from the start (--layers); views add theirs
   /// --target-relmse: pause each epoch once the film's estimated relMSE is at most this (0: off)
