@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Produces the "Speed against error" record of README.md, from scratch or resumed:
+# Produces the record of docs/performance.md ("The record"), from scratch or resumed:
 #   1. per scene, a reference render (paprsek reference, checkpointed; a rerun resumes it),
 #   2. per scene, paprsek converge over every direct technique x every unbiased survival
 #      strategy (and, with an environment map, its bsdf and map sampling) against that
