@@ -55,7 +55,7 @@ paprsek_add_test(scene_hit_test scene_hit_test.cpp)
 paprsek_add_test(scene_test scene_test.cpp)
 paprsek_add_test(session_test session_test.cpp LABELS concurrency)
 paprsek_add_test(session_restart_test session/session_preview_test.cpp session/session_restart_test.cpp
-  LABELS concurrency)
+  session/session_cpu_time_test.cpp LABELS concurrency)
 paprsek_add_test(spherical_triangle_test spherical_triangle_test.cpp)
 paprsek_add_test(stats_test stats_test.cpp)
 paprsek_add_test(technique_test technique_test.cpp)

@@ -3,6 +3,8 @@
 #include <pmmintrin.h>
 #include <xmmintrin.h>
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 
@@ -19,6 +21,13 @@ int resolveThreads(int requested) {
   if (requested > 0) return requested;
   const unsigned hc = std::thread::hardware_concurrency();
   return hc ? int(hc) : 1;
+}
+
+// CPU time of the calling thread, in nanoseconds.
+uint64_t threadCpuNanos() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return uint64_t(t.tv_sec) * 1000000000ull + uint64_t(t.tv_nsec);
 }
 
 }  // namespace
@@ -47,6 +56,7 @@ struct RenderSession::Epoch {
   // Per tile: the next pass allowed to merge (keeps a tile's sums in sample order).
   std::unique_ptr<std::atomic<int>[]> tileNextPass;
   std::atomic<uint64_t> samples{0}, rays{0}, invalid{0}, capped{0};
+  std::atomic<uint64_t> cpuNanos{0};  // workers' CPU time on this epoch's tiles
   // Preview (optional): one sample per previewBlock^2 pixels, issued before pass 0.
   int previewBlock = 0;
   std::shared_ptr<Film> preview;
@@ -269,6 +279,8 @@ SessionStats RenderSession::statsLocked() const {
   s.invalidSamples = ep.invalid.load();
   s.cappedPaths = ep.capped.load();
   s.seconds = ep.seconds(Clock::now());
+  s.cpuSeconds = 1e-9 * double(ep.cpuNanos.load());
+  s.threads = resolveThreads(ep.settings.threads);
   s.lastPassSeconds = ep.lastPassSeconds;
   s.finished = ep.finished;
   s.paused = paused_;
@@ -432,8 +444,10 @@ void RenderSession::workerLoop(int) {
     std::shared_ptr<Epoch> ep;
     if (!nextItem(lock, item, ep)) return;
     lock.unlock();
+    const uint64_t cpu0 = threadCpuNanos();
     if (item.pass < 0) {
       const bool merged = renderPreviewTile(*ep, item, buf);
+      ep->cpuNanos += threadCpuNanos() - cpu0;
       lock.lock();
       --ep->inFlight;
       if (!merged && quit_ && ep == epoch_) ep->retry.push_back(item);  // stopped, not restarted
@@ -464,6 +478,7 @@ void RenderSession::workerLoop(int) {
         return epochId_.load() == item.epoch && ep->tileNextPass[item.tile].load() == item.pass;
       });
     }
+    ep->cpuNanos += threadCpuNanos() - cpu0;
 
     lock.lock();
     --ep->inFlight;

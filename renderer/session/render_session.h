@@ -37,6 +37,12 @@ struct SessionStats {
   uint64_t invalidSamples = 0;  ///< NaN/Inf samples dropped
   uint64_t cappedPaths = 0;     ///< paths of an unbiased strategy stopped by the depth cap
   double seconds = 0.0;         ///< rendering time of this epoch (pauses excluded)
+  /// CPU time the workers spent on this epoch's tiles, summed over the threads (thread CPU
+  /// clocks). Unlike `seconds` it includes the tiles still in flight when setPaused(true) stops
+  /// the clock (they finish, and merge, after the pause), and it excludes the time the workers'
+  /// cores ran anything else: what an equal-time comparison of two sessions must balance.
+  double cpuSeconds = 0.0;
+  int threads = 0;  ///< worker threads this epoch's settings ask for
   double lastPassSeconds = 0.0;
   bool finished = false;  ///< target spp or time reached
   bool paused = false;
