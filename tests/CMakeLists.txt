@@ -70,6 +70,7 @@ add_subdirectory(fuzz)
 if(PAPRSEK_BUILD_VIEWER)
   # The viewer's logic without a window (no display needed).
   paprsek_add_test(viewer_logic_test
+    viewer/ab_split_test.cpp
     viewer/keymap_test.cpp
     viewer/orbit_camera_test.cpp
     viewer/reference_test.cpp
@@ -94,9 +95,14 @@ if(PAPRSEK_BUILD_VIEWER)
   if(PAPRSEK_SANITIZE MATCHES "address")
     set(smoke_env ENVIRONMENT ASAN_OPTIONS=detect_leaks=0)
   endif()
-  paprsek_add_test(viewer_smoke_test viewer/viewer_smoke_test.cpp ${smoke_env})
+  paprsek_add_test(viewer_smoke_test viewer/viewer_smoke_test.cpp ${smoke_env} LABELS viewer)
   add_dependencies(viewer_smoke_test paprsek)
   target_compile_definitions(viewer_smoke_test PRIVATE PAPRSEK_EXE="$<TARGET_FILE:paprsek>"
+    PAPRSEK_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/viewer-out")
+  # The A/B split at equal time, under Xvfb as the smoke test.
+  paprsek_add_test(viewer_ab_test viewer/viewer_ab_test.cpp ${smoke_env} LABELS viewer)
+  add_dependencies(viewer_ab_test paprsek)
+  target_compile_definitions(viewer_ab_test PRIVATE PAPRSEK_EXE="$<TARGET_FILE:paprsek>"
     PAPRSEK_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/viewer-out")
 endif()
 

@@ -4,6 +4,7 @@
 #                       unit-tested in tests/viewer without a display;
 #  paprsek_viewer       GLFW window, OpenGL 3.3 display, ImGui panels and the `view` command.
 add_library(paprsek_viewer_core STATIC
+  ab_split.cpp
   colormap.cpp
   display_policy.cpp
   keymap.cpp
@@ -55,6 +56,7 @@ add_library(paprsek_viewer STATIC
   panels.cpp
   settings_panel.cpp
   view_command.cpp
+  viewer_ab.cpp
   viewer_app.cpp
   viewer_input.cpp
   window.cpp

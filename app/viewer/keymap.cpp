@@ -18,6 +18,8 @@ constexpr std::array kBindings = {
     KeyBinding{key('1'), Action::DirectMis, "direct light: MIS"},
     KeyBinding{key('2'), Action::DirectBsdf, "direct light: BSDF sampling only"},
     KeyBinding{key('3'), Action::DirectLight, "direct light: light sampling only"},
+    KeyBinding{key('B'), Action::ToggleAb, "A/B split at equal time on / off"},
+    KeyBinding{shift('B'), Action::SwapAb, "A/B: swap the settings of A and B"},
     KeyBinding{key('V'), Action::NextView, "next view"},
     KeyBinding{shift('V'), Action::PreviousView, "previous view"},
     KeyBinding{key('T'), Action::ToggleFilmic, "filmic tone curve on / off"},
@@ -35,6 +37,7 @@ constexpr std::array kBindings = {
 
 constexpr std::array kMouse = {
     MouseBinding{"left drag", "orbit around the target"},
+    MouseBinding{"left drag on the divider", "A/B: move the split"},
     MouseBinding{"middle / right drag", "pan"},
     MouseBinding{"wheel", "dolly towards / away from the target"},
     MouseBinding{"hover", "pixel inspector (value, standard error, spp)"},

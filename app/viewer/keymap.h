@@ -31,6 +31,8 @@ enum class Action {
   DirectMis,
   DirectBsdf,
   DirectLight,
+  ToggleAb,
+  SwapAb,
   NextView,
   PreviousView,
   ToggleFilmic,

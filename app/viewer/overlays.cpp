@@ -57,12 +57,16 @@ void ViewerApp::drawInspector() {
   const vec2 c = window_->cursor();
   const auto px = pixelAt(c.x, c.y, r.x, r.y, r.w, r.h, shown_.width, shown_.height);
   if (!px) return;
+  // With A/B on, the side under the cursor.
+  const bool sideB = abActive() && px->x >= dividerColumn(abSplit_, shown_.width);
+  const FilmSnapshot& film = sideB ? b_.shown : shown_;
+  if (film.width != shown_.width || film.height != shown_.height) return;
   const auto info =
-      inspectPixel(shown_, reference_.empty() ? nullptr : &reference_.mean, px->x, px->y);
+      inspectPixel(film, reference_.empty() ? nullptr : &reference_.mean, px->x, px->y);
   if (!info) return;
   ImGui::BeginTooltip();
-  ImGui::Text("pixel %d, %d%s", info->x, info->y,
-              shownSource_ == Fetch::Preview ? "  (preview)" : "");
+  ImGui::Text("%spixel %d, %d%s", abActive() ? (sideB ? "B  " : "A  ") : "", info->x, info->y,
+              (sideB ? b_.shownSource : shownSource_) == Fetch::Preview ? "  (preview)" : "");
   ImGui::Text("value     %.5g  %.5g  %.5g", info->mean.x, info->mean.y, info->mean.z);
   if (info->spp >= 2) {
     ImGui::Text("std error %.3g  %.3g  %.3g", info->standardError.x, info->standardError.y,
@@ -124,7 +128,7 @@ void ViewerApp::drawLegend() {
 
 void ViewerApp::drawBadges() {
   const bool preview = shownSource_ == Fetch::Preview;
-  const bool paused = session_ && session_->stats().paused;
+  const bool paused = session_ && userPaused_;
   if (!preview && !paused && !loading_.valid()) return;
   const Rect r = imageRect();
   ImGui::SetNextWindowPos(ImVec2(r.x + 10.f, r.y + 10.f));

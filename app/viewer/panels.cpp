@@ -61,14 +61,15 @@ void ViewerApp::drawPanel() {
         ImGui::EndTabItem();
       }
     };
-    const bool showReference = selectReferenceTab_;
-    selectReferenceTab_ = false;
+    const bool showReference = selectReferenceTab_, showAb = selectAbTab_;
+    selectReferenceTab_ = selectAbTab_ = false;
     tab("Render", false, [&] { drawRenderSection(); });
     tab("View", false, [&] {
       drawViewSection();
       drawCameraSection();
     });
     tab("Reference", showReference, [&] { drawReferenceSection(); });
+    tab("A/B", showAb, [&] { drawAbSection(); });
     tab("Files", false, [&] {
       drawSnapshotSection();
       drawSceneSection();
@@ -104,7 +105,7 @@ void ViewerApp::drawTargetSection() {
 }
 
 void ViewerApp::drawRenderSection() {
-  const bool paused = session_ && session_->stats().paused;
+  const bool paused = session_ && userPaused_;
   if (ImGui::Button(paused ? "Resume (Space)" : "Pause (Space)")) apply(Action::TogglePause);
   ImGui::SameLine();
   ImGui::TextDisabled("every change restarts accumulation");
@@ -130,7 +131,7 @@ void ViewerApp::drawStatsSection() {
     std::snprintf(spp, sizeof spp, "%d / %d", st.spp, st.targetSpp);
   else
     std::snprintf(spp, sizeof spp, "%d", st.spp);
-  cell("spp", "%s%s", spp, st.finished ? " done" : st.paused ? " paused" : "");
+  cell("spp", "%s%s", spp, st.finished ? " done" : userPaused_ ? " paused" : "");
   cell("elapsed", "%s", cli::formatSeconds(st.seconds).c_str());
   cell("samples/s", "%.3f M", sps * 1e-6);
   cell("rays/s", "%.3f M", rps * 1e-6);
@@ -218,7 +219,14 @@ void ViewerApp::drawReferenceSection() {
   const double slope = convergence_.slope();
   if (std::isfinite(slope)) row("slope", "%.2f  (unbiased: -1)", slope);
   if (metrics_.nonFinite) row("non-finite px", "%llu", (unsigned long long)metrics_.nonFinite);
-  drawConvergencePlot(convergence_, ImGui::GetContentRegionAvail().x, 150.f);
+  if (abActive()) {
+    ImGui::TextDisabled("A/B: A's metrics above; both sides' curves over their own time");
+    const PlotCurve curves[] = {{&convergence_, "A relMSE vs seconds", IM_COL32(90, 190, 255, 255)},
+                                {&b_.convergence, "B relMSE vs seconds", IM_COL32(255, 140, 70, 255)}};
+    drawConvergencePlot(curves, ImGui::GetContentRegionAvail().x, 150.f);
+  } else {
+    drawConvergencePlot(convergence_, ImGui::GetContentRegionAvail().x, 150.f);
+  }
 }
 
 void ViewerApp::drawSnapshotSection() {

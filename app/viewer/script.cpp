@@ -22,6 +22,8 @@ constexpr Signature kCommands[] = {
     {"view", 1, 0, "NAME"},        {"exposure", 1, 1, "STOPS"}, {"ref", -1, 0, "FILE.exr"},
     {"open", -1, 0, "SCENE.json"}, {"snapshot", 0, 0, ""},      {"screenshot", -1, 0, "FILE.png"},
     {"timeout", 1, 1, "SECONDS"},  {"quit", 0, 0, ""},          {"wait-paused", 0, 0, ""},
+    {"ab", 1, 0, "on|off"},        {"ab-set", 2, 0, "KEY VALUE"}, {"ab-split", 1, 1, "X"},
+    {"wait-ab-spp", 1, 1, "N"},    {"wait-ab-setting", 2, 0, "KEY VALUE"},
 };
 
 bool isNumber(const std::string& s) {
@@ -71,6 +73,11 @@ std::vector<ScriptCommand> parseScript(std::string_view text) {
     for (int i = 0; i < sig->numbers; ++i)
       if (!isNumber(c.args[i]))
         throw ScriptError(describe(c) + ": '" + c.args[i] + "' is not a number");
+    if (c.name == "ab" && c.args[0] != "on" && c.args[0] != "off")
+      throw ScriptError(describe(c) + ": ab takes on or off, not '" + c.args[0] + "'");
+    if (c.name == "ab-split" && !(num(c, 0) >= 0 && num(c, 0) <= 1))
+      throw ScriptError(describe(c) + ": the divider position " + c.args[0] +
+                        " is not a fraction of the image width in [0, 1]");
     if (c.name == "key" && !parseChord(c.args[0]))
       throw ScriptError(describe(c) + ": '" + c.args[0] +
                         "' is not a key (e.g. 2, shift+e, space)");
@@ -143,6 +150,18 @@ bool ScriptRunner::run(const ScriptCommand& c, ScriptHost& host, double now) {
   }
   if (n == "wait-snapshots") return host.pendingSnapshots() == 0;
   if (n == "wait-paused") return !host.busy() && host.stats().paused;
+  if (n == "wait-ab-spp" || n == "wait-ab-setting") {
+    if (!host.abOn()) return fail(n + ": A/B is off (ab on first)");
+    if (host.busy()) return false;
+    if (n == "wait-ab-setting") return host.abRenderedSetting(c.args[0]) == c.args[1];
+    const int want = int(num(c, 0));
+    for (AbSide side : {AbSide::A, AbSide::B}) {
+      const SessionStats st = host.abStats(side);
+      const int shown = host.abShownSpp(side);
+      if (!(shown >= 0 && (shown >= want || (st.finished && shown >= st.spp)))) return false;
+    }
+    return true;
+  }
   if (n == "sleep") return now - startTime_ >= num(c, 0);
   if (n == "orbit")
     host.orbit(float(num(c, 0)), float(num(c, 1)));
@@ -162,6 +181,13 @@ bool ScriptRunner::run(const ScriptCommand& c, ScriptHost& host, double now) {
     if (const std::string e = host.loadReference(c.args[0]); !e.empty()) return fail(e);
   } else if (n == "open") {
     if (const std::string e = host.open(c.args[0]); !e.empty()) return fail(e);
+  } else if (n == "ab") {
+    if (const std::string e = host.ab(c.args[0] == "on"); !e.empty()) return fail("ab: " + e);
+  } else if (n == "ab-set") {
+    if (const std::string e = host.abSet(c.args[0], c.args[1]); !e.empty())
+      return fail("ab-set: " + e);
+  } else if (n == "ab-split") {
+    if (const std::string e = host.abSplit(num(c, 0)); !e.empty()) return fail("ab-split: " + e);
   } else if (n == "snapshot")
     host.snapshot();
   else if (n == "screenshot") {

@@ -8,6 +8,8 @@
 //   wait-frames N       until N more frames were drawn
 //   wait-snapshots      until every snapshot is written
 //   wait-paused         until the session is paused (e.g. by --target-relmse)
+//   wait-ab-spp N       until both A/B sides have N spp on screen (or reached their target)
+//   wait-ab-setting K V until B's session renders with setting K = V
 //   sleep S             seconds
 //   orbit DX DY         a left drag of (DX, DY) pixels      pan DX DY   a middle drag
 //   dolly STEPS         wheel steps (positive: towards the target)
@@ -15,7 +17,13 @@
 //   set KEY VALUE       a RenderSettings field, as the panel sets it (e.g. set max-depth 8)
 //   view NAME           a view (colour, rel-std-error, direct-light, ...)
 //   exposure STOPS      ref FILE.exr      open SCENE.json
-//   snapshot            as the S key
+//   ab on | ab off      the A/B split at equal time (as the B key): A, the settings of
+//                       `set`, left of the divider; B right of it; turning it on restarts both
+//   ab-set KEY VALUE    a RenderSettings field of B, the keys and values of `set` (B renders
+//                       at A's resolution: width and height are set for both with `set`);
+//                       allowed while A/B is off (B keeps its settings for the next `ab on`)
+//   ab-split X          the divider at X (0..1) of the image width
+//   snapshot            as the S key (with A/B on: an EXR of each side and the split PNG)
 //   screenshot FILE.png the whole window, UI included (waits until it is written)
 //   timeout S           the longest any later wait may take (default 120 s; then exit 3)
 //   quit
@@ -28,6 +36,7 @@
 #include <vector>
 
 #include "session/render_session.h"
+#include "viewer/ab_split.h"
 #include "viewer/keymap.h"
 
 namespace paprsek::viewer {
@@ -76,6 +85,17 @@ class ScriptHost {
   virtual std::string loadReference(const std::string& path) = 0;
   virtual std::string open(const std::string& path) = 0;
   virtual void snapshot() = 0;
+  // A/B (viewer/ab_split.h). Each returns the problem, or "".
+  virtual std::string ab(bool on) = 0;
+  virtual std::string abSet(const std::string& key, const std::string& value) = 0;
+  virtual std::string abSplit(double fraction) = 0;
+  virtual bool abOn() = 0;
+  /// Of one side (A or B): its session's statistics, and the spp of its image on screen when
+  /// that is the current epoch's film (-1 otherwise, or with A/B off).
+  virtual SessionStats abStats(AbSide side) = 0;
+  virtual int abShownSpp(AbSide side) = 0;
+  /// The value of a field B's session renders with ("" with A/B off).
+  virtual std::string abRenderedSetting(const std::string& key) = 0;
   virtual void screenshot(const std::string& path) = 0;
   virtual void log(const std::string& line) = 0;
   virtual void quit(int exitCode) = 0;

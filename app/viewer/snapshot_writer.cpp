@@ -60,9 +60,11 @@ void SnapshotWriter::run() {
     SnapshotResult r;
     r.exrPath = job.exrPath;
     r.pngPath = job.pngPath;
+    r.exrPathB = job.exrPathB;
     try {
       std::filesystem::create_directories(std::filesystem::path(job.exrPath).parent_path());
       writeExr(job.exrPath, snapshotToExr(job.film, job.metadata));
+      if (!job.exrPathB.empty()) writeExr(job.exrPathB, snapshotToExr(job.filmB, job.metadataB));
       if (!job.pngPath.empty()) writePngRgb8(job.pngPath, job.pngWidth, job.pngHeight, job.pngRgb);
       r.ok = true;
     } catch (const IoError& e) {
@@ -79,15 +81,33 @@ void SnapshotWriter::run() {
   }
 }
 
-std::string snapshotStem(const std::string& sceneName, const RenderSettings& s, int spp,
-                         std::time_t when) {
+namespace {
+std::string dateText(std::time_t when) {
   char date[32];
   std::tm tm{};
   localtime_r(&when, &tm);
   std::strftime(date, sizeof date, "%Y%m%d-%H%M%S", &tm);
-  return sceneName + "_" + date + "_" + name(s.direct) + "-" + name(s.heuristic) + "-" +
-         name(s.lights) + "-" + name(s.survival) + "_" + name(s.sampler) + "_" +
+  return date;
+}
+}  // namespace
+
+std::string snapshotSettingsPart(const RenderSettings& s) {
+  return std::string(name(s.direct)) + "-" + name(s.heuristic) + "-" + name(s.lights) + "-" +
+         name(s.survival) + "_" + name(s.sampler);
+}
+
+std::string snapshotStem(const std::string& sceneName, const RenderSettings& s, int spp,
+                         std::time_t when) {
+  return sceneName + "_" + dateText(when) + "_" + snapshotSettingsPart(s) + "_" +
          std::to_string(spp) + "spp";
+}
+
+AbStems abSnapshotStems(const std::string& sceneName, const RenderSettings& a, int sppA,
+                        const RenderSettings& b, int sppB, std::time_t when) {
+  const std::string base = sceneName + "_" + dateText(when) + "_";
+  return {base + "A_" + snapshotSettingsPart(a) + "_" + std::to_string(sppA) + "spp",
+          base + "B_" + snapshotSettingsPart(b) + "_" + std::to_string(sppB) + "spp",
+          base + "AB_" + snapshotSettingsPart(a) + "_vs_" + snapshotSettingsPart(b)};
 }
 
 std::string SnapshotWriter::reserveStem(const std::string& folder, const std::string& stem,

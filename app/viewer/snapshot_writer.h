@@ -25,11 +25,15 @@ struct SnapshotJob {
   Metadata metadata;
   int pngWidth = 0, pngHeight = 0;
   std::vector<unsigned char> pngRgb;  ///< 8-bit sRGB RGB, top row first (as displayed)
+  /// A/B: the second side's EXR (written after the first; none when the path is empty).
+  std::string exrPathB;
+  FilmSnapshot filmB;
+  Metadata metadataB;
 };
 
 struct SnapshotResult {
   bool ok = false;
-  std::string exrPath, pngPath;
+  std::string exrPath, pngPath, exrPathB;
   std::string error;  ///< when !ok: the file and the problem
 };
 
@@ -72,5 +76,17 @@ class SnapshotWriter {
 /// sampler and spp, e.g. "cornell-box_20261213-101502_mis-balance-power-rr-albedo_sobol_64spp".
 std::string snapshotStem(const std::string& sceneName, const RenderSettings& s, int spp,
                          std::time_t when);
+/// The settings part of snapshotStem, e.g. "mis-balance-power-rr-albedo_sobol".
+std::string snapshotSettingsPart(const RenderSettings& s);
+
+/// The stems of an A/B snapshot: an EXR of each side and the PNG of the split, e.g.
+/// "cornell-box_20261213-101502_A_bsdf-balance-power-rr-albedo_sobol_64spp",
+/// "..._B_light-balance-power-rr-albedo_sobol_128spp" and
+/// "..._AB_bsdf-balance-power-rr-albedo_sobol_vs_light-balance-power-rr-albedo_sobol".
+struct AbStems {
+  std::string a, b, split;
+};
+AbStems abSnapshotStems(const std::string& sceneName, const RenderSettings& a, int sppA,
+                        const RenderSettings& b, int sppB, std::time_t when);
 
 }  // namespace paprsek::viewer

@@ -84,6 +84,7 @@ ViewerApp::ViewerApp(const ViewerOptions& options)
   display_ = std::make_unique<Display>();
   writer_.setNotify([] { Window::wake(); });
   installScene(std::move(loaded), options_.scenePath);
+  b_.wanted = restart_.settings();  // B starts as a copy of A
   if (!options_.referencePath.empty()) {
     const std::string err = loadReference(options_.referencePath);
     if (!err.empty()) std::fprintf(stderr, "paprsek: %s\n", err.c_str());
@@ -94,6 +95,7 @@ ViewerApp::ViewerApp(const ViewerOptions& options)
 
 ViewerApp::~ViewerApp() {
   // Order matters: the workers and the writer may wake the window, so they stop first.
+  stopB();
   if (session_) session_->stop();
   session_.reset();
   writer_.waitIdle();
@@ -104,6 +106,7 @@ ViewerApp::~ViewerApp() {
 // --- Scene and session ------------------------------------------------------------------------
 
 void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
+  stopB();  // with A/B on, applyRestart starts B again on the new scene
   if (session_) session_->stop();
   session_.reset();
   scene_ = std::move(loaded);
@@ -126,6 +129,7 @@ void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
   session_->enableLayers(options_.layers | (layersFor(view_) & kOptionalLayers));
   session_->setPreview(previewBlock_);
   session_->setProgressCallback([](const SessionStats&) { Window::wake(); });
+  userPaused_ = pausedByTarget_ = false;  // a new scene renders
   session_->start();
   restartTime_ = nowSeconds();
   firstImageEpoch_ = firstFilmEpoch_ = session_->stats().epoch;
@@ -177,7 +181,11 @@ void ViewerApp::changeSettings(const RenderSettings& s) {
 }
 
 void ViewerApp::applyRestart(double now) {
-  if (!session_ || !restart_.pending()) return;
+  if (!session_) return;
+  // With A/B on, any change restarts both sides, so that they start together.
+  const bool bMissing = abOn_ && !b_.session;
+  const bool bChanged = abPending() && !bMissing;
+  if (!restart_.pending() && !bMissing && !bChanged) return;
   // At most one restart per frame interval: mouse motion arrives faster than frames are drawn,
   // and the preview of an epoch nobody sees is wasted work.
   if (now - restartTime_ < pacer_.interval()) {
@@ -185,7 +193,9 @@ void ViewerApp::applyRestart(double now) {
     return;
   }
   const RestartLogic before = restart_;
-  const std::string cause = restart_.takeRestart();
+  std::string cause = restart_.takeRestart();
+  if (bMissing || bChanged)
+    cause += std::string(cause.empty() ? "" : "+") + (bMissing ? "ab-on" : "b-settings");
   if (cause.empty()) return;
   const double t0 = nowSeconds();
   try {
@@ -200,27 +210,55 @@ void ViewerApp::applyRestart(double now) {
               true);
     return;
   }
+  if (abOn_) {
+    b_.active = abSettingsFor(b_.wanted, restart_.settings());
+    try {
+      if (b_.session)
+        b_.session->restart(b_.active, restart_.camera());
+      else
+        startB();
+    } catch (const std::bad_alloc&) {
+      stopB();
+      abOn_ = false;
+      setStatus("A/B off: not enough memory for B's film", true);
+    }
+    abScheduler_.reset();
+    b_.haveMetrics = false;
+    for (RelMseEstimate& e : abEstimate_) e = {};
+  }
   restartMs_ = (nowSeconds() - t0) * 1e3;
   restartTime_ = now;
   if (pausedByTarget_) {  // the new view renders towards the target again
-    session_->setPaused(false);
+    userPaused_ = false;
     pausedByTarget_ = false;
   }
+  applyPause();
   const SessionStats st = session_->stats();
   firstImageEpoch_ = firstFilmEpoch_ = st.epoch;
   log("restart epoch=" + std::to_string(st.epoch) + " cause=" + cause +
-      " restart_ms=" + fmt("%.2f", restartMs_) + " direct=" + name(restart_.settings().direct));
+      " restart_ms=" + fmt("%.2f", restartMs_) + " direct=" + name(restart_.settings().direct) +
+      (abActive() ? " b_epoch=" + std::to_string(b_.session->stats().epoch) +
+                        " b_direct=" + name(b_.active.direct)
+                  : std::string()));
+}
+
+void ViewerApp::applyPause() {
+  if (abActive())
+    scheduleAb(true);
+  else if (session_)
+    session_->setPaused(userPaused_);
 }
 
 // --- Images -----------------------------------------------------------------------------------
 
 void ViewerApp::updateImage(double now) {
   if (!session_) return;
+  updateImageB(now);
   const SessionStats st = session_->stats();
   const Fetch what = policy_.decide(st, now);
   if (what == Fetch::None) {
     // The statistics panel shows time and rate: refresh it now and then while rendering.
-    if (!st.finished && !st.paused && now - statsTime_ > 0.5) {
+    if (!st.finished && !userPaused_ && now - statsTime_ > 0.5) {
       statsTime_ = now;
       pacer_.request(1);
     }
@@ -247,7 +285,9 @@ bool ViewerApp::acceptCapture(Fetch what, SessionCapture& cap, double now) {
       referenceMismatch(reference_, shown_.width, shown_.height).empty()) {
     metrics_ = computeErrorMetrics(shown_.mean, reference_.mean);
     haveMetrics_ = true;
-    convergence_.add(cap.stats.epoch, cap.stats.seconds, cap.stats.spp, metrics_);
+    // With A/B on, over A's share of the time (ab_split.h), as B's curve.
+    convergence_.add(cap.stats.epoch, abActive() ? abSeconds(cap.stats) : cap.stats.seconds,
+                     cap.stats.spp, metrics_);
     if (metricsLoggedEpoch_ != cap.stats.epoch) {
       metricsLoggedEpoch_ = cap.stats.epoch;
       log("metrics epoch=" + std::to_string(cap.stats.epoch) +
@@ -256,6 +296,7 @@ bool ViewerApp::acceptCapture(Fetch what, SessionCapture& cap, double now) {
   } else if (what == Fetch::Film) {
     haveMetrics_ = false;
   }
+  if (what == Fetch::Film && abActive()) measureAb(AbSide::A, cap);
   uploadView();
   pacer_.request(1);
   return true;
@@ -296,9 +337,10 @@ void ViewerApp::checkTarget(const SessionCapture& cap) {
       targetReachedEpoch_ == cap.stats.epoch)
     return;
   targetReachedEpoch_ = cap.stats.epoch;
-  if (!cap.stats.paused) {
-    session_->setPaused(true);
+  if (!userPaused_) {
+    userPaused_ = true;
     pausedByTarget_ = true;
+    applyPause();
   }
   log("target-reached epoch=" + std::to_string(cap.stats.epoch) +
       " spp=" + std::to_string(cap.stats.spp) + " seconds=" + fmt("%.3f", cap.stats.seconds) +
@@ -313,6 +355,12 @@ void ViewerApp::uploadView() {
   const std::vector<vec3>* ref = reference_.empty() ? nullptr : &reference_.mean;
   if (!makeViewImage(view_, shown_, ref, viewImage_))
     makeViewImage(View::Colour, shown_, nullptr, viewImage_);  // e.g. a preview
+  if (abActive()) {
+    if (!makeViewImage(view_, b_.shown, ref, b_.view))
+      makeViewImage(View::Colour, b_.shown, nullptr, b_.view);
+    composeAndUpload();
+    return;
+  }
   display_->upload(viewImage_);
 }
 
@@ -329,6 +377,7 @@ void ViewerApp::changeView(View v) {
   if (add) {
     try {
       session_->enableLayers(add);
+      if (b_.session) b_.session->enableLayers(add);
       log("layers-enabled layers=" + std::to_string(session_->filmLayers()) +
           " spp=" + std::to_string(session_->stats().spp));
     } catch (const std::bad_alloc&) {
@@ -338,6 +387,7 @@ void ViewerApp::changeView(View v) {
   }
   view_ = v;
   policy_.invalidate();  // refetch with the layers this view needs
+  b_.policy.invalidate();
   pacer_.request(2);
 }
 
@@ -374,8 +424,31 @@ std::string ViewerApp::loadReference(const std::string& path) {
 
 // --- Snapshots and screenshots ----------------------------------------------------------------
 
+Metadata ViewerApp::snapshotMetadata(const SessionCapture& cap, const FilmSnapshot& film,
+                                     const ErrorMetrics* metrics) {
+  Metadata meta = renderMetadata(*scene_.scene, cap.settings, cap.camera, cap.stats);
+  meta.emplace_back("paprsek.viewer.view", kViewNames[int(view_)]);
+  if (const std::string partial = partialLayerNames(film.partialLayers); !partial.empty())
+    meta.emplace_back("paprsek.partial_layers", partial);
+  meta.emplace_back("paprsek.viewer.exposure", fmt("%.9g", params_.exposure));
+  meta.emplace_back("paprsek.viewer.filmic", params_.filmic ? "1" : "0");
+  if (!reference_.empty()) {
+    meta.emplace_back("paprsek.reference", reference_.path);
+    if (metrics) {
+      meta.emplace_back("paprsek.error.mse", fmt("%.9g", metrics->mse));
+      meta.emplace_back("paprsek.error.relmse", fmt("%.9g", metrics->relMse));
+      meta.emplace_back("paprsek.error.relae", fmt("%.9g", metrics->relAe));
+    }
+  }
+  return meta;
+}
+
 void ViewerApp::snapshot() {
   if (!session_) return;
+  if (abActive()) {
+    snapshotAb();
+    return;
+  }
   SessionCapture cap = session_->capture(CaptureSource::Film, kLayerAll);
   if (cap.stats.spp == 0) {
     setStatus("nothing to save yet: the first full-resolution pass is not complete", true);
@@ -395,20 +468,11 @@ void ViewerApp::snapshot() {
   job.pngRgb = display_->renderRgb8(params_);
   job.pngWidth = display_->width();
   job.pngHeight = display_->height();
-  job.metadata = renderMetadata(*scene_.scene, settings, camera, st);
-  job.metadata.emplace_back("paprsek.viewer.view", kViewNames[int(view_)]);
-  if (const std::string partial = partialLayerNames(job.film.partialLayers); !partial.empty())
-    job.metadata.emplace_back("paprsek.partial_layers", partial);
-  job.metadata.emplace_back("paprsek.viewer.exposure", fmt("%.9g", params_.exposure));
-  job.metadata.emplace_back("paprsek.viewer.filmic", params_.filmic ? "1" : "0");
-  if (!reference_.empty()) {
-    job.metadata.emplace_back("paprsek.reference", reference_.path);
-    if (haveMetrics_) {
-      job.metadata.emplace_back("paprsek.error.mse", fmt("%.9g", metrics_.mse));
-      job.metadata.emplace_back("paprsek.error.relmse", fmt("%.9g", metrics_.relMse));
-      job.metadata.emplace_back("paprsek.error.relae", fmt("%.9g", metrics_.relAe));
-    }
-  }
+  SessionCapture meta;
+  meta.stats = st;
+  meta.settings = settings;
+  meta.camera = camera;
+  job.metadata = snapshotMetadata(meta, job.film, haveMetrics_ ? &metrics_ : nullptr);
   const std::string stem = writer_.reserveStem(
       snapshotFolder_, snapshotStem(scene_.name, settings, st.spp, std::time(nullptr)),
       {".exr", ".png"});
@@ -423,8 +487,11 @@ void ViewerApp::pollSnapshots() {
     if (r.ok) {
       lastExr_ = r.exrPath;
       lastPng_ = r.pngPath;
-      setStatus("saved " + r.exrPath + " and " + r.pngPath, false);
-      log("snapshot exr=" + r.exrPath + " png=" + r.pngPath);
+      setStatus("saved " + r.exrPath + (r.exrPathB.empty() ? "" : ", " + r.exrPathB) + " and " +
+                    r.pngPath,
+                false);
+      log("snapshot exr=" + r.exrPath + " png=" + r.pngPath +
+          (r.exrPathB.empty() ? std::string() : " exr_b=" + r.exrPathB));
     } else {
       setStatus("snapshot failed: " + r.error, true);
       log("snapshot-error what=\"" + r.error + "\"");
@@ -481,19 +548,25 @@ void ViewerApp::quit(int exitCode) {
   exitCode_ = exitCode;
 }
 
-SessionStats ViewerApp::stats() { return session_ ? session_->stats() : SessionStats{}; }
+// A's statistics, paused as the user (or the target) paused it: with A/B on, the session's
+// own flag is the time slicing's.
+SessionStats ViewerApp::stats() {
+  SessionStats st = session_ ? session_->stats() : SessionStats{};
+  st.paused = userPaused_;
+  return st;
+}
 
 // While a change waits for its restart, nothing on screen counts as current; an image counts
 // once it has been drawn (fetched is not enough: the frame cap may delay its drawing past the
 // next script command).
 int ViewerApp::shownSpp() {
-  if (!session_ || drawnSource_ != Fetch::Film || restart_.pending()) return -1;
+  if (!session_ || drawnSource_ != Fetch::Film || restart_.pending() || abPending()) return -1;
   if (drawnEpoch_ != session_->stats().epoch) return -1;
   return drawnSpp_;
 }
 
 bool ViewerApp::showsCurrentEpoch() {
-  return session_ && drawnSource_ != Fetch::None && !restart_.pending() &&
+  return session_ && drawnSource_ != Fetch::None && !restart_.pending() && !abPending() &&
          drawnEpoch_ == session_->stats().epoch;
 }
 
@@ -544,7 +617,9 @@ double ViewerApp::idleWait() const {
   if (loading_.valid()) return 0.05;
   if (!session_) return -1;
   const SessionStats st = session_->stats();
-  if (st.finished || st.paused) return writer_.pending() ? 0.1 : -1.0;
+  const bool bRenders = abActive() && !b_.session->stats().finished;
+  if ((st.finished && !bRenders) || userPaused_) return writer_.pending() ? 0.1 : -1.0;
+  if (abActive()) return 0.01;  // A/B's time slicing polls (ab_split.h)
   return policy_.shownEpoch() == st.epoch ? 0.1 : 0.02;
 }
 
@@ -559,6 +634,7 @@ int ViewerApp::run() {
     pollSceneLoad();
     if (script_) script_->step(*this, now);
     applyRestart(now);
+    scheduleAb();
     updateImage(now);
     pollSnapshots();
     if (pacer_.shouldDraw(nowSeconds())) drawFrame(nowSeconds());
@@ -584,7 +660,8 @@ int ViewerApp::run() {
         (haveMetrics_ ? " mse=" + fmt("%.6g", metrics_.mse) + " relmse=" +
                             fmt("%.6g", metrics_.relMse) + " relae=" + fmt("%.6g", metrics_.relAe) +
                             " efficiency=" + fmt("%.6g", convergence_.efficiency())
-                      : std::string()));
+                      : std::string()) +
+        abStatsFields());
   }
   log("quit code=" + std::to_string(exitCode_));
   return exitCode_;
@@ -595,6 +672,7 @@ void ViewerApp::drawFrame(double now) {
   window_->beginFrame();
   if (showPanel_) drawPanel();
   drawBadges();
+  drawAbOverlay();
   drawLegend();
   drawInspector();
   if (showHelp_) drawHelp();
@@ -616,6 +694,9 @@ void ViewerApp::drawFrame(double now) {
   drawnEpoch_ = shownStats_.epoch;
   drawnSpp_ = shownStats_.spp;
   drawnSource_ = shownSource_;
+  b_.drawnEpoch = b_.shownStats.epoch;
+  b_.drawnSpp = b_.shownStats.spp;
+  b_.drawnSource = b_.shownSource;
   ++frames_;
   pacer_.drew(now);
   lastFrameMs_ = (nowSeconds() - t0) * 1e3;

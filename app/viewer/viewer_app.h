@@ -16,6 +16,7 @@
 #include "cli/args.h"
 #include "metrics/estimated_error.h"
 #include "session/render_session.h"
+#include "viewer/ab_split.h"
 #include "viewer/display.h"
 #include "viewer/display_policy.h"
 #include "viewer/frame_pacer.h"
@@ -73,6 +74,13 @@ class ViewerApp final : public ScriptHost {
   std::string loadReference(const std::string& path) override;
   std::string open(const std::string& path) override;
   void snapshot() override;
+  std::string ab(bool on) override;
+  std::string abSet(const std::string& key, const std::string& value) override;
+  std::string abSplit(double fraction) override;
+  bool abOn() override { return abOn_; }
+  SessionStats abStats(AbSide side) override;
+  int abShownSpp(AbSide side) override;
+  std::string abRenderedSetting(const std::string& key) override;
   void screenshot(const std::string& path) override;
   void log(const std::string& line) override;
   void quit(int exitCode) override;
@@ -99,6 +107,26 @@ class ViewerApp final : public ScriptHost {
   void changeView(View v);
   RenderView renderViewOf(const CameraDesc& camera);
   void updateComparability(const SessionCapture& cap);
+  Metadata snapshotMetadata(const SessionCapture& cap, const FilmSnapshot& film,
+                            const ErrorMetrics* metrics);
+  void applyPause();  ///< the user's (or the target's) pause, or A/B's time slicing
+
+  // viewer_ab.cpp: the A/B split at equal time (ab_split.h).
+  bool abActive() const { return abOn_ && b_.session != nullptr; }
+  /// A/B is wanted but B's session is missing or renders other settings than wanted.
+  bool abPending() const;
+  void startB();  ///< B's session for the current scene and camera (A has just restarted)
+  void stopB();
+  void scheduleAb(bool force = false);
+  void updateImageB(double now);
+  bool acceptCaptureB(Fetch what, SessionCapture& cap, double now);
+  void measureAb(AbSide side, const SessionCapture& cap);
+  void composeAndUpload();
+  void snapshotAb();
+  void swapAb();
+  std::string abStatsFields();
+  void drawAbSection();
+  void drawAbOverlay();
 
   // viewer_input.cpp: events, keys, drags, drops.
   void handleEvents();
@@ -150,6 +178,7 @@ class ViewerApp final : public ScriptHost {
   DisplayParams params_;
   bool showHelp_ = false, showInspector_ = true, showPanel_ = true;
   bool selectReferenceTab_ = false;  ///< once, when a reference was loaded
+  bool selectAbTab_ = false;         ///< once, when A/B was turned on
 
   // Reference.
   ReferenceImage reference_;
@@ -181,6 +210,37 @@ class ViewerApp final : public ScriptHost {
     int frames = 3;  ///< taken on the 3rd frame from now: ImGui windows appear after one
   };
   std::vector<PendingScreenshot> screenshots_;
+
+  // A/B: B's session and what the screen shows of it (A's are the members above).
+  struct SideB {
+    std::unique_ptr<RenderSession> session;
+    RenderSettings wanted;  ///< as edited (width and height follow A's: abSettingsFor)
+    RenderSettings active;  ///< what the session renders
+    DisplayPolicy policy;
+    SessionCapture spare;
+    FilmSnapshot shown;
+    SessionStats shownStats;
+    Fetch shownSource = Fetch::None;
+    uint64_t drawnEpoch = 0;
+    int drawnSpp = -1;
+    Fetch drawnSource = Fetch::None;
+    ViewImage view;
+    ErrorMetrics metrics;
+    bool haveMetrics = false;
+    ConvergenceLog convergence;  ///< against the reference, over B's rendering time
+    SettingsEditor editor;
+  };
+  SideB b_;
+  bool abOn_ = false;
+  double abSplit_ = 0.5;
+  AbScheduler abScheduler_;
+  AbSide abApplied_ = AbSide::None;  ///< the side the scheduler last left unpaused
+  RelMseEstimate abEstimate_[2];     ///< each side's own error estimate (no reference needed)
+  ConvergenceLog abEstimated_[2];    ///< ... over its rendering time
+  ViewImage splitImage_;
+  bool draggingDivider_ = false;
+  /// Paused by Space or by --target-relmse (the sessions' own pause flags are A/B's slicing).
+  bool userPaused_ = false;
 
   // Input.
   int dragButton_ = -1;

@@ -20,14 +20,23 @@ void ViewerApp::handleEvents() {
         if (!e.captured && over && dragButton_ < 0) {
           dragButton_ = e.button;
           lastCursor_ = e.position;
+          // A left press on the A/B divider drags the divider, not the camera.
+          draggingDivider_ = e.button == 0 && abActive() &&
+                             nearDivider(e.position.x, r.x, r.w, abSplit_, 6.0);
         }
         break;
       }
       case InputEvent::Type::MouseUp:
-        if (e.button == dragButton_) dragButton_ = -1;
+        if (e.button == dragButton_) {
+          dragButton_ = -1;
+          draggingDivider_ = false;
+        }
         break;
       case InputEvent::Type::MouseMove:
-        if (dragButton_ >= 0) {
+        if (dragButton_ >= 0 && draggingDivider_) {
+          const Rect r = imageRect();
+          abSplit(dividerFraction(e.position.x, r.x, r.w));
+        } else if (dragButton_ >= 0) {
           const vec2 d = e.position - lastCursor_;
           lastCursor_ = e.position;
           if (dragButton_ == 0)
@@ -85,8 +94,9 @@ void ViewerApp::apply(Action a) {
       params_.exposure = 0.f;
       break;
     case Action::TogglePause:
-      if (session_) session_->setPaused(!session_->stats().paused);
+      userPaused_ = !userPaused_;
       pausedByTarget_ = false;
+      applyPause();
       break;
     case Action::DirectMis:
       s.direct = DirectTechnique::Mis;
@@ -97,6 +107,12 @@ void ViewerApp::apply(Action a) {
     case Action::DirectLight:
       s.direct = DirectTechnique::Light;
       break;
+    case Action::ToggleAb:
+      ab(!abOn_);
+      break;
+    case Action::SwapAb:
+      swapAb();
+      return;  // swapAb changes both sides' settings itself
     case Action::NextView:
       changeView(cycleView(view_, 1, !reference_.empty()));
       break;

@@ -17,6 +17,8 @@ TEST(Keymap, TheDocumentedKeysAreBound) {
   EXPECT_EQ(actionFor({'S', false, false}), Action::Snapshot);
   EXPECT_EQ(actionFor({'R', false, false}), Action::ResetCamera);
   EXPECT_EQ(actionFor({'F', false, false}), Action::FrameScene);
+  EXPECT_EQ(actionFor({'B', false, false}), Action::ToggleAb);
+  EXPECT_EQ(actionFor({'B', true, false}), Action::SwapAb);
   EXPECT_FALSE(actionFor({'S', false, true})) << "Ctrl+S is not bound";
 }
 

@@ -77,9 +77,100 @@ struct FakeHost : ScriptHost {
     calls.push_back("screenshot " + p);
     ++screenshots;
   }
+  bool abIsOn = false;
+  double split = 0.5;
+  SessionStats abSt[2];
+  int abShown[2] = {-1, -1};
+  std::string bDirect = "mis";
+  std::string ab(bool on) override {
+    calls.push_back(on ? "ab on" : "ab off");
+    abIsOn = on;
+    return "";
+  }
+  std::string abSet(const std::string& k, const std::string& v) override {
+    calls.push_back("ab-set " + k + "=" + v);
+    return k == "width" ? "B renders at A's resolution" : "";
+  }
+  std::string abSplit(double f) override {
+    split = f;
+    calls.push_back("ab-split");
+    return "";
+  }
+  bool abOn() override { return abIsOn; }
+  SessionStats abStats(AbSide side) override { return abSt[int(side)]; }
+  int abShownSpp(AbSide side) override { return abShown[int(side)]; }
+  std::string abRenderedSetting(const std::string& k) override {
+    return abIsOn && k == "direct" ? bDirect : "";
+  }
   void log(const std::string& l) override { logs.push_back(l); }
   void quit(int code) override { exitCode = code; }
 };
+
+TEST(Script, ParsesTheAbCommandsAndRejectsBadOnes) {
+  const auto cmds =
+      parseScript("ab on; ab-set direct light; ab-split 0.25; wait-ab-spp 8; "
+                  "wait-ab-setting direct light; ab off");
+  ASSERT_EQ(cmds.size(), 6u);
+  EXPECT_EQ(cmds[1].args, (std::vector<std::string>{"direct", "light"}));
+  auto message = [](const char* text) {
+    try {
+      parseScript(text);
+    } catch (const ScriptError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("ab maybe").find("'ab maybe': ab takes on or off"), std::string::npos);
+  EXPECT_NE(message("ab").find("ab needs 1 argument (on|off)"), std::string::npos);
+  EXPECT_NE(message("ab-split 1.5").find("not a fraction of the image width in [0, 1]"),
+            std::string::npos);
+  EXPECT_NE(message("ab-split x").find("'x' is not a number"), std::string::npos);
+  EXPECT_NE(message("ab-set direct").find("ab-set needs 2 arguments (KEY VALUE)"),
+            std::string::npos);
+  EXPECT_NE(message("wait-ab-spp").find("wait-ab-spp needs 1 argument (N)"), std::string::npos);
+}
+
+TEST(Script, AbCommandsActAndWaitForBothSides) {
+  ScriptRunner r(parseScript("ab on; ab-set direct light; ab-split 0.25; wait-ab-spp 4; "
+                             "wait-ab-setting direct light; quit"));
+  FakeHost h;
+  r.step(h, 0.0);
+  EXPECT_EQ(h.calls,
+            (std::vector<std::string>{"ab on", "ab-set direct=light", "ab-split"}));
+  EXPECT_DOUBLE_EQ(h.split, 0.25);
+  h.abShown[0] = 4;
+  r.step(h, 0.1);
+  EXPECT_EQ(h.exitCode, -1) << "B has nothing on screen yet";
+  h.abShown[1] = 2;
+  h.abSt[1].spp = 2;
+  r.step(h, 0.2);
+  EXPECT_EQ(h.exitCode, -1) << "B has 2 spp of 4";
+  h.abSt[1].finished = true;  // B reached its own spp target
+  r.step(h, 0.3);
+  EXPECT_EQ(h.exitCode, -1) << "B does not render direct=light yet";
+  h.bDirect = "light";
+  r.step(h, 0.4);
+  EXPECT_EQ(h.exitCode, 0);
+}
+
+TEST(Script, AbWaitsFailWhileAbIsOffAndAbSetErrorsNameTheCommand) {
+  {
+    ScriptRunner r(parseScript("wait-ab-spp 4; quit"));
+    FakeHost h;
+    r.step(h, 0.0);
+    EXPECT_EQ(h.exitCode, 3);
+    ASSERT_EQ(h.logs.size(), 1u);
+    EXPECT_NE(h.logs[0].find("wait-ab-spp: A/B is off (ab on first)"), std::string::npos);
+  }
+  {
+    ScriptRunner r(parseScript("ab-set width 64; quit"));
+    FakeHost h;
+    r.step(h, 0.0);
+    EXPECT_EQ(h.exitCode, 3);
+    ASSERT_EQ(h.logs.size(), 1u);
+    EXPECT_NE(h.logs[0].find("ab-set: B renders at A's resolution"), std::string::npos);
+  }
+}
 
 TEST(Script, WaitsThenActsInOrder) {
   ScriptRunner r(

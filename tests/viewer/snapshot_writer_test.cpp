@@ -106,5 +106,49 @@ TEST(SnapshotWriter, StemNamesSceneTimeSettingsAndSpp) {
             "cornell-box_20261213-101502_light-balance-power-rr-albedo_zsobol_64spp");
 }
 
+TEST(SnapshotWriter, AnAbJobWritesBothSidesAndTheSplitPng) {
+  const std::string dir = freshFolder("snapshots-ab");
+  SnapshotJob j = makeJob(dir + "/a");
+  j.pngPath = dir + "/ab.png";
+  j.exrPathB = dir + "/b.exr";
+  j.filmB = j.film;
+  j.filmB.mean[0] = vec3(9.f);
+  j.metadataB = {{"paprsek.setting.direct", "light"}, {"paprsek.spp", "5"}};
+  SnapshotWriter w;
+  w.enqueue(std::move(j));
+  w.waitIdle();
+  const auto results = w.takeResults();
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_TRUE(results[0].ok) << results[0].error;
+  EXPECT_EQ(results[0].exrPathB, dir + "/b.exr");
+  EXPECT_TRUE(fs::exists(dir + "/ab.png"));
+  const ExrImage a = readExr(dir + "/a.exr"), b = readExr(dir + "/b.exr");
+  ASSERT_NE(b.attribute("paprsek.setting.direct"), nullptr);
+  EXPECT_EQ(*b.attribute("paprsek.setting.direct"), "light");
+  EXPECT_EQ(*a.attribute("paprsek.setting.direct"), "bsdf");
+  ASSERT_NE(b.layer(""), nullptr);
+  EXPECT_EQ(b.layer("")->data[0], 9.f);
+}
+
+TEST(SnapshotWriter, AbStemsNameTheSideAndItsSettings) {
+  RenderSettings a, b;
+  a.direct = DirectTechnique::Bsdf;
+  b.direct = DirectTechnique::Light;
+  std::tm tm{};
+  tm.tm_year = 126;
+  tm.tm_mon = 11;
+  tm.tm_mday = 13;
+  tm.tm_hour = 10;
+  tm.tm_min = 15;
+  tm.tm_sec = 2;
+  tm.tm_isdst = -1;
+  const AbStems st = abSnapshotStems("cornell-box", a, 16, b, 20, std::mktime(&tm));
+  EXPECT_EQ(st.a, "cornell-box_20261213-101502_A_bsdf-balance-power-rr-albedo_independent_16spp");
+  EXPECT_EQ(st.b, "cornell-box_20261213-101502_B_light-balance-power-rr-albedo_independent_20spp");
+  EXPECT_EQ(st.split,
+            "cornell-box_20261213-101502_AB_bsdf-balance-power-rr-albedo_independent_vs_"
+            "light-balance-power-rr-albedo_independent");
+}
+
 }  // namespace
 }  // namespace paprsek::viewer

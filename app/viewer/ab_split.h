@@ -1,0 +1,67 @@
+// A/B at equal time: two render sessions of the same camera, A (the panel's settings) and B (a
+// second set), shown left and right of a draggable vertical divider. GL-free parts:
+//
+// AbScheduler: both sessions have every worker thread, and the viewer keeps exactly one of them
+// unpaused: the one behind in rendering time, where a side's time is the CPU time its workers
+// spent on its tiles divided by its thread count (SessionStats::cpuSeconds / threads). CPU time,
+// not the session's wall-clock `seconds`: when a session is paused, the tiles it has in flight
+// still finish (and merge) while the other side's workers start, and the wall clock of neither
+// side would charge them honestly. The running side keeps running until it leads by more than
+// `slice` seconds, so switches are rare (one per 2 x slice) and the totals differ by about one
+// slice at any moment.
+//
+// The divider: a fraction of the image width; columns left of it show A, the rest B.
+#pragma once
+
+#include <string>
+
+#include "core/settings.h"
+#include "session/render_session.h"
+#include "viewer/views.h"
+
+namespace paprsek::viewer {
+
+enum class AbSide { A = 0, B = 1, None = 2 };
+
+/// The rendering time an equal-time comparison balances: CPU seconds per worker thread.
+double abSeconds(const SessionStats& st);
+
+class AbScheduler {
+ public:
+  explicit AbScheduler(double slice = 0.04) : slice_(slice) {}
+  /// Which side renders now, given each side's time (abSeconds) and whether it wants to
+  /// render (not finished, not paused by the user or a target). Remembers its choice.
+  AbSide decide(double aSeconds, double bSeconds, bool aRunnable, bool bRunnable);
+  AbSide running() const { return running_; }
+  /// New epochs on both sides: A first.
+  void reset() { running_ = AbSide::None; }
+  double slice() const { return slice_; }
+  /// Switches so far (for the statistics).
+  uint64_t switches() const { return switches_; }
+
+ private:
+  double slice_;
+  AbSide running_ = AbSide::None;
+  uint64_t switches_ = 0;
+};
+
+/// The first image column of B for a divider at `fraction` (clamped to [0, 1]) of `width`.
+int dividerColumn(double fraction, int width);
+/// The divider fraction under a cursor at window x, over an image drawn from rectX, rectW wide.
+double dividerFraction(double cursorX, double rectX, double rectW);
+/// A cursor at window x is within `tolerance` pixels of the divider drawn over that image.
+bool nearDivider(double cursorX, double rectX, double rectW, double fraction, double tolerance);
+
+/// Columns [0, column) of `a` and [column, width) of `b` into `out` (its memory reused). `b`
+/// empty, or of another size or encoding (e.g. B still shows a preview's colour image in a
+/// false-colour view), leaves B's side black. False when `a` is empty.
+bool composeSplit(const ViewImage& a, const ViewImage& b, int column, ViewImage& out);
+
+/// B renders at A's resolution (the two sides are one image): B's settings with A's width
+/// and height.
+RenderSettings abSettingsFor(const RenderSettings& b, const RenderSettings& a);
+
+/// "" when `key` may be set for B, else why not (width and height follow A).
+std::string abSettableProblem(const std::string& key);
+
+}  // namespace paprsek::viewer

@@ -1,0 +1,422 @@
+// The A/B split at equal time (viewer/ab_split.h): B's session beside A's, the time slicing
+// between them, B's images and metrics, the split snapshot, and the A/B tab and overlay.
+#include <algorithm>
+#include <cstdio>
+#include <ctime>
+
+#include "imgui.h"
+#include "metrics/error_metrics.h"
+#include "viewer/convergence_plot.h"
+#include "viewer/viewer_app.h"
+
+namespace paprsek::viewer {
+namespace {
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+constexpr ImU32 kColourA = IM_COL32(90, 190, 255, 255);
+constexpr ImU32 kColourB = IM_COL32(255, 140, 70, 255);
+
+// The fields in which B differs from A ("direct=light max-depth=8"), or "same settings".
+std::string differences(const RenderSettings& a, const RenderSettings& b, bool ofB) {
+  const std::vector<SettingField> fa = describe(a), fb = describe(b);
+  std::string out;
+  for (size_t i = 0; i < fa.size() && i < fb.size(); ++i)
+    if (fa[i].value != fb[i].value)
+      (out += out.empty() ? "" : " ") += fa[i].key + "=" + (ofB ? fb[i].value : fa[i].value);
+  return out.empty() ? "same settings" : out;
+}
+
+}  // namespace
+
+bool ViewerApp::abPending() const {
+  return abOn_ && (!b_.session || !(abSettingsFor(b_.wanted, restart_.settings()) == b_.active));
+}
+
+void ViewerApp::startB() {
+  b_.session = std::make_unique<RenderSession>(scene_.scene, b_.active, restart_.camera());
+  b_.session->enableLayers(session_->filmLayers());
+  b_.session->setPreview(previewBlock_);
+  b_.session->setPaused(true);  // until the scheduler gives it its turn
+  b_.session->setProgressCallback([](const SessionStats&) { Window::wake(); });
+  b_.session->start();
+  b_.policy = DisplayPolicy();
+  b_.shown = {};
+  b_.shownStats = {};
+  b_.shownSource = b_.drawnSource = Fetch::None;
+  b_.drawnEpoch = 0;
+  b_.drawnSpp = -1;
+  b_.view = {};
+  abApplied_ = AbSide::None;
+  abScheduler_.reset();
+}
+
+void ViewerApp::stopB() {
+  if (!b_.session) return;
+  b_.session->stop();
+  b_.session.reset();
+  b_.shown = {};
+  b_.view = {};
+  b_.shownSource = b_.drawnSource = Fetch::None;
+  abApplied_ = AbSide::None;
+  abScheduler_.reset();
+}
+
+// One side renders at a time, with every thread: the one behind in rendering time (see
+// AbScheduler). The side going off is paused first, so its cores pass to the other.
+void ViewerApp::scheduleAb(bool force) {
+  if (!abActive()) return;
+  const SessionStats a = session_->stats(), b = b_.session->stats();
+  const AbSide side = abScheduler_.decide(abSeconds(a), abSeconds(b), !userPaused_ && !a.finished,
+                                          !userPaused_ && !b.finished);
+  if (side == abApplied_ && !force) return;
+  if (side != AbSide::A) session_->setPaused(true);
+  if (side != AbSide::B) b_.session->setPaused(true);
+  if (side == AbSide::A) session_->setPaused(false);
+  if (side == AbSide::B) b_.session->setPaused(false);
+  abApplied_ = side;
+}
+
+// --- Script and keys ----------------------------------------------------------------------------
+
+std::string ViewerApp::ab(bool on) {
+  if (on == abOn_) return "";
+  if (!session_) return "no scene is loaded";
+  const SessionStats a = session_->stats();
+  if (on) {
+    // The rate of the single render before: what A/B's total rate is compared with.
+    log("ab on epoch=" + std::to_string(a.epoch) + " single_seconds=" + fmt("%.3f", a.seconds) +
+        " single_cpu_seconds=" + fmt("%.3f", a.cpuSeconds) + " single_samples_per_s=" +
+        fmt("%.0f", a.seconds > 0 ? double(a.samples) / a.seconds : 0.0));
+    abOn_ = true;  // applyRestart starts B and restarts A, so that both start together
+    selectAbTab_ = true;
+    convergence_.clear();
+    for (ConvergenceLog& l : abEstimated_) l.clear();
+    b_.convergence.clear();
+    setStatus("A/B on: B = " + differences(restart_.settings(),
+                                           abSettingsFor(b_.wanted, restart_.settings()), true),
+              false);
+  } else {
+    log("ab off" + abStatsFields());
+    abOn_ = false;
+    stopB();
+    convergence_.clear();  // its time axis was A's share
+    applyPause();
+    policy_.invalidate();  // A alone fills the image again
+    setStatus("A/B off", false);
+  }
+  pacer_.request(2);
+  return "";
+}
+
+std::string ViewerApp::abSet(const std::string& key, const std::string& value) {
+  if (const std::string p = abSettableProblem(key); !p.empty()) return p;
+  RenderSettings s = b_.wanted;
+  if (const std::string err = setField(s, key, value); !err.empty()) return err;
+  if (const std::string err = validate(abSettingsFor(s, restart_.settings())); !err.empty())
+    return "B: " + err;
+  b_.wanted = s;
+  pacer_.request(1);
+  return "";
+}
+
+std::string ViewerApp::abSplit(double fraction) {
+  if (!(fraction >= 0 && fraction <= 1))
+    return "the divider position " + fmt("%g", fraction) + " is not in [0, 1]";
+  abSplit_ = fraction;
+  if (abActive()) composeAndUpload();
+  pacer_.request(1);
+  return "";
+}
+
+void ViewerApp::swapAb() {
+  if (!abOn_) {
+    setStatus("A/B is off: B (or ab on) first", true);
+    return;
+  }
+  const RenderSettings a = restart_.settings();
+  const RenderSettings b = abSettingsFor(b_.wanted, a);
+  if (const std::string err = validate(b); !err.empty()) {
+    setStatus("B: " + err, true);
+    return;
+  }
+  restart_.setSettings(b);
+  b_.wanted = a;
+  pacer_.request(1);
+}
+
+SessionStats ViewerApp::abStats(AbSide side) {
+  if (side == AbSide::A) return stats();
+  return b_.session ? b_.session->stats() : SessionStats{};
+}
+
+int ViewerApp::abShownSpp(AbSide side) {
+  if (!abActive() || abPending()) return -1;
+  if (side == AbSide::A) return shownSpp();
+  if (b_.drawnSource != Fetch::Film || b_.drawnEpoch != b_.session->stats().epoch) return -1;
+  return b_.drawnSpp;
+}
+
+std::string ViewerApp::abRenderedSetting(const std::string& key) {
+  if (!abActive()) return "";
+  for (const SettingField& f : describe(b_.session->settings()))
+    if (f.key == key) return f.value;
+  return "";
+}
+
+// --- Images -------------------------------------------------------------------------------------
+
+void ViewerApp::updateImageB(double now) {
+  if (!abActive()) return;
+  const SessionStats st = b_.session->stats();
+  const Fetch what = b_.policy.decide(st, now);
+  if (what == Fetch::None) return;
+  b_.session->capture(what == Fetch::Film ? CaptureSource::Film : CaptureSource::Preview,
+                      kLayerVariance | layersFor(view_), b_.spare);
+  acceptCaptureB(what, b_.spare, now);
+}
+
+bool ViewerApp::acceptCaptureB(Fetch what, SessionCapture& cap, double now) {
+  if (!b_.policy.accept(what, cap.stats, cap.image.empty(), now)) return false;
+  if (what == Fetch::Preview)
+    b_.shown = expandPreview(cap.image, cap.stats.previewBlock, cap.camera.width, cap.camera.height);
+  else
+    std::swap(b_.shown, cap.image);
+  b_.shownStats = cap.stats;
+  b_.shownSource = what;
+  if (what == Fetch::Film) measureAb(AbSide::B, cap);
+  uploadView();
+  pacer_.request(1);
+  return true;
+}
+
+// A side's error over its own rendering time: the film's estimate of itself (always), and for
+// B the metrics against the reference while its view is the reference's (A's are the
+// Reference tab's, computed in acceptCapture).
+void ViewerApp::measureAb(AbSide side, const SessionCapture& cap) {
+  const int i = int(side);
+  const FilmSnapshot& film = side == AbSide::A ? shown_ : b_.shown;
+  const double t = abSeconds(cap.stats);
+  if (!film.variance.empty()) {
+    abEstimate_[i] = estimateRelMse(film);
+    if (abEstimate_[i].valid()) {
+      ErrorMetrics m;
+      m.relMse = abEstimate_[i].relMse();
+      abEstimated_[i].add(cap.stats.epoch, t, cap.stats.spp, m);
+    }
+  }
+  if (side != AbSide::B) return;
+  if (!reference_.empty() && referenceDifference(reference_, renderViewOf(cap.camera)).empty() &&
+      referenceMismatch(reference_, film.width, film.height).empty()) {
+    b_.metrics = computeErrorMetrics(film.mean, reference_.mean);
+    b_.haveMetrics = true;
+    b_.convergence.add(cap.stats.epoch, t, cap.stats.spp, b_.metrics);
+  } else {
+    b_.haveMetrics = false;
+  }
+}
+
+void ViewerApp::composeAndUpload() {
+  if (composeSplit(viewImage_, b_.view, dividerColumn(abSplit_, viewImage_.width), splitImage_))
+    display_->upload(splitImage_);
+}
+
+// --- Snapshot -----------------------------------------------------------------------------------
+
+// Both films (an EXR each, named after their side and settings) and one PNG of the split as
+// the screen shows it, the divider a white column.
+void ViewerApp::snapshotAb() {
+  SessionCapture ca = session_->capture(CaptureSource::Film, kLayerAll);
+  SessionCapture cb = b_.session->capture(CaptureSource::Film, kLayerAll);
+  if (ca.stats.spp == 0 || cb.stats.spp == 0) {
+    setStatus("nothing to save yet: A and B each need a complete full-resolution pass", true);
+    log("snapshot-error what=\"no full-resolution pass of both A/B sides yet\"");
+    return;
+  }
+  SnapshotJob job;
+  job.film = ca.image;
+  job.filmB = cb.image;
+  const SessionCapture metaA{ca.stats, ca.settings, ca.camera, {}};
+  const SessionCapture metaB{cb.stats, cb.settings, cb.camera, {}};
+  const double now = nowSeconds();
+  // Show exactly what is saved.
+  if (!acceptCapture(Fetch::Film, ca, now)) shown_ = job.film;
+  if (!acceptCaptureB(Fetch::Film, cb, now)) b_.shown = job.filmB;
+  uploadView();
+  job.pngRgb = display_->renderRgb8(params_);
+  job.pngWidth = display_->width();
+  job.pngHeight = display_->height();
+  const int column = dividerColumn(abSplit_, job.pngWidth);
+  if (column > 0 && column < job.pngWidth)
+    for (int y = 0; y < job.pngHeight; ++y)
+      std::fill_n(job.pngRgb.begin() + (ptrdiff_t(y) * job.pngWidth + column) * 3, 3, 255);
+
+  const AbStems stems = abSnapshotStems(scene_.name, ca.settings, ca.stats.spp, cb.settings,
+                                        cb.stats.spp, std::time(nullptr));
+  job.exrPath = writer_.reserveStem(snapshotFolder_, stems.a, {".exr"}) + ".exr";
+  job.exrPathB = writer_.reserveStem(snapshotFolder_, stems.b, {".exr"}) + ".exr";
+  job.pngPath = writer_.reserveStem(snapshotFolder_, stems.split, {".png"}) + ".png";
+  job.metadata = snapshotMetadata(metaA, job.film, haveMetrics_ ? &metrics_ : nullptr);
+  job.metadataB = snapshotMetadata(metaB, job.filmB, b_.haveMetrics ? &b_.metrics : nullptr);
+  const auto abFields = [&](Metadata& m, AbSide side, const SessionStats& st,
+                            const std::string& other) {
+    m.emplace_back("paprsek.ab.side", side == AbSide::A ? "A" : "B");
+    m.emplace_back("paprsek.ab.seconds", fmt("%.6g", abSeconds(st)));
+    m.emplace_back("paprsek.ab.split", fmt("%.6g", abSplit_));
+    m.emplace_back("paprsek.ab.other", other);
+    m.emplace_back("paprsek.ab.png", job.pngPath);
+    if (abEstimate_[int(side)].valid())
+      m.emplace_back("paprsek.ab.estimated_relmse", fmt("%.9g", abEstimate_[int(side)].relMse()));
+  };
+  abFields(job.metadata, AbSide::A, ca.stats, job.exrPathB);
+  abFields(job.metadataB, AbSide::B, cb.stats, job.exrPath);
+  setStatus("saving " + job.exrPath + " ...", false);
+  writer_.enqueue(std::move(job));
+}
+
+// --- Statistics ---------------------------------------------------------------------------------
+
+// " ab=1 ab_a_seconds=... ..." for the stats line (and `ab off`): each side's rendering time
+// (what the scheduler balances), wall-clock time, spp, samples, rates and errors.
+std::string ViewerApp::abStatsFields() {
+  if (!abActive()) return "";
+  const SessionStats a = session_->stats(), b = b_.session->stats();
+  const double ta = abSeconds(a), tb = abSeconds(b);
+  const double wall = a.seconds + b.seconds;
+  std::string out = " ab=1 ab_a_seconds=" + fmt("%.4f", ta) + " ab_b_seconds=" + fmt("%.4f", tb) +
+                    " ab_time_ratio=" + fmt("%.4f", tb > 0 ? ta / tb : 0.0) +
+                    " ab_a_wall_seconds=" + fmt("%.4f", a.seconds) +
+                    " ab_b_wall_seconds=" + fmt("%.4f", b.seconds) +
+                    " ab_a_spp=" + std::to_string(a.spp) + " ab_b_spp=" + std::to_string(b.spp) +
+                    " ab_a_samples=" + std::to_string(a.samples) +
+                    " ab_b_samples=" + std::to_string(b.samples) + " ab_a_samples_per_s=" +
+                    fmt("%.0f", ta > 0 ? double(a.samples) / ta : 0.0) + " ab_b_samples_per_s=" +
+                    fmt("%.0f", tb > 0 ? double(b.samples) / tb : 0.0) +
+                    " ab_total_samples_per_s=" +
+                    fmt("%.0f", wall > 0 ? double(a.samples + b.samples) / wall : 0.0) +
+                    " ab_switches=" + std::to_string(abScheduler_.switches()) +
+                    " ab_b_direct=" + name(b_.active.direct);
+  for (int i = 0; i < 2; ++i)
+    if (abEstimate_[i].valid())
+      out += std::string(i ? " ab_b" : " ab_a") +
+             "_estimated_relmse=" + fmt("%.6g", abEstimate_[i].relMse());
+  if (haveMetrics_) out += " ab_a_relmse=" + fmt("%.6g", metrics_.relMse);
+  if (b_.haveMetrics) out += " ab_b_relmse=" + fmt("%.6g", b_.metrics.relMse);
+  return out;
+}
+
+// --- Panel and overlay --------------------------------------------------------------------------
+
+void ViewerApp::drawAbSection() {
+  bool on = abOn_;
+  if (ImGui::Checkbox("A/B split at equal time (B)", &on)) ab(on);
+  float split = float(abSplit_);
+  ImGui::PushItemWidth(-110.f);
+  if (ImGui::SliderFloat("divider", &split, 0.f, 1.f, "%.2f")) abSplit(double(split));
+  ImGui::PopItemWidth();
+  if (ImGui::Button("Copy A to B")) b_.wanted = restart_.settings();
+  ImGui::SameLine();
+  if (ImGui::Button("Swap A and B (Shift+B)")) swapAb();
+  ImGui::TextWrapped(
+      "A (left: the Render tab's settings) and B (right) render in turn with every thread, "
+      "each for the same CPU time; a change to either, or to the camera, restarts both.");
+
+  if (abActive() && ImGui::BeginTable("ab", 3, ImGuiTableFlags_SizingStretchProp)) {
+    const SessionStats a = session_->stats(), b = b_.session->stats();
+    const SessionStats* st[2] = {&a, &b};
+    const auto line = [&](const char* label, auto&& text) {
+      ImGui::TableNextColumn();
+      ImGui::TextDisabled("%s", label);
+      for (int i = 0; i < 2; ++i) {
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(text(i).c_str());
+      }
+    };
+    ImGui::TableNextColumn();
+    ImGui::TableNextColumn();
+    ImGui::TextColored(ImVec4(0.35f, 0.75f, 1.f, 1.f), "A");
+    ImGui::TableNextColumn();
+    ImGui::TextColored(ImVec4(1.f, 0.55f, 0.27f, 1.f), "B");
+    line("settings", [&](int i) {
+      return differences(restart_.activeSettings(), b_.active, i == 1);
+    });
+    line("spp", [&](int i) { return std::to_string(st[i]->spp); });
+    line("render time", [&](int i) { return cli::formatSeconds(abSeconds(*st[i])); });
+    line("samples/s", [&](int i) {
+      const double t = abSeconds(*st[i]);
+      return fmt("%.3f M", t > 0 ? double(st[i]->samples) / t * 1e-6 : 0.0);
+    });
+    const bool ref = haveMetrics_ && b_.haveMetrics;
+    const auto relMse = [&](int i) {
+      if (ref) return i ? b_.metrics.relMse : metrics_.relMse;
+      return abEstimate_[i].valid() ? abEstimate_[i].relMse() : 0.0;
+    };
+    line(ref ? "relMSE" : "est. relMSE", [&](int i) {
+      return relMse(i) > 0 ? fmt("%.4g", relMse(i))
+                           : "from " + std::to_string(RelMseEstimate::kMinSpp) + " spp";
+    });
+    line("efficiency", [&](int i) {
+      const double t = abSeconds(*st[i]);
+      return relMse(i) > 0 && t > 0 ? fmt("%.4g", 1.0 / (relMse(i) * t)) : std::string("-");
+    });
+    ImGui::EndTable();
+    if (!ref)
+      ImGui::TextDisabled(reference_.empty() ? "est.: the film's own estimate (no reference)"
+                                             : "est.: the reference's view differs");
+    const double tb = abSeconds(b);
+    ImGui::TextDisabled("time A / B %.3f, %llu switches, slice %.0f ms",
+                        tb > 0 ? abSeconds(a) / tb : 0.0,
+                        static_cast<unsigned long long>(abScheduler_.switches()),
+                        abScheduler_.slice() * 1e3);
+    const PlotCurve refCurves[] = {{&convergence_, "A relMSE", kColourA},
+                                   {&b_.convergence, "B relMSE", kColourB}};
+    const PlotCurve estCurves[] = {{&abEstimated_[0], "A est. relMSE", kColourA},
+                                   {&abEstimated_[1], "B est. relMSE", kColourB}};
+    drawConvergencePlot(ref ? refCurves : estCurves, ImGui::GetContentRegionAvail().x, 150.f);
+  }
+
+  ImGui::Spacing();
+  ImGui::TextUnformatted("B's settings");
+  ImGui::Separator();
+  RenderSettings s = abSettingsFor(b_.wanted, restart_.settings());
+  ImGui::PushID("B");
+  const bool changed = b_.editor.draw(s);
+  ImGui::PopID();
+  if (changed) {
+    if (s.width != restart_.settings().width || s.height != restart_.settings().height)
+      setStatus(abSettableProblem("width"), true);
+    else if (const std::string err = validate(s); !err.empty())
+      setStatus("B: " + err, true);
+    else
+      b_.wanted = s;
+  }
+}
+
+void ViewerApp::drawAbOverlay() {
+  if (!abActive() || !display_->hasImage()) return;
+  const Rect r = imageRect();
+  if (r.w <= 0) return;
+  ImDrawList* dl = ImGui::GetBackgroundDrawList();
+  const float x = r.x + float(dividerColumn(abSplit_, display_->width())) /
+                            float(std::max(display_->width(), 1)) * r.w;
+  dl->AddLine(ImVec2(x, r.y), ImVec2(x, r.y + r.h), IM_COL32(255, 255, 255, 220), 1.5f);
+  const auto label = [&](const std::string& text, bool right, ImU32 colour) {
+    const ImVec2 size = ImGui::CalcTextSize(text.c_str());
+    const float lx = right ? x + 6.f : x - 6.f - size.x, ly = r.y + r.h - size.y - 8.f;
+    dl->AddRectFilled(ImVec2(lx - 3.f, ly - 2.f), ImVec2(lx + size.x + 3.f, ly + size.y + 2.f),
+                      IM_COL32(0, 0, 0, 170));
+    dl->AddText(ImVec2(lx, ly), colour, text.c_str());
+  };
+  const std::string a = "A  " + differences(restart_.activeSettings(), b_.active, false) + "  " +
+                        std::to_string(shownStats_.spp) + " spp";
+  const std::string b = "B  " + differences(restart_.activeSettings(), b_.active, true) + "  " +
+                        std::to_string(b_.shownStats.spp) + " spp";
+  label(a, false, kColourA);
+  label(b, true, kColourB);
+}
+
+}  // namespace paprsek::viewer
