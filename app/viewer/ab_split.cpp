@@ -1,6 +1,7 @@
 #include "viewer/ab_split.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace paprsek::viewer {
@@ -26,6 +27,67 @@ AbSide AbScheduler::decide(double aSeconds, double bSeconds, bool aRunnable, boo
   if (next != running_ && next != AbSide::None && running_ != AbSide::None) ++switches_;
   running_ = next;
   return next;
+}
+
+AbTimeSlicer::AbTimeSlicer(RenderSession& a, RenderSession& b, double slice, double poll)
+    : a_(a), b_(b), slice_(slice), poll_(poll), scheduler_(slice) {
+  thread_ = std::thread([this] { run(); });
+}
+
+AbTimeSlicer::~AbTimeSlicer() {
+  {
+    std::lock_guard lock(mutex_);
+    quit_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+  a_.setPaused(true);
+  b_.setPaused(true);
+}
+
+void AbTimeSlicer::setPaused(bool paused) {
+  std::lock_guard lock(mutex_);
+  paused_ = paused;
+  force_ = true;
+  stepLocked();
+}
+
+void AbTimeSlicer::restarted() {
+  std::lock_guard lock(mutex_);
+  scheduler_.reset();
+  force_ = true;
+  stepLocked();
+}
+
+uint64_t AbTimeSlicer::switches() const {
+  std::lock_guard lock(mutex_);
+  return scheduler_.switches();
+}
+
+AbSide AbTimeSlicer::running() const {
+  std::lock_guard lock(mutex_);
+  return applied_;
+}
+
+void AbTimeSlicer::stepLocked() {
+  const SessionStats a = a_.stats(), b = b_.stats();
+  const AbSide side = scheduler_.decide(abSeconds(a), abSeconds(b), !paused_ && !a.finished,
+                                        !paused_ && !b.finished);
+  if (side == applied_ && !force_) return;
+  if (side != AbSide::A) a_.setPaused(true);
+  if (side != AbSide::B) b_.setPaused(true);
+  if (side == AbSide::A) a_.setPaused(false);
+  if (side == AbSide::B) b_.setPaused(false);
+  applied_ = side;
+  force_ = false;
+}
+
+void AbTimeSlicer::run() {
+  std::unique_lock lock(mutex_);
+  while (!quit_) {
+    stepLocked();
+    wake_.wait_for(lock, std::chrono::duration<double>(poll_), [&] { return quit_; });
+  }
 }
 
 int dividerColumn(double fraction, int width) {

@@ -13,7 +13,10 @@
 // The divider: a fraction of the image width; columns left of it show A, the rest B.
 #pragma once
 
+#include <condition_variable>
+#include <mutex>
 #include <string>
+#include <thread>
 
 #include "core/settings.h"
 #include "session/render_session.h"
@@ -43,6 +46,41 @@ class AbScheduler {
   double slice_;
   AbSide running_ = AbSide::None;
   uint64_t switches_ = 0;
+};
+
+/// AbScheduler on its own thread, against two running sessions: every `poll` seconds it reads
+/// both sessions' statistics and leaves only the side behind unpaused (the side going off is
+/// paused first, so its cores pass to the other). On its own thread so that the split stays
+/// equal whatever the UI does (a software-GL frame may take 100 ms). GL-free; the sessions
+/// must outlive it; its destructor leaves both paused.
+class AbTimeSlicer {
+ public:
+  AbTimeSlicer(RenderSession& a, RenderSession& b, double slice = 0.04, double poll = 0.005);
+  ~AbTimeSlicer();
+  AbTimeSlicer(const AbTimeSlicer&) = delete;
+  AbTimeSlicer& operator=(const AbTimeSlicer&) = delete;
+
+  /// Pauses both (the user's pause, or a target reached) or resumes the slicing.
+  void setPaused(bool paused);
+  /// Both sessions began new epochs: the one behind (A on a tie) runs first.
+  void restarted();
+  uint64_t switches() const;
+  AbSide running() const;
+  double slice() const { return slice_; }
+
+ private:
+  void run();
+  void stepLocked();
+
+  RenderSession& a_;
+  RenderSession& b_;
+  const double slice_, poll_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  AbScheduler scheduler_;
+  AbSide applied_ = AbSide::None;
+  bool paused_ = false, quit_ = false, force_ = true;
+  std::thread thread_;
 };
 
 /// The first image column of B for a divider at `fraction` (clamped to [0, 1]) of `width`.

@@ -51,34 +51,19 @@ void ViewerApp::startB() {
   b_.drawnEpoch = 0;
   b_.drawnSpp = -1;
   b_.view = {};
-  abApplied_ = AbSide::None;
-  abScheduler_.reset();
+  // Equal time from here on: the slicer keeps one of the two unpaused (ab_split.h).
+  slicer_ = std::make_unique<AbTimeSlicer>(*session_, *b_.session);
+  slicer_->setPaused(userPaused_);
 }
 
 void ViewerApp::stopB() {
   if (!b_.session) return;
+  slicer_.reset();  // leaves both paused: applyPause() resumes A
   b_.session->stop();
   b_.session.reset();
   b_.shown = {};
   b_.view = {};
   b_.shownSource = b_.drawnSource = Fetch::None;
-  abApplied_ = AbSide::None;
-  abScheduler_.reset();
-}
-
-// One side renders at a time, with every thread: the one behind in rendering time (see
-// AbScheduler). The side going off is paused first, so its cores pass to the other.
-void ViewerApp::scheduleAb(bool force) {
-  if (!abActive()) return;
-  const SessionStats a = session_->stats(), b = b_.session->stats();
-  const AbSide side = abScheduler_.decide(abSeconds(a), abSeconds(b), !userPaused_ && !a.finished,
-                                          !userPaused_ && !b.finished);
-  if (side == abApplied_ && !force) return;
-  if (side != AbSide::A) session_->setPaused(true);
-  if (side != AbSide::B) b_.session->setPaused(true);
-  if (side == AbSide::A) session_->setPaused(false);
-  if (side == AbSide::B) b_.session->setPaused(false);
-  abApplied_ = side;
 }
 
 // --- Script and keys ----------------------------------------------------------------------------
@@ -298,7 +283,7 @@ std::string ViewerApp::abStatsFields() {
                     fmt("%.0f", tb > 0 ? double(b.samples) / tb : 0.0) +
                     " ab_total_samples_per_s=" +
                     fmt("%.0f", wall > 0 ? double(a.samples + b.samples) / wall : 0.0) +
-                    " ab_switches=" + std::to_string(abScheduler_.switches()) +
+                    " ab_switches=" + std::to_string(slicer_ ? slicer_->switches() : 0) +
                     " ab_b_direct=" + name(b_.active.direct);
   for (int i = 0; i < 2; ++i)
     if (abEstimate_[i].valid())
@@ -370,8 +355,8 @@ void ViewerApp::drawAbSection() {
     const double tb = abSeconds(b);
     ImGui::TextDisabled("time A / B %.3f, %llu switches, slice %.0f ms",
                         tb > 0 ? abSeconds(a) / tb : 0.0,
-                        static_cast<unsigned long long>(abScheduler_.switches()),
-                        abScheduler_.slice() * 1e3);
+                        static_cast<unsigned long long>(slicer_->switches()),
+                        slicer_->slice() * 1e3);
     const PlotCurve refCurves[] = {{&convergence_, "A relMSE", kColourA},
                                    {&b_.convergence, "B relMSE", kColourB}};
     const PlotCurve estCurves[] = {{&abEstimated_[0], "A est. relMSE", kColourA},

@@ -222,7 +222,7 @@ void ViewerApp::applyRestart(double now) {
       abOn_ = false;
       setStatus("A/B off: not enough memory for B's film", true);
     }
-    abScheduler_.reset();
+    if (slicer_) slicer_->restarted();
     b_.haveMetrics = false;
     for (RelMseEstimate& e : abEstimate_) e = {};
   }
@@ -243,8 +243,8 @@ void ViewerApp::applyRestart(double now) {
 }
 
 void ViewerApp::applyPause() {
-  if (abActive())
-    scheduleAb(true);
+  if (slicer_)
+    slicer_->setPaused(userPaused_);
   else if (session_)
     session_->setPaused(userPaused_);
 }
@@ -617,10 +617,12 @@ double ViewerApp::idleWait() const {
   if (loading_.valid()) return 0.05;
   if (!session_) return -1;
   const SessionStats st = session_->stats();
-  const bool bRenders = abActive() && !b_.session->stats().finished;
+  const SessionStats bst = abActive() ? b_.session->stats() : SessionStats{};
+  const bool bRenders = abActive() && !bst.finished;
   if ((st.finished && !bRenders) || userPaused_) return writer_.pending() ? 0.1 : -1.0;
-  if (abActive()) return 0.01;  // A/B's time slicing polls (ab_split.h)
-  return policy_.shownEpoch() == st.epoch ? 0.1 : 0.02;
+  const bool current = policy_.shownEpoch() == st.epoch &&
+                       (!abActive() || b_.policy.shownEpoch() == bst.epoch);
+  return current ? 0.1 : 0.02;
 }
 
 // --- The loop ---------------------------------------------------------------------------------
@@ -634,7 +636,6 @@ int ViewerApp::run() {
     pollSceneLoad();
     if (script_) script_->step(*this, now);
     applyRestart(now);
-    scheduleAb();
     updateImage(now);
     pollSnapshots();
     if (pacer_.shouldDraw(nowSeconds())) drawFrame(nowSeconds());

@@ -117,7 +117,6 @@ class ViewerApp final : public ScriptHost {
   bool abPending() const;
   void startB();  ///< B's session for the current scene and camera (A has just restarted)
   void stopB();
-  void scheduleAb(bool force = false);
   void updateImageB(double now);
   bool acceptCaptureB(Fetch what, SessionCapture& cap, double now);
   void measureAb(AbSide side, const SessionCapture& cap);
@@ -233,8 +232,7 @@ class ViewerApp final : public ScriptHost {
   SideB b_;
   bool abOn_ = false;
   double abSplit_ = 0.5;
-  AbScheduler abScheduler_;
-  AbSide abApplied_ = AbSide::None;  ///< the side the scheduler last left unpaused
+  std::unique_ptr<AbTimeSlicer> slicer_;  ///< while B's session exists
   RelMseEstimate abEstimate_[2];     ///< each side's own error estimate (no reference needed)
   ConvergenceLog abEstimated_[2];    ///< ... over its rendering time
   ViewImage splitImage_;

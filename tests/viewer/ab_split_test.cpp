@@ -3,8 +3,11 @@
 // math and the composition of the two sides' images.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <thread>
 
+#include "test_util.h"
 #include "viewer/ab_split.h"
 
 namespace paprsek::viewer {
@@ -60,6 +63,53 @@ TEST(AbScheduler, KeepsTheTotalsEqualWhateverTheTileCosts) {
     EXPECT_GT(t[0] + t[1], 2.9) << "the cores never idle";
     EXPECT_GT(s.switches(), 20u);
   }
+}
+
+// Two real sessions (BSDF- against light-sampled direct light: different costs per sample)
+// under the slicer: until each has rendered 0.6 s, however busy the machine, their times agree
+// within 10 %; a pause stops both, and resuming renders again.
+TEST(AbTimeSlicer, GivesTwoSessionsEqualRenderingTime) {
+  const auto scene = Scene::build(parseScene(embeddedDefaultScene(), kEmbeddedSceneName, ""));
+  RenderSettings sa;
+  sa.width = 64;
+  sa.height = 64;
+  sa.spp = 0;
+  sa.threads = 2;
+  sa.direct = DirectTechnique::Bsdf;
+  RenderSettings sb = sa;
+  sb.direct = DirectTechnique::Light;
+  RenderSession a(scene, sa, scene->camera()), b(scene, sb, scene->camera());
+  a.setPaused(true);
+  b.setPaused(true);
+  a.start();
+  b.start();
+  uint64_t switches = 0;
+  {
+    AbTimeSlicer slicer(a, b);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (std::min(abSeconds(a.stats()), abSeconds(b.stats())) < 0.6 &&
+           std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    slicer.setPaused(true);
+    switches = slicer.switches();
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // tiles in flight finish
+    const SessionStats pa = a.stats(), pb = b.stats();
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    EXPECT_EQ(a.stats().samples, pa.samples) << "paused";
+    EXPECT_EQ(b.stats().samples, pb.samples) << "paused";
+    const double ta = abSeconds(pa), tb = abSeconds(pb);
+    EXPECT_GE(ta, 0.6);
+    EXPECT_GE(tb, 0.6);
+    EXPECT_NEAR(ta / tb, 1.0, 0.10) << ta << " s against " << tb << " s";
+    EXPECT_GT(pa.spp, pb.spp) << "BSDF sampling is cheaper per sample";
+    slicer.setPaused(false);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    EXPECT_GT(a.stats().samples + b.stats().samples, pa.samples + pb.samples) << "resumed";
+  }
+  EXPECT_GE(switches, 10u);
+  EXPECT_TRUE(a.stats().paused && b.stats().paused) << "the slicer leaves both paused";
+  a.stop();
+  b.stop();
 }
 
 TEST(AbSeconds, IsCpuTimePerThread) {
