@@ -10,7 +10,12 @@ double abSeconds(const SessionStats& st) {
   return st.cpuSeconds / double(std::max(st.threads, 1));
 }
 
+double AbScheduler::slice(double aSeconds, double bSeconds) const {
+  return std::clamp(fraction_ * std::min(aSeconds, bSeconds), minSlice_, maxSlice_);
+}
+
 AbSide AbScheduler::decide(double aSeconds, double bSeconds, bool aRunnable, bool bRunnable) {
+  const double lead = slice(aSeconds, bSeconds);
   AbSide next;
   if (!aRunnable && !bRunnable)
     next = AbSide::None;
@@ -19,9 +24,9 @@ AbSide AbScheduler::decide(double aSeconds, double bSeconds, bool aRunnable, boo
   else if (!aRunnable)
     next = AbSide::B;
   else if (running_ == AbSide::A)
-    next = aSeconds - bSeconds > slice_ ? AbSide::B : AbSide::A;
+    next = aSeconds - bSeconds > lead ? AbSide::B : AbSide::A;
   else if (running_ == AbSide::B)
-    next = bSeconds - aSeconds > slice_ ? AbSide::A : AbSide::B;
+    next = bSeconds - aSeconds > lead ? AbSide::A : AbSide::B;
   else
     next = bSeconds < aSeconds ? AbSide::B : AbSide::A;
   if (next != running_ && next != AbSide::None && running_ != AbSide::None) ++switches_;
@@ -29,8 +34,8 @@ AbSide AbScheduler::decide(double aSeconds, double bSeconds, bool aRunnable, boo
   return next;
 }
 
-AbTimeSlicer::AbTimeSlicer(RenderSession& a, RenderSession& b, double slice, double poll)
-    : a_(a), b_(b), slice_(slice), poll_(poll), scheduler_(slice) {
+AbTimeSlicer::AbTimeSlicer(RenderSession& a, RenderSession& b, double maxSlice, double poll)
+    : a_(a), b_(b), maxSlice_(maxSlice), poll_(poll), scheduler_(maxSlice) {
   thread_ = std::thread([this] { run(); });
 }
 

@@ -7,8 +7,9 @@
 // not the session's wall-clock `seconds`: when a session is paused, the tiles it has in flight
 // still finish (and merge) while the other side's workers start, and the wall clock of neither
 // side would charge them honestly. The running side keeps running until it leads by more than
-// `slice` seconds, so switches are rare (one per 2 x slice) and the totals differ by about one
-// slice at any moment.
+// a slice: 2 % of the time so far, between 10 and 40 ms, so the totals differ by at most about
+// 2 % once each side has rendered half a second, and by at most 40 ms later on, with a switch
+// per 20-80 ms of rendering time.
 //
 // The divider: a fraction of the image width; columns left of it show A, the rest B.
 #pragma once
@@ -31,19 +32,22 @@ double abSeconds(const SessionStats& st);
 
 class AbScheduler {
  public:
-  explicit AbScheduler(double slice = 0.04) : slice_(slice) {}
+  explicit AbScheduler(double maxSlice = 0.04, double minSlice = 0.01, double fraction = 0.02)
+      : maxSlice_(maxSlice), minSlice_(minSlice), fraction_(fraction) {}
   /// Which side renders now, given each side's time (abSeconds) and whether it wants to
   /// render (not finished, not paused by the user or a target). Remembers its choice.
   AbSide decide(double aSeconds, double bSeconds, bool aRunnable, bool bRunnable);
   AbSide running() const { return running_; }
   /// New epochs on both sides: A first.
   void reset() { running_ = AbSide::None; }
-  double slice() const { return slice_; }
+  /// The lead that makes the running side give way, at these times.
+  double slice(double aSeconds, double bSeconds) const;
+  double maxSlice() const { return maxSlice_; }
   /// Switches so far (for the statistics).
   uint64_t switches() const { return switches_; }
 
  private:
-  double slice_;
+  double maxSlice_, minSlice_, fraction_;
   AbSide running_ = AbSide::None;
   uint64_t switches_ = 0;
 };
@@ -55,7 +59,7 @@ class AbScheduler {
 /// must outlive it; its destructor leaves both paused.
 class AbTimeSlicer {
  public:
-  AbTimeSlicer(RenderSession& a, RenderSession& b, double slice = 0.04, double poll = 0.005);
+  AbTimeSlicer(RenderSession& a, RenderSession& b, double maxSlice = 0.04, double poll = 0.005);
   ~AbTimeSlicer();
   AbTimeSlicer(const AbTimeSlicer&) = delete;
   AbTimeSlicer& operator=(const AbTimeSlicer&) = delete;
@@ -66,7 +70,7 @@ class AbTimeSlicer {
   void restarted();
   uint64_t switches() const;
   AbSide running() const;
-  double slice() const { return slice_; }
+  double maxSlice() const { return maxSlice_; }
 
  private:
   void run();
@@ -74,7 +78,7 @@ class AbTimeSlicer {
 
   RenderSession& a_;
   RenderSession& b_;
-  const double slice_, poll_;
+  const double maxSlice_, poll_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   AbScheduler scheduler_;

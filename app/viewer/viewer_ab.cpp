@@ -75,7 +75,8 @@ std::string ViewerApp::ab(bool on) {
   if (on) {
     // The rate of the single render before: what A/B's total rate is compared with.
     log("ab on epoch=" + std::to_string(a.epoch) + " single_seconds=" + fmt("%.3f", a.seconds) +
-        " single_cpu_seconds=" + fmt("%.3f", a.cpuSeconds) + " single_samples_per_s=" +
+        " single_cpu_seconds=" + fmt("%.3f", a.cpuSeconds) +
+        " single_samples=" + std::to_string(a.samples) + " single_samples_per_s=" +
         fmt("%.0f", a.seconds > 0 ? double(a.samples) / a.seconds : 0.0));
     abOn_ = true;  // applyRestart starts B and restarts A, so that both start together
     selectAbTab_ = true;
@@ -353,10 +354,10 @@ void ViewerApp::drawAbSection() {
       ImGui::TextDisabled(reference_.empty() ? "est.: the film's own estimate (no reference)"
                                              : "est.: the reference's view differs");
     const double tb = abSeconds(b);
-    ImGui::TextDisabled("time A / B %.3f, %llu switches, slice %.0f ms",
+    ImGui::TextDisabled("time A / B %.3f, %llu switches (slices up to %.0f ms)",
                         tb > 0 ? abSeconds(a) / tb : 0.0,
                         static_cast<unsigned long long>(slicer_->switches()),
-                        slicer_->slice() * 1e3);
+                        slicer_->maxSlice() * 1e3);
     const PlotCurve refCurves[] = {{&convergence_, "A relMSE", kColourA},
                                    {&b_.convergence, "B relMSE", kColourB}};
     const PlotCurve estCurves[] = {{&abEstimated_[0], "A est. relMSE", kColourA},

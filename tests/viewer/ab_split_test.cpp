@@ -14,19 +14,22 @@ namespace paprsek::viewer {
 namespace {
 
 TEST(AbScheduler, StartsWithAAndSwitchesOnlyWhenASideLeadsByMoreThanASlice) {
-  AbScheduler s(0.04);
+  AbScheduler s(0.04, 0.01, 0.02);
+  EXPECT_DOUBLE_EQ(s.slice(0.1, 0.2), 0.01) << "at least 10 ms";
+  EXPECT_DOUBLE_EQ(s.slice(1.0, 1.5), 0.02) << "2 % of the time";
+  EXPECT_DOUBLE_EQ(s.slice(9.0, 9.0), 0.04) << "at most 40 ms";
   EXPECT_EQ(s.decide(0, 0, true, true), AbSide::A);
-  EXPECT_EQ(s.decide(0.03, 0, true, true), AbSide::A) << "within the slice: keeps running";
-  EXPECT_EQ(s.decide(0.05, 0, true, true), AbSide::B);
-  EXPECT_EQ(s.decide(0.05, 0.08, true, true), AbSide::B) << "B leads by 0.03: keeps running";
-  EXPECT_EQ(s.decide(0.05, 0.1, true, true), AbSide::A);
+  EXPECT_EQ(s.decide(0.009, 0, true, true), AbSide::A) << "within the slice: keeps running";
+  EXPECT_EQ(s.decide(0.011, 0, true, true), AbSide::B);
+  EXPECT_EQ(s.decide(2.0, 2.03, true, true), AbSide::B) << "B leads by 30 ms of a 40 ms slice";
+  EXPECT_EQ(s.decide(2.0, 2.05, true, true), AbSide::A);
   EXPECT_EQ(s.switches(), 2u);
   s.reset();
   EXPECT_EQ(s.decide(1.0, 0.5, true, true), AbSide::B) << "after a reset: the one behind";
 }
 
 TEST(AbScheduler, ASideThatCannotRenderLeavesTheCoresToTheOther) {
-  AbScheduler s(0.04);
+  AbScheduler s;
   EXPECT_EQ(s.decide(0, 0, false, true), AbSide::B) << "A finished";
   EXPECT_EQ(s.decide(5, 0, true, false), AbSide::A) << "B finished, A far ahead";
   EXPECT_EQ(s.decide(0, 0, false, false), AbSide::None) << "paused";
@@ -38,7 +41,7 @@ TEST(AbScheduler, ASideThatCannotRenderLeavesTheCoresToTheOther) {
 // to it) while the other side starts. The totals stay within a slice and a tile of each other.
 TEST(AbScheduler, KeepsTheTotalsEqualWhateverTheTileCosts) {
   for (double tileB : {0.002, 0.011, 0.03}) {
-    AbScheduler s(0.04);
+    AbScheduler s;
     const double tileA = 0.005, poll = 0.01, dt = 0.0005;
     double t[2] = {0, 0};
     double inTile[2] = {0, 0};  // time left of the tile in flight
