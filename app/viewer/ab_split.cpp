@@ -14,6 +14,10 @@ double AbScheduler::slice(double aSeconds, double bSeconds) const {
   return std::clamp(fraction_ * std::min(aSeconds, bSeconds), minSlice_, maxSlice_);
 }
 
+bool abDone(const SessionStats& self, const SessionStats& other) {
+  return self.finished || (other.finished && abSeconds(self) >= abSeconds(other));
+}
+
 AbSide AbScheduler::decide(double aSeconds, double bSeconds, bool aRunnable, bool bRunnable) {
   const double lead = slice(aSeconds, bSeconds);
   AbSide next;
@@ -76,8 +80,8 @@ AbSide AbTimeSlicer::running() const {
 
 void AbTimeSlicer::stepLocked() {
   const SessionStats a = a_.stats(), b = b_.stats();
-  const AbSide side = scheduler_.decide(abSeconds(a), abSeconds(b), !paused_ && !a.finished,
-                                        !paused_ && !b.finished);
+  const AbSide side = scheduler_.decide(abSeconds(a), abSeconds(b), !paused_ && !abDone(a, b),
+                                        !paused_ && !abDone(b, a));
   if (side == applied_ && !force_) return;
   if (side != AbSide::A) a_.setPaused(true);
   if (side != AbSide::B) b_.setPaused(true);

@@ -29,6 +29,10 @@ enum class AbSide { A = 0, B = 1, None = 2 };
 
 /// The rendering time an equal-time comparison balances: CPU seconds per worker thread.
 double abSeconds(const SessionStats& st);
+/// A side is done: its session finished (its spp or time target), or the other side's did and
+/// this one has rendered as long. The first side to reach its own target sets the time both
+/// get, so targets keep the comparison at equal time too.
+bool abDone(const SessionStats& self, const SessionStats& other);
 
 class AbScheduler {
  public:

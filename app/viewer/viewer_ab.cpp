@@ -137,7 +137,11 @@ void ViewerApp::swapAb() {
 
 SessionStats ViewerApp::abStats(AbSide side) {
   if (side == AbSide::A) return stats();
-  return b_.session ? b_.session->stats() : SessionStats{};
+  if (!abActive()) return SessionStats{};
+  SessionStats st = b_.session->stats();
+  st.paused = userPaused_;
+  st.finished = abDone(st, session_->stats());
+  return st;
 }
 
 int ViewerApp::abShownSpp(AbSide side) {

@@ -553,6 +553,7 @@ void ViewerApp::quit(int exitCode) {
 SessionStats ViewerApp::stats() {
   SessionStats st = session_ ? session_->stats() : SessionStats{};
   st.paused = userPaused_;
+  if (abActive()) st.finished = abDone(st, b_.session->stats());  // or at B's time
   return st;
 }
 
@@ -618,8 +619,8 @@ double ViewerApp::idleWait() const {
   if (!session_) return -1;
   const SessionStats st = session_->stats();
   const SessionStats bst = abActive() ? b_.session->stats() : SessionStats{};
-  const bool bRenders = abActive() && !bst.finished;
-  if ((st.finished && !bRenders) || userPaused_) return writer_.pending() ? 0.1 : -1.0;
+  const bool done = abActive() ? abDone(st, bst) && abDone(bst, st) : st.finished;
+  if (done || userPaused_) return writer_.pending() ? 0.1 : -1.0;
   const bool current = policy_.shownEpoch() == st.epoch &&
                        (!abActive() || b_.policy.shownEpoch() == bst.epoch);
   return current ? 0.1 : 0.02;

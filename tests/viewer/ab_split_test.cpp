@@ -115,6 +115,20 @@ TEST(AbTimeSlicer, GivesTwoSessionsEqualRenderingTime) {
   b.stop();
 }
 
+TEST(AbDone, TheFirstSideToFinishSetsTheTimeOfBoth) {
+  SessionStats a, b;
+  a.threads = b.threads = 1;
+  a.cpuSeconds = 2.0;
+  b.cpuSeconds = 1.5;
+  EXPECT_FALSE(abDone(a, b));
+  EXPECT_FALSE(abDone(b, a));
+  a.finished = true;  // A reached its spp target at 2 s
+  EXPECT_TRUE(abDone(a, b));
+  EXPECT_FALSE(abDone(b, a)) << "B renders on to A's time";
+  b.cpuSeconds = 2.0;
+  EXPECT_TRUE(abDone(b, a)) << "and stops there, before its own target";
+}
+
 TEST(AbSeconds, IsCpuTimePerThread) {
   SessionStats st;
   st.cpuSeconds = 3.0;

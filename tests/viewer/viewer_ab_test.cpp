@@ -97,6 +97,27 @@ TEST(ViewerAb, AAndBGetEqualRenderingTime) {
       << run.log;
 }
 
+// With an spp target, the first side to reach it sets the time both get: A (BSDF sampling, the
+// cheaper) stops at its 256 spp, B (light sampling) at A's time, short of its own 256.
+TEST(ViewerAb, AnSppTargetKeepsTheTimesEqual) {
+  PAPRSEK_REQUIRE_XVFB();
+  const path dir = freshDir("ab-target");
+  const std::string script =
+      "timeout 120; set direct bsdf; ab-set direct light; ab on; wait-ab-spp 256; wait-frames 2; "
+      "quit";
+  const std::string cmd = std::string(PAPRSEK_EXE) +
+                          " view --seed 3 --spp 256 --width 128 --height 128 --threads 2 "
+                          "--window 900x560 --script \"" + script + "\"";
+  const test::ViewerRun run = test::underXvfb(dir, cmd);
+  ASSERT_EQ(run.exitCode, 0) << run.log << run.errors;
+  EXPECT_EQ(statsField(run.log, "ab_a_spp"), 256) << run.log;
+  EXPECT_LT(statsField(run.log, "ab_b_spp"), 256) << run.log;
+  EXPECT_GT(statsField(run.log, "ab_b_spp"), 64) << run.log;
+  const double a = statsField(run.log, "ab_a_seconds"), b = statsField(run.log, "ab_b_seconds");
+  ASSERT_GT(a, 0.2) << run.log;
+  EXPECT_NEAR(b / a, 1.0, 0.10) << run.log;
+}
+
 // sRGB 8-bit of a linear value, as shaders/display.frag shows it at exposure 0.
 int srgb8(float v) {
   v = std::clamp(v, 0.f, 1.f);
