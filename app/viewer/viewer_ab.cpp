@@ -179,7 +179,7 @@ bool ViewerApp::acceptCaptureB(Fetch what, SessionCapture& cap, double now) {
   b_.shownStats = cap.stats;
   b_.shownSource = what;
   if (what == Fetch::Film) measureAb(AbSide::B, cap);
-  uploadView();
+  uploadView(false, true);
   pacer_.request(1);
   return true;
 }

@@ -297,7 +297,7 @@ bool ViewerApp::acceptCapture(Fetch what, SessionCapture& cap, double now) {
     haveMetrics_ = false;
   }
   if (what == Fetch::Film && abActive()) measureAb(AbSide::A, cap);
-  uploadView();
+  uploadView(true, false);
   pacer_.request(1);
   return true;
 }
@@ -351,12 +351,12 @@ void ViewerApp::checkTarget(const SessionCapture& cap) {
             false);
 }
 
-void ViewerApp::uploadView() {
+void ViewerApp::uploadView(bool sideA, bool sideB) {
   const std::vector<vec3>* ref = reference_.empty() ? nullptr : &reference_.mean;
-  if (!makeViewImage(view_, shown_, ref, viewImage_))
+  if (sideA && !makeViewImage(view_, shown_, ref, viewImage_))
     makeViewImage(View::Colour, shown_, nullptr, viewImage_);  // e.g. a preview
   if (abActive()) {
-    if (!makeViewImage(view_, b_.shown, ref, b_.view))
+    if (sideB && !makeViewImage(view_, b_.shown, ref, b_.view))
       makeViewImage(View::Colour, b_.shown, nullptr, b_.view);
     composeAndUpload();
     return;
@@ -411,6 +411,8 @@ std::string ViewerApp::loadReference(const std::string& path) {
     metricsPaused_.clear();
     metricsLoggedEpoch_ = 0;
     policy_.invalidate();
+    b_.policy.invalidate();
+    b_.convergence.clear();
     setStatus("reference " + path, false);
     log("reference path=" + path +
         " view=" + (reference_.viewFromHeader ? "header" : "camera-at-loading"));

@@ -96,7 +96,8 @@ class ViewerApp final : public ScriptHost {
   void applyRestart(double now);
   void updateImage(double now);
   bool acceptCapture(Fetch what, SessionCapture& cap, double now);
-  void uploadView();
+  /// Makes the view images of the sides asked for (A only, without A/B) and uploads the image.
+  void uploadView(bool sideA = true, bool sideB = true);
   void pollSnapshots();
   void drawFrame(double now);
   void takeScreenshots();
