@@ -20,6 +20,11 @@ endfunction()
 paprsek_add_benchmark(bench_tracer_vs_embree tracer_vs_embree.cpp)
 paprsek_add_benchmark(bench_stage_costs stage_costs.cpp)
 paprsek_add_benchmark(bench_light_tree light_tree_build.cpp)
+if(PAPRSEK_BUILD_VIEWER)
+  # The viewer's A/B split (its GL-free time slicer) against a single render.
+  paprsek_add_benchmark(bench_ab_split ab_split_throughput.cpp)
+  target_link_libraries(bench_ab_split PRIVATE paprsek_viewer_core)
+endif()
 
 # scripts/bench-ab.sh alternates two builds' bench_tracer_vs_embree and tabulates medians: a smoke
 # run against this build twice, checking that it parses the benchmark's table.
