@@ -159,6 +159,14 @@ TEST(ViewerAb, SnapshotWritesBothSidesAndTheSplitAsDisplayed) {
   EXPECT_NE(exrB.find("_B_light-"), std::string::npos) << exrB;
   EXPECT_NE(pngPath.find("_AB_bsdf-"), std::string::npos) << pngPath;
   EXPECT_NE(pngPath.find("_vs_light-"), std::string::npos) << pngPath;
+  // Exactly two EXRs and one PNG.
+  int exrs = 0, pngs = 0;
+  for (const auto& f : test::fs::directory_iterator(dir / "snapshots")) {
+    exrs += f.path().extension() == ".exr";
+    pngs += f.path().extension() == ".png";
+  }
+  EXPECT_EQ(exrs, 2);
+  EXPECT_EQ(pngs, 1);
   const ExrImage a = readExr(exrA), b = readExr(exrB);
   for (const ExrImage* e : {&a, &b}) {
     ASSERT_NE(e->attribute("paprsek.ab.side"), nullptr);
