@@ -61,6 +61,19 @@ install(TARGETS paprsek RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY assets/scenes assets/envmaps assets/regions
         DESTINATION ${CMAKE_INSTALL_DATADIR}/paprsek)
 
+# `cpack -G DEB --config build/CPackConfig.cmake`: the same tree under /usr as a Debian package,
+# its dependencies read from the binary's shared libraries (dpkg-shlibdeps).
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME paprsek)
+set(CPACK_PACKAGE_CONTACT "paprsek developers")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "interactive, progressive CPU path tracer for seeing and measuring convergence")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+include(CPack)
+
 if(PAPRSEK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

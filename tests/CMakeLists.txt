@@ -116,6 +116,9 @@ add_test(NAME cli_tools COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_tools_test.
 # installed scenes (with their environment maps) and compares with the installed regions.
 add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(install PROPERTIES TIMEOUT 300)
+# The Debian package CPack makes of the same tree: contents, dependencies, and a render from it.
+add_test(NAME deb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deb_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(deb PROPERTIES TIMEOUT 300)
 if(PAPRSEK_SANITIZE MATCHES "address")
   # It opens the installed viewer under Xvfb: Mesa's leaks, as for viewer_smoke_test below.
   set_tests_properties(install PROPERTIES ENVIRONMENT ASAN_OPTIONS=detect_leaks=0)
