@@ -332,6 +332,41 @@ def roulette(conv):
     return {"rows": rows, "n": spp(64)}
 
 
+SEEDS_RES, SEEDS_N = (32, 32), 256
+
+
+def over_seeds():
+    """Section 7: the expected relMSE of each sampler, the mean over many seeds of one small image
+    (Cornell box path tracing at 64 spp), with its standard error."""
+    w, h = SEEDS_RES
+    res = ["--width", str(w), "--height", str(h)]
+    ref = ref_path("cornell", w, h, spp(16384))
+    reference(CORNELL, ref, spp(16384), res)
+    n = SEEDS_N if not QUICK else 16
+    got = {}
+    for s in SAMPLERS:
+        rel = []
+        for k in range(n):
+            img = os.path.join(OUT, f"seeds-{s}.exr")
+            flags = res + ["--sampler", s, "--spp", str(spp(64)), "--seed", str(1000 + k)]
+            if s == "zsobol":
+                flags += ["--sampler-spp", str(spp(64))]
+            render(CORNELL, img, flags)
+            rel.append(compare(img, ref)["relmse"])
+        mean = sum(rel) / n
+        se = math.sqrt(sum((r - mean) ** 2 for r in rel) / (n - 1) / n)
+        got[s] = (mean, se)
+        print(f"over {n} seeds: {s} relMSE {fmt(mean)} +- {fmt(se)}", flush=True)
+    return {"got": got, "n": n, "res": SEEDS_RES, "spp": spp(64), "ref": ref}
+
+
+def ratio_se(a, b):
+    """a / b and its standard error (independent estimates, first order)."""
+    (ma, sa), (mb, sb) = a, b
+    r = ma / mb
+    return r, r * math.sqrt((sa / ma) ** 2 + (sb / mb) ** 2)
+
+
 def ceiling_region(w, h):
     """The image box around the light: the ceiling from 100 units in front of the light to the
     back wall, 100 units either side of the light, and the top 100 units of the back wall."""
@@ -699,6 +734,23 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rstart=None
                   "noise where indirect light matters; on Veach's scene, lit almost only directly, the",
                   "extra bounces cost more than they return. `render`, `view`, `reference` and `converge`",
                   "start at 3 (`cli::kDefaultRrStart`); `--rr-start 1` is the lecture's setting."]
+    seeds = (rstart or {}).get("seeds")
+    if seeds:
+        g = {k: tuple(v) for k, v in seeds["got"].items()}
+        lines += ["", "## 7. Expected relMSE: the mean over seeds", "",
+                  f"One image's relMSE is one draw; with `correlated` (one error shared by all pixels) and",
+                  f"`zsobol` (neighbours' errors anti-correlated) it scatters widely between seeds. The mean",
+                  f"over {seeds['n']} seeds of the Cornell box at {seeds['res'][0]} x {seeds['res'][1]}, "
+                  f"path tracing, {seeds['spp']} spp, the defaults otherwise",
+                  "(`--seed 1000...`), against a 16384-spp sobol reference, with the standard error of the mean:", "",
+                  "| sampler | mean relMSE | standard error |", "|---|---|---|"]
+        for smp in SAMPLERS:
+            lines.append(f"| {smp} | {fmt(g[smp][0])} | {fmt(g[smp][1])} |")
+        zs, zse = ratio_se(g["zsobol"], g["sobol"])
+        ci, cse = ratio_se(g["correlated"], g["independent"])
+        si, sse = ratio_se(g["sobol"], g["independent"])
+        lines += ["", f"zsobol / sobol {zs:.3f} +- {zse:.3f}; correlated / independent {ci:.3f} +- {cse:.3f}; "
+                      f"sobol / independent {si:.3f} +- {sse:.3f}."]
 
     lines += ["", "## Goals", ""]
     cd, cf = ratios["cornell-direct"], ratios["cornell"]
@@ -726,15 +778,24 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rstart=None
          f"Least-squares slope {sl:.2f}, endpoint slope {end_slope:.2f}.")
     worst = max(((k, i, r["zs"][i]) for k, r in ratios.items() for i in range(4)), key=lambda t: abs(t[2] - 1))
     at64 = [(k, r["zs"][1]) for k, r in ratios.items()]
-    goal("zsobol relMSE within 10 % of sobol", abs(worst[2] - 1) <= 0.10,
-         f"zsobol / sobol at {counts[1]} spp: " + ", ".join(f"{k} {v:.3f}" for k, v in at64)
+    lines.append("- zsobol / sobol in the single images of section 1 (one draw each, not the expected error; "
+                 "the goal's measurement is section 7, below): "
+                 f"at {counts[1]} spp " + ", ".join(f"{k} {v:.3f}" for k, v in at64)
          + f"; furthest from 1 over all scenes and counts: {worst[0]} at {counts[worst[1]]} spp, {worst[2]:.3f}.")
     worst = max(((k, i, r["ci"][i]) for k, r in ratios.items() for i in range(4)), key=lambda t: abs(t[2] - 1))
     at64 = [(k, r["ci"][1]) for k, r in ratios.items()]
-    goal("correlated relMSE within 10 % of independent", abs(worst[2] - 1) <= 0.10,
-         f"correlated / independent at {counts[1]} spp: " + ", ".join(f"{k} {v:.3f}" for k, v in at64)
+    lines.append("- correlated / independent in the single images of section 1 (one draw each): "
+                 f"at {counts[1]} spp " + ", ".join(f"{k} {v:.3f}" for k, v in at64)
          + f"; furthest from 1: {worst[0]} at {counts[worst[1]]} spp, {worst[2]:.3f}.")
-    for name, sp in [("per CPU second", cpu), ("wall clock", med)]:
+    seeds = (rstart or {}).get("seeds")
+    if seeds:
+        g = {k: tuple(v) for k, v in seeds["got"].items()}
+        for text, a, b in [("zsobol within 10 % of sobol", "zsobol", "sobol"),
+                           ("correlated within 10 % of independent", "correlated", "independent")]:
+            r, se = ratio_se(g[a], g[b])
+            goal(f"{text}, expected relMSE (section 7, mean of {seeds['n']} seeds)", abs(r - 1) <= 0.10,
+                 f"{a} / {b} {r:.3f} +- {se:.3f}.")
+    for name, sp in [("per CPU second", cpu)]:  # wall clock: section 2 (it follows the machine's load)
         rs = sp["sobol"] / sp["independent"]
         goal(f"sobol samples/s >= 95 % of independent (Cornell 512 x 512, {name})", rs >= 0.95,
              f"{100 * rs:.1f} %" + ("." if rs >= 0.95 else f", {100 * (0.95 - rs):.1f} points short."))
@@ -749,8 +810,8 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rstart=None
               "  both: over 20000 seeds correlated's mean squared error equals independent's within 5 %",
               "  (`CorrelatedPixelsHaveTheSameMeanSquaredErrorAsIndependentOnes`), and over 4096 pixels",
               "  zsobol's and sobol's are both 8-20x below independent's (`LowDiscrepancyEstimatesAre",
-              "  UnbiasedAndMoreAccurate`). A measurement of the 10 % goals needs the mean relMSE over",
-              "  many seeds, which this script does not render.",
+              "  UnbiasedAndMoreAccurate`). Section 7 measures the 10 % goals on the Cornell box: the",
+              "  mean relMSE over 256 seeds.",
               "- Path tracing: the pairs (the direction leaving a vertex with the next vertex's light",
               "  sample, one 4D point) stratify each bounce's direct light jointly, but a path of k",
               "  vertices draws k pairs padded against each other, and the light a bounce brings back",
@@ -817,6 +878,14 @@ if __name__ == "__main__":
         doc(r["conv"], r["spd"], r["light"], r["imgs"], r["started"], r["wall"], r["load0"], r["load1"],
             r["binary"], r.get("rr"))
         sys.exit(0)
+    if "--seeds-only" in sys.argv:  # section 7 again with this binary, the rest from the last run
+        r = json.load(open(saved))
+        TIMES.update(r["times"])
+        r.setdefault("rr", {})["seeds"] = over_seeds()
+        json.dump(r, open(saved, "w"), indent=1)
+        doc(r["conv"], r["spd"], r["light"], r["imgs"], r["started"], r["wall"], r["load0"], r["load1"],
+            r["binary"], r.get("rr"))
+        sys.exit(0)
     if "--light-only" in sys.argv:  # section 4 again with this binary, the rest from the last run
         r = json.load(open(saved))
         TIMES.update(r["times"])
@@ -836,6 +905,8 @@ if __name__ == "__main__":
     print("light sampling:", light.get("skip", "measured"), flush=True)
     imgs = images()
     rr = roulette(conv)
+    seeds = over_seeds()
+    rr["seeds"] = seeds
     if binary_info()[0] != binary[0]:
         print("warning: the binary changed during the run", file=sys.stderr)
         binary = (binary[0] + " (rebuilt during the run, to " + binary_info()[0] + ")", binary[1])
