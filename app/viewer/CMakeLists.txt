@@ -10,6 +10,7 @@ add_library(paprsek_viewer_core STATIC
   keymap.cpp
   orbit_camera.cpp
   pixel_inspector.cpp
+  presets.cpp
   reference.cpp
   restart_logic.cpp
   setting_choices.cpp

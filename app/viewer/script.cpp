@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "viewer/presets.h"
+
 namespace paprsek::viewer {
 namespace {
 
@@ -24,6 +26,7 @@ constexpr Signature kCommands[] = {
     {"timeout", 1, 1, "SECONDS"},  {"quit", 0, 0, ""},          {"wait-paused", 0, 0, ""},
     {"ab", 1, 0, "on|off"},        {"ab-set", 2, 0, "KEY VALUE"}, {"ab-split", 1, 1, "X"},
     {"wait-ab-spp", 1, 1, "N"},    {"wait-ab-setting", 2, 0, "KEY VALUE"},
+    {"preset", 1, 0, "NAME"},
 };
 
 bool isNumber(const std::string& s) {
@@ -78,6 +81,9 @@ std::vector<ScriptCommand> parseScript(std::string_view text) {
     if (c.name == "ab-split" && !(num(c, 0) >= 0 && num(c, 0) <= 1))
       throw ScriptError(describe(c) + ": the divider position " + c.args[0] +
                         " is not a fraction of the image width in [0, 1]");
+    if (c.name == "preset" && !findPreset(c.args[0]))
+      throw ScriptError(describe(c) + ": unknown preset '" + c.args[0] +
+                        "' (presets: " + presetNames() + ")");
     if (c.name == "key" && !parseChord(c.args[0]))
       throw ScriptError(describe(c) + ": '" + c.args[0] +
                         "' is not a key (e.g. 2, shift+e, space)");
@@ -151,8 +157,8 @@ bool ScriptRunner::run(const ScriptCommand& c, ScriptHost& host, double now) {
   if (n == "wait-snapshots") return host.pendingSnapshots() == 0;
   if (n == "wait-paused") return !host.busy() && host.stats().paused;
   if (n == "wait-ab-spp" || n == "wait-ab-setting") {
+    if (host.busy()) return false;  // a scene (or a preset's) is loading
     if (!host.abOn()) return fail(n + ": A/B is off (ab on first)");
-    if (host.busy()) return false;
     if (n == "wait-ab-setting") return host.abRenderedSetting(c.args[0]) == c.args[1];
     const int want = int(num(c, 0));
     for (AbSide side : {AbSide::A, AbSide::B}) {
@@ -188,6 +194,8 @@ bool ScriptRunner::run(const ScriptCommand& c, ScriptHost& host, double now) {
       return fail("ab-set: " + e);
   } else if (n == "ab-split") {
     if (const std::string e = host.abSplit(num(c, 0)); !e.empty()) return fail("ab-split: " + e);
+  } else if (n == "preset") {
+    if (const std::string e = host.preset(c.args[0]); !e.empty()) return fail("preset: " + e);
   } else if (n == "snapshot")
     host.snapshot();
   else if (n == "screenshot") {

@@ -23,6 +23,9 @@
 //                       at A's resolution: width and height are set for both with `set`);
 //                       allowed while A/B is off (B keeps its settings for the next `ab on`)
 //   ab-split X          the divider at X (0..1) of the image width
+//   preset NAME         a lecture preset (viewer/presets.h), as the panel's Presets tab: opens
+//                       its scene, then sets A, B, A/B on and the view (wait-setting and
+//                       wait-ab-setting wait for them)
 //   snapshot            as the S key (with A/B on: an EXR of each side and the split PNG)
 //   screenshot FILE.png the whole window, UI included (waits until it is written)
 //   timeout S           the longest any later wait may take (default 120 s; then exit 3)
@@ -96,6 +99,10 @@ class ScriptHost {
   virtual int abShownSpp(AbSide side) = 0;
   /// The value of a field B's session renders with ("" with A/B off).
   virtual std::string abRenderedSetting(const std::string& key) = 0;
+  /// Loads a lecture preset (viewer/presets.h); the problem, or "".
+  virtual std::string preset(const std::string& name) {
+    return "presets are not available here ('" + name + "')";
+  }
   virtual void screenshot(const std::string& path) = 0;
   virtual void log(const std::string& line) = 0;
   virtual void quit(int exitCode) = 0;
