@@ -47,6 +47,11 @@ view options (keys: press H in the viewer):
                           the panel shows the estimate and the predicted time to reach X)
   --layers SET            optional film layers from the start (as render; a view adds
                           its own when opened)
+  --preset NAME           a comparison of the lecture: its scene, A and B side by side at
+                          equal time, the view, the claim and the figure measured (no SCENE;
+                          --preset list describes them): fig2-bsdf-light, fig2-light-mis,
+                          fig4-layers, fig5-8-bsdf-map, fig5-8-map-mis, sec1-survival,
+                          sec3-roulette, sec9-light-selection, sec1-correlated, samplers-sobol
 
 render options:
   -o, --output FILE.exr   output (default: <scene name>.exr); a PNG is written beside it

@@ -1,5 +1,5 @@
-// The side panel: render settings and pause, statistics, view, camera, reference, snapshots,
-// scene. Every edit goes through the same paths as keys and scripts.
+// The side panel: render settings and pause, statistics, view, camera, reference, A/B, lecture
+// presets, snapshots, scene. Every edit goes through the same paths as keys and scripts.
 #include <cstdio>
 
 #include "imgui.h"
@@ -61,8 +61,9 @@ void ViewerApp::drawPanel() {
         ImGui::EndTabItem();
       }
     };
-    const bool showReference = selectReferenceTab_, showAb = selectAbTab_;
-    selectReferenceTab_ = selectAbTab_ = false;
+    const bool showReference = selectReferenceTab_, showAb = selectAbTab_,
+               showPreset = selectPresetTab_;
+    selectReferenceTab_ = selectAbTab_ = selectPresetTab_ = false;
     tab("Render", false, [&] { drawRenderSection(); });
     tab("View", false, [&] {
       drawViewSection();
@@ -70,6 +71,7 @@ void ViewerApp::drawPanel() {
     });
     tab("Reference", showReference, [&] { drawReferenceSection(); });
     tab("A/B", showAb, [&] { drawAbSection(); });
+    tab("Presets", showPreset, [&] { drawPresetSection(); });
     tab("Files", false, [&] {
       drawSnapshotSection();
       drawSceneSection();
@@ -243,6 +245,38 @@ void ViewerApp::drawSnapshotSection() {
     ImGui::TextWrapped("%s", lastExr_.c_str());
     ImGui::TextWrapped("%s", lastPng_.c_str());
   }
+}
+
+void ViewerApp::drawPresetSection() {
+  ImGui::PushItemWidth(-1.f);
+  if (ImGui::BeginCombo("##preset", preset_ ? preset_->title : "a comparison of the lecture")) {
+    for (const Preset& p : presets())
+      if (ImGui::Selectable(p.title, preset_ == &p))
+        if (const std::string err = preset(p.name); !err.empty()) setStatus(err, true);
+    ImGui::EndCombo();
+  }
+  ImGui::PopItemWidth();
+  if (loadingPreset_) ImGui::Text("loading %s ...", loadingPreset_->scene);
+  if (!preset_) {
+    ImGui::TextWrapped(
+        "A preset opens its scene with two settings side by side (the A/B split at equal "
+        "time), the view, the lecture's claim and the figure measured. Also: paprsek view "
+        "--preset NAME (--preset list).");
+    return;
+  }
+  ImGui::TextDisabled("--preset %s", preset_->name);
+  ImGui::TextDisabled("scene %s, view %s", preset_->scene, preset_->view);
+  heading("The lecture");
+  ImGui::TextWrapped("%s", preset_->claim);
+  heading("Measured");
+  ImGui::TextWrapped("%s", preset_->measured);
+  ImGui::TextDisabled("%s", preset_->source);
+  heading("Live (A left, B right)");
+  if (!abActive()) {
+    ImGui::TextDisabled(abOn_ ? "B is starting" : "A/B is off (B key, or load the preset again)");
+    return;
+  }
+  drawAbTable();
 }
 
 void ViewerApp::drawSceneSection() {

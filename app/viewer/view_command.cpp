@@ -9,6 +9,7 @@
 #include "cli/output.h"
 #include "io/atomic_file.h"
 #include "io/io_error.h"
+#include "viewer/presets.h"
 #include "viewer/script.h"
 #include "viewer/viewer_app.h"
 
@@ -16,6 +17,17 @@ namespace paprsek::cli {
 
 int viewCommand(Args& args, bool renderWithoutDisplay) {
   viewer::ViewerOptions o;
+  if (auto p = args.take("--preset")) {
+    if (*p == "list") {
+      for (const viewer::Preset& pr : viewer::presets())
+        std::printf("%-22s %s\n", pr.name, pr.title);
+      return 0;
+    }
+    if (!viewer::findPreset(*p))
+      throw UsageError("--preset: unknown preset '" + *p + "' (valid: " + viewer::presetNames() +
+                       "; --preset list describes them)");
+    o.preset = *p;
+  }
   o.referencePath = args.take("--ref").value_or("");
   if (auto s = args.take("--script")) {
     std::error_code ec;
@@ -53,6 +65,21 @@ int viewCommand(Args& args, bool renderWithoutDisplay) {
   if (pos.size() > 1)
     throw UsageError("view takes one scene file, got " + std::to_string(pos.size()));
   o.scenePath = pos.empty() ? "" : pos[0];
+  if (!o.preset.empty()) {
+    if (!pos.empty())
+      throw UsageError("--preset " + o.preset + " opens its own scene: drop '" + pos[0] + "'");
+    const std::string file = viewer::findPreset(o.preset)->scene;
+    const std::string exeDir = viewer::executableDir();
+    o.scenePath = viewer::findScene(file, exeDir);
+    if (o.scenePath.empty()) {
+      std::string folders;
+      for (const std::string& f : viewer::sceneFolders(exeDir))
+        (folders += folders.empty() ? "" : ", ") += f;
+      std::fprintf(stderr, "paprsek: --preset %s: its scene %s is in none of %s\n",
+                   o.preset.c_str(), file.c_str(), folders.c_str());
+      return 1;
+    }
+  }
   o.flags = flags;
   // Check the script before opening a window, so a typo fails fast and clearly.
   if (!o.script.empty()) try {

@@ -300,6 +300,45 @@ std::string ViewerApp::abStatsFields() {
   return out;
 }
 
+// --- Lecture presets (presets.h) ----------------------------------------------------------------
+
+std::string ViewerApp::preset(const std::string& name) {
+  const Preset* p = findPreset(name);
+  if (!p) return "unknown preset '" + name + "' (presets: " + presetNames() + ")";
+  const std::string exeDir = executableDir();
+  const std::string path = findScene(p->scene, exeDir);
+  if (path.empty()) {
+    std::string folders;
+    for (const std::string& f : sceneFolders(exeDir)) (folders += folders.empty() ? "" : ", ") += f;
+    return "preset " + name + ": its scene " + p->scene + " is in none of " + folders;
+  }
+  if (const std::string err = open(path); !err.empty()) return err;
+  loadingPreset_ = p;  // applied by pollSceneLoad once the scene is installed
+  return "";
+}
+
+std::string ViewerApp::applyPreset(const Preset& p) {
+  if (!scene_.scene) return "no scene is loaded";
+  RenderSettings a, b;
+  const RenderSettings base = cli::settingsFor(*scene_.scene, options_.flags);
+  if (const std::string err = presetSettings(p, base, a, b); !err.empty()) return err;
+  const auto v = parseView(p.view);
+  if (!v) return std::string("preset ") + p.name + ": unknown view '" + p.view + "'";
+  restart_.setSettings(a);
+  b_.wanted = b;
+  abSplit_ = 0.5;
+  ab(true);  // already on: the changed settings restart both sides
+  changeView(*v);
+  preset_ = &p;
+  selectAbTab_ = false;
+  selectPresetTab_ = true;
+  setStatus(std::string("preset ") + p.name + ": " + p.title, false);
+  log(std::string("preset name=") + p.name + " scene=" + scene_.name + " view=" + p.view +
+      " a=\"" + differences(a, b, false) + "\" b=\"" + differences(a, b, true) + "\"");
+  pacer_.request(2);
+  return "";
+}
+
 // --- Panel and overlay --------------------------------------------------------------------------
 
 void ViewerApp::drawAbSection() {
@@ -316,59 +355,7 @@ void ViewerApp::drawAbSection() {
       "A (left: the Render tab's settings) and B (right) render in turn with every thread, "
       "each for the same CPU time; a change to either, or to the camera, restarts both.");
 
-  if (abActive() && ImGui::BeginTable("ab", 3, ImGuiTableFlags_SizingStretchProp)) {
-    const SessionStats a = session_->stats(), b = b_.session->stats();
-    const SessionStats* st[2] = {&a, &b};
-    const auto line = [&](const char* label, auto&& text) {
-      ImGui::TableNextColumn();
-      ImGui::TextDisabled("%s", label);
-      for (int i = 0; i < 2; ++i) {
-        ImGui::TableNextColumn();
-        ImGui::TextUnformatted(text(i).c_str());
-      }
-    };
-    ImGui::TableNextColumn();
-    ImGui::TableNextColumn();
-    ImGui::TextColored(ImVec4(0.35f, 0.75f, 1.f, 1.f), "A");
-    ImGui::TableNextColumn();
-    ImGui::TextColored(ImVec4(1.f, 0.55f, 0.27f, 1.f), "B");
-    line("settings", [&](int i) {
-      return differences(restart_.activeSettings(), b_.active, i == 1);
-    });
-    line("spp", [&](int i) { return std::to_string(st[i]->spp); });
-    line("render time", [&](int i) { return cli::formatSeconds(abSeconds(*st[i])); });
-    line("samples/s", [&](int i) {
-      const double t = abSeconds(*st[i]);
-      return fmt("%.3f M", t > 0 ? double(st[i]->samples) / t * 1e-6 : 0.0);
-    });
-    const bool ref = haveMetrics_ && b_.haveMetrics;
-    const auto relMse = [&](int i) {
-      if (ref) return i ? b_.metrics.relMse : metrics_.relMse;
-      return abEstimate_[i].valid() ? abEstimate_[i].relMse() : 0.0;
-    };
-    line(ref ? "relMSE" : "est. relMSE", [&](int i) {
-      return relMse(i) > 0 ? fmt("%.4g", relMse(i))
-                           : "from " + std::to_string(RelMseEstimate::kMinSpp) + " spp";
-    });
-    line("efficiency", [&](int i) {
-      const double t = abSeconds(*st[i]);
-      return relMse(i) > 0 && t > 0 ? fmt("%.4g", 1.0 / (relMse(i) * t)) : std::string("-");
-    });
-    ImGui::EndTable();
-    if (!ref)
-      ImGui::TextDisabled(reference_.empty() ? "est.: the film's own estimate (no reference)"
-                                             : "est.: the reference's view differs");
-    const double tb = abSeconds(b);
-    ImGui::TextDisabled("time A / B %.3f, %llu switches (slices up to %.0f ms)",
-                        tb > 0 ? abSeconds(a) / tb : 0.0,
-                        static_cast<unsigned long long>(slicer_->switches()),
-                        slicer_->maxSlice() * 1e3);
-    const PlotCurve refCurves[] = {{&convergence_, "A relMSE", kColourA},
-                                   {&b_.convergence, "B relMSE", kColourB}};
-    const PlotCurve estCurves[] = {{&abEstimated_[0], "A est. relMSE", kColourA},
-                                   {&abEstimated_[1], "B est. relMSE", kColourB}};
-    drawConvergencePlot(ref ? refCurves : estCurves, ImGui::GetContentRegionAvail().x, 150.f);
-  }
+  drawAbTable();
 
   ImGui::Spacing();
   ImGui::TextUnformatted("B's settings");
@@ -385,6 +372,62 @@ void ViewerApp::drawAbSection() {
     else
       b_.wanted = s;
   }
+}
+
+// Each side's settings, spp, time, rate, error and efficiency, and both error curves.
+void ViewerApp::drawAbTable() {
+  if (!abActive() || !ImGui::BeginTable("ab", 3, ImGuiTableFlags_SizingStretchProp)) return;
+  const SessionStats a = session_->stats(), b = b_.session->stats();
+  const SessionStats* st[2] = {&a, &b};
+  const auto line = [&](const char* label, auto&& text) {
+    ImGui::TableNextColumn();
+    ImGui::TextDisabled("%s", label);
+    for (int i = 0; i < 2; ++i) {
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(text(i).c_str());
+    }
+  };
+  ImGui::TableNextColumn();
+  ImGui::TableNextColumn();
+  ImGui::TextColored(ImVec4(0.35f, 0.75f, 1.f, 1.f), "A");
+  ImGui::TableNextColumn();
+  ImGui::TextColored(ImVec4(1.f, 0.55f, 0.27f, 1.f), "B");
+  line("settings", [&](int i) {
+    return differences(restart_.activeSettings(), b_.active, i == 1);
+  });
+  line("spp", [&](int i) { return std::to_string(st[i]->spp); });
+  line("render time", [&](int i) { return cli::formatSeconds(abSeconds(*st[i])); });
+  line("samples/s", [&](int i) {
+    const double t = abSeconds(*st[i]);
+    return fmt("%.3f M", t > 0 ? double(st[i]->samples) / t * 1e-6 : 0.0);
+  });
+  const bool ref = haveMetrics_ && b_.haveMetrics;
+  const auto relMse = [&](int i) {
+    if (ref) return i ? b_.metrics.relMse : metrics_.relMse;
+    return abEstimate_[i].valid() ? abEstimate_[i].relMse() : 0.0;
+  };
+  line(ref ? "relMSE" : "est. relMSE", [&](int i) {
+    return relMse(i) > 0 ? fmt("%.4g", relMse(i))
+                         : "from " + std::to_string(RelMseEstimate::kMinSpp) + " spp";
+  });
+  line("efficiency", [&](int i) {
+    const double t = abSeconds(*st[i]);
+    return relMse(i) > 0 && t > 0 ? fmt("%.4g", 1.0 / (relMse(i) * t)) : std::string("-");
+  });
+  ImGui::EndTable();
+  if (!ref)
+    ImGui::TextDisabled(reference_.empty() ? "est.: the film's own estimate (no reference)"
+                                           : "est.: the reference's view differs");
+  const double tb = abSeconds(b);
+  ImGui::TextDisabled("time A / B %.3f, %llu switches (slices up to %.0f ms)",
+                      tb > 0 ? abSeconds(a) / tb : 0.0,
+                      static_cast<unsigned long long>(slicer_->switches()),
+                      slicer_->maxSlice() * 1e3);
+  const PlotCurve refCurves[] = {{&convergence_, "A relMSE", kColourA},
+                                 {&b_.convergence, "B relMSE", kColourB}};
+  const PlotCurve estCurves[] = {{&abEstimated_[0], "A est. relMSE", kColourA},
+                                 {&abEstimated_[1], "B est. relMSE", kColourB}};
+  drawConvergencePlot(ref ? refCurves : estCurves, ImGui::GetContentRegionAvail().x, 150.f);
 }
 
 void ViewerApp::drawAbOverlay() {

@@ -85,6 +85,11 @@ ViewerApp::ViewerApp(const ViewerOptions& options)
   writer_.setNotify([] { Window::wake(); });
   installScene(std::move(loaded), options_.scenePath);
   b_.wanted = restart_.settings();  // B starts as a copy of A
+  if (!options_.preset.empty()) {
+    const Preset* p = findPreset(options_.preset);
+    if (!p) throw cli::UsageError("--preset: unknown preset '" + options_.preset + "'");
+    if (const std::string err = applyPreset(*p); !err.empty()) throw cli::UsageError(err);
+  }
   if (!options_.referencePath.empty()) {
     const std::string err = loadReference(options_.referencePath);
     if (!err.empty()) std::fprintf(stderr, "paprsek: %s\n", err.c_str());
@@ -155,6 +160,7 @@ void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
 std::string ViewerApp::open(const std::string& path) {
   if (loading_.valid()) return "a scene is already loading";
   loadingPath_ = path;
+  loadingPreset_ = nullptr;
   loading_ = std::async(std::launch::async, [path] { return cli::loadScene(path); });
   setStatus("loading " + path + " ...", false);
   return "";
@@ -163,9 +169,14 @@ std::string ViewerApp::open(const std::string& path) {
 void ViewerApp::pollSceneLoad() {
   if (!loading_.valid() || loading_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
     return;
+  const Preset* preset = loadingPreset_;
+  loadingPreset_ = nullptr;
   try {
     installScene(loading_.get(), loadingPath_);
     setStatus("opened " + loadingPath_, false);
+    preset_ = nullptr;  // another scene: no preset, unless one asked for it
+    if (preset)
+      if (const std::string err = applyPreset(*preset); !err.empty()) setStatus(err, true);
   } catch (const SceneError& e) {
     setStatus(std::string("scene error: ") + e.what(), true);
     log("scene-error what=\"" + std::string(e.what()) + "\"");

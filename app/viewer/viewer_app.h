@@ -21,6 +21,7 @@
 #include "viewer/display_policy.h"
 #include "viewer/frame_pacer.h"
 #include "viewer/orbit_camera.h"
+#include "viewer/presets.h"
 #include "viewer/reference.h"
 #include "viewer/restart_logic.h"
 #include "viewer/script.h"
@@ -48,6 +49,8 @@ struct ViewerOptions {
   unsigned layers = 0;  ///< optional film layers from the start (--layers); views add theirs
   /// --target-relmse: pause each epoch once the film's estimated relMSE is at most this (0: off)
   double targetRelMse = 0;
+  /// --preset: a lecture preset applied once the scene (scenePath: the preset's) is loaded
+  std::string preset;
 };
 
 class ViewerApp final : public ScriptHost {
@@ -85,6 +88,7 @@ class ViewerApp final : public ScriptHost {
   SessionStats abStats(AbSide side) override;
   int abShownSpp(AbSide side) override;
   std::string abRenderedSetting(const std::string& key) override;
+  std::string preset(const std::string& name) override;
   void screenshot(const std::string& path) override;
   void log(const std::string& line) override;
   void quit(int exitCode) override;
@@ -131,6 +135,12 @@ class ViewerApp final : public ScriptHost {
   std::string abStatsFields();
   void drawAbSection();
   void drawAbOverlay();
+  void drawAbTable();
+
+  // viewer_presets.cpp: the lecture presets (presets.h).
+  /// A's and B's settings, A/B on and the view of `p`, on the scene just installed.
+  std::string applyPreset(const Preset& p);
+  void drawPresetSection();
 
   // viewer_input.cpp: events, keys, drags, drops.
   void handleEvents();
@@ -183,6 +193,7 @@ class ViewerApp final : public ScriptHost {
   bool showHelp_ = false, showInspector_ = true, showPanel_ = true;
   bool selectReferenceTab_ = false;  ///< once, when a reference was loaded
   bool selectAbTab_ = false;         ///< once, when A/B was turned on
+  bool selectPresetTab_ = false;     ///< once, when a preset was applied
 
   // Reference.
   ReferenceImage reference_;
@@ -206,6 +217,8 @@ class ViewerApp final : public ScriptHost {
   // Background work and messages.
   std::future<cli::LoadedScene> loading_;
   std::string loadingPath_;
+  const Preset* loadingPreset_ = nullptr;  ///< applied once loading_'s scene is installed
+  const Preset* preset_ = nullptr;         ///< the preset shown (null after another scene)
   std::string status_;
   bool statusError_ = false;
   std::string lastExr_, lastPng_;
