@@ -419,5 +419,54 @@ TEST(CliCompare, WarnsNamingTheDifferingCameraField) {
   EXPECT_TRUE(contains(runPaprsek(dir, {"compare", b, a}).err, "a different scene"));
 }
 
+// `view --preset`: the options are checked before any window opens (no display is needed), an
+// unknown name exits 2 naming the flag and the valid names, and --help lists every preset that
+// `--preset list` prints.
+std::string stdoutOf(const std::string& args) {
+  std::string out;
+  if (FILE* f = ::popen((std::string(PAPRSEK_BINARY) + " " + args + " 2>/dev/null").c_str(), "r")) {
+    char buf[4096];
+    while (size_t n = std::fread(buf, 1, sizeof buf, f)) out.append(buf, n);
+    ::pclose(f);
+  }
+  return out;
+}
+
+TEST(CliPreset, AnUnknownPresetExitsTwoNamingTheFlagAndTheValidNames) {
+  test::TempDir dir;
+  const auto noDisplay = [] {
+    ::unsetenv("DISPLAY");
+    ::unsetenv("WAYLAND_DISPLAY");
+    return 0;
+  };
+  const RunResult run = runPaprsek(dir, {"view", "--preset", "fig99", "--width", "8"}, noDisplay);
+  if (contains(run.err, "has no viewer")) GTEST_SKIP() << "built without the viewer";
+  EXPECT_EQ(run.exitCode, 2) << run.err;
+  EXPECT_TRUE(contains(run.err, "--preset: unknown preset 'fig99' (valid: fig2-bsdf-light, "))
+      << run.err;
+  EXPECT_TRUE(contains(run.err, "samplers-sobol")) << run.err;
+  const RunResult scene =
+      runPaprsek(dir, {"view", "x.json", "--preset", "fig4-layers"}, noDisplay);
+  EXPECT_EQ(scene.exitCode, 2) << scene.err;
+  EXPECT_TRUE(contains(scene.err, "--preset fig4-layers opens its own scene: drop 'x.json'"))
+      << scene.err;
+}
+
+TEST(CliPreset, HelpListsEveryPreset) {
+  const std::string list = stdoutOf("view --preset list"), help = stdoutOf("--help");
+  if (list.empty()) GTEST_SKIP() << "built without the viewer";
+  ASSERT_TRUE(contains(help, "--preset NAME")) << help;
+  int n = 0;
+  for (size_t at = 0; at < list.size();) {
+    const size_t end = list.find('\n', at);
+    const std::string line = list.substr(at, end - at);
+    const std::string name = line.substr(0, line.find(' '));
+    EXPECT_TRUE(contains(help, name)) << name << " is not in --help";
+    ++n;
+    at = end == std::string::npos ? list.size() : end + 1;
+  }
+  EXPECT_GE(n, 10) << list;
+}
+
 }  // namespace
 }  // namespace paprsek

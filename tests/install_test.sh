@@ -45,6 +45,13 @@ if command -v xvfb-run > /dev/null; then
     "$share/scenes/env-courtyard.json" --width 48 --height 24 --window 600x400 \
     --script "timeout 60; wait-spp 2; quit" > view.log 2>&1 || fail "installed viewer: $(cat view.log)"
   grep -q "scene name=env-courtyard" view.log || fail "installed viewer: $(cat view.log)"
+  # A lecture preset finds its scene in the installed share/paprsek (nothing else is near).
+  xvfb-run -a -n $((200 + $$ % 700)) -s '-screen 0 800x600x24' "$P" view \
+    --preset fig5-8-map-mis --width 48 --height 24 --window 600x400 \
+    --script "timeout 60; wait-ab-setting env-sampling mis; wait-ab-spp 2; quit" > preset.log 2>&1 \
+    || fail "installed preset: $(cat preset.log)"
+  grep -q "preset name=fig5-8-map-mis scene=env-courtyard" preset.log \
+    || fail "installed preset: $(cat preset.log)"
 fi
 
 # A missing environment map is an error naming the file (so the renders above used the map).
