@@ -137,7 +137,7 @@ class ViewerApp final : public ScriptHost {
   void drawAbOverlay();
   void drawAbTable();
 
-  // viewer_presets.cpp: the lecture presets (presets.h).
+  // viewer_ab.cpp (and the Presets tab in panels.cpp): the lecture presets (presets.h).
   /// A's and B's settings, A/B on and the view of `p`, on the scene just installed.
   std::string applyPreset(const Preset& p);
   void drawPresetSection();
