@@ -73,6 +73,7 @@ if(PAPRSEK_BUILD_VIEWER)
     viewer/ab_split_test.cpp
     viewer/keymap_test.cpp
     viewer/orbit_camera_test.cpp
+    viewer/presets_test.cpp
     viewer/reference_test.cpp
     viewer/restart_logic_test.cpp
     viewer/script_test.cpp
@@ -103,6 +104,12 @@ if(PAPRSEK_BUILD_VIEWER)
   paprsek_add_test(viewer_ab_test viewer/viewer_ab_test.cpp ${smoke_env} LABELS viewer)
   add_dependencies(viewer_ab_test paprsek)
   target_compile_definitions(viewer_ab_test PRIVATE PAPRSEK_EXE="$<TARGET_FILE:paprsek>"
+    PAPRSEK_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/viewer-out")
+  # The lecture presets (app/viewer/presets.h), each opened and rendered, under Xvfb.
+  paprsek_add_test(viewer_presets_test viewer/viewer_presets_test.cpp ${smoke_env} LABELS viewer)
+  add_dependencies(viewer_presets_test paprsek)
+  target_link_libraries(viewer_presets_test PRIVATE paprsek_viewer_core)
+  target_compile_definitions(viewer_presets_test PRIVATE PAPRSEK_EXE="$<TARGET_FILE:paprsek>"
     PAPRSEK_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/viewer-out")
 endif()
 
