@@ -194,6 +194,91 @@ TEST(LightTree, NeverRulesOutAnEmitterThatCanShine) {
   EXPECT_GT(ruledOut, 3000);  // the bound does rule out (back faces, under the horizon)
 }
 
+// ---- synthetic trees ------------------------------------------------------------------------
+
+// Emitters in a 10 m box: small one-sided triangles with random normals, two-sided ones, full
+// cones (spheres), points, some of no power; powers over five orders of magnitude.
+std::vector<LightBounds> syntheticEmitters(size_t n, uint64_t seed) {
+  Pcg32 rng(seed, 21);
+  std::vector<LightBounds> out(n);
+  for (size_t i = 0; i < n; ++i) {
+    LightBounds& b = out[i];
+    const vec3 c = 10.f * vec3(rng.next1D(), rng.next1D(), rng.next1D());
+    const float size = i % 7 == 3 ? 0.f : 0.01f + 0.5f * rng.next1D();
+    b.lo = c - vec3(size), b.hi = c + vec3(size);
+    b.power = i % 11 == 5 ? 0.f : std::pow(10.f, 5.f * rng.next1D());
+    const int kind = int(i % 4);
+    if (kind == 0) continue;  // every direction
+    b.axis = squareToUniformSphere(rng.next2D());
+    b.cosTheta0 = kind == 3 ? std::cos(rng.next1D()) : 1.f;
+    b.twoSided = kind == 2;
+  }
+  return out;
+}
+
+// The 4-wide bound of every emitter, as the traversal computes it, is the scalar reference
+// bound (up to rounding), and rules out (0) the same emitters except within rounding of the
+// edge.
+TEST(LightTree, WideBoundIsTheScalarBound) {
+  const std::vector<LightBounds> e = syntheticEmitters(500, 1);
+  const LightTree tree(e);
+  Pcg32 rng(22, 1);
+  int zeros = 0, mismatches = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const vec3 p = vec3(-2.f) + 14.f * vec3(rng.next1D(), rng.next1D(), rng.next1D());
+    const vec3 n = i % 5 == 0 ? vec3(0.f) : squareToUniformSphere(rng.next2D());
+    const uint32_t k = uint32_t(std::min(size_t(rng.next1D() * e.size()), e.size() - 1));
+    const float ref = LightTree::importance(e[k], p, n);
+    const float scale = LightTree::importance(e[k], p, n, false);  // power / clamped d^2
+    const float wide = tree.leafImportance(k, p, n);
+    ASSERT_NEAR(wide, ref, 2e-4f * scale) << "emitter " << k << " point " << i;
+    zeros += ref == 0.f;
+    mismatches += (ref == 0.f) != (wide == 0.f);
+  }
+  EXPECT_GT(zeros, 2000);
+  EXPECT_LT(mismatches, 20);
+}
+
+// Trees of every small size (wide nodes with 1-4 occupied slots, lone emitters) and a large
+// one: the pmf sums to one, every pick's pmf is pmf() of its emitter bit for bit, zero-power
+// emitters are never picked, and the picks follow the pmf (chi-square).
+TEST(LightTree, SyntheticTreesPickByTheirPmf) {
+  const size_t sizes[] = {1, 2, 3, 4, 5, 6, 7, 9, 16, 17, 33, 100, 2000};
+  const int kChi = 3 * int(std::size(sizes));
+  for (const size_t count : sizes) {
+    const std::vector<LightBounds> e = syntheticEmitters(count, count);
+    const LightTree tree(e);
+    ASSERT_EQ(tree.leafCount(), count);
+    Pcg32 rng(23, count);
+    for (int pt = 0; pt < 3; ++pt) {
+      const vec3 p = vec3(-2.f) + 14.f * vec3(rng.next1D(), rng.next1D(), rng.next1D());
+      const vec3 n = pt == 2 ? vec3(0.f) : squareToUniformSphere(rng.next2D());
+      std::vector<double> exp(count), obs(count, 0.0);
+      double sum = 0;
+      for (uint32_t k = 0; k < count; ++k) {
+        exp[k] = tree.pmf(k, p, n);
+        sum += exp[k];
+        if (e[k].power == 0.f) {
+          EXPECT_EQ(exp[k], 0.0);
+        }
+      }
+      if (sum == 0.0) continue;  // only zero-power emitters (a tree of one of them)
+      EXPECT_NEAR(sum, 1.0, 1e-5) << count << " emitters, point " << pt;
+      const int kN = 20000 + 20 * int(count);
+      for (int i = 0; i < kN; ++i) {
+        const LightTree::Pick pk = tree.sample(rng.next1D(), p, n);
+        ASSERT_GT(pk.pmf, 0.f);
+        ASSERT_LT(pk.id, count);
+        ASSERT_EQ(pk.pmf, tree.pmf(pk.id, p, n)) << count << " emitters";
+        obs[pk.id] += 1;
+      }
+      for (double& x : exp) x *= kN;
+      const auto r = test::chiSquareTest(obs, exp);
+      EXPECT_GT(r.pValue, test::sidak(kAlpha, kChi)) << count << " emitters\n" << r.report;
+    }
+  }
+}
+
 FilmSnapshot renderWith(const std::shared_ptr<const Scene>& scene, int w, int h, int spp,
                         LightSelection ls, uint64_t seed) {
   RenderSettings s;

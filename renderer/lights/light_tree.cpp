@@ -3,10 +3,108 @@
 #include <algorithm>
 #include <cassert>
 
+#include <cstring>
+
 #include <tbb/parallel_invoke.h>
+
+#if !defined(PAPRSEK_NO_SIMD) && (defined(__SSE2__) || defined(_M_X64))
+#include <emmintrin.h>
+#define PAPRSEK_LIGHT_TREE_SSE 1
+#endif
 
 namespace paprsek {
 namespace {
+
+// Four floats computed side by side: SSE where there is SSE, a loop of four otherwise (the same
+// IEEE operations lane by lane either way: add, sub, mul, div, sqrt, min, max are exact-rounded).
+#ifdef PAPRSEK_LIGHT_TREE_SSE
+struct F4 {
+  __m128 v;
+  static F4 load(const float* p) { return {_mm_load_ps(p)}; }
+  static F4 loadMask(const uint32_t* p) {
+    return {_mm_castsi128_ps(_mm_load_si128(reinterpret_cast<const __m128i*>(p)))};
+  }
+  static F4 all(float x) { return {_mm_set1_ps(x)}; }
+  void store(float* p) const { _mm_storeu_ps(p, v); }
+};
+inline F4 operator+(F4 a, F4 b) { return {_mm_add_ps(a.v, b.v)}; }
+inline F4 operator-(F4 a, F4 b) { return {_mm_sub_ps(a.v, b.v)}; }
+inline F4 operator*(F4 a, F4 b) { return {_mm_mul_ps(a.v, b.v)}; }
+inline F4 operator/(F4 a, F4 b) { return {_mm_div_ps(a.v, b.v)}; }
+inline F4 operator&(F4 a, F4 b) { return {_mm_and_ps(a.v, b.v)}; }
+inline F4 sqrt4(F4 a) { return {_mm_sqrt_ps(a.v)}; }
+inline F4 min4(F4 a, F4 b) { return {_mm_min_ps(a.v, b.v)}; }
+inline F4 max4(F4 a, F4 b) { return {_mm_max_ps(a.v, b.v)}; }
+inline F4 lt(F4 a, F4 b) { return {_mm_cmplt_ps(a.v, b.v)}; }
+inline F4 le(F4 a, F4 b) { return {_mm_cmple_ps(a.v, b.v)}; }
+/// m ? a : b, lane by lane (m: all ones or all zeros).
+inline F4 select(F4 m, F4 a, F4 b) {
+  return {_mm_or_ps(_mm_and_ps(m.v, a.v), _mm_andnot_ps(m.v, b.v))};
+}
+#else
+struct F4 {
+  float v[4];
+  static F4 load(const float* p) { return {{p[0], p[1], p[2], p[3]}}; }
+  static F4 loadMask(const uint32_t* p) {
+    F4 r;
+    std::memcpy(r.v, p, sizeof r.v);
+    return r;
+  }
+  static F4 all(float x) { return {{x, x, x, x}}; }
+  void store(float* p) const { std::memcpy(p, v, sizeof v); }
+};
+template <typename Op>
+inline F4 lanes(F4 a, F4 b, Op op) {
+  F4 r;
+  for (int k = 0; k < 4; ++k) r.v[k] = op(a.v[k], b.v[k]);
+  return r;
+}
+inline uint32_t bitsOf(float x) {
+  uint32_t u;
+  std::memcpy(&u, &x, 4);
+  return u;
+}
+inline float floatOf(uint32_t u) {
+  float x;
+  std::memcpy(&x, &u, 4);
+  return x;
+}
+inline F4 operator+(F4 a, F4 b) {
+  return lanes(a, b, [](float x, float y) { return x + y; });
+}
+inline F4 operator-(F4 a, F4 b) {
+  return lanes(a, b, [](float x, float y) { return x - y; });
+}
+inline F4 operator*(F4 a, F4 b) {
+  return lanes(a, b, [](float x, float y) { return x * y; });
+}
+inline F4 operator/(F4 a, F4 b) {
+  return lanes(a, b, [](float x, float y) { return x / y; });
+}
+inline F4 operator&(F4 a, F4 b) {
+  return lanes(a, b, [](float x, float y) { return floatOf(bitsOf(x) & bitsOf(y)); });
+}
+inline F4 sqrt4(F4 a) {
+  return lanes(a, a, [](float x, float) { return std::sqrt(x); });
+}
+inline F4 min4(F4 a, F4 b) {
+  return lanes(a, b, [](float x, float y) { return x < y ? x : y; });
+}
+inline F4 max4(F4 a, F4 b) {
+  return lanes(a, b, [](float x, float y) { return x > y ? x : y; });
+}
+inline F4 lt(F4 a, F4 b) {
+  return lanes(a, b, [](float x, float y) { return floatOf(x < y ? ~0u : 0u); });
+}
+inline F4 le(F4 a, F4 b) {
+  return lanes(a, b, [](float x, float y) { return floatOf(x <= y ? ~0u : 0u); });
+}
+inline F4 select(F4 m, F4 a, F4 b) {
+  F4 r;
+  for (int k = 0; k < 4; ++k) r.v[k] = bitsOf(m.v[k]) ? a.v[k] : b.v[k];
+  return r;
+}
+#endif
 
 // A cone of directions by its half-angle (radians, [0, pi]).
 struct Cone {
@@ -146,13 +244,25 @@ LightTree::LightTree(const std::vector<LightBounds>& emitters) {
   // before its subtree is built and large subtrees build in parallel, the same tree whatever
   // the schedule.
   nodes_.resize(2 * items.size() - 1);
-  parent_.assign(2 * items.size() - 1, 0);
   theta_.resize(2 * items.size() - 1);
   bounds_.resize(2 * items.size() - 1);
   leaf_.assign(items.size(), 0);
-  depth_ = build(items.data(), items.data() + items.size(), 0, 0);
+  build(items.data(), items.data() + items.size(), 0, 0);
   std::vector<LightBounds>().swap(bounds_);
   std::vector<float>().swap(theta_);
+  std::vector<Item>().swap(items);
+  // The binary tree collapsed into 4-wide nodes (about n / 3 of them: a wide node holds up to
+  // three inner binary nodes).
+  wide_.reserve(emitters.size() / 2 + 1);
+  wide_.emplace_back();
+  wideParent_.push_back(~0u);
+  if (nodes_[0].leaf) {  // one emitter
+    setSlot(0, 0, nodes_[0]);
+    depth_ = 1;
+  } else {
+    depth_ = collapse(0, 0);
+  }
+  std::vector<Node>().swap(nodes_);
 }
 
 int LightTree::build(Item* begin, Item* end, int depth, uint32_t index) {
@@ -276,7 +386,7 @@ int LightTree::build(Item* begin, Item* end, int depth, uint32_t index) {
     left();
     right();
   }
-  parent_[first] = parent_[second] = index;
+
   theta_[index] =
       unite(bounds_[first], theta_[first], bounds_[second], theta_[second], bounds_[index]);
   nodes_[index] = compact(bounds_[index]);
@@ -284,45 +394,146 @@ int LightTree::build(Item* begin, Item* end, int depth, uint32_t index) {
   return 1 + std::max(h1, h2);
 }
 
+void LightTree::setSlot(uint32_t w, int k, const Node& nd) {
+  WideNode& wn = wide_[w];
+  wn.cx[k] = nd.center.x, wn.cy[k] = nd.center.y, wn.cz[k] = nd.center.z;
+  wn.radius[k] = std::sqrt(nd.radius2);
+  wn.ax[k] = nd.axis.x, wn.ay[k] = nd.axis.y, wn.az[k] = nd.axis.z;
+  wn.cosO[k] = nd.cosTheta0 <= -1.f ? -1.f : std::min(nd.cosTheta0, 1.f);
+  wn.sinO[k] = safeSqrt(1.f - wn.cosO[k] * wn.cosO[k]);
+  wn.power[k] = nd.power;
+  wn.absMask[k] = nd.twoSided ? 0x7fffffffu : ~0u;
+  if (nd.leaf) {
+    wn.child[k] = kEmitter | nd.child;
+    leaf_[nd.child] = w << 2 | uint32_t(k);
+  }
+}
+
+int LightTree::collapse(uint32_t bin, uint32_t w) {
+  // The wide node's children: the binary node's two, then, while fewer than four, the inner one
+  // of the largest bounding sphere opened into its two (in place, keeping their order).
+  uint32_t kids[4] = {bin + 1, nodes_[bin].child, 0, 0};
+  int count = 2;
+  while (count < 4) {
+    int open = -1;
+    for (int k = 0; k < count; ++k)
+      if (!nodes_[kids[k]].leaf &&
+          (open < 0 || nodes_[kids[k]].radius2 > nodes_[kids[open]].radius2))
+        open = k;
+    if (open < 0) break;
+    const uint32_t i = kids[open];
+    for (int k = count; k > open + 1; --k) kids[k] = kids[k - 1];
+    kids[open] = i + 1;
+    kids[open + 1] = nodes_[i].child;
+    ++count;
+  }
+  int height = 0;
+  for (int k = 0; k < count; ++k) {
+    const Node& nd = nodes_[kids[k]];
+    setSlot(w, k, nd);
+    if (!nd.leaf) {
+      const uint32_t c = uint32_t(wide_.size());
+      wide_.emplace_back();
+      wideParent_.push_back(w << 2 | uint32_t(k));
+      wide_[w].child[k] = c;
+      height = std::max(height, collapse(kids[k], c));
+    }
+  }
+  return 1 + height;
+}
+
 size_t LightTree::memoryBytes() const {
-  return nodes_.capacity() * sizeof(Node) + parent_.capacity() * sizeof(uint32_t) +
+  return wide_.capacity() * sizeof(WideNode) + wideParent_.capacity() * sizeof(uint32_t) +
          leaf_.capacity() * sizeof(uint32_t);
 }
 
-bool LightTree::split(uint32_t i, const vec3& p, const vec3& n, float& pFirst) const {
-  const Node &first = nodes_[i + 1], &second = nodes_[nodes_[i].child];
-  float a = bound(first, p, n, true), b = bound(second, p, n, true);
-  if (!(a + b > 0.f)) {
-    // A node's bound can be positive where both children's are zero: then by power and
-    // distance alone, so that no pick ends without an emitter and the pmf sums to one.
-    a = bound(first, p, vec3(0.f), false);
-    b = bound(second, p, vec3(0.f), false);
-    if (!(a + b > 0.f)) return false;
+// bound() for four children at once, written without branches: outside the bounding sphere
+// theta_b is its half-angle (cos, sin), inside it cos theta_b = -1 and sin theta_b = 0, for
+// which both orientation factors below are 1, as are they for a cone of every direction
+// (cos theta_o = -1, sin theta_o = 0); an empty slot has no power.
+void LightTree::bound4(const WideNode& w, const vec3& p, const vec3& n, bool oriented,
+                       float out[4]) {
+  const F4 dx = F4::all(p.x) - F4::load(w.cx), dy = F4::all(p.y) - F4::load(w.cy),
+           dz = F4::all(p.z) - F4::load(w.cz);
+  const F4 d2 = dx * dx + dy * dy + dz * dz;
+  const F4 r = F4::load(w.radius), r2 = r * r;
+  const F4 clamped = max4(max4(d2, F4::all(0.25f) * r2), F4::all(1e-12f));
+  const F4 power = F4::load(w.power);
+  if (!oriented) {
+    min4(power / clamped, F4::all(1e30f)).store(out);
+    return;
   }
-  pFirst = a / (a + b);
+  const F4 zero = F4::all(0.f), one = F4::all(1.f);
+  const F4 outside = lt(r2, d2);
+  const F4 invD = select(outside, one / sqrt4(d2), zero);
+  const F4 sinB = r * invD;  // 0 inside
+  const F4 cosB = select(outside, sqrt4(max4(zero, one - sinB * sinB)), F4::all(-1.f));
+  // theta_x = max(0, theta_w - theta_o), then cos theta' = cos max(0, theta_x - theta_b).
+  const F4 cosW = ((F4::load(w.ax) * dx + F4::load(w.ay) * dy + F4::load(w.az) * dz) * invD) &
+                  F4::loadMask(w.absMask);
+  const F4 sinW = sqrt4(max4(zero, one - cosW * cosW));
+  const F4 cosO = F4::load(w.cosO), sinO = F4::load(w.sinO);
+  const F4 cut = lt(cosW, cosO);
+  const F4 cosX = select(cut, cosW * cosO + sinW * sinO, one);
+  const F4 sinX = select(cut, sinW * cosO - cosW * sinO, zero);
+  F4 f = select(le(cosX, cosB), cosX * cosB + sinX * sinB, one);
+  f = max4(f, zero);  // theta' >= pi/2: nothing below emits towards p
+  if (n != vec3(0.f)) {
+    const F4 ci = (F4::all(-n.x) * dx + F4::all(-n.y) * dy + F4::all(-n.z) * dz) * invD;
+    const F4 fi = select(le(ci, cosB), ci * cosB + sqrt4(max4(zero, one - ci * ci)) * sinB, one);
+    f = f * max4(fi, zero);  // 0: the node lies under p's horizon
+  }
+  min4(power * f / clamped, F4::all(1e30f)).store(out);
+}
+
+bool LightTree::probabilities(const WideNode& w, const vec3& p, const vec3& n,
+                              float prob[4]) const {
+  alignas(16) float imp[4];
+  bound4(w, p, n, true, imp);
+  float total = (imp[0] + imp[1]) + (imp[2] + imp[3]);
+  if (!(total > 0.f)) {
+    // A node's bound can be positive where all its children's are zero: then by power and
+    // distance alone, so that no pick ends without an emitter and the pmf sums to one.
+    bound4(w, p, n, false, imp);
+    total = (imp[0] + imp[1]) + (imp[2] + imp[3]);
+    if (!(total > 0.f)) return false;
+  }
+  (F4::load(imp) / F4::all(total)).store(prob);
   return true;
 }
 
+float LightTree::leafImportance(uint32_t id, const vec3& p, const vec3& n) const {
+  const uint32_t loc = leaf_[id];
+  alignas(16) float imp[4];
+  bound4(wide_[loc >> 2], p, n, true, imp);
+  return imp[loc & 3];
+}
+
 LightTree::Pick LightTree::sample(float u, const vec3& p, const vec3& n) const {
-  if (nodes_.empty()) return {};
-  uint32_t i = 0;
+  if (wide_.empty()) return {};
+  uint32_t w = 0;
   float pmf = 1.f;
-  while (!nodes_[i].leaf) {
-    float pa;
-    if (!split(i, p, n, pa)) return {};
-    if (u < pa) {
-      pmf *= pa;
-      u = std::min(u / pa, 0x1.fffffep-1f);
-      i = i + 1;
-    } else {
-      const float pb = 1.f - pa;
-      pmf *= pb;
-      u = std::min((u - pa) / pb, 0x1.fffffep-1f);
-      i = nodes_[i].child;
+  for (;;) {
+    float prob[4];
+    if (!probabilities(wide_[w], p, n, prob)) return {};
+    int k = -1, last = -1;
+    float below = 0.f;  // the probabilities of the children before k
+    for (int j = 0; j < 4; ++j) {
+      if (!(prob[j] > 0.f)) continue;
+      last = j;
+      if (u < below + prob[j]) {
+        k = j;
+        break;
+      }
+      below += prob[j];
     }
+    if (k < 0) k = last, below -= prob[last];  // u past the rounded sum: the last child
+    pmf *= prob[k];
+    u = std::clamp((u - below) / prob[k], 0.f, 0x1.fffffep-1f);
+    const uint32_t c = wide_[w].child[k];
+    if (c & kEmitter) return {c & ~kEmitter, pmf};
+    w = c;
   }
-  if (!(nodes_[i].power > 0.f)) return {};  // a lone leaf of no power
-  return {nodes_[i].child, pmf};
 }
 
 float LightTree::pmf(uint32_t id, const vec3& p, const vec3& n) const {
@@ -330,15 +541,12 @@ float LightTree::pmf(uint32_t id, const vec3& p, const vec3& n) const {
   // The root path, then the product from the top, in sample()'s order (bit for bit).
   uint32_t path[kMaxDepth];
   int len = 0;
-  const uint32_t leaf = leaf_[id];
-  if (!(nodes_[leaf].power > 0.f)) return 0.f;
-  for (uint32_t i = leaf; i != 0; i = parent_[i]) path[len++] = i;
+  for (uint32_t loc = leaf_[id]; loc != ~0u; loc = wideParent_[loc >> 2]) path[len++] = loc;
   float pmf = 1.f;
   for (int k = len - 1; k >= 0; --k) {
-    const uint32_t node = path[k], parent = parent_[node];
-    float pa;
-    if (!split(parent, p, n, pa)) return 0.f;
-    pmf *= node == parent + 1 ? pa : 1.f - pa;
+    float prob[4];
+    if (!probabilities(wide_[path[k] >> 2], p, n, prob)) return 0.f;
+    pmf *= prob[path[k] & 3];
   }
   return pmf;
 }

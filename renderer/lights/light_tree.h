@@ -20,7 +20,12 @@
 // The pick pmf of an emitter is the product of the child probabilities on its root path, and
 // pmf() recomputes it bit for bit from the leaf's parents: a light that a BSDF ray hits gets
 // exactly the probability with which it is picked. Built once per scene: binned split choice
-// by the paper's surface-area-orientation heuristic, O(n log n).
+// by the paper's surface-area-orientation heuristic, O(n log n), as a binary tree, which is then
+// collapsed into 4-wide nodes (each binary node's two children, the inner child of the largest
+// bounding sphere opened into its two until there are four, as wide BVHs for rays are built):
+// a walk reads half as many levels, and the four bounds of a node are one pass of SSE
+// arithmetic (the children stored side by side), where the binary walk evaluated two bounds
+// per level one at a time.
 #pragma once
 
 #include <cstdint>
@@ -47,15 +52,16 @@ class LightTree {
   /// A tree whose leaf i is `emitters[i]` (the ids the picks return).
   explicit LightTree(const std::vector<LightBounds>& emitters);
 
-  bool empty() const { return nodes_.empty(); }
+  bool empty() const { return wide_.empty(); }
   size_t leafCount() const { return leaf_.size(); }
-  size_t nodeCount() const { return nodes_.size(); }
+  /// Wide (4-child) nodes.
+  size_t nodeCount() const { return wide_.size(); }
+  /// Levels of wide nodes.
   int depth() const { return depth_; }
-  /// The importance bound of emitter `id`'s leaf alone, seen from (p, n).
-  float leafImportance(uint32_t id, const vec3& p, const vec3& n) const {
-    return bound(nodes_[leaf_[id]], p, n, true);
-  }
-  /// Bytes held by the tree (nodes, parent links, leaf index).
+  /// The importance bound of emitter `id` alone, seen from (p, n), as the traversal computes
+  /// it (4-wide).
+  float leafImportance(uint32_t id, const vec3& p, const vec3& n) const;
+  /// Bytes held by the tree (wide nodes, parent links, leaf index).
   size_t memoryBytes() const;
 
   struct Pick {
@@ -69,7 +75,8 @@ class LightTree {
   float pmf(uint32_t id, const vec3& p, const vec3& n) const;
 
   /// The importance bound above of a box, power and cone, seen from (p, n); `oriented` false:
-  /// power / max(d^2, r^2 / 4) alone.
+  /// power / max(d^2, r^2 / 4) alone. Scalar: the reference the 4-wide traversal is tested
+  /// against.
   static float importance(const LightBounds& b, const vec3& p, const vec3& n, bool oriented = true);
 
   /// Deeper than this, the build splits at the median (so the depth stays bounded).
@@ -80,7 +87,8 @@ class LightTree {
   static constexpr int kMaxDepth = 128;
 
  private:
-  /// What the traversal reads of a node: its bounding sphere, cone and power (44 bytes).
+  /// A node of the binary tree the build makes (and then collapses into 4-wide nodes): its
+  /// bounding sphere, cone and power.
   struct Node {
     vec3 center{0.f};
     float radius2 = 0.f;
@@ -91,22 +99,43 @@ class LightTree {
     bool leaf = false;
     bool twoSided = false;
   };
+  /// What the traversal reads: four children's bounds side by side (structure of arrays), so
+  /// that one pass of 4-wide arithmetic gives all four importance bounds. An empty slot has no
+  /// power (its bound is 0). 192 bytes, three cache lines.
+  struct alignas(64) WideNode {
+    float cx[4] = {}, cy[4] = {}, cz[4] = {};
+    float radius[4] = {};                      ///< of the bounding sphere
+    float ax[4] = {}, ay[4] = {}, az[4] = {};  ///< cone axis
+    float cosO[4] = {-1.f, -1.f, -1.f, -1.f};  ///< cone half-angle theta_o (cos -1, sin 0:
+    float sinO[4] = {};                        ///< every direction)
+    float power[4] = {};
+    uint32_t absMask[4] = {~0u, ~0u, ~0u, ~0u};  ///< 0x7fffffff: two-sided (|cos theta_w|)
+    uint32_t child[4] = {};                      ///< kEmitter | id, or a wide node's index
+  };
+  /// Slot k of wn: the binary node nd (its emitter, if a leaf).
+  void setSlot(uint32_t w, int k, const Node& nd);
+  static constexpr uint32_t kEmitter = 0x80000000u;
   static Node compact(const LightBounds& b);
   static float bound(const Node& b, const vec3& p, const vec3& n, bool oriented);
+  /// The four children's importance bounds at wide node w (the scalar bound() lane by lane).
+  static void bound4(const WideNode& w, const vec3& p, const vec3& n, bool oriented, float out[4]);
+  /// The four children's probabilities at wide node w from (p, n); false when none can light p.
+  bool probabilities(const WideNode& w, const vec3& p, const vec3& n, float prob[4]) const;
   struct Item;
-  /// Builds the subtree of [begin, end) at node `index`; returns its height.
+  /// Builds the binary subtree of [begin, end) at node `index`; returns its height.
   int build(Item* begin, Item* end, int depth, uint32_t index);
+  /// Collapses the binary subtree at `bin` into the wide node `w` and those below it; returns
+  /// the height in wide nodes.
+  int collapse(uint32_t bin, uint32_t w);
   /// Subtrees of at least this many emitters build their two children in parallel.
   static constexpr size_t kParallelCount = 16384;
-  /// The probability `pFirst` of taking the first child of inner node `i` from (p, n); false
-  /// when neither child can light p.
-  bool split(uint32_t i, const vec3& p, const vec3& n, float& pFirst) const;
 
-  std::vector<Node> nodes_;
-  std::vector<uint32_t> parent_;     ///< per node; the root's is itself
-  std::vector<uint32_t> leaf_;       ///< per id: its leaf node
-  std::vector<float> theta_;         ///< during the build: each node's cone half-angle
-  std::vector<LightBounds> bounds_;  ///< during the build: each node's box
+  std::vector<WideNode> wide_;
+  std::vector<uint32_t> wideParent_;  ///< per wide node: parent << 2 | slot; the root's: ~0
+  std::vector<uint32_t> leaf_;        ///< per id: wide node << 2 | slot
+  std::vector<Node> nodes_;           ///< during the build: the binary tree
+  std::vector<float> theta_;          ///< during the build: each node's cone half-angle
+  std::vector<LightBounds> bounds_;   ///< during the build: each node's box
   int depth_ = 0;
 };
 
