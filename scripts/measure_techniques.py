@@ -9,9 +9,12 @@ markdown tables to docs/measurements/:
   environment.md   relMSE of env-sampling bsdf / map / mis on each surface of the figure 5-8
                    scenes at 300 spp, and samples/s.
 
-usage: scripts/measure_techniques.py [--quick] [veach] [lights] [env]
+usage: scripts/measure_techniques.py [--quick] [--rounds N] [veach] [lights] [env]
 Renders go to out/measure/ (not committed). Run on an otherwise idle machine: the equal-time
 comparisons and samples/s depend on it. --quick divides every sample count by 8 (a smoke run).
+--rounds N (lights): every strategy N times, the rounds interleaved (each a different seed), and
+each figure the median of its N, so that a load that comes and goes on a shared machine hits
+all strategies alike.
 """
 import json
 import math
@@ -28,6 +31,7 @@ PAPRSEK = os.environ.get("PAPRSEK", os.path.join(ROOT, "build", "app", "paprsek"
 OUT = os.path.join(ROOT, "out", "measure")
 DOCS = os.path.join(ROOT, "docs", "measurements")
 QUICK = "--quick" in sys.argv
+ROUNDS = int(sys.argv[sys.argv.index("--rounds") + 1]) if "--rounds" in sys.argv else 1
 
 
 def spp(n):
@@ -156,7 +160,8 @@ def lights():
         "reference's own noise is part of every relMSE). Efficiency = 1 / (relMSE x seconds).",
         "`uniform`, `power` and `tree` pick among emitters (each triangle of a mesh light is one);",
         "`all` and `heuristic`'s first vertices shoot one ray per light (a mesh is one light).",
-        "Produced by `scripts/measure_techniques.py lights` (scenes: `scripts/make_many_lights_scene.py`).",
+        f"Produced by `scripts/measure_techniques.py{f' --rounds {ROUNDS}' if ROUNDS > 1 else ''} lights`"
+        " (scenes: `scripts/make_many_lights_scene.py`).",
         "",
     ]
     for name, desc, (w, h), nref in LIGHT_SCENES:
@@ -164,19 +169,30 @@ def lights():
         res = ["--width", str(w), "--height", str(h), "--threads", "2"]
         ref = os.path.join(OUT, f"{name}-ref.exr")
         reference(scene, ref, spp(nref), res + ["--lights", "tree"])
+        runs = {ls: [] for ls in LIGHT_STRATEGIES}
+        for rnd in range(ROUNDS):
+            for i, ls in enumerate(LIGHT_STRATEGIES):
+                img = os.path.join(OUT, f"{name}-{ls}.exr")
+                seed = i + 1 + len(LIGHT_STRATEGIES) * rnd
+                secs, msps, mrps = render(scene, img, res + ["--time", str(t), "--lights", ls, "--seed", str(seed)])
+                out, _, _ = run(["compare", img, ref])
+                rel = float(re.search(r"relMSE\s+([0-9.e+-]+)", out).group(1))
+                got = int(re.search(r"\((\d+) spp\)", out).group(1))
+                runs[ls].append((got, secs, msps, mrps, rel, 1.0 / (rel * secs)))
         rows = []
-        for i, ls in enumerate(LIGHT_STRATEGIES):
-            img = os.path.join(OUT, f"{name}-{ls}.exr")
-            secs, msps, mrps = render(scene, img, res + ["--time", str(t), "--lights", ls, "--seed", str(i + 1)])
-            out, _, _ = run(["compare", img, ref])
-            rel = float(re.search(r"relMSE\s+([0-9.e+-]+)", out).group(1))
-            got = int(re.search(r"\((\d+) spp\)", out).group(1))
-            rows.append((ls, got, secs, msps, mrps, rel, 1.0 / (rel * secs)))
+        for ls in LIGHT_STRATEGIES:
+            # Each column's median over the rounds (the efficiency's own median, not recomputed).
+            cols = [sorted(c)[len(c) // 2] for c in zip(*runs[ls])]
+            rows.append((ls, *cols))
+        # tree / power per round, then the median: the ratio of runs close in time.
+        ratios = sorted(t_[5] / p_[5] for t_, p_ in zip(runs["tree"], runs["power"]))
         power = [r for r in rows if r[0] == "power"][0][6]
         lines += [
             f"## `{name}.json`: {desc}",
             "",
-            f"{w} x {h}; reference {spp(nref)} spp.",
+            f"{w} x {h}; reference {spp(nref)} spp."
+            + (f" Medians of {ROUNDS} interleaved rounds; tree / power efficiency per round:"
+               f" {', '.join(f'{x:.2f}' for x in ratios)}." if ROUNDS > 1 else ""),
             "",
             "| lights | spp | seconds | Msamples/s | Mrays/s | relMSE | efficiency | vs power |",
             "|---|---:|---:|---:|---:|---:|---:|---:|",
