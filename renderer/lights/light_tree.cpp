@@ -243,12 +243,11 @@ LightTree::LightTree(const std::vector<LightBounds>& emitters) {
   // A subtree of m emitters takes 2m - 1 consecutive nodes, so every node's index is known
   // before its subtree is built and large subtrees build in parallel, the same tree whatever
   // the schedule.
-  nodes_.resize(2 * items.size() - 1);
+  binChild_.resize(2 * items.size() - 1);
   theta_.resize(2 * items.size() - 1);
   bounds_.resize(2 * items.size() - 1);
   leaf_.assign(items.size(), 0);
   build(items.data(), items.data() + items.size(), 0, 0);
-  std::vector<LightBounds>().swap(bounds_);
   std::vector<float>().swap(theta_);
   std::vector<Item>().swap(items);
   // The binary tree collapsed into 4-wide nodes (about n / 3 of them: a wide node holds up to
@@ -256,13 +255,14 @@ LightTree::LightTree(const std::vector<LightBounds>& emitters) {
   wide_.reserve(emitters.size() / 2 + 1);
   wide_.emplace_back();
   wideParent_.push_back(~0u);
-  if (nodes_[0].leaf) {  // one emitter
-    setSlot(0, 0, nodes_[0]);
+  if (binChild_[0] & kEmitter) {  // one emitter
+    setSlot(0, 0, 0);
     depth_ = 1;
   } else {
     depth_ = collapse(0, 0);
   }
-  std::vector<Node>().swap(nodes_);
+  std::vector<uint32_t>().swap(binChild_);
+  std::vector<LightBounds>().swap(bounds_);
 }
 
 int LightTree::build(Item* begin, Item* end, int depth, uint32_t index) {
@@ -271,10 +271,7 @@ int LightTree::build(Item* begin, Item* end, int depth, uint32_t index) {
   if (count == 1) {
     bounds_[index] = begin->b;
     theta_[index] = coneOf(begin->b).theta;
-    nodes_[index] = compact(begin->b);
-    nodes_[index].child = begin->id;
-    nodes_[index].leaf = true;
-    leaf_[begin->id] = index;
+    binChild_[index] = kEmitter | begin->id;
     return 1;
   }
 
@@ -389,12 +386,12 @@ int LightTree::build(Item* begin, Item* end, int depth, uint32_t index) {
 
   theta_[index] =
       unite(bounds_[first], theta_[first], bounds_[second], theta_[second], bounds_[index]);
-  nodes_[index] = compact(bounds_[index]);
-  nodes_[index].child = second;
+  binChild_[index] = second;
   return 1 + std::max(h1, h2);
 }
 
-void LightTree::setSlot(uint32_t w, int k, const Node& nd) {
+void LightTree::setSlot(uint32_t w, int k, uint32_t bin) {
+  const Node nd = compact(bounds_[bin]);
   WideNode& wn = wide_[w];
   wn.cx[k] = nd.center.x, wn.cy[k] = nd.center.y, wn.cz[k] = nd.center.z;
   wn.radius[k] = std::sqrt(nd.radius2);
@@ -403,35 +400,41 @@ void LightTree::setSlot(uint32_t w, int k, const Node& nd) {
   wn.sinO[k] = safeSqrt(1.f - wn.cosO[k] * wn.cosO[k]);
   wn.power[k] = nd.power;
   wn.absMask[k] = nd.twoSided ? 0x7fffffffu : ~0u;
-  if (nd.leaf) {
-    wn.child[k] = kEmitter | nd.child;
-    leaf_[nd.child] = w << 2 | uint32_t(k);
+  if (binChild_[bin] & kEmitter) {
+    wn.child[k] = binChild_[bin];
+    leaf_[binChild_[bin] & ~kEmitter] = w << 2 | uint32_t(k);
   }
 }
 
 int LightTree::collapse(uint32_t bin, uint32_t w) {
   // The wide node's children: the binary node's two, then, while fewer than four, the inner one
-  // of the largest bounding sphere opened into its two (in place, keeping their order).
-  uint32_t kids[4] = {bin + 1, nodes_[bin].child, 0, 0};
+  // of the largest box opened into its two (in place, keeping their order).
+  const auto inner = [this](uint32_t i) { return !(binChild_[i] & kEmitter); };
+  const auto size2 = [this](uint32_t i) {
+    const vec3 d = bounds_[i].hi - bounds_[i].lo;
+    return glm::dot(d, d);
+  };
+  uint32_t kids[4] = {bin + 1, binChild_[bin], 0, 0};
   int count = 2;
   while (count < 4) {
     int open = -1;
-    for (int k = 0; k < count; ++k)
-      if (!nodes_[kids[k]].leaf &&
-          (open < 0 || nodes_[kids[k]].radius2 > nodes_[kids[open]].radius2))
-        open = k;
+    float openSize = 0.f;
+    for (int k = 0; k < count; ++k) {
+      if (!inner(kids[k])) continue;
+      const float s2 = size2(kids[k]);
+      if (open < 0 || s2 > openSize) open = k, openSize = s2;
+    }
     if (open < 0) break;
     const uint32_t i = kids[open];
     for (int k = count; k > open + 1; --k) kids[k] = kids[k - 1];
     kids[open] = i + 1;
-    kids[open + 1] = nodes_[i].child;
+    kids[open + 1] = binChild_[i];
     ++count;
   }
   int height = 0;
   for (int k = 0; k < count; ++k) {
-    const Node& nd = nodes_[kids[k]];
-    setSlot(w, k, nd);
-    if (!nd.leaf) {
+    setSlot(w, k, kids[k]);
+    if (inner(kids[k])) {
       const uint32_t c = uint32_t(wide_.size());
       wide_.emplace_back();
       wideParent_.push_back(w << 2 | uint32_t(k));

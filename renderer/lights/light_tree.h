@@ -87,8 +87,8 @@ class LightTree {
   static constexpr int kMaxDepth = 128;
 
  private:
-  /// A node of the binary tree the build makes (and then collapses into 4-wide nodes): its
-  /// bounding sphere, cone and power.
+  /// A node's bounding sphere, cone and power, for the scalar reference bound (and for a wide
+  /// node's slot).
   struct Node {
     vec3 center{0.f};
     float radius2 = 0.f;
@@ -112,8 +112,8 @@ class LightTree {
     uint32_t absMask[4] = {~0u, ~0u, ~0u, ~0u};  ///< 0x7fffffff: two-sided (|cos theta_w|)
     uint32_t child[4] = {};                      ///< kEmitter | id, or a wide node's index
   };
-  /// Slot k of wn: the binary node nd (its emitter, if a leaf).
-  void setSlot(uint32_t w, int k, const Node& nd);
+  /// Slot k of wide node w: binary node `bin` (its emitter, if a leaf).
+  void setSlot(uint32_t w, int k, uint32_t bin);
   static constexpr uint32_t kEmitter = 0x80000000u;
   static Node compact(const LightBounds& b);
   static float bound(const Node& b, const vec3& p, const vec3& n, bool oriented);
@@ -133,7 +133,8 @@ class LightTree {
   std::vector<WideNode> wide_;
   std::vector<uint32_t> wideParent_;  ///< per wide node: parent << 2 | slot; the root's: ~0
   std::vector<uint32_t> leaf_;        ///< per id: wide node << 2 | slot
-  std::vector<Node> nodes_;           ///< during the build: the binary tree
+  std::vector<uint32_t> binChild_;    ///< during the build, per binary node: kEmitter | id, or
+                                      ///< the second child (the first follows the node)
   std::vector<float> theta_;          ///< during the build: each node's cone half-angle
   std::vector<LightBounds> bounds_;   ///< during the build: each node's box
   int depth_ = 0;
