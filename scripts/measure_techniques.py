@@ -184,21 +184,22 @@ def lights():
             # Each column's median over the rounds (the efficiency's own median, not recomputed).
             cols = [sorted(c)[len(c) // 2] for c in zip(*runs[ls])]
             rows.append((ls, *cols))
-        # tree / power per round, then the median: the ratio of runs close in time.
-        ratios = sorted(t_[5] / p_[5] for t_, p_ in zip(runs["tree"], runs["power"]))
-        power = [r for r in rows if r[0] == "power"][0][6]
+        # Against power: per round (runs close in time), then the median of the rounds.
+        vs = {ls: sorted(a[5] / b[5] for a, b in zip(runs[ls], runs["power"])) for ls in LIGHT_STRATEGIES}
+        ratios = vs["tree"]
         lines += [
             f"## `{name}.json`: {desc}",
             "",
             f"{w} x {h}; reference {spp(nref)} spp."
-            + (f" Medians of {ROUNDS} interleaved rounds; tree / power efficiency per round:"
-               f" {', '.join(f'{x:.2f}' for x in ratios)}." if ROUNDS > 1 else ""),
+            + (f" Medians of {ROUNDS} interleaved rounds (`vs power`: the median of the rounds' ratios);"
+               f" tree / power efficiency per round: {', '.join(f'{x:.2f}' for x in ratios)}." if ROUNDS > 1 else ""),
             "",
             "| lights | spp | seconds | Msamples/s | Mrays/s | relMSE | efficiency | vs power |",
             "|---|---:|---:|---:|---:|---:|---:|---:|",
         ]
         for r in rows:
-            lines.append(f"| {r[0]} | {r[1]} | {r[2]:.1f} | {r[3]:.2f} | {r[4]:.2f} | {fmt(r[5])} | {fmt(r[6])} | {r[6] / power:.2f} |")
+            v = vs[r[0]][len(vs[r[0]]) // 2]
+            lines.append(f"| {r[0]} | {r[1]} | {r[2]:.1f} | {r[3]:.2f} | {r[4]:.2f} | {fmt(r[5])} | {fmt(r[6])} | {v:.2f} |")
         lines.append("")
     # The notes below the marker (build time, memory, one-light cost, the default) are kept.
     path = os.path.join(DOCS, "many-lights.md")
@@ -273,6 +274,9 @@ def write(name, lines):
 
 if __name__ == "__main__":
     os.makedirs(OUT, exist_ok=True)
-    which = [a for a in sys.argv[1:] if not a.startswith("--")] or ["veach", "lights", "env"]
+    args = sys.argv[1:]
+    if "--rounds" in args:
+        del args[args.index("--rounds") : args.index("--rounds") + 2]
+    which = [a for a in args if not a.startswith("--")] or ["veach", "lights", "env"]
     for w in which:
         {"veach": veach, "lights": lights, "env": env}[w]()
