@@ -14,7 +14,7 @@
 // the angle between n and the direction to the node. I = 0 where no emitter below can shine on p's
 // upper hemisphere (every emitter emits within pi/2 of its normal, theta_e = pi/2 in the paper's
 // terms: the only emission profile a scene has), so a light sample there would have been rejected
-// anyway. Where both children of a node reached have I = 0 (a node's bound is looser than its
+// anyway. Where all children of a node reached have I = 0 (a node's bound is looser than its
 // children's), the walk goes on by power / max(d^2, r^2 / 4) alone: every pick ends at an emitter
 // of positive power, and the pmf over the emitters sums to one.
 // The pick pmf of an emitter is the product of the child probabilities on its root path, and
@@ -22,7 +22,7 @@
 // exactly the probability with which it is picked. Built once per scene: binned split choice
 // by the paper's surface-area-orientation heuristic, O(n log n), as a binary tree, which is then
 // collapsed into 4-wide nodes (each binary node's two children, the inner child of the largest
-// bounding sphere opened into its two until there are four, as wide BVHs for rays are built):
+// box opened into its two until there are four, as wide BVHs for rays are built):
 // a walk reads half as many levels, and the four bounds of a node are one pass of SSE
 // arithmetic (the children stored side by side), where the binary walk evaluated two bounds
 // per level one at a time.
