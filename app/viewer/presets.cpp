@@ -116,7 +116,9 @@ const std::vector<Preset>& presets() {
        "colour",
        "Every pixel drawing the same random numbers trades per-pixel noise for flat patches with "
        "sharp edges: the error is structured, not smaller; in expectation it is the same.",
-       "Cornell box, relMSE correlated / independent: 1.177 at 64 spp, 0.989 at 1024 spp.",
+       "Cornell box, expected relMSE (mean of 256 seeds, 32 x 32, 64 spp) correlated / "
+       "independent 0.980 +- 0.036; single 128 x 128 images scatter (1.177 at 64 spp, 0.989 at "
+       "1024).",
        "docs/measurements/sampling.md"},
       {"samplers-sobol",
        "Samplers: independent vs Sobol (Cornell box)",
