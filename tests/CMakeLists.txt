@@ -74,6 +74,7 @@ if(PAPRSEK_BUILD_VIEWER)
     viewer/keymap_test.cpp
     viewer/orbit_camera_test.cpp
     viewer/presets_test.cpp
+    viewer/reference_cache_test.cpp
     viewer/reference_test.cpp
     viewer/restart_logic_test.cpp
     viewer/script_test.cpp

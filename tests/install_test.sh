@@ -24,6 +24,8 @@ for f in scenes/cornell-box.json scenes/veach-mis.json scenes/env-courtyard.json
 done
 
 cd "$dir"  # nowhere near the source tree
+# The presets' reference cache (viewer/reference_cache.h) here too, never the user's; tiny.
+export PAPRSEK_CACHE="$dir/cache" PAPRSEK_PRESET_REF_SPP=4
 mkdir out
 n=0
 for scene in "$share"/scenes/*.json; do

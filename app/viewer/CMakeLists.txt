@@ -12,6 +12,7 @@ add_library(paprsek_viewer_core STATIC
   pixel_inspector.cpp
   presets.cpp
   reference.cpp
+  reference_cache.cpp
   restart_logic.cpp
   setting_choices.cpp
   script.cpp
@@ -60,6 +61,7 @@ add_library(paprsek_viewer STATIC
   viewer_ab.cpp
   viewer_app.cpp
   viewer_input.cpp
+  viewer_refcache.cpp
   window.cpp
   ${SHADERS_CPP}
 )

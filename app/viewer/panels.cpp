@@ -266,6 +266,7 @@ void ViewerApp::drawPresetSection() {
   }
   ImGui::TextDisabled("--preset %s", preset_->name);
   ImGui::TextDisabled("scene %s, view %s", preset_->scene, preset_->view);
+  drawPresetReference();
   heading("The lecture");
   ImGui::TextWrapped("%s", preset_->claim);
   heading("Measured");

@@ -26,7 +26,7 @@ constexpr Signature kCommands[] = {
     {"timeout", 1, 1, "SECONDS"},  {"quit", 0, 0, ""},          {"wait-paused", 0, 0, ""},
     {"ab", 1, 0, "on|off"},        {"ab-set", 2, 0, "KEY VALUE"}, {"ab-split", 1, 1, "X"},
     {"wait-ab-spp", 1, 1, "N"},    {"wait-ab-setting", 2, 0, "KEY VALUE"},
-    {"preset", 1, 0, "NAME"},
+    {"preset", 1, 0, "NAME"},      {"wait-reference", 0, 0, ""},
 };
 
 bool isNumber(const std::string& s) {
@@ -156,6 +156,7 @@ bool ScriptRunner::run(const ScriptCommand& c, ScriptHost& host, double now) {
   }
   if (n == "wait-snapshots") return host.pendingSnapshots() == 0;
   if (n == "wait-paused") return !host.busy() && host.stats().paused;
+  if (n == "wait-reference") return !host.busy() && host.referenceLoaded();
   if (n == "wait-ab-spp" || n == "wait-ab-setting") {
     if (host.busy()) return false;  // a scene (or a preset's) is loading
     if (!host.abOn()) return fail(n + ": A/B is off (ab on first)");

@@ -10,6 +10,8 @@
 //   wait-paused         until the session is paused (e.g. by --target-relmse)
 //   wait-ab-spp N       until both A/B sides have N spp on screen (or reached their target)
 //   wait-ab-setting K V until B's session renders with setting K = V
+//   wait-reference      until a reference is loaded (e.g. a preset's, from the cache or
+//                       rendered in the background: viewer/reference_cache.h)
 //   sleep S             seconds
 //   orbit DX DY         a left drag of (DX, DY) pixels      pan DX DY   a middle drag
 //   dolly STEPS         wheel steps (positive: towards the target)
@@ -86,6 +88,8 @@ class ScriptHost {
   virtual std::string view(const std::string& name) = 0;
   virtual void exposure(float stops) = 0;
   virtual std::string loadReference(const std::string& path) = 0;
+  /// A reference is loaded.
+  virtual bool referenceLoaded() { return false; }
   virtual std::string open(const std::string& path) = 0;
   virtual void snapshot() = 0;
   // A/B (viewer/ab_split.h). Each returns the problem, or "".

@@ -330,6 +330,7 @@ std::string ViewerApp::applyPreset(const Preset& p) {
   ab(true);  // already on: the changed settings restart both sides
   changeView(*v);
   preset_ = &p;
+  presetReference(p);
   selectAbTab_ = false;
   selectPresetTab_ = true;
   setStatus(std::string("preset ") + p.name + ": " + p.title, false);

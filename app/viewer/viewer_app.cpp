@@ -85,14 +85,15 @@ ViewerApp::ViewerApp(const ViewerOptions& options)
   writer_.setNotify([] { Window::wake(); });
   installScene(std::move(loaded), options_.scenePath);
   b_.wanted = restart_.settings();  // B starts as a copy of A
+  // --ref first: a preset then keeps the user's reference instead of its cached one.
+  if (!options_.referencePath.empty()) {
+    const std::string err = loadReference(options_.referencePath);
+    if (!err.empty()) std::fprintf(stderr, "paprsek: %s\n", err.c_str());
+  }
   if (!options_.preset.empty()) {
     const Preset* p = findPreset(options_.preset);
     if (!p) throw cli::UsageError("--preset: unknown preset '" + options_.preset + "'");
     if (const std::string err = applyPreset(*p); !err.empty()) throw cli::UsageError(err);
-  }
-  if (!options_.referencePath.empty()) {
-    const std::string err = loadReference(options_.referencePath);
-    if (!err.empty()) std::fprintf(stderr, "paprsek: %s\n", err.c_str());
   }
   log("start renderer=\"" + window_->glRenderer() + "\" window=" + std::to_string(w) + "x" +
       std::to_string(h));
@@ -100,6 +101,7 @@ ViewerApp::ViewerApp(const ViewerOptions& options)
 
 ViewerApp::~ViewerApp() {
   // Order matters: the workers and the writer may wake the window, so they stop first.
+  cancelPresetReference("quit");
   stopB();
   if (session_) session_->stop();
   session_.reset();
@@ -147,6 +149,7 @@ void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
   metricsLoggedEpoch_ = 0;
   if (!reference_.empty() && !path.empty() && path != options_.scenePath) {
     reference_ = {};  // a reference belongs to the scene it was rendered from
+    autoReference_.clear();
     log("reference cleared=1");
   }
   if (needsReference(view_) && reference_.empty()) view_ = View::Colour;
@@ -175,6 +178,7 @@ void ViewerApp::pollSceneLoad() {
     installScene(loading_.get(), loadingPath_);
     setStatus("opened " + loadingPath_, false);
     preset_ = nullptr;  // another scene: no preset, unless one asked for it
+    if (!preset) cancelPresetReference("another scene");
     if (preset)
       if (const std::string err = applyPreset(*preset); !err.empty()) setStatus(err, true);
   } catch (const SceneError& e) {
@@ -406,6 +410,11 @@ void ViewerApp::changeView(View v) {
 }
 
 std::string ViewerApp::loadReference(const std::string& path) {
+  return loadReferenceFile(path, false);
+}
+
+std::string ViewerApp::loadReferenceFile(const std::string& path, bool automatic) {
+  if (!automatic) cancelPresetReference("reference loaded");  // the user's wins
   try {
     const CameraDesc c = restart_.camera();
     const RenderSettings& s = restart_.settings();
@@ -418,6 +427,7 @@ std::string ViewerApp::loadReference(const std::string& path) {
       return mismatch;
     }
     reference_ = std::move(r);
+    autoReference_ = automatic ? path : "";
     referenceField_ = path;
     selectReferenceTab_ = true;
     convergence_.clear();
@@ -651,6 +661,7 @@ int ViewerApp::run() {
     const double now = nowSeconds();
     handleEvents();
     pollSceneLoad();
+    pollPresetReference();
     if (script_) script_->step(*this, now);
     applyRestart(now);
     updateImage(now);

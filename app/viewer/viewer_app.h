@@ -23,6 +23,7 @@
 #include "viewer/orbit_camera.h"
 #include "viewer/presets.h"
 #include "viewer/reference.h"
+#include "viewer/reference_cache.h"
 #include "viewer/restart_logic.h"
 #include "viewer/script.h"
 #include "viewer/settings_panel.h"
@@ -79,6 +80,7 @@ class ViewerApp final : public ScriptHost {
   std::string view(const std::string& name) override;
   void exposure(float stops) override;
   std::string loadReference(const std::string& path) override;
+  bool referenceLoaded() override { return !reference_.empty(); }
   std::string open(const std::string& path) override;
   void snapshot() override;
   std::string ab(bool on) override;
@@ -141,6 +143,18 @@ class ViewerApp final : public ScriptHost {
   /// A's and B's settings, A/B on and the view of `p`, on the scene just installed.
   std::string applyPreset(const Preset& p);
   void drawPresetSection();
+
+  // viewer_refcache.cpp: the presets' references, from the cache or rendered in the
+  // background (reference_cache.h).
+  /// Loads `p`'s cached reference, or starts rendering it; nothing while the user's reference
+  /// (--ref, `ref`, the panel) is loaded.
+  void presetReference(const Preset& p);
+  /// Stops a reference render in progress (its partial film is dropped), logging `why`.
+  void cancelPresetReference(const char* why);
+  /// Writes and loads a finished reference render.
+  void pollPresetReference();
+  void drawPresetReference();
+  std::string loadReferenceFile(const std::string& path, bool automatic);
 
   // viewer_input.cpp: events, keys, drags, drops.
   void handleEvents();
@@ -205,6 +219,19 @@ class ViewerApp final : public ScriptHost {
   std::string metricsPaused_;
   uint64_t metricsLoggedEpoch_ = 0;  ///< the epoch whose first metrics were logged
   std::string sceneFingerprint_;     ///< of scene_, computed when first needed
+
+  // A preset's reference: the cache file loaded (autoReference_, "" for the user's or none)
+  // and the background render of a missing one.
+  std::string autoReference_;
+  struct ReferenceJob {
+    std::unique_ptr<RenderSession> session;
+    std::string path;  ///< the cache file it becomes
+    std::string scene;
+    int shownSpp = -1;  ///< of the progress bar drawn
+  };
+  ReferenceJob refJob_;
+  std::string refCacheStatus_;  ///< the last word of the cache, for the Presets tab
+  bool refCacheError_ = false;
 
   // --target-relmse: the film's own estimate (metrics/estimated_error.h) and the pause at it.
   RelMseEstimate estimate_;

@@ -36,10 +36,13 @@ struct ViewerRun {
 
 /// Runs `inner` (a shell command line) under xvfb-run, with the log and stderr captured in
 /// `dir`. -a picks a free display, searching from -n: tests that ctest runs in parallel start
-/// their search at different numbers.
+/// their search at different numbers. The presets' reference cache is `dir`/cache (never the
+/// user's) unless `inner` sets PAPRSEK_CACHE itself.
 inline ViewerRun underXvfb(const fs::path& dir, const std::string& inner) {
+  const std::string env =
+      "PAPRSEK_CACHE=" + (dir / "cache").string() + "; export PAPRSEK_CACHE; ";
   const std::string cmd = "xvfb-run -a -n " + std::to_string(100 + ::getpid() % 800) +
-                          " -s '-screen 0 1024x700x24' sh -c '" + inner + "' > " +
+                          " -s '-screen 0 1024x700x24' sh -c '" + env + inner + "' > " +
                           (dir / "log.txt").string() + " 2> " + (dir / "stderr.txt").string();
   ViewerRun r;
   const int status = std::system(cmd.c_str());
