@@ -23,13 +23,21 @@ constexpr uint32_t reversedColumn(uint32_t j) {
 constexpr uint32_t kPairColumns[32] = {
     0x00000001u,0x00000003u,0x00000004u,0x0000000fu,0x00000011u,0x00000031u,0x00000066u,0x000000e0u,0x00000125u,0x000002c4u,0x000006cfu,0x00000e72u,0x0000134au,0x00002e6eu,0x00007616u,0x0000aa67u,0x0001bc04u,0x00028d89u,0x00048a7fu,0x000e4841u,0x001c00ccu,0x003399c3u,0x007f3a65u,0x00bb8fa7u,0x015f9eefu,0x036df0e1u,0x0635c31cu,0x0b56a734u,0x1c166590u,0x2b5ebb04u,0x6c195e4eu,0xb20eaffau};
 
-// Column j of dimension 1 at the index M i: the xor of dimension 1's columns of M's column j.
-constexpr uint32_t pairColumn1(uint32_t j) {
-  uint32_t c = 0;
-  for (uint32_t p = 0; p < 32; ++p)
-    if (kPairColumns[j] & (1u << p)) c ^= reversedColumn(p);
+// Dimension 1's columns, and those of dimension 1 at the index M i (the xor of dimension 1's
+// columns of M's column j), computed once: evaluating them per table entry would exceed a
+// compiler's constant-evaluation step limit (clang's 2^20).
+constexpr std::array<uint32_t, 32> kColumns1 = [] {
+  std::array<uint32_t, 32> c{};
+  for (uint32_t j = 0; j < 32; ++j) c[j] = reversedColumn(j);
   return c;
-}
+}();
+constexpr std::array<uint32_t, 32> kPairColumns1 = [] {
+  std::array<uint32_t, 32> c{};
+  for (uint32_t j = 0; j < 32; ++j)
+    for (uint32_t p = 0; p < 32; ++p)
+      if (kPairColumns[j] & (1u << p)) c[j] ^= kColumns1[p];
+  return c;
+}();
 
 constexpr uint32_t reverse8(uint32_t v) {
   uint32_t r = 0;
@@ -48,8 +56,8 @@ constexpr Tables makeTables() {
       for (uint32_t k = 0; k < 8; ++k)
         if (v & (1u << k)) {
           const uint32_t j = 31 - 8 * b - k;
-          x ^= (uint64_t(1u << j) << 32) | reversedColumn(j);
-          y ^= (uint64_t(kPairColumns[j]) << 32) | pairColumn1(j);
+          x ^= (uint64_t(1u << j) << 32) | kColumns1[j];
+          y ^= (uint64_t(kPairColumns[j]) << 32) | kPairColumns1[j];
         }
       t.digits[b][v] = x;
       t.digitsSecond[b][v] = y;
