@@ -16,49 +16,20 @@
 #include <sstream>
 
 #include "io/exr.h"
+#include "xvfb_run.h"
 
 namespace paprsek {
 namespace {
 
+using test::onPath;
+using test::Png;
+using test::readPng;
+using test::readText;
+using test::underXvfb;
+using test::ViewerRun;
 namespace fs = std::filesystem;
 
-bool onPath(const std::string& program) {
-  return std::system(("command -v " + program + " > /dev/null 2>&1").c_str()) == 0;
-}
-
-std::string readText(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-struct ViewerRun {
-  int exitCode = -1;
-  std::string log, errors;
-};
-
-// Runs `inner` (a shell command line) under xvfb-run, with the log and stderr captured.
-ViewerRun underXvfb(const fs::path& dir, const std::string& inner) {
-  // -a picks a free display, searching from -n: tests that ctest runs in parallel start their
-  // search at different numbers, so two cannot race for the same one.
-  const std::string cmd = "xvfb-run -a -n " + std::to_string(100 + ::getpid() % 800) +
-                          " -s '-screen 0 1024x700x24' sh -c '" + inner + "' > " +
-                          (dir / "log.txt").string() + " 2> " + (dir / "stderr.txt").string();
-  ViewerRun r;
-  const int status = std::system(cmd.c_str());
-  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.log = readText(dir / "log.txt");
-  r.errors = readText(dir / "stderr.txt");
-  return r;
-}
-
-fs::path freshDir(const char* name) {
-  const fs::path dir = fs::path(PAPRSEK_TEST_OUTPUT) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path freshDir(const char* name) { return test::freshDir(PAPRSEK_TEST_OUTPUT, name); }
 
 std::string viewerCommand(const fs::path& dir, const std::string& script) {
   return std::string(PAPRSEK_EXE) +
@@ -66,18 +37,6 @@ std::string viewerCommand(const fs::path& dir, const std::string& script) {
          (dir / "snapshots").string() + " --script \"" + script + "\"";
 }
 
-struct Png {
-  int w = 0, h = 0;
-  std::vector<unsigned char> rgb;
-};
-Png readPng(const fs::path& p) {
-  Png out;
-  int n = 0;
-  unsigned char* data = stbi_load(p.c_str(), &out.w, &out.h, &n, 3);
-  if (data) out.rgb.assign(data, data + size_t(out.w) * out.h * 3);
-  stbi_image_free(data);
-  return out;
-}
 size_t distinctColours(const Png& p, int x0, int y0, int x1, int y1) {
   std::set<uint32_t> seen;
   for (int y = y0; y < y1; ++y)
@@ -90,14 +49,10 @@ size_t distinctColours(const Png& p, int x0, int y0, int x1, int y1) {
 
 // scripts/install-deps.sh installs Xvfb and xdotool, so in CI (CI=true) a missing one is a
 // failure of the set-up, not a reason to skip: the test must not pass there without running.
-bool inCi() {
-  const char* ci = std::getenv("CI");
-  return ci && std::string(ci) == "true";
-}
-#define REQUIRE_TOOL(present, why)                                            \
-  if (!(present)) {                                                           \
-    if (inCi()) FAIL() << why << " (CI=true: scripts/install-deps.sh installs it)"; \
-    GTEST_SKIP() << why;                                                      \
+#define REQUIRE_TOOL(present, why)                                                           \
+  if (!(present)) {                                                                          \
+    if (test::inCi()) FAIL() << why << " (CI=true: scripts/install-deps.sh installs it)";    \
+    GTEST_SKIP() << why;                                                                     \
   }
 #define REQUIRE_XVFB()                                                                     \
   REQUIRE_TOOL(onPath("xvfb-run") && onPath("Xvfb"),                                       \
