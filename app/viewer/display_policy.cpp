@@ -2,7 +2,7 @@
 
 namespace paprsek::viewer {
 
-Fetch DisplayPolicy::decide(const SessionStats& st, double now) const {
+Fetch DisplayPolicy::decide(const SessionStats& st, double now, double seconds) const {
   if (st.epoch != epoch_ || source_ == Fetch::None) {
     if (st.spp > 0) return Fetch::Film;
     if (st.previewBlock > 0) return st.previewReady ? Fetch::Preview : Fetch::None;
@@ -14,7 +14,7 @@ Fetch DisplayPolicy::decide(const SessionStats& st, double now) const {
   }
   if (stale_ || (st.finished && !finished_)) return Fetch::Film;  // the final image: at once
   const bool changed = st.samples != samples_;
-  if (changed && now - lastFetch_ >= refreshInterval(st.seconds)) return Fetch::Film;
+  if (changed && now - lastFetch_ >= refreshInterval(seconds)) return Fetch::Film;
   return Fetch::None;
 }
 

@@ -28,7 +28,15 @@ class DisplayPolicy {
   }
 
   /// What to fetch now, given the session's statistics.
-  Fetch decide(const SessionStats& st, double now) const;
+  Fetch decide(const SessionStats& st, double now) const { return decide(st, now, st.seconds); }
+  /// The same with the refresh interval of a film rendered for `seconds` (A/B: both sides'
+  /// time together, so the pair is refetched at the cadence of one render).
+  Fetch decide(const SessionStats& st, double now, double seconds) const;
+  /// The film is shown and has samples the shown image lacks (whatever the interval says): a
+  /// side fetched along with the other side's refetch.
+  bool hasNewSamples(const SessionStats& st) const {
+    return st.epoch == epoch_ && source_ == Fetch::Film && st.samples != samples_;
+  }
   /// Records a fetched image (the statistics capture() returned with it). False when it must
   /// not be shown: empty, of an older epoch, or a preview after this epoch's film.
   bool accept(Fetch what, const SessionStats& captured, bool empty, double now);

@@ -161,14 +161,42 @@ std::string ViewerApp::abRenderedSetting(const std::string& key) {
 
 // --- Images -------------------------------------------------------------------------------------
 
-void ViewerApp::updateImageB(double now) {
-  if (!abActive()) return;
-  const SessionStats st = b_.session->stats();
-  const Fetch what = b_.policy.decide(st, now);
-  if (what == Fetch::None) return;
-  b_.session->capture(what == Fetch::Film ? CaptureSource::Film : CaptureSource::Preview,
-                      kLayerVariance | layersFor(view_), b_.spare);
-  acceptCaptureB(what, b_.spare, now);
+// Both sides at once, at the refresh cadence of one render of their summed time: each side
+// refetching on its own clock composed, uploaded and drew up to twice the frames of a single
+// render (70 against 28 in 6.5 s), and under software GL those frames took the workers' CPU
+// (A/B rendered 0.86-0.89 of a single render's samples/s on an idle 2-core machine).
+void ViewerApp::updateImagesAb(double now) {
+  const SessionStats sa = session_->stats(), sb = b_.session->stats();
+  const double seconds = sa.seconds + sb.seconds;
+  Fetch wa = policy_.decide(sa, now, seconds), wb = b_.policy.decide(sb, now, seconds);
+  if (wa == Fetch::None && wb == Fetch::None) {
+    // The statistics panel shows time and rate: refresh it now and then while rendering.
+    if (!(sa.finished && sb.finished) && !userPaused_ && now - statsTime_ > 0.5) {
+      statsTime_ = now;
+      pacer_.request(1);
+    }
+    return;
+  }
+  // One side's turn (or first image): the other comes along if it has new samples.
+  if (wa == Fetch::None && policy_.hasNewSamples(sa)) wa = Fetch::Film;
+  if (wb == Fetch::None && b_.policy.hasNewSamples(sb)) wb = Fetch::Film;
+  const unsigned layers = kLayerVariance | layersFor(view_);
+  deferUpload_ = true;
+  bool a = false, b = false;
+  if (wa != Fetch::None) {
+    session_->capture(wa == Fetch::Film ? CaptureSource::Film : CaptureSource::Preview, layers,
+                      spareCapture_);
+    a = acceptCapture(wa, spareCapture_, now);
+  }
+  if (wb != Fetch::None) {
+    b_.session->capture(wb == Fetch::Film ? CaptureSource::Film : CaptureSource::Preview, layers,
+                        b_.spare);
+    b = acceptCaptureB(wb, b_.spare, now);
+  }
+  deferUpload_ = false;
+  if (!a && !b) return;
+  uploadView(a, b);
+  pacer_.request(1);
 }
 
 bool ViewerApp::acceptCaptureB(Fetch what, SessionCapture& cap, double now) {
@@ -180,6 +208,7 @@ bool ViewerApp::acceptCaptureB(Fetch what, SessionCapture& cap, double now) {
   b_.shownStats = cap.stats;
   b_.shownSource = what;
   if (what == Fetch::Film) measureAb(AbSide::B, cap);
+  if (deferUpload_) return true;
   uploadView(false, true);
   pacer_.request(1);
   return true;

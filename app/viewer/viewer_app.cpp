@@ -271,7 +271,7 @@ void ViewerApp::applyPause() {
 
 void ViewerApp::updateImage(double now) {
   if (!session_) return;
-  updateImageB(now);
+  if (abActive()) return updateImagesAb(now);
   const SessionStats st = session_->stats();
   const Fetch what = policy_.decide(st, now);
   if (what == Fetch::None) {
@@ -315,6 +315,7 @@ bool ViewerApp::acceptCapture(Fetch what, SessionCapture& cap, double now) {
     haveMetrics_ = false;
   }
   if (what == Fetch::Film && abActive()) measureAb(AbSide::A, cap);
+  if (deferUpload_) return true;
   uploadView(true, false);
   pacer_.request(1);
   return true;
@@ -324,6 +325,10 @@ RenderView ViewerApp::renderViewOf(const CameraDesc& camera) {
   if (sceneFingerprint_.empty())
     sceneFingerprint_ = fingerprintHex(sceneFingerprint(*scene_.scene));
   return paprsek::renderViewOf(sceneFingerprint_, scene_.scene->origin(), camera);
+}
+
+RenderView ViewerApp::currentView() {
+  return renderViewOf(resolved(restart_.camera(), restart_.settings()));
 }
 
 // The metrics of a reference mean something only for the view it shows: they pause (with the
@@ -416,36 +421,40 @@ std::string ViewerApp::loadReference(const std::string& path) {
 std::string ViewerApp::loadReferenceFile(const std::string& path, bool automatic) {
   if (!automatic) cancelPresetReference("reference loaded");  // the user's wins
   try {
-    const CameraDesc c = restart_.camera();
-    const RenderSettings& s = restart_.settings();
-    ReferenceImage r = viewer::loadReference(path, renderViewOf(resolved(c, s)));
-    const std::string mismatch =
-        referenceMismatch(r, s.width ? s.width : c.width, s.height ? s.height : c.height);
-    if (!mismatch.empty()) {
-      setStatus(mismatch, true);
-      log("reference-error what=\"" + mismatch + "\"");
-      return mismatch;
-    }
-    reference_ = std::move(r);
-    autoReference_ = automatic ? path : "";
-    referenceField_ = path;
-    selectReferenceTab_ = true;
-    convergence_.clear();
-    haveMetrics_ = false;
-    metricsPaused_.clear();
-    metricsLoggedEpoch_ = 0;
-    policy_.invalidate();
-    b_.policy.invalidate();
-    b_.convergence.clear();
-    setStatus("reference " + path, false);
-    log("reference path=" + path +
-        " view=" + (reference_.viewFromHeader ? "header" : "camera-at-loading"));
-    return "";
+    return installReference(viewer::loadReference(path, currentView()), path, automatic);
   } catch (const IoError& e) {
     setStatus(e.what(), true);
     log("reference-error what=\"" + std::string(e.what()) + "\"");
     return e.what();
   }
+}
+
+std::string ViewerApp::installReference(ReferenceImage r, const std::string& path,
+                                        bool automatic) {
+  const CameraDesc c = restart_.camera();
+  const RenderSettings& s = restart_.settings();
+  const std::string mismatch =
+      referenceMismatch(r, s.width ? s.width : c.width, s.height ? s.height : c.height);
+  if (!mismatch.empty()) {
+    setStatus(mismatch, true);
+    log("reference-error what=\"" + mismatch + "\"");
+    return mismatch;
+  }
+  reference_ = std::move(r);
+  autoReference_ = automatic ? path : "";
+  referenceField_ = path;
+  selectReferenceTab_ = true;
+  convergence_.clear();
+  haveMetrics_ = false;
+  metricsPaused_.clear();
+  metricsLoggedEpoch_ = 0;
+  policy_.invalidate();
+  b_.policy.invalidate();
+  b_.convergence.clear();
+  setStatus("reference " + path, false);
+  log("reference path=" + path +
+      " view=" + (reference_.viewFromHeader ? "header" : "camera-at-loading"));
+  return "";
 }
 
 // --- Snapshots and screenshots ----------------------------------------------------------------
@@ -662,6 +671,7 @@ int ViewerApp::run() {
     handleEvents();
     pollSceneLoad();
     pollPresetReference();
+    pollReferenceRead();
     if (script_) script_->step(*this, now);
     applyRestart(now);
     updateImage(now);

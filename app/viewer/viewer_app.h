@@ -117,6 +117,8 @@ class ViewerApp final : public ScriptHost {
   void changeSettings(const RenderSettings& s);
   void changeView(View v);
   RenderView renderViewOf(const CameraDesc& camera);
+  /// The view of the render as now set (camera at the settings' resolution).
+  RenderView currentView();
   void updateComparability(const SessionCapture& cap);
   Metadata snapshotMetadata(const SessionCapture& cap, const FilmSnapshot& film,
                             const ErrorMetrics* metrics);
@@ -128,7 +130,8 @@ class ViewerApp final : public ScriptHost {
   bool abPending() const;
   void startB();  ///< B's session for the current scene and camera (A has just restarted)
   void stopB();
-  void updateImageB(double now);
+  /// Both sides' images, fetched together (one compose, upload and frame for the pair).
+  void updateImagesAb(double now);
   bool acceptCaptureB(Fetch what, SessionCapture& cap, double now);
   void measureAb(AbSide side, const SessionCapture& cap);
   void composeAndUpload();
@@ -148,13 +151,18 @@ class ViewerApp final : public ScriptHost {
   // background (reference_cache.h).
   /// Loads `p`'s cached reference, or starts rendering it; nothing while the user's reference
   /// (--ref, `ref`, the panel) is loaded.
-  void presetReference(const Preset& p);
+  /// `useCache` false renders it even when the cache has a file (found unreadable).
+  void presetReference(const Preset& p, bool useCache = true);
+  /// Installs a cached reference once its read is done; renders it again if unreadable.
+  void pollReferenceRead();
   /// Stops a reference render in progress (its partial film is dropped), logging `why`.
   void cancelPresetReference(const char* why);
   /// Writes and loads a finished reference render.
   void pollPresetReference();
   void drawPresetReference();
   std::string loadReferenceFile(const std::string& path, bool automatic);
+  /// Checks `r` against the render (resolution) and makes it the reference: "" or the problem.
+  std::string installReference(ReferenceImage r, const std::string& path, bool automatic);
 
   // viewer_input.cpp: events, keys, drags, drops.
   void handleEvents();
@@ -196,6 +204,7 @@ class ViewerApp final : public ScriptHost {
   SessionCapture spareCapture_;  ///< refetches reuse its memory (see Film::snapshotInto)
   ViewImage viewImage_;          ///< the uploaded view, its memory reused
   FilmSnapshot shown_;       ///< film (or expanded preview) of the shown image
+  bool deferUpload_ = false;  ///< acceptCapture(B) leave the upload to updateImagesAb
   SessionStats shownStats_;  // of the image fetched for display (maybe not yet drawn)
   Fetch shownSource_ = Fetch::None;
   // Of the image last drawn on screen: what the script's waits see.
@@ -230,6 +239,14 @@ class ViewerApp final : public ScriptHost {
     int shownSpp = -1;  ///< of the progress bar drawn
   };
   ReferenceJob refJob_;
+  /// A cached reference being read off the UI thread (the first image does not wait for it).
+  struct ReferenceRead {
+    std::future<ReferenceImage> image;  ///< holds the read's IoError, if any
+    std::string path;
+    const Preset* preset = nullptr;  ///< rendered again if the file turns out unreadable
+    double started = 0;
+  };
+  ReferenceRead refRead_;
   std::string refCacheStatus_;  ///< the last word of the cache, for the Presets tab
   bool refCacheError_ = false;
 

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -40,7 +41,7 @@ bool readBytes(const std::string& path, std::string& out) {
 
 }  // namespace
 
-void ViewerApp::presetReference(const Preset& p) {
+void ViewerApp::presetReference(const Preset& p, bool useCache) {
   if (!reference_.empty() && autoReference_.empty()) {
     log("reference-cache skipped why=\"a reference is loaded\"");
     cancelPresetReference("a reference is loaded");
@@ -79,16 +80,30 @@ void ViewerApp::presetReference(const Preset& p) {
 
   if (!reference_.empty() && autoReference_ == file) return;  // this preset's, already loaded
   if (refJob_.session && refJob_.path == file) return;        // already rendering it
+  if (refRead_.image.valid() && refRead_.path == file) return;  // already reading it
   cancelPresetReference("another reference");
   std::error_code ec;
-  if (fs::is_regular_file(file, ec)) {
-    if (loadReferenceFile(file, true).empty()) {
-      refCacheStatus_ = "reference from the cache: " + file;
-      refCacheError_ = false;
-      log("reference-cache hit path=" + file);
-      return;
+  if (useCache && fs::is_regular_file(file, ec)) {
+    // Read off the UI thread: the preset's first image does not wait for the file (about 0.1-0.2
+    // s for 768 x 512), and pollReferenceRead installs it when done.
+    if (!reference_.empty()) {  // another preset's reference: not this one's
+      reference_ = {};
+      autoReference_.clear();
+      log("reference cleared=1");
     }
-    log("reference-cache unreadable path=" + file + " (rendering it again)");
+    const RenderView view = currentView();
+    refRead_.path = file;
+    refRead_.preset = &p;
+    refRead_.started = nowSeconds();
+    refRead_.image = std::async(std::launch::async, [file, view] {
+      ReferenceImage r = viewer::loadReference(file, view);
+      Window::wake();
+      return r;
+    });
+    refCacheStatus_ = "reading the reference from the cache: " + file;
+    refCacheError_ = false;
+    log("reference-cache read path=" + file);
+    return;
   }
   if (!reference_.empty()) {  // another preset's reference: not this one's
     reference_ = {};
@@ -109,7 +124,36 @@ void ViewerApp::presetReference(const Preset& p) {
       " max_depth=" + std::to_string(s.maxDepth));
 }
 
+void ViewerApp::pollReferenceRead() {
+  if (!refRead_.image.valid() ||
+      refRead_.image.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
+    return;
+  ReferenceRead read = std::move(refRead_);
+  refRead_ = {};
+  std::string problem;
+  try {
+    problem = installReference(read.image.get(), read.path, true);
+  } catch (const IoError& e) {
+    problem = e.what();
+  }
+  if (problem.empty()) {
+    refCacheStatus_ = "reference from the cache: " + read.path;
+    refCacheError_ = false;
+    log("reference-cache hit path=" + read.path +
+        " read_ms=" + fmt("%.1f", 1e3 * (nowSeconds() - read.started)));
+    pacer_.request(1);
+    return;
+  }
+  log("reference-cache unreadable path=" + read.path + " what=\"" + problem +
+      "\" (rendering it again)");
+  if (read.preset) presetReference(*read.preset, false);
+}
+
 void ViewerApp::cancelPresetReference(const char* why) {
+  if (refRead_.image.valid()) {
+    log("reference-cache read-cancelled path=" + refRead_.path + " why=\"" + why + "\"");
+    refRead_ = {};  // waits for the read (a fraction of a second) and drops it
+  }
   if (!refJob_.session) return;
   refJob_.session->stop();
   const SessionStats st = refJob_.session->stats();

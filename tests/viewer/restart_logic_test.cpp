@@ -95,6 +95,23 @@ TEST(DisplayPolicy, RefreshesLessOftenAsTheRenderConverges) {
   EXPECT_EQ(p.decide(late, 101.0), Fetch::Film);
 }
 
+// A/B: each side's policy is asked with both sides' time together, and a side with new
+// samples comes along when the other refetches (one compose and upload for the pair).
+TEST(DisplayPolicy, ASideRefetchesAtTheCadenceOfBothSidesTime) {
+  DisplayPolicy p(0.1, 1.0);
+  SessionStats side = stats(1, 8, 8000, true);
+  side.seconds = 5.0;  // its own share; both sides together rendered 10 s
+  ASSERT_TRUE(p.accept(Fetch::Film, side, false, 100.0));
+  side.samples += 1000;
+  EXPECT_EQ(p.decide(side, 100.4), Fetch::Film) << "its own 5 s: every 0.35 s";
+  EXPECT_EQ(p.decide(side, 100.4, 10.0), Fetch::None) << "both sides' 10 s: every 0.6 s";
+  EXPECT_EQ(p.decide(side, 100.65, 10.0), Fetch::Film);
+  EXPECT_TRUE(p.hasNewSamples(side)) << "so it may come along with the other side's refetch";
+  ASSERT_TRUE(p.accept(Fetch::Film, side, false, 100.45));
+  EXPECT_FALSE(p.hasNewSamples(side));
+  EXPECT_FALSE(p.hasNewSamples(stats(2, 0, 0, true))) << "another epoch: decide() handles it";
+}
+
 TEST(DisplayPolicy, TheFinalImageIsFetchedAtOnce) {
   DisplayPolicy p(0.1);
   ASSERT_TRUE(p.accept(Fetch::Film, stats(1, 60, 6000, true), false, 1.0));

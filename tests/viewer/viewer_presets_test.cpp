@@ -5,6 +5,8 @@
 // is missing (CI installs it).
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "viewer/presets.h"
 #include "xvfb_run.h"
 
@@ -113,6 +115,23 @@ TEST(ViewerPresets, APresetRendersItsReferenceOnceThenLoadsItFromTheCache) {
   EXPECT_NE(second.log.find("reference-cache hit path=" + files[0].string()), std::string::npos)
       << second.log;
   EXPECT_EQ(second.log.find("reference-cache render "), std::string::npos) << second.log;
+  // Read off the UI thread: the read starts before the preset's first image is drawn.
+  const size_t read = second.log.find("reference-cache read path=" + files[0].string());
+  ASSERT_NE(read, std::string::npos) << second.log;
+  EXPECT_LT(read, second.log.find("first-image ")) << second.log;
+  EXPECT_EQ(filesIn(cache).size(), 1u);
+
+  // A cache file that cannot be read (truncated, another program's) is rendered again.
+  { std::ofstream(files[0], std::ios::binary | std::ios::trunc) << "not an EXR"; }
+  const path third = freshDir("preset-cache-unreadable");
+  const test::ViewerRun bad = test::underXvfb(
+      third, env + viewer("--preset samplers-sobol", "timeout 60; wait-reference; quit"));
+  ASSERT_EQ(bad.exitCode, 0) << bad.log << bad.errors;
+  EXPECT_NE(bad.log.find("reference-cache unreadable path=" + files[0].string()),
+            std::string::npos)
+      << bad.log;
+  EXPECT_NE(bad.log.find("reference-cache rendered path=" + files[0].string()), std::string::npos)
+      << bad.log;
   EXPECT_EQ(filesIn(cache).size(), 1u);
 }
 
