@@ -10,7 +10,7 @@ docs/measurements/sampling.md and the images in docs/measurements/sampling/:
      binary rejects the flag or when it does not change the image);
   5. 1, 2 and 4 spp of the Cornell box under each sampler, and their error images at 4 spp.
 
-usage: scripts/measure_samplers.py [--quick] [--doc-only | --light-only]
+usage: scripts/measure_samplers.py [--quick] [--doc-only | --light-only | --speed-only | --seeds-only]
 Renders go to out/measure/samplers/ (not committed); references are cached there and reused.
 --quick divides every sample count by 8 (a smoke run; its references are separate files).
 --doc-only rewrites the doc from the figures the last run saved (out/measure/samplers/results.json);
@@ -276,11 +276,14 @@ def convergence():
     return results
 
 
+SPEED_ROUNDS = 5
+
+
 def speeds():
-    """Section 2: Msamples/s on the Cornell box at its own 512 x 512, median of 3 alternating runs."""
+    """Section 2: Msamples/s on the Cornell box at its own 512 x 512, median of 5 alternating runs."""
     n = spp(64)
     got = {s: [] for s in SAMPLERS}
-    for r in range(3):
+    for r in range(SPEED_ROUNDS):
         for s in SAMPLERS:
             img = os.path.join(OUT, f"speed-{s}-{r}.exr")
             flags = ["--sampler", s, "--spp", str(n), "--seed", str(r + 1)]
@@ -290,8 +293,9 @@ def speeds():
             # Samples per CPU second (the whole process: scene load included), which the other
             # jobs on the machine affect less than the wall-clock figure.
             got[s].append((t, msps, 512 * 512 * n / LAST_CPU[0] / 1e6))
-    med = {s: sorted(v[1] for v in got[s])[1] for s in SAMPLERS}
-    cpu = {s: sorted(v[2] for v in got[s])[1] for s in SAMPLERS}
+    mid = len(got[SAMPLERS[0]]) // 2
+    med = {s: sorted(v[1] for v in got[s])[mid] for s in SAMPLERS}
+    cpu = {s: sorted(v[2] for v in got[s])[mid] for s in SAMPLERS}
     return got, med, n, cpu
 
 
@@ -540,7 +544,7 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rstart=None
         f"{'busy' if max(float(load0.split()[0]), float(load1.split()[0])) > 2.5 else 'quiet'}: load average",
         f"(1 / 5 / 15 min) {load0} at the start and {load1} at the end, on 2 cores. Every render uses",
         "`--threads 2`" + ("; with the other jobs running, the renders got part of the 2 cores, and the "
-                           "share changed during the run (see the spread of the three runs in section 2)."
+                           "share changed during the run (see the spread of the runs in section 2)."
                            if max(float(load0.split()[0]), float(load1.split()[0])) > 2.5 else "."),
         f"Binary: {binary_name()} built at {binary[0]} (UTC)"
         + ("" if "rebuilt" in binary[0] else ", not rebuilt during the run") + " (`--version`",
@@ -613,19 +617,24 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rstart=None
         lines.append(f"| {key} | {rr['si'][1]:.3f} | {rr['si'][3]:.3f} | {rr['zs'][1]:.3f} | {rr['zs'][3]:.3f} "
                      f"| {rr['ci'][1]:.3f} | {rr['ci'][3]:.3f} |")
 
+    nr = len(got["independent"])
+    runs = " / ".join(str(i + 1) for i in range(nr))
     lines += ["", "## 2. Samples per second", "",
-              f"Cornell box at its own 512 x 512, {nspd} spp, `--threads 2`; the four samplers run in turn, three",
+              f"Cornell box at its own 512 x 512, {nspd} spp, `--threads 2`; the four samplers run in turn, {nr}",
               "rounds. Wall clock: Msamples/s from each render's final progress line. CPU: samples over",
               "the process's user + system CPU seconds (scene load included), which the other jobs on",
-              "the machine change less than the wall-clock figure. Medians of the three.", "",
-              "| sampler | wall Msamples/s, runs 1 / 2 / 3 | median | / independent "
-              "| Msamples per CPU s, runs 1 / 2 / 3 | median | / independent |",
-              "|---|---|---|---|---|---|---|"]
+              f"the machine change less than the wall-clock figure. Medians of the {nr}; the last column is the",
+              "median of the rounds' own ratios (a round's renders ran minutes apart at most).", "",
+              f"| sampler | wall Msamples/s, runs {runs} | median | / independent "
+              f"| Msamples per CPU s, runs {runs} | median | / independent | / independent, per round |",
+              "|---|---|---|---|---|---|---|---|"]
     for s in SAMPLERS:
         v = [x[1] for x in got[s]]
         c = [x[2] for x in got[s]]
-        lines.append(f"| {s} | {v[0]:.2f} / {v[1]:.2f} / {v[2]:.2f} | {med[s]:.3f} | {med[s] / med['independent']:.3f} "
-                     f"| {c[0]:.3f} / {c[1]:.3f} / {c[2]:.3f} | {cpu[s]:.3f} | {cpu[s] / cpu['independent']:.3f} |")
+        per = sorted(a / b for a, b in zip(c, [x[2] for x in got["independent"]]))
+        lines.append(f"| {s} | {' / '.join(f'{x:.2f}' for x in v)} | {med[s]:.3f} | {med[s] / med['independent']:.3f} "
+                     f"| {' / '.join(f'{x:.3f}' for x in c)} | {cpu[s]:.3f} | {cpu[s] / cpu['independent']:.3f} "
+                     f"| {per[len(per) // 2]:.3f} |")
 
     lines += ["", "## 3. Time to independent's error", "",
               f"From each sampler's fit in section 1: the spp at which it reaches the relMSE of independent's fit",
@@ -882,6 +891,15 @@ if __name__ == "__main__":
         r = json.load(open(saved))
         TIMES.update(r["times"])
         r.setdefault("rr", {})["seeds"] = over_seeds()
+        json.dump(r, open(saved, "w"), indent=1)
+        doc(r["conv"], r["spd"], r["light"], r["imgs"], r["started"], r["wall"], r["load0"], r["load1"],
+            r["binary"], r.get("rr"))
+        sys.exit(0)
+    if "--speed-only" in sys.argv:  # section 2 again with this binary, the rest from the last run
+        r = json.load(open(saved))
+        TIMES.update(r["times"])
+        r["spd"] = speeds()
+        r["speed_binary"] = binary_info()
         json.dump(r, open(saved, "w"), indent=1)
         doc(r["conv"], r["spd"], r["light"], r["imgs"], r["started"], r["wall"], r["load0"], r["load1"],
             r["binary"], r.get("rr"))

@@ -127,6 +127,30 @@ TEST_P(LowDiscrepancy, EveryPrefixOfEveryDimensionIsStratified) {
 // zsobol's layout rounds the count up to a power of two, and shrinks where the Morton code and
 // the sample index would not fit the 32-bit Sobol' index; draws stay in [0, 1) up to the last
 // pixel and past the layout.
+// prepareVertex computes a vertex's points ahead of the ray cast: get2D/get1D then return the
+// values they return on demand, for every dimension, and the independent stream is untouched.
+TEST_P(LowDiscrepancy, PreparedVertexPointsAreThePointsDrawnOnDemand) {
+  const Sampler s(GetParam(), 9, 40, 30, 64);
+  for (uint32_t i : {0u, 1u, 63u, 1000u}) {
+    for (int depth : {1, 2, 3, 40}) {
+      for (bool roulette : {false, true}) {
+        PathSampler lazy = s.start(17, 11, i), ready = s.start(17, 11, i);
+        ready.prepareVertex(depth, roulette);
+        for (uint32_t d : integratorDims2D()) ASSERT_EQ(ready.get2D(d), lazy.get2D(d)) << d;
+        for (uint32_t d : integratorDims1D()) ASSERT_EQ(ready.get1D(d), lazy.get1D(d)) << d;
+        // Another vertex prepared afterwards: the first one's dimensions are drawn on demand.
+        ready.prepareVertex(depth + 1, roulette);
+        ASSERT_EQ(ready.get2D(dims::bsdf(depth)), lazy.get2D(dims::bsdf(depth)));
+        ASSERT_EQ(ready.get2D(dims::bsdf(depth + 1)), lazy.get2D(dims::bsdf(depth + 1)));
+      }
+    }
+  }
+  const Sampler ind(SamplerType::Independent, 9, 40, 30, 64);
+  PathSampler a = ind.start(3, 4, 5), b = ind.start(3, 4, 5);
+  b.prepareVertex(1, true);
+  for (int k = 0; k < 8; ++k) ASSERT_EQ(a.get2D(dims::lightSample(1)), b.get2D(dims::lightSample(1)));
+}
+
 TEST(Samplers, ZSobolLayoutFitsTheIndex) {
   EXPECT_EQ(Sampler(SamplerType::ZSobol, 0, 128, 128, 1000).log2SamplesPerPixel(), 10);
   EXPECT_EQ(Sampler(SamplerType::ZSobol, 0, 128, 96, 1024).log2SamplesPerPixel(), 10);

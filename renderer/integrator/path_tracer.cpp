@@ -123,6 +123,9 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
   const MaterialDesc& mat = scene_.materials()[hit.material];
   const Bsdf bsdf(mat);
   if (bsdf.isBlack()) return false;
+  // The vertex's points, computed before the frame and the albedo that do not need them, so
+  // that their chains of dependent multiplies overlap that work (sampler.h).
+  smp.prepareVertex(depth, depth >= s_.rrStartDepth);
 
   // Two-sided: orient the normals towards the viewer.
   const vec3 woWorld = -ray.d;
