@@ -277,6 +277,8 @@ def convergence():
 
 
 SPEED_ROUNDS = 5
+# Set when section 2 was measured again on its own (--speed-only): when, with which binary, load.
+SPEED_INFO = None
 
 
 def speeds():
@@ -624,7 +626,12 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rstart=None
               "rounds. Wall clock: Msamples/s from each render's final progress line. CPU: samples over",
               "the process's user + system CPU seconds (scene load included), which the other jobs on",
               f"the machine change less than the wall-clock figure. Medians of the {nr}; the last column is the",
-              "median of the rounds' own ratios (a round's renders ran minutes apart at most).", "",
+              "median of the rounds' own ratios (a round's renders ran minutes apart at most)."]
+    if SPEED_INFO:
+        lines += ["", f"Measured again on its own (`--speed-only`) at {SPEED_INFO['started']} (UTC), load average "
+                  f"{SPEED_INFO['load0']} before and {SPEED_INFO['load1']} after, with the binary built at "
+                  f"{SPEED_INFO['binary'][0]} (UTC; HEAD {SPEED_INFO['binary'][1]}), not the one of the other sections."]
+    lines += ["",
               f"| sampler | wall Msamples/s, runs {runs} | median | / independent "
               f"| Msamples per CPU s, runs {runs} | median | / independent | / independent, per round |",
               "|---|---|---|---|---|---|---|---|"]
@@ -883,12 +890,14 @@ if __name__ == "__main__":
     saved = os.path.join(OUT, "results-quick.json" if QUICK else "results.json")
     if "--doc-only" in sys.argv:  # rewrite the doc from the last run's figures, no rendering
         r = json.load(open(saved))
+        SPEED_INFO = r.get("speed_info")
         TIMES.update(r["times"])
         doc(r["conv"], r["spd"], r["light"], r["imgs"], r["started"], r["wall"], r["load0"], r["load1"],
             r["binary"], r.get("rr"))
         sys.exit(0)
     if "--seeds-only" in sys.argv:  # section 7 again with this binary, the rest from the last run
         r = json.load(open(saved))
+        SPEED_INFO = r.get("speed_info")
         TIMES.update(r["times"])
         r.setdefault("rr", {})["seeds"] = over_seeds()
         json.dump(r, open(saved, "w"), indent=1)
@@ -898,14 +907,18 @@ if __name__ == "__main__":
     if "--speed-only" in sys.argv:  # section 2 again with this binary, the rest from the last run
         r = json.load(open(saved))
         TIMES.update(r["times"])
+        info = {"started": time.strftime("%Y-%m-%d %H:%M", time.gmtime()), "load0": loadavg(),
+                "binary": binary_info()}
         r["spd"] = speeds()
-        r["speed_binary"] = binary_info()
+        info["load1"] = loadavg()
+        r["speed_info"] = SPEED_INFO = info
         json.dump(r, open(saved, "w"), indent=1)
         doc(r["conv"], r["spd"], r["light"], r["imgs"], r["started"], r["wall"], r["load0"], r["load1"],
             r["binary"], r.get("rr"))
         sys.exit(0)
     if "--light-only" in sys.argv:  # section 4 again with this binary, the rest from the last run
         r = json.load(open(saved))
+        SPEED_INFO = r.get("speed_info")
         TIMES.update(r["times"])
         r["light"] = light_sampling(r["conv"])
         r["light"]["binary"] = binary_info()
