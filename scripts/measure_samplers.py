@@ -869,7 +869,12 @@ def built_after(mtime):
     return f"{len(out)} (oldest {out[-1]})" if out else "none"
 
 
+BINARY_NAME = None  # the saved run's (partial reruns may use another binary)
+
+
 def binary_name():
+    if BINARY_NAME:
+        return BINARY_NAME
     rel = os.path.relpath(PAPRSEK, ROOT)
     return f"`{rel}`" if not rel.startswith("..") else "a copy of the build's `paprsek` (`PAPRSEK=`)"
 
@@ -890,14 +895,14 @@ if __name__ == "__main__":
     saved = os.path.join(OUT, "results-quick.json" if QUICK else "results.json")
     if "--doc-only" in sys.argv:  # rewrite the doc from the last run's figures, no rendering
         r = json.load(open(saved))
-        SPEED_INFO = r.get("speed_info")
+        SPEED_INFO, BINARY_NAME = r.get("speed_info"), r.get("binary_name")
         TIMES.update(r["times"])
         doc(r["conv"], r["spd"], r["light"], r["imgs"], r["started"], r["wall"], r["load0"], r["load1"],
             r["binary"], r.get("rr"))
         sys.exit(0)
     if "--seeds-only" in sys.argv:  # section 7 again with this binary, the rest from the last run
         r = json.load(open(saved))
-        SPEED_INFO = r.get("speed_info")
+        SPEED_INFO, BINARY_NAME = r.get("speed_info"), r.get("binary_name")
         TIMES.update(r["times"])
         r.setdefault("rr", {})["seeds"] = over_seeds()
         json.dump(r, open(saved, "w"), indent=1)
@@ -906,6 +911,7 @@ if __name__ == "__main__":
         sys.exit(0)
     if "--speed-only" in sys.argv:  # section 2 again with this binary, the rest from the last run
         r = json.load(open(saved))
+        BINARY_NAME = r.get("binary_name")
         TIMES.update(r["times"])
         info = {"started": time.strftime("%Y-%m-%d %H:%M", time.gmtime()), "load0": loadavg(),
                 "binary": binary_info()}
@@ -918,7 +924,7 @@ if __name__ == "__main__":
         sys.exit(0)
     if "--light-only" in sys.argv:  # section 4 again with this binary, the rest from the last run
         r = json.load(open(saved))
-        SPEED_INFO = r.get("speed_info")
+        SPEED_INFO, BINARY_NAME = r.get("speed_info"), r.get("binary_name")
         TIMES.update(r["times"])
         r["light"] = light_sampling(r["conv"])
         r["light"]["binary"] = binary_info()
@@ -943,7 +949,8 @@ if __name__ == "__main__":
         binary = (binary[0] + " (rebuilt during the run, to " + binary_info()[0] + ")", binary[1])
     wall, load1 = time.time() - t_start, loadavg()
     json.dump({"conv": conv, "spd": spd, "light": light, "imgs": imgs, "started": started, "wall": wall,
-               "load0": load0, "load1": load1, "binary": binary, "times": TIMES, "rr": rr},
+               "load0": load0, "load1": load1, "binary": binary, "binary_name": binary_name(),
+               "times": TIMES, "rr": rr},
               open(saved, "w"), indent=1)
     doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rr)
     print(f"total {(time.time() - t_start) / 60:.1f} min", flush=True)
