@@ -125,7 +125,7 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
   if (bsdf.isBlack()) return false;
   // The vertex's points, computed before the frame and the albedo that do not need them, so
   // that their chains of dependent multiplies overlap that work (sampler.h).
-  smp.prepareVertex(depth, depth >= s_.rrStartDepth);
+  smp.prepareVertex(depth, !isBiased(s_.survival) && depth >= s_.rrStartDepth);
 
   // Two-sided: orient the normals towards the viewer.
   const vec3 woWorld = -ray.d;
