@@ -9,8 +9,8 @@
 
 #include "core/math.h"
 #include "materials/ggx.h"
+#include "materials/material_desc.h"
 #include "sampling/warp.h"
-#include "scene/scene_desc.h"
 
 namespace paprsek {
 

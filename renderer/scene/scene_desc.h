@@ -1,10 +1,9 @@
-// The scene as data, exactly as a scene file (or a test) states it: camera, materials, shapes,
-// lights, background. `Scene` (scene.h) builds the acceleration structure and the light
-// distributions from it. Positions are double here so a far-from-origin scene can be re-centred
-// before it is rounded to float.
+// The scene as data, exactly as a scene file (or a test) states it: camera, materials
+// (materials/material_desc.h), shapes, lights, background. `Scene` (scene.h) builds the
+// acceleration structure and the light distributions from it. Positions are double here so a
+// far-from-origin scene can be re-centred before it is rounded to float.
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -12,27 +11,10 @@
 
 #include "core/math.h"
 #include "core/settings.h"
+#include "materials/material_desc.h"
 #include "scene/camera.h"
 
 namespace paprsek {
-
-enum class MaterialType : uint8_t {
-  Lambert,  ///< albedo / pi
-  Ggx,      ///< GGX reflection, separable Smith G1, no Fresnel, tinted by `specular`
-  Mirror,   ///< ideal specular reflection tinted by `specular` (a delta lobe)
-};
-inline constexpr std::array kMaterialTypeNames = {"lambert", "ggx", "mirror"};
-
-struct MaterialDesc {
-  std::string name;
-  MaterialType type = MaterialType::Lambert;
-  vec3 albedo{0.f};    ///< Lambert reflectance
-  vec3 specular{0.f};  ///< GGX / mirror tint C
-  float alpha = 0.f;   ///< GGX roughness (the D and G1 parameter)
-  vec3 emission{0.f};  ///< emitted radiance (the pixel value when the surface is seen directly)
-  bool twoSidedEmission = false;  ///< else only the front face (winding / outward) emits
-  bool isEmissive() const { return !isBlack(emission); }
-};
 
 struct MeshDesc {
   std::string name;
