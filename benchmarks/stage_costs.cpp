@@ -19,6 +19,7 @@
 #include "bench_scenes.h"
 #include "core/rng.h"
 #include "film/film.h"
+#include "integrator/light_sampling.h"
 #include "integrator/light_selection.h"
 #include "integrator/path_tracer.h"
 #include "lights/light.h"

@@ -12,6 +12,7 @@ add_custom_command(
 
 add_library(paprsek_renderer STATIC
   film/film.cpp
+  integrator/light_sampling.cpp
   integrator/light_selection.cpp
   film/snapshot_merge.cpp
   integrator/path_tracer.cpp
@@ -27,7 +28,6 @@ add_library(paprsek_renderer STATIC
   io/sample_ranges.cpp
   io/snapshot.cpp
   lights/environment.cpp
-  lights/light.cpp
   lights/light_tree.cpp
   materials/ggx.cpp
   metrics/convergence.cpp

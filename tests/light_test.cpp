@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "core/rng.h"
+#include "integrator/light_sampling.h"
 #include "integrator/light_selection.h"
 #include "lights/light.h"
 #include "sampling/spherical_triangle.h"
@@ -333,7 +334,7 @@ TEST(LightSelection, LeavesOutLightsTheTechniqueNeverSamples) {
 }  // namespace
 }  // namespace paprsek
 
-// ---- Solid-angle sampling of mesh lights (light.h, sampling/spherical_triangle.h) ----------
+// ---- Solid-angle sampling of mesh lights (light_sampling.h, spherical_triangle.h) ----------
 
 namespace paprsek {
 namespace {
@@ -382,10 +383,10 @@ TEST(MeshLightSolidAngle, DefaultModeIsTheAreaSampler) {
   }
 }
 
-// Auto's rule (light.h) on the emitter's bounding sphere, which holds every vertex: where the
-// sphere is seen under a half-angle of sine below kAutoMinBoundSine, `auto` gives the samples
-// of `area`; above it (for the quad, where both triangles pass the fallback criterion), those
-// of `solid-angle`.
+// Auto's rule (light_sampling.h) on the emitter's bounding sphere, which holds every vertex:
+// where the sphere is seen under a half-angle of sine below kAutoMinBoundSine, `auto` gives the
+// samples of `area`; above it (for the quad, where both triangles pass the fallback criterion),
+// those of `solid-angle`.
 TEST(MeshLightSolidAngle, AutoFollowsTheBoundingSphereRule) {
   for (const auto& scene : {quadLightScene(false), gridLightScene()}) {
     const Light& light = scene->lights()[0];
@@ -434,11 +435,11 @@ void PrintTo(const SaCase& c, std::ostream* os) { *os << c.name; }
 class MeshLightSolidAngleSampling : public ::testing::TestWithParam<SaCase> {};
 
 // Chi-square of the sampled points over cells of every triangle (each cut into 16 congruent
-// sub-triangles) against the densities the strategy of light.h implies: the cell's solid angle
-// over the emitter's (whole-emitter strategy), or the triangle's area pick probability times
-// the cell's share of the triangle's solid angle (or of its area, for triangles `auto` leaves
-// to area sampling). Then: the sampled pdf equals lightPdf at the point a ray along the sampled
-// direction hits, and lightPdf integrates to one over the sphere.
+// sub-triangles) against the densities the strategy of light_sampling.h implies: the cell's
+// solid angle over the emitter's (whole-emitter strategy), or the triangle's area pick
+// probability times the cell's share of the triangle's solid angle (or of its area, for
+// triangles `auto` leaves to area sampling). Then: the sampled pdf equals lightPdf at the point
+// a ray along the sampled direction hits, and lightPdf integrates to one over the sphere.
 TEST_P(MeshLightSolidAngleSampling, MatchesTheStrategyDensityAndLightPdf) {
   const SaCase c = GetParam();
   const auto scene = c.grid ? gridLightScene() : quadLightScene(c.twoSided);
@@ -448,7 +449,8 @@ TEST_P(MeshLightSolidAngleSampling, MatchesTheStrategyDensityAndLightPdf) {
   const uint32_t nt = uint32_t(m.triangles.size());
   constexpr int kS = 4, kN = 300000;
   // Per-triangle selection probability and whether the triangle is sampled by solid angle,
-  // by the rules of light.h (auto: bounding spheres of the emitter and of each triangle).
+  // by the rules of light_sampling.h (auto: bounding spheres of the emitter and of each
+  // triangle).
   const auto boundTest = [&](const vec3& centre, float r) {
     return r >= kAutoMinBoundSine * glm::length(centre - ref);
   };

@@ -8,6 +8,7 @@
 #include <map>
 
 #include "core/rng.h"
+#include "integrator/light_sampling.h"
 #include "integrator/light_selection.h"
 #include "sampling/warp.h"
 #include "stats.h"

@@ -443,10 +443,10 @@ TEST(Analytic, MirrorInFrontOfAnEmitterIsExact) {
     }
 }
 
-// The same quad and triangle under solid-angle sampling of the emitter (light.h): light-only
-// and MIS (whose BSDF-hit weights need lightPdf of the hit triangle) match Lambert's formula.
-// Seen from the receiver the emitters' bounding spheres have a half-angle of sine ~0.4, above
-// kAutoMinBoundSine: `auto` samples both by solid angle too.
+// The same quad and triangle under solid-angle sampling of the emitter (light_sampling.h):
+// light-only and MIS (whose BSDF-hit weights need lightPdf of the hit triangle) match Lambert's
+// formula. Seen from the receiver the emitters' bounding spheres have a half-angle of sine ~0.4,
+// above kAutoMinBoundSine: `auto` samples both by solid angle too.
 TEST(Analytic, QuadAndTriangleLightIrradianceUnderSolidAngleSampling) {
   for (const bool triangle : {false, true}) {
     const PointProbe p = polygonLightProbe(triangle);

@@ -58,7 +58,7 @@ inline constexpr std::array kEnvSamplingNames = {"mis", "bsdf", "map"};
 enum class SamplerType : uint8_t { Independent, Sobol, ZSobol, Correlated };
 inline constexpr std::array kSamplerNames = {"independent", "sobol", "zsobol", "correlated"};
 
-/// How a point on an emitting triangle is sampled (lights/light.h).
+/// How a point on an emitting triangle is sampled (integrator/light_sampling.h).
 ///  area         uniformly by area, converted to solid angle;
 ///  solid-angle  uniformly in the solid angle the triangle subtends (Arvo 1995), where that
 ///               can be computed well, by area elsewhere;

@@ -1,6 +1,7 @@
 #include "integrator/path_tracer.h"
 
 #include "core/ray_offset.h"
+#include "integrator/light_sampling.h"
 #include "integrator/light_selection.h"
 #include "materials/bsdf.h"
 #include "sampling/mis.h"

@@ -1,6 +1,6 @@
 // The solid angle a planar triangle subtends at a point, and uniform sampling of that solid
 // angle (the spherical triangle: the planar one projected onto the unit sphere around the
-// point). Used by lights/light.cpp for `--light-sampling solid-angle|auto`.
+// point). Used by integrator/light_sampling.cpp for `--light-sampling solid-angle|auto`.
 //
 // Formulas:
 //  - solid angle: Van Oosterom and Strackee, "The Solid Angle of a Plane Triangle", IEEE Trans.

@@ -1,10 +1,9 @@
-#include "lights/light.h"
+#include "integrator/light_sampling.h"
 
 #include "core/ray_offset.h"
 #include "core/trig.h"
 #include "sampling/spherical_triangle.h"
 #include "sampling/warp.h"
-#include "scene/scene.h"
 
 namespace paprsek {
 namespace {
@@ -56,7 +55,7 @@ SphericalTriangle sphericalTriangle(const TriangleMesh& m, uint32_t ti, const ve
   return makeSphericalTriangle(ref, m.positions[t.x], m.positions[t.y], m.positions[t.z]);
 }
 
-// Auto's test (light.h): the sphere (c, r) is seen under a half-angle of sine >= the threshold.
+// Auto's test (light_sampling.h): the sphere (c, r) is seen under a half-angle of sine >= the threshold.
 bool autoBoundTest(const vec3& c, float r, const vec3& ref) {
   const vec3 d = c - ref;
   return r * r >= (kAutoMinBoundSine * kAutoMinBoundSine) * glm::dot(d, d);
@@ -75,7 +74,7 @@ bool bySolidAngle(const SphericalTriangleInfo& info, const TriangleMesh& m, uint
   return autoBoundTest(c, std::sqrt(r2), ref);
 }
 
-// The whole-emitter strategy of light.h: the weights w_i when it applies at ref; `keep`
+// The whole-emitter strategy of light_sampling.h: the weights w_i when it applies at ref; `keep`
 // (optional, kSolidAngleMeshMaxTriangles entries) receives the triangles for sampling.
 struct WholeEmitter {
   bool use = false;
@@ -227,11 +226,6 @@ LightSample sampleSphere(const Scene& scene, const Light& light, const vec3& ref
 }
 
 }  // namespace
-
-vec3 emittedRadiance(const Light& light, const vec3& ng, const vec3& w) {
-  if (light.twoSided || glm::dot(ng, w) > 0.f) return light.emission;
-  return vec3(0.f);
-}
 
 LightSample sampleLight(const Scene& scene, const Light& light, const vec3& ref, vec2 u,
                         LightSampling mode) {
