@@ -6,8 +6,8 @@
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "io/io_error.h"
-#include "io/snapshot.h"
 #include "scene/scene_error.h"
+#include "snapshot/snapshot.h"
 
 namespace {
 

@@ -23,10 +23,6 @@ add_library(paprsek_renderer STATIC
   io/png.cpp
   io/radiance_hdr.cpp
   io/rgb_image.cpp
-  io/render_merge.cpp
-  io/render_view.cpp
-  io/sample_ranges.cpp
-  io/snapshot.cpp
   lights/environment.cpp
   lights/light_tree.cpp
   materials/ggx.cpp
@@ -50,6 +46,10 @@ add_library(paprsek_renderer STATIC
   session/convergence_run.cpp
   session/render_session.cpp
   session/tile_render.cpp
+  snapshot/render_merge.cpp
+  snapshot/render_view.cpp
+  snapshot/sample_ranges.cpp
+  snapshot/snapshot.cpp
   ${EMBEDDED_CPP}
 )
 target_include_directories(paprsek_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -20,9 +20,9 @@
 #include <vector>
 
 #include "io/exr.h"
-#include "io/snapshot.h"
 #include "metrics/error_metrics.h"
 #include "metrics/reference_noise.h"
+#include "snapshot/snapshot.h"
 #include "temp_dir.h"
 
 namespace paprsek {

@@ -3,12 +3,12 @@
 // reference show the same view (scene and camera) at all.
 #include <gtest/gtest.h>
 
-#include "io/render_view.h"
-#include "io/snapshot.h"
 #include "metrics/error_metrics.h"
 #include "metrics/estimated_error.h"
 #include "metrics/false_colour.h"
 #include "metrics/reference_noise.h"
+#include "snapshot/render_view.h"
+#include "snapshot/snapshot.h"
 
 namespace paprsek {
 namespace {

@@ -19,7 +19,7 @@
 #include "io/io_error.h"
 #include "io/png.h"
 #include "io/rgb_image.h"
-#include "io/snapshot.h"
+#include "snapshot/snapshot.h"
 #include "temp_dir.h"
 #include "test_util.h"
 

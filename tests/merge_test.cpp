@@ -9,9 +9,9 @@
 #include "film/snapshot_merge.h"
 #include "io/exr.h"
 #include "io/io_error.h"
-#include "io/render_merge.h"
-#include "io/sample_ranges.h"
-#include "io/snapshot.h"
+#include "snapshot/render_merge.h"
+#include "snapshot/sample_ranges.h"
+#include "snapshot/snapshot.h"
 #include "stats.h"
 #include "test_util.h"
 

@@ -12,11 +12,11 @@
 #include <vector>
 
 #include "film/snapshot_merge.h"
-#include "io/render_merge.h"
-#include "io/snapshot.h"
 #include "metrics/reference_noise.h"
 #include "sampling/sampler.h"
 #include "scene/scene_loader.h"
+#include "snapshot/render_merge.h"
+#include "snapshot/snapshot.h"
 #include "test_util.h"
 
 namespace paprsek {

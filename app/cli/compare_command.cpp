@@ -3,20 +3,20 @@
 // them the reference's own noise explains, optionally a false-colour PNG of the per-pixel
 // relative squared error on a log10 scale, and the metrics inside named regions
 // (metrics/image_regions.h). Warns on stderr when the two are not of the same scene and camera
-// (io/render_view.h): the metrics then compare different pictures.
+// (snapshot/render_view.h): the metrics then compare different pictures.
 #include <cstdio>
 
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "io/png.h"
-#include "io/render_merge.h"
-#include "io/render_view.h"
-#include "io/snapshot.h"
 #include "metrics/error_metrics.h"
 #include "metrics/false_colour.h"
 #include "metrics/image_regions.h"
 #include "metrics/reference_noise.h"
+#include "snapshot/render_merge.h"
+#include "snapshot/render_view.h"
+#include "snapshot/snapshot.h"
 
 namespace paprsek::cli {
 namespace {

@@ -23,13 +23,13 @@
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "io/atomic_file.h"
-#include "io/render_merge.h"
-#include "io/snapshot.h"
 #include "metrics/convergence.h"
 #include "metrics/convergence_part.h"
 #include "metrics/reference_noise.h"
 #include "scene/scene_fingerprint.h"
 #include "session/convergence_run.h"
+#include "snapshot/render_merge.h"
+#include "snapshot/snapshot.h"
 
 namespace paprsek::cli {
 namespace {

@@ -12,9 +12,9 @@
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "io/png.h"
-#include "io/render_merge.h"
-#include "io/sample_ranges.h"
-#include "io/snapshot.h"
+#include "snapshot/render_merge.h"
+#include "snapshot/sample_ranges.h"
+#include "snapshot/snapshot.h"
 
 namespace paprsek::cli {
 

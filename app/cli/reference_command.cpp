@@ -19,10 +19,10 @@
 #include "cli/output.h"
 #include "io/io_error.h"
 #include "io/png.h"
-#include "io/render_merge.h"
-#include "io/snapshot.h"
 #include "metrics/estimated_error.h"
 #include "session/render_session.h"
+#include "snapshot/render_merge.h"
+#include "snapshot/snapshot.h"
 
 namespace paprsek::cli {
 namespace {

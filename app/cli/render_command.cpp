@@ -15,12 +15,12 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
-#include "film/film.h"
 #include "cli/output.h"
+#include "film/film.h"
 #include "io/io_error.h"
-#include "io/snapshot.h"
 #include "metrics/estimated_error.h"
 #include "session/render_session.h"
+#include "snapshot/snapshot.h"
 
 namespace paprsek::cli {
 namespace {

@@ -5,7 +5,7 @@
 
 #include "io/exr.h"
 #include "io/io_error.h"
-#include "io/snapshot.h"
+#include "snapshot/snapshot.h"
 
 namespace paprsek::viewer {
 

@@ -2,7 +2,7 @@
 // renderer/metrics (tev's definitions) recorded per epoch, so the panel can plot error against
 // time on log-log axes (an unbiased estimator's relMSE falls with slope -1) and show the
 // efficiency 1 / (relMSE x seconds) (lecture §11). The metrics mean something only while the
-// render shows the reference's view (scene and camera, io/render_view.h): referenceDifference
+// render shows the reference's view (scene and camera, snapshot/render_view.h): referenceDifference
 // says when it does not. GL-free.
 #pragma once
 
@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "io/render_view.h"
 #include "metrics/error_metrics.h"
+#include "snapshot/render_view.h"
 
 namespace paprsek::viewer {
 

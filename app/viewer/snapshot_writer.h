@@ -13,9 +13,9 @@
 #include <thread>
 #include <vector>
 
-#include "film/film.h"
 #include "core/settings.h"
-#include "io/snapshot.h"
+#include "film/film.h"
+#include "snapshot/snapshot.h"
 
 namespace paprsek::viewer {
 

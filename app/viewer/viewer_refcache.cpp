@@ -16,8 +16,8 @@
 #include "imgui.h"
 #include "io/exr.h"
 #include "io/io_error.h"
-#include "io/snapshot.h"
 #include "scene/scene_fingerprint.h"
+#include "snapshot/snapshot.h"
 #include "viewer/viewer_app.h"
 
 namespace paprsek::viewer {

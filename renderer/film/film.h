@@ -96,7 +96,7 @@ size_t filmBytesPerPixel(unsigned layers);
 /// (unbiased, 1/(n-1)); for independent samples the variance of a pixel's mean is
 /// variance / spp. Under a low-discrepancy sampler that is an independent-samples estimate:
 /// the real error of the mean is usually far lower. `meanVariance`, when present (a merge of
-/// independently scrambled replicates, io/render_merge.h), estimates the variance of the
+/// independently scrambled replicates, snapshot/render_merge.h), estimates the variance of the
 /// pixel's mean directly, whatever the sampler.
 struct FilmSnapshot {
   int width = 0, height = 0;

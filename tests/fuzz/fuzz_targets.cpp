@@ -16,10 +16,10 @@
 #include "io/exr.h"
 #include "io/io_error.h"
 #include "io/rgb_image.h"
-#include "io/snapshot.h"
 #include "scene/scene.h"
 #include "scene/scene_error.h"
 #include "scene/scene_loader.h"
+#include "snapshot/snapshot.h"
 
 namespace paprsek::fuzz {
 namespace {

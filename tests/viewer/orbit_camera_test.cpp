@@ -3,7 +3,7 @@
 // without crossing the target, frames a box so that the box is in view, and resets.
 #include <gtest/gtest.h>
 
-#include "io/render_view.h"
+#include "snapshot/render_view.h"
 #include "viewer/orbit_camera.h"
 
 namespace paprsek::viewer {
@@ -37,7 +37,7 @@ TEST(OrbitCamera, StartsExactlyAtTheSceneCamera) {
   EXPECT_NEAR(o.distance(), 1080.f, 1e-3f);
 }
 
-// The reference check (io/render_view.h) against the orbit camera: the scene's camera rebuilt
+// The reference check (snapshot/render_view.h) against the orbit camera: the scene's camera rebuilt
 // by the orbit (its look_at moved to the target), a camera that went round and back, and one
 // after R all count as the reference's view; the smallest orbit, pan and dolly steps do not.
 TEST(OrbitCamera, TheReferenceCheckToleratesRoundingButNoMove) {

@@ -1,11 +1,11 @@
-#include "io/snapshot.h"
+#include "snapshot/snapshot.h"
 
 #include <cstdio>
 #include <filesystem>
 
 #include "io/io_error.h"
-#include "io/sample_ranges.h"
 #include "scene/scene_fingerprint.h"
+#include "snapshot/sample_ranges.h"
 
 namespace paprsek {
 namespace {

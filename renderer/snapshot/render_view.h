@@ -2,7 +2,7 @@
 // through the same camera (the same primary rays: eye, view direction, up, field of view and
 // resolution). Error metrics against a reference mean something only then; `compare` warns and
 // the viewer pauses its metrics otherwise. The camera is kept in world coordinates, as the
-// `paprsek.camera.*` header attributes of io/snapshot.h give it.
+// `paprsek.camera.*` header attributes of snapshot/snapshot.h give it.
 #pragma once
 
 #include <optional>

@@ -1,7 +1,7 @@
 // Merging renders saved as EXR snapshots (for `paprsek merge` and `paprsek reference`): a long
 // render split into jobs that ran anywhere becomes the one render of all their samples. The
 // inputs must be the same scene (fingerprint), camera and estimator settings, with sample
-// ranges that do not overlap (io/sample_ranges.h); the pixels merge exactly
+// ranges that do not overlap (snapshot/sample_ranges.h); the pixels merge exactly
 // (film/snapshot_merge.h) and the statistics add up.
 #pragma once
 
@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "io/exr.h"
-#include "io/sample_ranges.h"
+#include "snapshot/sample_ranges.h"
 
 namespace paprsek {
 

@@ -21,7 +21,7 @@ using Metadata = std::vector<std::pair<std::string, std::string>>;
 
 /// Header attributes describing a render: version, scene, camera (world coordinates),
 /// every setting (`paprsek.setting.<key>`), spp, seconds, sample and ray counts, the scene's
-/// fingerprint and the sample ranges rendered (io/sample_ranges.h).
+/// fingerprint and the sample ranges rendered (snapshot/sample_ranges.h).
 Metadata renderMetadata(const Scene& scene, const RenderSettings& settings,
                         const CameraDesc& camera, const SessionStats& stats);
 

@@ -1,4 +1,4 @@
-#include "io/render_view.h"
+#include "snapshot/render_view.h"
 
 #include <algorithm>
 #include <cmath>

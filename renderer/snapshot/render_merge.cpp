@@ -1,4 +1,4 @@
-#include "io/render_merge.h"
+#include "snapshot/render_merge.h"
 
 #include <algorithm>
 #include <charconv>
@@ -7,7 +7,7 @@
 #include <set>
 
 #include "film/snapshot_merge.h"
-#include "io/snapshot.h"
+#include "snapshot/snapshot.h"
 
 namespace paprsek {
 namespace {

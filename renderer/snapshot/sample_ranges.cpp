@@ -1,4 +1,4 @@
-#include "io/sample_ranges.h"
+#include "snapshot/sample_ranges.h"
 
 #include <algorithm>
 #include <charconv>
