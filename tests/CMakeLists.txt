@@ -117,6 +117,11 @@ endif()
 get_property(concurrency_tests GLOBAL PROPERTY PAPRSEK_CONCURRENCY_TESTS)
 add_custom_target(concurrency_tests DEPENDS ${concurrency_tests})
 
+# The folders of renderer/ as layers: each includes only the folders below it, in the order
+# scripts/check_layers.py states at its top.
+add_test(NAME Layering.FoldersIncludeOnlyFoldersBelow
+  COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_layers.py ${PROJECT_SOURCE_DIR}/renderer)
+
 # The command-line tools end to end (reference, merge, compare, converge).
 add_test(NAME cli_tools COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_tools_test.sh $<TARGET_FILE:paprsek>)
 
