@@ -4,8 +4,11 @@
 // Each iteration is one such render; counters: samples per wall-clock second (the two sides'
 // samples over their running time) and per worker CPU second, and for the split the two sides'
 // rendering times' ratio. Repetitions interleave the two (bench_main.h), medians reported, and
-// the summary prints A/B against single. `--smoke`: 64 x 64 for 0.1 s.
+// the summary prints A/B against single. `--smoke`: 64 x 64 for 0.1 s. AB_SIZE=N renders N x N
+// instead, AB_SECONDS=S for S seconds (e.g. AB_SIZE=2048 AB_SECONDS=12: the second session's
+// start-up, its film's first touch and its preview, weighs less in a longer render).
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <thread>
 
@@ -29,10 +32,14 @@ RenderSettings settings() {
   s.threads = 0;  // every core
   s.sampler = SamplerType::Sobol;
   if (smokeMode()) s.width = s.height = 64;
+  if (const char* e = std::getenv("AB_SIZE")) s.width = s.height = std::atoi(e);
   return s;
 }
 
-double seconds() { return smokeMode() ? 0.1 : 3.0; }
+double seconds() {
+  if (const char* e = std::getenv("AB_SECONDS")) return std::atof(e);
+  return smokeMode() ? 0.1 : 3.0;
+}
 
 // After the render: a pause, and time for the tiles in flight to merge.
 void drain() { std::this_thread::sleep_for(std::chrono::milliseconds(smokeMode() ? 20 : 200)); }
