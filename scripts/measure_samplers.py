@@ -893,42 +893,32 @@ def binary_info():
 if __name__ == "__main__":
     os.makedirs(OUT, exist_ok=True)
     saved = os.path.join(OUT, "results-quick.json" if QUICK else "results.json")
-    if "--doc-only" in sys.argv:  # rewrite the doc from the last run's figures, no rendering
-        r = json.load(open(saved))
-        SPEED_INFO, BINARY_NAME = r.get("speed_info"), r.get("binary_name")
-        TIMES.update(r["times"])
-        doc(r["conv"], r["spd"], r["light"], r["imgs"], r["started"], r["wall"], r["load0"], r["load1"],
-            r["binary"], r.get("rr"))
-        sys.exit(0)
-    if "--seeds-only" in sys.argv:  # section 7 again with this binary, the rest from the last run
-        r = json.load(open(saved))
-        SPEED_INFO, BINARY_NAME = r.get("speed_info"), r.get("binary_name")
-        TIMES.update(r["times"])
-        r.setdefault("rr", {})["seeds"] = over_seeds()
-        json.dump(r, open(saved, "w"), indent=1)
-        doc(r["conv"], r["spd"], r["light"], r["imgs"], r["started"], r["wall"], r["load0"], r["load1"],
-            r["binary"], r.get("rr"))
-        sys.exit(0)
-    if "--speed-only" in sys.argv:  # section 2 again with this binary, the rest from the last run
-        r = json.load(open(saved))
-        BINARY_NAME = r.get("binary_name")
-        TIMES.update(r["times"])
+    def remeasure_speed(r):
         info = {"started": time.strftime("%Y-%m-%d %H:%M", time.gmtime()), "load0": loadavg(),
                 "binary": binary_info()}
         r["spd"] = speeds()
         info["load1"] = loadavg()
-        r["speed_info"] = SPEED_INFO = info
-        json.dump(r, open(saved, "w"), indent=1)
-        doc(r["conv"], r["spd"], r["light"], r["imgs"], r["started"], r["wall"], r["load0"], r["load1"],
-            r["binary"], r.get("rr"))
-        sys.exit(0)
-    if "--light-only" in sys.argv:  # section 4 again with this binary, the rest from the last run
-        r = json.load(open(saved))
-        SPEED_INFO, BINARY_NAME = r.get("speed_info"), r.get("binary_name")
-        TIMES.update(r["times"])
+        r["speed_info"] = info
+
+    def remeasure_light(r):
         r["light"] = light_sampling(r["conv"])
         r["light"]["binary"] = binary_info()
-        json.dump(r, open(saved, "w"), indent=1)
+
+    # Partial runs: one section again with this binary (or none), the rest from the last run.
+    partial = {"--doc-only": None,  # rewrite the doc from the last run's figures, no rendering
+               "--seeds-only": lambda r: r.setdefault("rr", {}).update(seeds=over_seeds()),  # section 7
+               "--speed-only": remeasure_speed,  # section 2
+               "--light-only": remeasure_light}  # section 4
+    for flag, update in partial.items():
+        if flag not in sys.argv:
+            continue
+        r = json.load(open(saved))
+        TIMES.update(r["times"])
+        BINARY_NAME = r.get("binary_name")
+        if update:
+            update(r)
+            json.dump(r, open(saved, "w"), indent=1)
+        SPEED_INFO = r.get("speed_info")
         doc(r["conv"], r["spd"], r["light"], r["imgs"], r["started"], r["wall"], r["load0"], r["load1"],
             r["binary"], r.get("rr"))
         sys.exit(0)
