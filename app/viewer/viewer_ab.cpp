@@ -169,37 +169,26 @@ void ViewerApp::updateImagesAb(double now) {
   const SessionStats sa = session_->stats(), sb = b_.session->stats();
   const double seconds = sa.seconds + sb.seconds;
   Fetch wa = policy_.decide(sa, now, seconds), wb = b_.policy.decide(sb, now, seconds);
-  if (wa == Fetch::None && wb == Fetch::None) {
-    // The statistics panel shows time and rate: refresh it now and then while rendering.
-    if (!(sa.finished && sb.finished) && !userPaused_ && now - statsTime_ > 0.5) {
-      statsTime_ = now;
-      pacer_.request(1);
-    }
-    return;
-  }
+  if (wa == Fetch::None && wb == Fetch::None)
+    return keepStatsFresh(!(sa.finished && sb.finished), now);
   // One side's turn (or first image): the other comes along if it has new samples.
   if (wa == Fetch::None && policy_.hasNewSamples(sa)) wa = Fetch::Film;
   if (wb == Fetch::None && b_.policy.hasNewSamples(sb)) wb = Fetch::Film;
-  const unsigned layers = kLayerVariance | layersFor(view_);
-  deferUpload_ = true;
   bool a = false, b = false;
   if (wa != Fetch::None) {
-    session_->capture(wa == Fetch::Film ? CaptureSource::Film : CaptureSource::Preview, layers,
-                      spareCapture_);
-    a = acceptCapture(wa, spareCapture_, now);
+    fetch(*session_, wa, spareCapture_);
+    a = acceptCapture(wa, spareCapture_, now, false);
   }
   if (wb != Fetch::None) {
-    b_.session->capture(wb == Fetch::Film ? CaptureSource::Film : CaptureSource::Preview, layers,
-                        b_.spare);
-    b = acceptCaptureB(wb, b_.spare, now);
+    fetch(*b_.session, wb, b_.spare);
+    b = acceptCaptureB(wb, b_.spare, now, false);
   }
-  deferUpload_ = false;
   if (!a && !b) return;
   uploadView(a, b);
   pacer_.request(1);
 }
 
-bool ViewerApp::acceptCaptureB(Fetch what, SessionCapture& cap, double now) {
+bool ViewerApp::acceptCaptureB(Fetch what, SessionCapture& cap, double now, bool upload) {
   if (!b_.policy.accept(what, cap.stats, cap.image.empty(), now)) return false;
   if (what == Fetch::Preview)
     b_.shown = expandPreview(cap.image, cap.stats.previewBlock, cap.camera.width, cap.camera.height);
@@ -208,7 +197,7 @@ bool ViewerApp::acceptCaptureB(Fetch what, SessionCapture& cap, double now) {
   b_.shownStats = cap.stats;
   b_.shownSource = what;
   if (what == Fetch::Film) measureAb(AbSide::B, cap);
-  if (deferUpload_) return true;
+  if (!upload) return true;
   uploadView(false, true);
   pacer_.request(1);
   return true;
@@ -264,9 +253,10 @@ void ViewerApp::snapshotAb() {
   const SessionCapture metaB{cb.stats, cb.settings, cb.camera, {}};
   const double now = nowSeconds();
   // Show exactly what is saved.
-  if (!acceptCapture(Fetch::Film, ca, now)) shown_ = job.film;
-  if (!acceptCaptureB(Fetch::Film, cb, now)) b_.shown = job.filmB;
+  if (!acceptCapture(Fetch::Film, ca, now, false)) shown_ = job.film;
+  if (!acceptCaptureB(Fetch::Film, cb, now, false)) b_.shown = job.filmB;
   uploadView();
+  pacer_.request(1);
   job.pngRgb = display_->renderRgb8(params_);
   job.pngWidth = display_->width();
   job.pngHeight = display_->height();

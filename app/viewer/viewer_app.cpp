@@ -274,21 +274,24 @@ void ViewerApp::updateImage(double now) {
   if (abActive()) return updateImagesAb(now);
   const SessionStats st = session_->stats();
   const Fetch what = policy_.decide(st, now);
-  if (what == Fetch::None) {
-    // The statistics panel shows time and rate: refresh it now and then while rendering.
-    if (!st.finished && !userPaused_ && now - statsTime_ > 0.5) {
-      statsTime_ = now;
-      pacer_.request(1);
-    }
-    return;
-  }
-  unsigned layers = kLayerVariance | layersFor(view_);
-  session_->capture(what == Fetch::Film ? CaptureSource::Film : CaptureSource::Preview, layers,
-                    spareCapture_);
+  if (what == Fetch::None) return keepStatsFresh(!st.finished, now);
+  fetch(*session_, what, spareCapture_);
   acceptCapture(what, spareCapture_, now);
 }
 
-bool ViewerApp::acceptCapture(Fetch what, SessionCapture& cap, double now) {
+void ViewerApp::fetch(RenderSession& session, Fetch what, SessionCapture& cap) const {
+  session.capture(what == Fetch::Film ? CaptureSource::Film : CaptureSource::Preview,
+                  kLayerVariance | layersFor(view_), cap);
+}
+
+void ViewerApp::keepStatsFresh(bool rendering, double now) {
+  if (rendering && !userPaused_ && now - statsTime_ > 0.5) {
+    statsTime_ = now;
+    pacer_.request(1);
+  }
+}
+
+bool ViewerApp::acceptCapture(Fetch what, SessionCapture& cap, double now, bool upload) {
   if (!policy_.accept(what, cap.stats, cap.image.empty(), now)) return false;
   if (what == Fetch::Preview)
     shown_ = expandPreview(cap.image, cap.stats.previewBlock, cap.camera.width, cap.camera.height);
@@ -315,7 +318,7 @@ bool ViewerApp::acceptCapture(Fetch what, SessionCapture& cap, double now) {
     haveMetrics_ = false;
   }
   if (what == Fetch::Film && abActive()) measureAb(AbSide::A, cap);
-  if (deferUpload_) return true;
+  if (!upload) return true;
   uploadView(true, false);
   pacer_.request(1);
   return true;

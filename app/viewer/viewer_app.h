@@ -105,7 +105,12 @@ class ViewerApp final : public ScriptHost {
   void pollSceneLoad();
   void applyRestart(double now);
   void updateImage(double now);
-  bool acceptCapture(Fetch what, SessionCapture& cap, double now);
+  /// `what` of `session` into `cap`, with the layers the view needs (and the variance).
+  void fetch(RenderSession& session, Fetch what, SessionCapture& cap) const;
+  /// Redraws now and then while rendering: the statistics panel shows time and rate.
+  void keepStatsFresh(bool rendering, double now);
+  /// Shows A's fetched image (and measures it); `upload` false leaves the upload to the caller.
+  bool acceptCapture(Fetch what, SessionCapture& cap, double now, bool upload = true);
   /// Makes the view images of the sides asked for (A only, without A/B) and uploads the image.
   void uploadView(bool sideA = true, bool sideB = true);
   void pollSnapshots();
@@ -132,7 +137,7 @@ class ViewerApp final : public ScriptHost {
   void stopB();
   /// Both sides' images, fetched together (one compose, upload and frame for the pair).
   void updateImagesAb(double now);
-  bool acceptCaptureB(Fetch what, SessionCapture& cap, double now);
+  bool acceptCaptureB(Fetch what, SessionCapture& cap, double now, bool upload = true);
   void measureAb(AbSide side, const SessionCapture& cap);
   void composeAndUpload();
   void snapshotAb();
@@ -204,7 +209,6 @@ class ViewerApp final : public ScriptHost {
   SessionCapture spareCapture_;  ///< refetches reuse its memory (see Film::snapshotInto)
   ViewImage viewImage_;          ///< the uploaded view, its memory reused
   FilmSnapshot shown_;       ///< film (or expanded preview) of the shown image
-  bool deferUpload_ = false;  ///< acceptCapture(B) leave the upload to updateImagesAb
   SessionStats shownStats_;  // of the image fetched for display (maybe not yet drawn)
   Fetch shownSource_ = Fetch::None;
   // Of the image last drawn on screen: what the script's waits see.

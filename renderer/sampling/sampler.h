@@ -154,10 +154,12 @@ inline uint32_t morton2(uint32_t x, uint32_t y) {
 namespace dims {
 inline constexpr uint32_t kCamera = 0;  ///< 2D: the position in the pixel
 inline constexpr uint32_t kPerVertex = 4;
-inline uint32_t lightPick(int depth) { return 1 + kPerVertex * uint32_t(depth - 1); }  ///< 1D
-inline uint32_t lightSample(int depth) { return 2 + kPerVertex * uint32_t(depth - 1); }  ///< 2D
-inline uint32_t bsdf(int depth) { return 3 + kPerVertex * uint32_t(depth - 1); }         ///< 2D
-inline uint32_t roulette(int depth) { return 4 + kPerVertex * uint32_t(depth - 1); }     ///< 1D
+constexpr uint32_t lightPick(int depth) { return 1 + kPerVertex * uint32_t(depth - 1); }  ///< 1D
+constexpr uint32_t lightSample(int depth) { return 2 + kPerVertex * uint32_t(depth - 1); }  ///< 2D
+constexpr uint32_t bsdf(int depth) { return 3 + kPerVertex * uint32_t(depth - 1); }         ///< 2D
+constexpr uint32_t roulette(int depth) { return 4 + kPerVertex * uint32_t(depth - 1); }     ///< 1D
+// PathSampler::prepareVertex relies on this order: light sample, BSDF sample, roulette.
+static_assert(bsdf(7) == lightSample(7) + 1 && roulette(7) == lightSample(7) + 2);
 /// 2D: the sample of the k-th light (k >= 1) at one vertex under `--lights all`; the first
 /// light takes lightSample(depth).
 inline uint32_t extraLightSample(int depth, uint32_t k) {
@@ -189,32 +191,33 @@ class PathSampler {
 
   float get1D(uint32_t dim) {
     if (!qmc_) return rng_.next1D();
-    if (dim == preparedBase_ + 2u && preparedRoulette_) return prepared_[4];
+    if (preparedRoulette_ && dim == preparedBase_ + 2u) return prepared_[4];  // its roulette
     return point1D(dim);
   }
   vec2 get2D(uint32_t dim) {
     if (!qmc_) return rng_.next2D();
-    if (const uint32_t k = dim - preparedBase_; k < 2u) return vec2(prepared_[2 * k], prepared_[2 * k + 1]);
+    if (const uint32_t k = dim - preparedBase_; k < 2u)  // lightSample or bsdf of that vertex
+      return vec2(prepared_[2 * k], prepared_[2 * k + 1]);
     vec2 v;
     point2D(dim, &v.x);
     return v;
   }
 
   /// Low-discrepancy samplers: computes the light sample and BSDF sample of vertex `depth`
-  /// (and its roulette number if `roulette`) now, for get2D/get1D to return. Called before the
-  /// ray that reaches the vertex is cast: each point is a chain of a dozen dependent multiplies
-  /// and table loads (about 70 cycles), which stalled the shading that used it at once -- 10 %
-  /// of the render's time where its instructions were 6 % -- and overlaps the ray cast this way.
+  /// (and its roulette number if `roulette`) now, for get2D/get1D to return. Called as the
+  /// vertex starts, before the shading work that does not need them: each point is a chain of a
+  /// dozen dependent multiplies and table loads (about 70 cycles), which stalled the shading
+  /// that used it at once -- 10 % of the render's time where its instructions were 6 % -- and
+  /// overlaps that work this way.
   /// The values are the same as drawn on demand (a pure function of the dimension), so nothing
   /// changes but when they are computed. The independent samplers draw in call order: no effect.
   void prepareVertex(int depth, bool roulette) {
     if (!qmc_) return;
-    const uint32_t base = dims::lightSample(depth);
-    point2D(base, prepared_);
-    point2D(base + 1u, prepared_ + 2);
+    point2D(dims::lightSample(depth), prepared_);
+    point2D(dims::bsdf(depth), prepared_ + 2);
     preparedRoulette_ = roulette;
-    if (roulette) prepared_[4] = point1D(base + 2u);
-    preparedBase_ = base;
+    if (roulette) prepared_[4] = point1D(dims::roulette(depth));
+    preparedBase_ = dims::lightSample(depth);
   }
 
   bool lowDiscrepancy() const { return qmc_; }
