@@ -82,15 +82,15 @@ void ViewerApp::presetReference(const Preset& p, bool useCache) {
   if (refJob_.session && refJob_.path == file) return;        // already rendering it
   if (refRead_.image.valid() && refRead_.path == file) return;  // already reading it
   cancelPresetReference("another reference");
+  if (!reference_.empty()) {  // another preset's reference: not this one's
+    reference_ = {};
+    autoReference_.clear();
+    log("reference cleared=1");
+  }
   std::error_code ec;
   if (useCache && fs::is_regular_file(file, ec)) {
     // Read off the UI thread: the preset's first image does not wait for the file (about 0.1-0.2
     // s for 768 x 512), and pollReferenceRead installs it when done.
-    if (!reference_.empty()) {  // another preset's reference: not this one's
-      reference_ = {};
-      autoReference_.clear();
-      log("reference cleared=1");
-    }
     const RenderView view = currentView();
     refRead_.path = file;
     refRead_.preset = &p;
@@ -104,11 +104,6 @@ void ViewerApp::presetReference(const Preset& p, bool useCache) {
     refCacheError_ = false;
     log("reference-cache read path=" + file);
     return;
-  }
-  if (!reference_.empty()) {  // another preset's reference: not this one's
-    reference_ = {};
-    autoReference_.clear();
-    log("reference cleared=1");
   }
   refJob_.session = std::make_unique<RenderSession>(scene_.scene, s, camera);
   refJob_.path = file;
