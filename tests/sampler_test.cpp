@@ -181,27 +181,36 @@ TEST_P(LowDiscrepancy, DimensionsPixelsAndSeedsGetDifferentPoints) {
   EXPECT_EQ(sameSeed, 0);
 }
 
-// The 2^m points of a pair (4 coordinates) form a (t, m, 4)-net: every elementary box of
-// volume 2^(t - m), of every shape, holds exactly 2^t of them.
-::testing::AssertionResult isNet4D(const std::vector<std::array<float, 4>>& pts, int m, int t) {
+// 2^m points in N dimensions form a (t, m, N)-net: every elementary box of volume 2^(t - m),
+// of every shape, holds exactly 2^t of them.
+template <size_t N>
+::testing::AssertionResult isNet(const std::vector<std::array<float, N>>& pts, int m, int t) {
   const int k = m - t;
-  for (int a = 0; a <= k; ++a)
-    for (int b = 0; a + b <= k; ++b)
-      for (int c = 0; a + b + c <= k; ++c) {
-        const int d = k - a - b - c, shape[4] = {a, b, c, d};
-        std::vector<int> count(size_t(1) << k, 0);
-        for (const auto& p : pts) {
-          size_t box = 0;
-          for (int j = 0; j < 4; ++j)
-            box = (box << shape[j]) | uint32_t(std::ldexp(double(p[size_t(j)]), shape[j]));
-          ++count[box];
-        }
-        for (size_t i = 0; i < count.size(); ++i)
-          if (count[i] != 1 << t)
-            return ::testing::AssertionFailure()
-                   << "box " << i << " of shape 2^-" << a << " x 2^-" << b << " x 2^-" << c
-                   << " x 2^-" << d << " holds " << count[i] << " of " << pts.size();
+  std::array<int, N> shape{};  // every split of k into N parts, the last one taking the rest
+  for (;;) {
+    int used = 0;
+    for (size_t j = 0; j + 1 < N; ++j) used += shape[j];
+    if (used <= k) {
+      shape[N - 1] = k - used;
+      std::vector<int> count(size_t(1) << k, 0);
+      for (const auto& p : pts) {
+        size_t box = 0;
+        for (size_t j = 0; j < N; ++j)
+          box = (box << shape[j]) | uint32_t(std::ldexp(double(p[j]), shape[j]));
+        ++count[box];
       }
+      for (size_t i = 0; i < count.size(); ++i)
+        if (count[i] != 1 << t) {
+          auto f = ::testing::AssertionFailure();
+          f << "box " << i << " of shape 2^-" << shape[0];
+          for (size_t j = 1; j < N; ++j) f << " x 2^-" << shape[j];
+          return f << " holds " << count[i] << " of " << pts.size();
+        }
+    }
+    size_t j = 0;  // the next split: count in base k + 1 over the first N - 1 parts
+    while (j + 1 < N && ++shape[j] > k) shape[j++] = 0;
+    if (j + 1 == N) break;
+  }
   return ::testing::AssertionSuccess();
 }
 
@@ -228,12 +237,44 @@ TEST_P(LowDiscrepancy, PairsAreStratifiedJointly) {
       EXPECT_EQ(dims::pairOf(d2).group, d1);
       const auto pts = points(px, d1, d2);
       for (int m = 0; m <= kMaxLog; ++m)
-        ASSERT_TRUE(isNet4D({pts.begin(), pts.begin() + (size_t(1) << m)}, m, qmc::kPairNetT[m]))
+        ASSERT_TRUE(isNet<4>({pts.begin(), pts.begin() + (size_t(1) << m)}, m, qmc::kPairNetT[m]))
             << "dims " << d1 << ", " << d2 << ", m " << m;
     }
     // Not a pair: at 2^6 samples far from a (t, 6, 4)-net with the pair's t.
     const auto unpaired = points(px, dims::bsdf(1), dims::bsdf(2));
-    EXPECT_FALSE(isNet4D({unpaired.begin(), unpaired.begin() + 64}, 6, qmc::kPairNetT[6]));
+    EXPECT_FALSE(isNet<4>({unpaired.begin(), unpaired.begin() + 64}, 6, qmc::kPairNetT[6]));
+  }
+}
+
+// A vertex's roulette number is the third coordinate of its BSDF sample's point (dims::
+// isRoulette): every prefix of 2^m samples of the triple is a (1, m, 3)-net (Sobol' dimensions
+// 0-2), so the paths that survive a roulette keep well-spread directions. A padded 1D number
+// (the light pick, another vertex's roulette) is stratified only on its own: far from a net.
+TEST_P(LowDiscrepancy, RouletteCompletesTheBsdfSamplesPoint) {
+  constexpr int kMaxLog = 10;
+  const Sampler s(GetParam(), 13, 640, 480, 1 << kMaxLog);
+  for (const glm::uvec2 px : {glm::uvec2(0, 0), glm::uvec2(333, 250)}) {
+    for (int depth : {1, 2, 3, 40}) {
+      const std::pair<uint32_t, uint32_t> triples[] = {
+          {dims::bsdf(depth), dims::roulette(depth)},
+          {dims::lightSample(depth), dims::lightPick(depth)},   // not a triple
+          {dims::bsdf(depth), dims::roulette(depth + 1)}};  // nor this
+      for (const auto& [d2, d1] : triples) {
+        std::vector<std::array<float, 3>> pts;
+        for (uint32_t i = 0; i < (1u << kMaxLog); ++i) {
+          PathSampler p = s.start(px.x, px.y, i);
+          const vec2 u = p.get2D(d2);
+          pts.push_back({u.x, u.y, p.get1D(d1)});
+        }
+        if (!dims::isRoulette(d1) || d1 - 1 != d2) {
+          EXPECT_FALSE(isNet<3>({pts.begin(), pts.begin() + 64}, 6, 1)) << d2 << ", " << d1;
+          continue;
+        }
+        for (int m = 0; m <= kMaxLog; ++m)
+          ASSERT_TRUE(isNet<3>({pts.begin(), pts.begin() + (size_t(1) << m)}, m, m >= 2 ? 1 : 0))
+              << "dims " << d2 << ", " << d1 << ", m " << m;
+      }
+    }
   }
 }
 

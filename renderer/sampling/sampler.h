@@ -21,6 +21,11 @@
 //               each a (0,2)-sequence. The product a next vertex's direct light integrates is
 //               then stratified jointly, not only factor by factor (Burley 2020, section 5,
 //               pads in 4D with Sobol' dimensions 0-3, whose dimensions 2-3 are no (0,2)-pair).
+//               A vertex's roulette number is Sobol' dimension 2 at its BSDF sample's shuffled
+//               index (dims::isRoulette), so (BSDF sample, roulette) is one 3D point: the paths
+//               that survive the roulette keep well-spread directions, where a padded roulette
+//               number would keep a random subset of them (10 % lower relMSE with roulette from
+//               the first vertex on the Cornell box, docs/measurements/sampling-depth.md).
 //  zsobol       the same points, but the sample index of pixel p is its sample index within a
 //               block of 2^L indices placed at the pixel's Morton index, the whole index then
 //               Owen-shuffled per dimension (a random permutation of every quadtree level, as in
@@ -74,6 +79,7 @@ inline uint32_t laineKarras32(uint32_t x, uint32_t seed) {
 struct Tables {
   uint64_t digits[4][256];
   uint64_t digitsSecond[4][256];  ///< the same for the second half of a pair (kPairMatrix)
+  uint32_t digitsThird[4][256];   ///< Sobol' dimension 2, bit-reversed (the roulette's)
   uint8_t reverse8[256];
 };
 extern const Tables kTables;
@@ -82,6 +88,12 @@ extern const Tables kTables;
 /// `second`: of the index M reverse(t) instead, M = kPairMatrix (the second half of a pair).
 inline uint64_t sobolReversed(uint32_t t, bool second = false) {
   const auto& d = second ? kTables.digitsSecond : kTables.digits;
+  return d[0][t & 255] ^ d[1][(t >> 8) & 255] ^ d[2][(t >> 16) & 255] ^ d[3][t >> 24];
+}
+
+/// Sobol' dimension 2 of the index reverse(t), bit-reversed.
+inline uint32_t sobolThirdReversed(uint32_t t) {
+  const auto& d = kTables.digitsThird;
   return d[0][t & 255] ^ d[1][(t >> 8) & 255] ^ d[2][(t >> 16) & 255] ^ d[3][t >> 24];
 }
 
@@ -117,15 +129,26 @@ inline DimSeeds dimSeeds(uint64_t h, bool second = false) {
   return {uint32_t(h), uint32_t(g >> 32), uint32_t(h >> 32)};
 }
 
-/// The points of one dimension pair: Sobol' dimensions 0 and 1 at the index obtained by a
-/// nested uniform shuffle of the index whose bit reversal is `revIndex` (Burley 2020, section
-/// 4: reverse, Laine-Karras, reverse), each coordinate Owen scrambled (Laine-Karras on the
-/// bit-reversed coordinate).
-inline void point2D(uint32_t revIndex, DimSeeds seeds, float* out, bool second = false) {
-  // The shuffled index is s = reverse(t), t = laineKarras32(revIndex): the tables take t.
-  const uint64_t w = sobolReversed(laineKarras32(revIndex, seeds.shuffle), second);
+/// The nested uniform shuffle of the index whose bit reversal is `revIndex` (Burley 2020,
+/// section 4: reverse, Laine-Karras, reverse), as t: the shuffled index is reverse(t), and the
+/// tables take t.
+inline uint32_t shuffledIndex(uint32_t revIndex, DimSeeds seeds) {
+  return laineKarras32(revIndex, seeds.shuffle);
+}
+/// The points of one dimension pair: Sobol' dimensions 0 and 1 at the shuffled index reverse(t),
+/// each coordinate Owen scrambled (Laine-Karras on the bit-reversed coordinate).
+inline void point2DShuffled(uint32_t t, DimSeeds seeds, float* out, bool second = false) {
+  const uint64_t w = sobolReversed(t, second);
   out[0] = reversedToUnitFloat(laineKarras32(uint32_t(w >> 32), seeds.x));
   out[1] = reversedToUnitFloat(laineKarras32(uint32_t(w), seeds.y));
+}
+inline void point2D(uint32_t revIndex, DimSeeds seeds, float* out, bool second = false) {
+  point2DShuffled(shuffledIndex(revIndex, seeds), seeds, out, second);
+}
+/// The third coordinate of the point whose first two point2DShuffled(t, seeds) gives (the
+/// first half of a pair): Sobol' dimension 2 at the same index, Owen scrambled with `scramble`.
+inline float point3rdShuffled(uint32_t t, uint32_t scramble) {
+  return reversedToUnitFloat(laineKarras32(sobolThirdReversed(t), scramble));
 }
 inline float point1D(uint32_t revIndex, DimSeeds seeds) {
   // Dimension 0 of the shuffled index, bit-reversed, is the shuffled index itself.
@@ -158,6 +181,10 @@ constexpr uint32_t lightPick(int depth) { return 1 + kPerVertex * uint32_t(depth
 constexpr uint32_t lightSample(int depth) { return 2 + kPerVertex * uint32_t(depth - 1); }  ///< 2D
 constexpr uint32_t bsdf(int depth) { return 3 + kPerVertex * uint32_t(depth - 1); }         ///< 2D
 constexpr uint32_t roulette(int depth) { return 4 + kPerVertex * uint32_t(depth - 1); }     ///< 1D
+/// Low-discrepancy samplers draw roulette(d) as the third coordinate of bsdf(d) = dim - 1.
+constexpr bool isRoulette(uint32_t dim) { return dim >= 4u && dim < 0x80000000u && (dim & 3u) == 0u; }
+static_assert(isRoulette(roulette(5)) && bsdf(5) == roulette(5) - 1 && !isRoulette(kCamera) &&
+              !isRoulette(lightPick(5)) && !isRoulette(lightSample(5)) && !isRoulette(bsdf(5)));
 // PathSampler::prepareVertex relies on this order: light sample, BSDF sample, roulette.
 static_assert(bsdf(7) == lightSample(7) + 1 && roulette(7) == lightSample(7) + 2);
 /// 2D: the sample of the k-th light (k >= 1) at one vertex under `--lights all`; the first
@@ -214,9 +241,12 @@ class PathSampler {
   void prepareVertex(int depth, bool roulette) {
     if (!qmc_) return;
     point2D(dims::lightSample(depth), prepared_);
-    point2D(dims::bsdf(depth), prepared_ + 2);
+    // The BSDF sample and the roulette share the shuffled index (one 3D point).
+    const qmc::DimSeeds seeds = qmc::dimSeeds(dimHash(dims::bsdf(depth)));
+    const uint32_t t = qmc::shuffledIndex(revIndex_, seeds);
+    qmc::point2DShuffled(t, seeds, prepared_ + 2);
     preparedRoulette_ = roulette;
-    if (roulette) prepared_[4] = point1D(dims::roulette(depth));
+    if (roulette) prepared_[4] = rouletteAt(t, dims::roulette(depth));
     preparedBase_ = dims::lightSample(depth);
   }
 
@@ -226,7 +256,16 @@ class PathSampler {
 
  private:
   friend class Sampler;
-  float point1D(uint32_t dim) const { return qmc::point1D(revIndex_, qmc::dimSeeds(dimHash(dim))); }
+  float point1D(uint32_t dim) const {
+    if (dims::isRoulette(dim))  // bsdf(d) is the first half of its pair: its own group
+      return rouletteAt(qmc::shuffledIndex(revIndex_, qmc::dimSeeds(dimHash(dim - 1))), dim);
+    return qmc::point1D(revIndex_, qmc::dimSeeds(dimHash(dim)));
+  }
+  /// Roulette `dim`: the third coordinate at its BSDF sample's shuffled index t, with a scramble
+  /// of its own.
+  float rouletteAt(uint32_t t, uint32_t dim) const {
+    return qmc::point3rdShuffled(t, qmc::dimSeeds(dimHash(dim)).x);
+  }
   void point2D(uint32_t dim, float* out) const {
     const dims::Pair pair = dims::pairOf(dim);
     qmc::point2D(revIndex_, qmc::dimSeeds(dimHash(pair.group), pair.second), out, pair.second);
