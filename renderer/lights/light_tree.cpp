@@ -201,7 +201,8 @@ float LightTree::bound(const Node& b, const vec3& p, const vec3& n, bool oriente
     sinB = std::sqrt(r2) * invD;
     cosB = safeSqrt(1.f - sinB * sinB);
   }
-  float cosI = 1.f;
+  // cosI: the cosines' upper bound; cosC: the cosines towards the centre (see kBoundWeight).
+  float cosI = 1.f, cosC = 1.f;
   if (cosB > -1.f) {  // outside the bounding sphere: the orientation bounds can cut
     // theta_x = max(0, theta_w - theta_o), then theta' = max(0, theta_x - theta_b).
     const float cosO = b.cosTheta0;
@@ -222,6 +223,7 @@ float LightTree::bound(const Node& b, const vec3& p, const vec3& n, bool oriente
       // theta' >= theta_e = pi/2: nothing below emits towards p.
       if (cosX <= cosB && cosX * cosB + sinX * sinB <= 0.f) return 0.f;
       if (cosX <= cosB) cosI = cosX * cosB + sinX * sinB;
+      cosC = std::max(cosX, 0.f);
     }
     if (n != vec3(0.f)) {
       const float ci = -glm::dot(n, d) * invD;  // cos theta_i: n against the direction to the node
@@ -230,9 +232,11 @@ float LightTree::bound(const Node& b, const vec3& p, const vec3& n, bool oriente
         if (f <= 0.f) return 0.f;  // the node lies under p's horizon
         cosI *= f;
       }
+      cosC *= std::max(ci, 0.f);
     }
   }
-  return std::min(b.power * cosI / clamped, 1e30f);
+  const float f = kBoundWeight * cosI + (1.f - kBoundWeight) * std::min(cosC, cosI);
+  return std::min(b.power * f / clamped, 1e30f);
 }
 
 LightTree::LightTree(const std::vector<LightBounds>& emitters) {
@@ -481,11 +485,17 @@ void LightTree::bound4(const WideNode& w, const vec3& p, const vec3& n, bool ori
   const F4 sinX = select(cut, sinW * cosO - cosW * sinO, zero);
   F4 f = select(le(cosX, cosB), cosX * cosB + sinX * sinB, one);
   f = max4(f, zero);  // theta' >= pi/2: nothing below emits towards p
+  F4 fc = max4(cosX, zero);  // the same cosines towards the centre (no theta_b)
   if (n != vec3(0.f)) {
     const F4 ci = (F4::all(-n.x) * dx + F4::all(-n.y) * dy + F4::all(-n.z) * dz) * invD;
     const F4 fi = select(le(ci, cosB), ci * cosB + sqrt4(max4(zero, one - ci * ci)) * sinB, one);
     f = f * max4(fi, zero);  // 0: the node lies under p's horizon
+    fc = fc * max4(ci, zero);
   }
+  // Inside the bounding sphere no direction: the bound's 1. Never above the bound (rounding),
+  // so that exactly the bound's zeros rule out.
+  fc = min4(select(outside, fc, one), f);
+  f = F4::all(kBoundWeight) * f + F4::all(1.f - kBoundWeight) * fc;
   min4(power * f / clamped, F4::all(1e30f)).store(out);
 }
 

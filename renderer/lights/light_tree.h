@@ -4,19 +4,29 @@
 // Rendering", 4th ed., section 12.6.3). Each node bounds the power, the extent (a box) and the
 // emission directions (a cone of normals) of the emitters below it. From a shading point p with
 // normal n, a pick walks down from the root and takes each child with probability proportional
-// to its importance bound
-//     I = power x cos(theta') / max(d^2, r^2 / 4) x cos(theta'_i)
+// to its importance
+//     I = power / max(d^2, r^2 / 4) x (w cos theta' cos theta'_i + (1 - w) cos theta_x cos theta_i)
 // d: distance from p to the box centre, r: half the box diagonal (the bounding sphere, which
 // subtends theta_b from p; d is clamped at r / 2, not r: a node around p then weighs more than
 // its size alone says, and relMSE per sample on many-lights-rooms.json fell by 1.37x); theta' =
-// max(0, theta_w - theta_o - theta_b), theta_w the angle between the cone axis and the direction
-// from the node to p, theta_o the cone's half-angle; theta'_i = max(0, theta_i - theta_b), theta_i
-// the angle between n and the direction to the node. I = 0 where no emitter below can shine on p's
-// upper hemisphere (every emitter emits within pi/2 of its normal, theta_e = pi/2 in the paper's
-// terms: the only emission profile a scene has), so a light sample there would have been rejected
-// anyway. Where all children of a node reached have I = 0 (a node's bound is looser than its
-// children's), the walk goes on by power / max(d^2, r^2 / 4) alone: every pick ends at an emitter
-// of positive power, and the pmf over the emitters sums to one.
+// max(0, theta_x - theta_b), theta_x = max(0, theta_w - theta_o), theta_w the angle between the
+// cone axis and the direction from the node to p, theta_o the cone's half-angle; theta'_i =
+// max(0, theta_i - theta_b), theta_i the angle between n and the direction to the node; every
+// cosine at least 0. The first product is the paper's bound (section 4) on what the node can give
+// p: I = 0 where no emitter below can shine on p's upper hemisphere (every emitter emits within
+// pi/2 of its normal, theta_e = pi/2 in the paper's terms: the only emission profile a scene
+// has), so a light sample there would have been rejected anyway. The second is the same towards
+// the node's centre, without the bounding sphere's widening theta_b (inside the sphere, where
+// there is no direction, 1 as the bound; never above the bound, so that exactly the bound's
+// zeros rule out). w = kBoundWeight = 1/2: the bound alone is loose for large nodes near p,
+// which it widens most and then weighs alike; the central cosines tell them apart, and half
+// of the bound keeps every node that can light p at least at half its bound's share. (Cycles'
+// light tree averages the probabilities by an upper and by a lower bound instead, the lower at
+// theta_w + theta_o + theta_b and theta_i + theta_b: here that had 1.2-4.5x the error per
+// sample, docs/measurements/many-lights.md, as the lower bound is 0 for every node around or
+// near p, the ones that matter most.) Where all children of a node reached have I = 0 (a node's
+// bound is looser than its children's), the walk goes on by power / max(d^2, r^2 / 4) alone:
+// every pick ends at an emitter of positive power, and the pmf over the emitters sums to one.
 // The pick pmf of an emitter is the product of the child probabilities on its root path, and
 // pmf() recomputes it bit for bit from the leaf's parents: a light that a BSDF ray hits gets
 // exactly the probability with which it is picked. Built once per scene: binned split choice
@@ -58,8 +68,8 @@ class LightTree {
   size_t nodeCount() const { return wide_.size(); }
   /// Levels of wide nodes.
   int depth() const { return depth_; }
-  /// The importance bound of emitter `id` alone, seen from (p, n), as the traversal computes
-  /// it (4-wide).
+  /// The importance of emitter `id` alone, seen from (p, n), as the traversal computes it
+  /// (4-wide).
   float leafImportance(uint32_t id, const vec3& p, const vec3& n) const;
   /// Bytes held by the tree (wide nodes, parent links, leaf index).
   size_t memoryBytes() const;
@@ -74,11 +84,16 @@ class LightTree {
   /// Probability that sample() from (p, n) returns `id`.
   float pmf(uint32_t id, const vec3& p, const vec3& n) const;
 
-  /// The importance bound above of a box, power and cone, seen from (p, n); `oriented` false:
+  /// The importance above of a box, power and cone, seen from (p, n); `oriented` false:
   /// power / max(d^2, r^2 / 4) alone. Scalar: the reference the 4-wide traversal is tested
   /// against.
   static float importance(const LightBounds& b, const vec3& p, const vec3& n, bool oriented = true);
 
+  /// w above: the share of the bound's cosines in the importance (the rest: the cosines towards
+  /// the node's centre). 1: the bound alone (Conty Estevez and Kulla, pbrt-v4). 0.3-0.5 gave the
+  /// least error per sample on both many-lights scenes, 0.1 and 0.7 more (see
+  /// docs/measurements/many-lights.md).
+  static constexpr float kBoundWeight = 0.5f;
   /// Deeper than this, the build splits at the median (so the depth stays bounded).
   static constexpr int kMaxSahDepth = 40;
   /// Nodes of fewer emitters split at the median too: the heuristic's cone unions cost more
