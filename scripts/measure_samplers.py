@@ -320,11 +320,11 @@ def instructions_per_sample(scene, w, h, flags):
 
 
 def roulette(conv):
-    """Section 6: where Russian roulette starts (--rr-start 1, 2, 3) against relMSE and cost."""
+    """Section 6: where Russian roulette starts (--rr-start 1 to 5) against relMSE and cost."""
     rows = []
     for key, scene in ROULETTE_SCENES:
         w, h = conv[key]["res"]
-        for st in [1, 2, 3]:
+        for st in [1, 2, 3, 4, 5]:
             flags = ["--width", str(w), "--height", str(h), "--rr-start", str(st)]
             rel = []
             for seed in [21, 22]:
@@ -833,7 +833,10 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rstart=None
               "  vertices draws k pairs padded against each other, and the light a bounce brings back",
               "  from further vertices converges near the independent rate: the sampler alone gains",
               "  about 2x on the full Cornell box, against 10x and more with direct light only. The",
-              "  rest of the gap to a production renderer on this scene was the roulette (section 6)."]
+              "  rest of the gap to a production renderer on this scene was the roulette (section 6).",
+              "  [sampling-depth.md](sampling-depth.md) (`scripts/measure_depths.py`) splits the gain by",
+              "  path depth and roulette start: 14x with direct light only, 2.2x on the one-bounce",
+              "  indirect light (a discontinuous 4D integrand), 2.6x on full paths at 64 x 64."]
     os.makedirs(DOCS, exist_ok=True)
     with open(os.path.join(DOCS, "sampling.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
