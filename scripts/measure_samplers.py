@@ -630,7 +630,9 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rstart=None
     if SPEED_INFO:
         lines += ["", f"Measured again on its own (`--speed-only`) at {SPEED_INFO['started']} (UTC), load average "
                   f"{SPEED_INFO['load0']} before and {SPEED_INFO['load1']} after, with the binary built at "
-                  f"{SPEED_INFO['binary'][0]} (UTC; HEAD {SPEED_INFO['binary'][1]}), not the one of the other sections."]
+                  f"{SPEED_INFO['binary'][0]} (UTC; HEAD {SPEED_INFO['binary'][1]}), "
+                  + ("the one of the other sections." if SPEED_INFO['binary'][0] == binary[0]
+                     else "not the one of the other sections.")]
     lines += ["",
               f"| sampler | wall Msamples/s, runs {runs} | median | / independent "
               f"| Msamples per CPU s, runs {runs} | median | / independent | / independent, per round |",
