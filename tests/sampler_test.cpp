@@ -255,18 +255,21 @@ TEST_P(LowDiscrepancy, RouletteCompletesTheBsdfSamplesPoint) {
   const Sampler s(GetParam(), 13, 640, 480, 1 << kMaxLog);
   for (const glm::uvec2 px : {glm::uvec2(0, 0), glm::uvec2(333, 250)}) {
     for (int depth : {1, 2, 3, 40}) {
-      const std::pair<uint32_t, uint32_t> triples[] = {
-          {dims::bsdf(depth), dims::roulette(depth)},
-          {dims::lightSample(depth), dims::lightPick(depth)},   // not a triple
-          {dims::bsdf(depth), dims::roulette(depth + 1)}};  // nor this
-      for (const auto& [d2, d1] : triples) {
+      struct Triple {
+        uint32_t d2, d1;
+        bool joint;  // drawn as one 3D point
+      };
+      const Triple triples[] = {{dims::bsdf(depth), dims::roulette(depth), true},
+                                {dims::lightSample(depth), dims::lightPick(depth), false},
+                                {dims::bsdf(depth), dims::roulette(depth + 1), false}};
+      for (const auto& [d2, d1, joint] : triples) {
         std::vector<std::array<float, 3>> pts;
         for (uint32_t i = 0; i < (1u << kMaxLog); ++i) {
           PathSampler p = s.start(px.x, px.y, i);
           const vec2 u = p.get2D(d2);
           pts.push_back({u.x, u.y, p.get1D(d1)});
         }
-        if (!dims::isRoulette(d1) || d1 - 1 != d2) {
+        if (!joint) {
           EXPECT_FALSE(isNet<3>({pts.begin(), pts.begin() + 64}, 6, 1)) << d2 << ", " << d1;
           continue;
         }

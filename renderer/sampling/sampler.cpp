@@ -42,16 +42,11 @@ constexpr std::array<uint32_t, 32> kPairColumns1 = [] {
 // Sobol' dimension 2 (Joe and Kuo's third: the primitive polynomial x^2 + x + 1, m1 = 1,
 // m2 = 3, so m_k = 2 m_(k-1) ^ 4 m_(k-2) ^ m_(k-2)): column j is the fraction m_(j+1) / 2^(j+1),
 // bit-reversed (digit i, the most significant first, is bit i).
-constexpr uint32_t reverse32(uint32_t v) {
-  uint32_t r = 0;
-  for (uint32_t k = 0; k < 32; ++k) r |= ((v >> k) & 1u) << (31 - k);
-  return r;
-}
 constexpr std::array<uint32_t, 32> kColumns2 = [] {
   uint64_t m[33] = {0, 1, 3};
   for (int k = 3; k <= 32; ++k) m[k] = (2 * m[k - 1]) ^ (4 * m[k - 2]) ^ m[k - 2];
   std::array<uint32_t, 32> c{};
-  for (uint32_t j = 0; j < 32; ++j) c[j] = reverse32(uint32_t(m[j + 1] << (31 - j)));
+  for (uint32_t j = 0; j < 32; ++j) c[j] = reverseBits32(uint32_t(m[j + 1] << (31 - j)));
   return c;
 }();
 // The same recurrence for dimension 1 (x + 1, m1 = 1: m_k = 2 m_(k-1) ^ m_(k-1)) gives the
@@ -59,7 +54,7 @@ constexpr std::array<uint32_t, 32> kColumns2 = [] {
 static_assert([] {
   uint64_t m = 1;
   for (uint32_t j = 0; j < 32; ++j, m = (2 * m) ^ m)
-    if (reverse32(uint32_t(m << (31 - j))) != kColumns1[j]) return false;
+    if (reverseBits32(uint32_t(m << (31 - j))) != kColumns1[j]) return false;
   return true;
 }());
 

@@ -51,7 +51,7 @@ namespace paprsek {
 
 namespace qmc {
 
-inline uint32_t reverseBits32(uint32_t v) {
+constexpr uint32_t reverseBits32(uint32_t v) {
   v = __builtin_bswap32(v);
   v = ((v & 0x0f0f0f0fu) << 4) | ((v >> 4) & 0x0f0f0f0fu);
   v = ((v & 0x33333333u) << 2) | ((v >> 2) & 0x33333333u);
