@@ -236,7 +236,7 @@ float LightTree::bound(const Node& b, const vec3& p, const vec3& n, bool oriente
     }
   }
   const float f = kBoundWeight * cosI + (1.f - kBoundWeight) * std::min(cosC, cosI);
-  return std::min(b.power * f / clamped, 1e30f);
+  return std::min(b.power / clamped, 1e30f) * f;
 }
 
 LightTree::LightTree(const std::vector<LightBounds>& emitters) {
@@ -464,10 +464,13 @@ void LightTree::bound4(const WideNode& w, const vec3& p, const vec3& n, bool ori
            dz = F4::all(p.z) - F4::load(w.cz);
   const F4 d2 = dx * dx + dy * dy + dz * dz;
   const F4 r = F4::load(w.radius), r2 = r * r;
+  // power / clamped d^2 first: the division then runs beside the cosines' dependent chain,
+  // which the walk's next step waits for, instead of at its end.
   const F4 clamped = max4(max4(d2, F4::all(0.25f) * r2), F4::all(1e-12f));
-  const F4 power = F4::load(w.power);
+  // At most 1e30, as below, and so never infinite (infinity x a cosine of 0 would be NaN).
+  const F4 scale = min4(F4::load(w.power) / clamped, F4::all(1e30f));
   if (!oriented) {
-    min4(power / clamped, F4::all(1e30f)).store(out);
+    scale.store(out);
     return;
   }
   const F4 zero = F4::all(0.f), one = F4::all(1.f);
@@ -496,14 +499,13 @@ void LightTree::bound4(const WideNode& w, const vec3& p, const vec3& n, bool ori
   // so that exactly the bound's zeros rule out.
   fc = min4(select(outside, fc, one), f);
   f = F4::all(kBoundWeight) * f + F4::all(1.f - kBoundWeight) * fc;
-  min4(power * f / clamped, F4::all(1e30f)).store(out);
+  (scale * f).store(out);
 }
 
-bool LightTree::probabilities(const WideNode& w, const vec3& p, const vec3& n,
-                              float prob[4]) const {
-  alignas(16) float imp[4];
+bool LightTree::importances(const WideNode& w, const vec3& p, const vec3& n, float imp[4],
+                            float& total) const {
   bound4(w, p, n, true, imp);
-  float total = (imp[0] + imp[1]) + (imp[2] + imp[3]);
+  total = (imp[0] + imp[1]) + (imp[2] + imp[3]);
   if (!(total > 0.f)) {
     // A node's bound can be positive where all its children's are zero: then by power and
     // distance alone, so that no pick ends without an emitter and the pmf sums to one.
@@ -511,7 +513,6 @@ bool LightTree::probabilities(const WideNode& w, const vec3& p, const vec3& n,
     total = (imp[0] + imp[1]) + (imp[2] + imp[3]);
     if (!(total > 0.f)) return false;
   }
-  (F4::load(imp) / F4::all(total)).store(prob);
   return true;
 }
 
@@ -527,22 +528,27 @@ LightTree::Pick LightTree::sample(float u, const vec3& p, const vec3& n) const {
   uint32_t w = 0;
   float pmf = 1.f;
   for (;;) {
-    float prob[4];
-    if (!probabilities(wide_[w], p, n, prob)) return {};
-    int k = -1, last = -1;
-    float below = 0.f;  // the probabilities of the children before k
-    for (int j = 0; j < 4; ++j) {
-      if (!(prob[j] > 0.f)) continue;
-      last = j;
-      if (u < below + prob[j]) {
-        k = j;
-        break;
-      }
-      below += prob[j];
+    alignas(16) float imp[4];
+    float total;
+    if (!importances(wide_[w], p, n, imp, total)) return {};
+    // The child k whose share of [0, total) holds x = u total: the first with x < c_k, c_k =
+    // imp[0] + ... + imp[k] summed in order. Counted without branches, as x falls anywhere and
+    // a branch per child mispredicted; a child of importance 0 repeats the sum before it, so it
+    // is never the first (x >= 0). Its probability imp[k] / total, and x's place in its share,
+    // are divisions the next node's bounds do not wait for (the probabilities first, as once,
+    // put a division between each node's bounds and the next).
+    const float x = u * total;
+    const float c0 = imp[0], c1 = c0 + imp[1], c2 = c1 + imp[2], c3 = c2 + imp[3];
+    int k = int(c0 <= x) + int(c1 <= x) + int(c2 <= x) + int(c3 <= x);
+    const float cum[4] = {c0, c1, c2, c3};
+    float below = k > 0 ? cum[k - 1] : 0.f;  // the importances of the children before k
+    if (k == 4) {  // x past the rounded sum: the last child of positive importance
+      k = 3;
+      while (!(imp[k] > 0.f)) --k;
+      below = c3 - imp[k];
     }
-    if (k < 0) k = last, below -= prob[last];  // u past the rounded sum: the last child
-    pmf *= prob[k];
-    u = std::clamp((u - below) / prob[k], 0.f, 0x1.fffffep-1f);
+    pmf *= imp[k] / total;
+    u = std::clamp((x - below) / imp[k], 0.f, 0x1.fffffep-1f);
     const uint32_t c = wide_[w].child[k];
     if (c & kEmitter) return {c & ~kEmitter, pmf};
     w = c;
@@ -557,9 +563,10 @@ float LightTree::pmf(uint32_t id, const vec3& p, const vec3& n) const {
   for (uint32_t loc = leaf_[id]; loc != ~0u; loc = wideParent_[loc >> 2]) path[len++] = loc;
   float pmf = 1.f;
   for (int k = len - 1; k >= 0; --k) {
-    float prob[4];
-    if (!probabilities(wide_[path[k] >> 2], p, n, prob)) return 0.f;
-    pmf *= prob[path[k] & 3];
+    alignas(16) float imp[4];
+    float total;
+    if (!importances(wide_[path[k] >> 2], p, n, imp, total)) return 0.f;
+    pmf *= imp[path[k] & 3] / total;
   }
   return pmf;
 }

@@ -134,8 +134,10 @@ class LightTree {
   static float bound(const Node& b, const vec3& p, const vec3& n, bool oriented);
   /// The four children's importance bounds at wide node w (the scalar bound() lane by lane).
   static void bound4(const WideNode& w, const vec3& p, const vec3& n, bool oriented, float out[4]);
-  /// The four children's probabilities at wide node w from (p, n); false when none can light p.
-  bool probabilities(const WideNode& w, const vec3& p, const vec3& n, float prob[4]) const;
+  /// The four children's importances at wide node w from (p, n) and their sum `total` (child k's
+  /// probability: imp[k] / total); false when none can light p.
+  bool importances(const WideNode& w, const vec3& p, const vec3& n, float imp[4],
+                   float& total) const;
   struct Item;
   /// Builds the binary subtree of [begin, end) at node `index`; returns its height.
   int build(Item* begin, Item* end, int depth, uint32_t index);
