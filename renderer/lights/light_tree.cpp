@@ -532,11 +532,11 @@ LightTree::Pick LightTree::sample(float u, const vec3& p, const vec3& n) const {
     float total;
     if (!importances(wide_[w], p, n, imp, total)) return {};
     // The child k whose share of [0, total) holds x = u total: the first with x < c_k, c_k =
-    // imp[0] + ... + imp[k] summed in order. Counted without branches, as x falls anywhere and
-    // a branch per child mispredicted; a child of importance 0 repeats the sum before it, so it
-    // is never the first (x >= 0). Its probability imp[k] / total, and x's place in its share,
-    // are divisions the next node's bounds do not wait for (the probabilities first, as once,
-    // put a division between each node's bounds and the next).
+    // imp[0] + ... + imp[k] summed in order. Counted without branches, since no predictor can
+    // guess where x falls; a child of importance 0 repeats the sum before it, so it is never
+    // the first (x >= 0). Its probability imp[k] / total, and x's place in its share, are
+    // divisions the next node's bounds do not wait for (dividing the importances by total
+    // first, as before, put a division between each node's bounds and the next).
     const float x = u * total;
     const float c0 = imp[0], c1 = c0 + imp[1], c2 = c1 + imp[2], c3 = c2 + imp[3];
     int k = int(c0 <= x) + int(c1 <= x) + int(c2 <= x) + int(c3 <= x);
