@@ -70,12 +70,14 @@ TEST(ViewerAb, TurnsOnAndOffRendersBsSettingsAndRestartsBothOnAnOrbit) {
 // time per thread) must agree within 10 %. The script waits for spp rather than seconds, so
 // each side renders over a second of CPU time however busy the machine is (B's 256 spp of
 // 128 x 128 pixels at about 3 Msamples per second), and the scheduler's bound (a 40 ms slice
-// and the UI's latency) stays a few per cent of it.
+// and the UI's latency) stays a few per cent of it. The wait may take 300 s: under ASan beside
+// another test of the stage, B once got a third of a core and 218 of its 256 spp in 120 s
+// (2026-12-22).
 TEST(ViewerAb, AAndBGetEqualRenderingTime) {
   PAPRSEK_REQUIRE_XVFB();
   const path dir = freshDir("ab-time");
   const std::string script =
-      "timeout 120; set direct bsdf; ab-set direct light; ab on; wait-ab-spp 256; quit";
+      "timeout 300; set direct bsdf; ab-set direct light; ab on; wait-ab-spp 256; quit";
   const test::ViewerRun run =
       test::underXvfb(dir, viewer(dir, "--width 128 --height 128 --threads 2", script));
   ASSERT_EQ(run.exitCode, 0) << run.log << run.errors;
@@ -98,12 +100,13 @@ TEST(ViewerAb, AAndBGetEqualRenderingTime) {
 }
 
 // With an spp target, the first side to reach it sets the time both get: A (BSDF sampling, the
-// cheaper) stops at its 256 spp, B (light sampling) at A's time, short of its own 256.
+// cheaper) stops at its 256 spp, B (light sampling) at A's time, short of its own 256. The same
+// 300 s bound on the wait as above.
 TEST(ViewerAb, AnSppTargetKeepsTheTimesEqual) {
   PAPRSEK_REQUIRE_XVFB();
   const path dir = freshDir("ab-target");
   const std::string script =
-      "timeout 120; set direct bsdf; ab-set direct light; ab on; wait-ab-spp 256; wait-frames 2; "
+      "timeout 300; set direct bsdf; ab-set direct light; ab on; wait-ab-spp 256; wait-frames 2; "
       "quit";
   const std::string cmd = std::string(PAPRSEK_EXE) +
                           " view --seed 3 --spp 256 --width 128 --height 128 --threads 2 "
