@@ -1,7 +1,9 @@
 // The light tree's build time and memory for 10,000 and 1,000,000 emitters, and the cost of a
 // pick: synthetic emitters (small triangles in a 100 m box, random normals, powers over five
 // orders of magnitude; every tenth a sphere-like emitter with a full cone), built as
-// Scene::buildEmitters builds the tree. `--smoke`: 1,000 emitters, once.
+// Scene::buildEmitters builds the tree. The pick by the AVX2 bounds (the default where the
+// processor has AVX2) and by SSE alone (as on processors without): the same picks bit for bit,
+// so the ratio of their times in one run is what AVX2 saves. `--smoke`: 1,000 emitters, once.
 #include <chrono>
 #include <cstdio>
 
@@ -50,6 +52,10 @@ void build(benchmark::State& state) {
 void pick(benchmark::State& state) {
   const size_t n = smokeMode() ? 1000 : size_t(state.range(0));
   const LightTree t(emitters(n));
+  const bool had = LightTree::usesAvx2();
+  const bool avx2 = LightTree::useAvx2(state.range(1) != 0);
+  state.SetLabel(avx2 ? "avx2" : "sse");
+  if (state.range(1) != 0 && !avx2) state.SkipWithError("no AVX2 on this processor or build");
   Pcg32 rng(7, 7);
   float sum = 0.f;
   for (auto _ : state) {
@@ -59,6 +65,7 @@ void pick(benchmark::State& state) {
     sum += pk.pmf + t.pmf(pk.id, p, nrm);
   }
   benchmark::DoNotOptimize(sum);
+  LightTree::useAvx2(had);
 }
 
 }  // namespace
@@ -73,7 +80,12 @@ int main(int argc, char** argv) {
             ->Arg(10000)
             ->Arg(1000000)
             ->Unit(benchmark::kMillisecond);
-        benchmark::RegisterBenchmark("light-tree-pick+pmf", pick)->Arg(10000)->Arg(1000000);
+        benchmark::RegisterBenchmark("light-tree-pick+pmf", pick)
+            ->ArgNames({"emitters", "avx2"})
+            ->Args({10000, 1})
+            ->Args({10000, 0})
+            ->Args({1000000, 1})
+            ->Args({1000000, 0});
       },
       [](const Results&) {});
 }

@@ -52,6 +52,13 @@ add_library(paprsek_renderer STATIC
   snapshot/snapshot.cpp
   ${EMBEDDED_CPP}
 )
+# The light tree's bounds by AVX2 where the compiler can build them for x86-64; chosen at run
+# time by the processor (lights/light_tree.cpp), so the binary still runs without AVX2.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_sources(paprsek_renderer PRIVATE lights/light_tree_avx2.cpp)
+  set_source_files_properties(lights/light_tree_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+  target_compile_definitions(paprsek_renderer PRIVATE PAPRSEK_LIGHT_TREE_AVX2=1)
+endif()
 target_include_directories(paprsek_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # No errno from the math functions (nothing reads it): sqrt becomes one instruction, without
 # the branch to a library call for negative arguments.

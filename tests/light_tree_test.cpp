@@ -5,6 +5,8 @@
 // point, zero-power lights, an environment only) work.
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <iostream>
 #include <map>
 
 #include "core/rng.h"
@@ -217,7 +219,7 @@ std::vector<LightBounds> syntheticEmitters(size_t n, uint64_t seed) {
   return out;
 }
 
-// The 4-wide bound of every emitter, as the traversal computes it, is the scalar reference
+// The wide bound of every emitter, as the traversal computes it, is the scalar reference
 // bound (up to rounding), and rules out (0) the same emitters except within rounding of the
 // edge.
 TEST(LightTree, WideBoundIsTheScalarBound) {
@@ -240,11 +242,11 @@ TEST(LightTree, WideBoundIsTheScalarBound) {
   EXPECT_LT(mismatches, 20);
 }
 
-// Trees of every small size (wide nodes with 1-4 occupied slots, lone emitters) and a large
+// Trees of every small size (wide nodes with 1-8 occupied slots, lone emitters) and a large
 // one: the pmf sums to one, every pick's pmf is pmf() of its emitter bit for bit, zero-power
 // emitters are never picked, and the picks follow the pmf (chi-square).
 TEST(LightTree, SyntheticTreesPickByTheirPmf) {
-  const size_t sizes[] = {1, 2, 3, 4, 5, 6, 7, 9, 16, 17, 33, 100, 2000};
+  const size_t sizes[] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 16, 17, 33, 64, 65, 100, 2000};
   const int kChi = 3 * int(std::size(sizes));
   for (const size_t count : sizes) {
     const std::vector<LightBounds> e = syntheticEmitters(count, count);
@@ -278,6 +280,47 @@ TEST(LightTree, SyntheticTreesPickByTheirPmf) {
       EXPECT_GT(r.pValue, test::sidak(kAlpha, kChi)) << count << " emitters\n" << r.report;
     }
   }
+}
+
+// The AVX2 bounds (8 lanes) and the SSE ones (4 lanes, twice), which processors without AVX2
+// run, give the same picks and pmfs bit for bit. Where this processor or build has no AVX2
+// path, both runs take SSE and the test says so.
+TEST(LightTree, Avx2AndSsePicksAreTheSameBitForBit) {
+  const bool had = LightTree::usesAvx2();
+  if (!LightTree::useAvx2(true)) std::cout << "[ note ] no AVX2 here: SSE against itself\n";
+  const std::vector<LightBounds> e = syntheticEmitters(3000, 7);
+  const LightTree tree(e);
+  Pcg32 rng(41, 3);
+  struct Run {
+    std::vector<LightTree::Pick> picks;
+    std::vector<float> pmfs, imps;
+  };
+  const auto run = [&](bool avx2, uint64_t seed) {
+    LightTree::useAvx2(avx2);
+    Pcg32 r(seed, 5);
+    Run out;
+    for (int i = 0; i < 4000; ++i) {
+      const vec3 p = vec3(-2.f) + 14.f * vec3(r.next1D(), r.next1D(), r.next1D());
+      const vec3 n = i % 5 == 0 ? vec3(0.f) : squareToUniformSphere(r.next2D());
+      out.picks.push_back(tree.sample(r.next1D(), p, n));
+      const uint32_t k = uint32_t(std::min(size_t(r.next1D() * e.size()), e.size() - 1));
+      out.pmfs.push_back(tree.pmf(k, p, n));
+      out.imps.push_back(tree.leafImportance(k, p, n));
+    }
+    return out;
+  };
+  const uint64_t seed = rng.nextUint();
+  const Run a = run(true, seed), b = run(false, seed);
+  LightTree::useAvx2(had);
+  int picked = 0;
+  for (size_t i = 0; i < a.picks.size(); ++i) {
+    ASSERT_EQ(a.picks[i].id, b.picks[i].id) << i;
+    ASSERT_EQ(std::memcmp(&a.picks[i].pmf, &b.picks[i].pmf, 4), 0) << i;
+    ASSERT_EQ(std::memcmp(&a.pmfs[i], &b.pmfs[i], 4), 0) << i;
+    ASSERT_EQ(std::memcmp(&a.imps[i], &b.imps[i], 4), 0) << i;
+    picked += a.picks[i].pmf > 0.f;
+  }
+  EXPECT_GT(picked, 3900);
 }
 
 FilmSnapshot renderWith(const std::shared_ptr<const Scene>& scene, int w, int h, int spp,

@@ -7,105 +7,10 @@
 
 #include <tbb/parallel_invoke.h>
 
-#if !defined(PAPRSEK_NO_SIMD) && (defined(__SSE2__) || defined(_M_X64))
-#include <emmintrin.h>
-#define PAPRSEK_LIGHT_TREE_SSE 1
-#endif
+#include "lights/light_tree_simd.h"
 
 namespace paprsek {
 namespace {
-
-// Four floats computed side by side: SSE where there is SSE, a loop of four otherwise (the same
-// IEEE operations lane by lane either way: add, sub, mul, div, sqrt, min, max are exact-rounded).
-#ifdef PAPRSEK_LIGHT_TREE_SSE
-struct F4 {
-  __m128 v;
-  static F4 load(const float* p) { return {_mm_load_ps(p)}; }
-  static F4 loadMask(const uint32_t* p) {
-    return {_mm_castsi128_ps(_mm_load_si128(reinterpret_cast<const __m128i*>(p)))};
-  }
-  static F4 all(float x) { return {_mm_set1_ps(x)}; }
-  void store(float* p) const { _mm_storeu_ps(p, v); }
-};
-inline F4 operator+(F4 a, F4 b) { return {_mm_add_ps(a.v, b.v)}; }
-inline F4 operator-(F4 a, F4 b) { return {_mm_sub_ps(a.v, b.v)}; }
-inline F4 operator*(F4 a, F4 b) { return {_mm_mul_ps(a.v, b.v)}; }
-inline F4 operator/(F4 a, F4 b) { return {_mm_div_ps(a.v, b.v)}; }
-inline F4 operator&(F4 a, F4 b) { return {_mm_and_ps(a.v, b.v)}; }
-inline F4 sqrt4(F4 a) { return {_mm_sqrt_ps(a.v)}; }
-inline F4 min4(F4 a, F4 b) { return {_mm_min_ps(a.v, b.v)}; }
-inline F4 max4(F4 a, F4 b) { return {_mm_max_ps(a.v, b.v)}; }
-inline F4 lt(F4 a, F4 b) { return {_mm_cmplt_ps(a.v, b.v)}; }
-inline F4 le(F4 a, F4 b) { return {_mm_cmple_ps(a.v, b.v)}; }
-/// m ? a : b, lane by lane (m: all ones or all zeros).
-inline F4 select(F4 m, F4 a, F4 b) {
-  return {_mm_or_ps(_mm_and_ps(m.v, a.v), _mm_andnot_ps(m.v, b.v))};
-}
-#else
-struct F4 {
-  float v[4];
-  static F4 load(const float* p) { return {{p[0], p[1], p[2], p[3]}}; }
-  static F4 loadMask(const uint32_t* p) {
-    F4 r;
-    std::memcpy(r.v, p, sizeof r.v);
-    return r;
-  }
-  static F4 all(float x) { return {{x, x, x, x}}; }
-  void store(float* p) const { std::memcpy(p, v, sizeof v); }
-};
-template <typename Op>
-inline F4 lanes(F4 a, F4 b, Op op) {
-  F4 r;
-  for (int k = 0; k < 4; ++k) r.v[k] = op(a.v[k], b.v[k]);
-  return r;
-}
-inline uint32_t bitsOf(float x) {
-  uint32_t u;
-  std::memcpy(&u, &x, 4);
-  return u;
-}
-inline float floatOf(uint32_t u) {
-  float x;
-  std::memcpy(&x, &u, 4);
-  return x;
-}
-inline F4 operator+(F4 a, F4 b) {
-  return lanes(a, b, [](float x, float y) { return x + y; });
-}
-inline F4 operator-(F4 a, F4 b) {
-  return lanes(a, b, [](float x, float y) { return x - y; });
-}
-inline F4 operator*(F4 a, F4 b) {
-  return lanes(a, b, [](float x, float y) { return x * y; });
-}
-inline F4 operator/(F4 a, F4 b) {
-  return lanes(a, b, [](float x, float y) { return x / y; });
-}
-inline F4 operator&(F4 a, F4 b) {
-  return lanes(a, b, [](float x, float y) { return floatOf(bitsOf(x) & bitsOf(y)); });
-}
-inline F4 sqrt4(F4 a) {
-  return lanes(a, a, [](float x, float) { return std::sqrt(x); });
-}
-inline F4 min4(F4 a, F4 b) {
-  return lanes(a, b, [](float x, float y) { return x < y ? x : y; });
-}
-inline F4 max4(F4 a, F4 b) {
-  return lanes(a, b, [](float x, float y) { return x > y ? x : y; });
-}
-inline F4 lt(F4 a, F4 b) {
-  return lanes(a, b, [](float x, float y) { return floatOf(x < y ? ~0u : 0u); });
-}
-inline F4 le(F4 a, F4 b) {
-  return lanes(a, b, [](float x, float y) { return floatOf(x <= y ? ~0u : 0u); });
-}
-inline F4 select(F4 m, F4 a, F4 b) {
-  F4 r;
-  for (int k = 0; k < 4; ++k) r.v[k] = bitsOf(m.v[k]) ? a.v[k] : b.v[k];
-  return r;
-}
-#endif
-
 // A cone of directions by its half-angle (radians, [0, pi]).
 struct Cone {
   vec3 axis{0.f, 0.f, 1.f};
@@ -162,6 +67,34 @@ float surfaceArea(const vec3& lo, const vec3& hi) {
 }
 
 }  // namespace
+
+namespace {
+bool cpuHasAvx2() {
+#if defined(PAPRSEK_LIGHT_TREE_AVX2) && (defined(__GNUC__) || defined(__clang__))
+  return __builtin_cpu_supports("avx2");
+#else
+  return false;
+#endif
+}
+}  // namespace
+
+std::atomic<bool> LightTree::avx2_{cpuHasAvx2()};
+
+bool LightTree::useAvx2(bool on) {
+  avx2_.store(on && cpuHasAvx2(), std::memory_order_relaxed);
+  return usesAvx2();
+}
+
+bool LightTree::usesAvx2() { return avx2_.load(std::memory_order_relaxed); }
+
+LightTree::WideNode::WideNode() {
+  for (int k = 0; k < kWidth; ++k) {
+    cx[k] = cy[k] = cz[k] = radius[k] = ax[k] = ay[k] = az[k] = sinO[k] = power[k] = 0.f;
+    cosO[k] = -1.f;
+    absMask[k] = ~0u;
+    child[k] = 0;
+  }
+}
 
 struct LightTree::Item {
   LightBounds b;
@@ -254,9 +187,12 @@ LightTree::LightTree(const std::vector<LightBounds>& emitters) {
   build(items.data(), items.data() + items.size(), 0, 0);
   std::vector<float>().swap(theta_);
   std::vector<Item>().swap(items);
-  // The binary tree collapsed into 4-wide nodes (about n / 3 of them: a wide node holds up to
-  // three inner binary nodes).
-  wide_.reserve(emitters.size() / 2 + 1);
+  // The binary tree collapsed into 8-wide nodes (at least n / 7 of them: a wide node holds up
+  // to seven inner binary nodes; more where leaves end a branch early), counted first so that
+  // the nodes are allocated once and exactly.
+  const size_t wideNodes = binChild_[0] & kEmitter ? 1 : wideCount(0);
+  wide_.reserve(wideNodes);
+  wideParent_.reserve(wideNodes);
   wide_.emplace_back();
   wideParent_.push_back(~0u);
   if (binChild_[0] & kEmitter) {  // one emitter
@@ -406,25 +342,24 @@ void LightTree::setSlot(uint32_t w, int k, uint32_t bin) {
   wn.absMask[k] = nd.twoSided ? 0x7fffffffu : ~0u;
   if (binChild_[bin] & kEmitter) {
     wn.child[k] = binChild_[bin];
-    leaf_[binChild_[bin] & ~kEmitter] = w << 2 | uint32_t(k);
+    leaf_[binChild_[bin] & ~kEmitter] = w << kSlotBits | uint32_t(k);
   }
 }
 
-int LightTree::collapse(uint32_t bin, uint32_t w) {
-  // The wide node's children: the binary node's two, then, while fewer than four, the inner one
-  // of the largest box opened into its two (in place, keeping their order).
-  const auto inner = [this](uint32_t i) { return !(binChild_[i] & kEmitter); };
+int LightTree::wideChildren(uint32_t bin, uint32_t kids[kWidth]) const {
+  // The binary node's two, then, while fewer than eight, the inner one of the largest box
+  // opened into its two (in place, keeping their order).
   const auto size2 = [this](uint32_t i) {
     const vec3 d = bounds_[i].hi - bounds_[i].lo;
     return glm::dot(d, d);
   };
-  uint32_t kids[4] = {bin + 1, binChild_[bin], 0, 0};
+  kids[0] = bin + 1, kids[1] = binChild_[bin];
   int count = 2;
-  while (count < 4) {
+  while (count < kWidth) {
     int open = -1;
     float openSize = 0.f;
     for (int k = 0; k < count; ++k) {
-      if (!inner(kids[k])) continue;
+      if (binChild_[kids[k]] & kEmitter) continue;
       const float s2 = size2(kids[k]);
       if (open < 0 || s2 > openSize) open = k, openSize = s2;
     }
@@ -435,13 +370,29 @@ int LightTree::collapse(uint32_t bin, uint32_t w) {
     kids[open + 1] = binChild_[i];
     ++count;
   }
+  return count;
+}
+
+size_t LightTree::wideCount(uint32_t bin) const {
+  uint32_t kids[kWidth];
+  const int count = wideChildren(bin, kids);
+  size_t n = 1;
+  for (int k = 0; k < count; ++k)
+    if (!(binChild_[kids[k]] & kEmitter)) n += wideCount(kids[k]);
+  return n;
+}
+
+int LightTree::collapse(uint32_t bin, uint32_t w) {
+  const auto inner = [this](uint32_t i) { return !(binChild_[i] & kEmitter); };
+  uint32_t kids[kWidth];
+  const int count = wideChildren(bin, kids);
   int height = 0;
   for (int k = 0; k < count; ++k) {
     setSlot(w, k, kids[k]);
     if (inner(kids[k])) {
       const uint32_t c = uint32_t(wide_.size());
       wide_.emplace_back();
-      wideParent_.push_back(w << 2 | uint32_t(k));
+      wideParent_.push_back(w << kSlotBits | uint32_t(k));
       wide_[w].child[k] = c;
       height = std::max(height, collapse(kids[k], c));
     }
@@ -454,63 +405,39 @@ size_t LightTree::memoryBytes() const {
          leaf_.capacity() * sizeof(uint32_t);
 }
 
-// bound() for four children at once, written without branches: outside the bounding sphere
-// theta_b is its half-angle (cos, sin), inside it cos theta_b = -1 and sin theta_b = 0, for
-// which both orientation factors below are 1, as are they for a cone of every direction
-// (cos theta_o = -1, sin theta_o = 0); an empty slot has no power.
-void LightTree::bound4(const WideNode& w, const vec3& p, const vec3& n, bool oriented,
-                       float out[4]) {
-  const F4 dx = F4::all(p.x) - F4::load(w.cx), dy = F4::all(p.y) - F4::load(w.cy),
-           dz = F4::all(p.z) - F4::load(w.cz);
-  const F4 d2 = dx * dx + dy * dy + dz * dz;
-  const F4 r = F4::load(w.radius), r2 = r * r;
-  // power / clamped d^2 first: the division then runs beside the cosines' dependent chain,
-  // which the walk's next step waits for, instead of at its end.
-  const F4 clamped = max4(max4(d2, F4::all(0.25f) * r2), F4::all(1e-12f));
-  // At most 1e30, as below, and so never infinite (infinity x a cosine of 0 would be NaN).
-  const F4 scale = min4(F4::load(w.power) / clamped, F4::all(1e30f));
-  if (!oriented) {
-    scale.store(out);
+void LightTree::boundW(const WideNode& w, const vec3& p, const vec3& n, bool oriented,
+                       float out[kWidth]) {
+  const bool hasNormal = n != vec3(0.f);
+#ifdef PAPRSEK_LIGHT_TREE_AVX2
+  if (avx2_.load(std::memory_order_relaxed)) {
+    boundW8Avx2(w, p, n, hasNormal, oriented, out);
     return;
   }
-  const F4 zero = F4::all(0.f), one = F4::all(1.f);
-  const F4 outside = lt(r2, d2);
-  const F4 invD = select(outside, one / sqrt4(d2), zero);
-  const F4 sinB = r * invD;  // 0 inside
-  const F4 cosB = select(outside, sqrt4(max4(zero, one - sinB * sinB)), F4::all(-1.f));
-  // theta_x = max(0, theta_w - theta_o), then cos theta' = cos max(0, theta_x - theta_b).
-  const F4 cosW = ((F4::load(w.ax) * dx + F4::load(w.ay) * dy + F4::load(w.az) * dz) * invD) &
-                  F4::loadMask(w.absMask);
-  const F4 sinW = sqrt4(max4(zero, one - cosW * cosW));
-  const F4 cosO = F4::load(w.cosO), sinO = F4::load(w.sinO);
-  const F4 cut = lt(cosW, cosO);
-  const F4 cosX = select(cut, cosW * cosO + sinW * sinO, one);
-  const F4 sinX = select(cut, sinW * cosO - cosW * sinO, zero);
-  F4 f = select(le(cosX, cosB), cosX * cosB + sinX * sinB, one);
-  f = max4(f, zero);  // theta' >= pi/2: nothing below emits towards p
-  F4 fc = max4(cosX, zero);  // the same cosines towards the centre (no theta_b)
-  if (n != vec3(0.f)) {
-    const F4 ci = (F4::all(-n.x) * dx + F4::all(-n.y) * dy + F4::all(-n.z) * dz) * invD;
-    const F4 fi = select(le(ci, cosB), ci * cosB + sqrt4(max4(zero, one - ci * ci)) * sinB, one);
-    f = f * max4(fi, zero);  // 0: the node lies under p's horizon
-    fc = fc * max4(ci, zero);
-  }
-  // Inside the bounding sphere no direction: the bound's 1. Never above the bound (rounding),
-  // so that exactly the bound's zeros rule out.
-  fc = min4(select(outside, fc, one), f);
-  f = F4::all(kBoundWeight) * f + F4::all(1.f - kBoundWeight) * fc;
-  (scale * f).store(out);
+#endif
+  for (int g = 0; g < kWidth; g += 4) boundV<F4>(w, g, p, n, hasNormal, oriented, out + g);
 }
 
-bool LightTree::importances(const WideNode& w, const vec3& p, const vec3& n, float imp[4],
+namespace {
+// The sum of the importances in a fixed order (pairwise), the same in sample() and pmf().
+template <int W>
+inline float sumOf(const float* imp) {
+  if constexpr (W == 1) {
+    return imp[0];
+  } else {
+    return sumOf<W / 2>(imp) + sumOf<W / 2>(imp + W / 2);
+  }
+}
+}  // namespace
+
+bool LightTree::importances(const WideNode& w, const vec3& p, const vec3& n, float imp[kWidth],
                             float& total) const {
-  bound4(w, p, n, true, imp);
-  total = (imp[0] + imp[1]) + (imp[2] + imp[3]);
+  boundW(w, p, n, true, imp);
+  total = sumOf<kWidth>(imp);
   if (!(total > 0.f)) {
     // A node's bound can be positive where all its children's are zero: then by power and
     // distance alone, so that no pick ends without an emitter and the pmf sums to one.
-    bound4(w, p, n, false, imp);
-    total = (imp[0] + imp[1]) + (imp[2] + imp[3]);
+    boundW(w, p, n, false, imp);
+    total = sumOf<kWidth>(imp);
     if (!(total > 0.f)) return false;
   }
   return true;
@@ -518,9 +445,9 @@ bool LightTree::importances(const WideNode& w, const vec3& p, const vec3& n, flo
 
 float LightTree::leafImportance(uint32_t id, const vec3& p, const vec3& n) const {
   const uint32_t loc = leaf_[id];
-  alignas(16) float imp[4];
-  bound4(wide_[loc >> 2], p, n, true, imp);
-  return imp[loc & 3];
+  alignas(16) float imp[kWidth];
+  boundW(wide_[loc >> kSlotBits], p, n, true, imp);
+  return imp[loc & kSlotMask];
 }
 
 LightTree::Pick LightTree::sample(float u, const vec3& p, const vec3& n) const {
@@ -528,7 +455,7 @@ LightTree::Pick LightTree::sample(float u, const vec3& p, const vec3& n) const {
   uint32_t w = 0;
   float pmf = 1.f;
   for (;;) {
-    alignas(16) float imp[4];
+    alignas(16) float imp[kWidth];
     float total;
     if (!importances(wide_[w], p, n, imp, total)) return {};
     // The child k whose share of [0, total) holds x = u total: the first with x < c_k, c_k =
@@ -538,14 +465,18 @@ LightTree::Pick LightTree::sample(float u, const vec3& p, const vec3& n) const {
     // divisions the next node's bounds do not wait for (dividing the importances by total
     // first, as before, put a division between each node's bounds and the next).
     const float x = u * total;
-    const float c0 = imp[0], c1 = c0 + imp[1], c2 = c1 + imp[2], c3 = c2 + imp[3];
-    int k = int(c0 <= x) + int(c1 <= x) + int(c2 <= x) + int(c3 <= x);
-    const float cum[4] = {c0, c1, c2, c3};
-    float below = k > 0 ? cum[k - 1] : 0.f;  // the importances of the children before k
-    if (k == 4) {  // x past the rounded sum: the last child of positive importance
-      k = 3;
+    float cum[kWidth];
+    cum[0] = imp[0];
+    for (int j = 1; j < kWidth; ++j) cum[j] = cum[j - 1] + imp[j];
+    int k = 0;
+    for (int j = 0; j < kWidth; ++j) k += int(cum[j] <= x);
+    float below;
+    if (k == kWidth) {  // x past the rounded sum: the last child of positive importance
+      k = kWidth - 1;
       while (!(imp[k] > 0.f)) --k;
-      below = c3 - imp[k];
+      below = cum[kWidth - 1] - imp[k];
+    } else {
+      below = k > 0 ? cum[k - 1] : 0.f;  // the importances of the children before k
     }
     pmf *= imp[k] / total;
     u = std::clamp((x - below) / imp[k], 0.f, 0x1.fffffep-1f);
@@ -560,13 +491,14 @@ float LightTree::pmf(uint32_t id, const vec3& p, const vec3& n) const {
   // The root path, then the product from the top, in sample()'s order (bit for bit).
   uint32_t path[kMaxDepth];
   int len = 0;
-  for (uint32_t loc = leaf_[id]; loc != ~0u; loc = wideParent_[loc >> 2]) path[len++] = loc;
+  for (uint32_t loc = leaf_[id]; loc != ~0u; loc = wideParent_[loc >> kSlotBits])
+    path[len++] = loc;
   float pmf = 1.f;
   for (int k = len - 1; k >= 0; --k) {
-    alignas(16) float imp[4];
+    alignas(16) float imp[kWidth];
     float total;
-    if (!importances(wide_[path[k] >> 2], p, n, imp, total)) return 0.f;
-    pmf *= imp[path[k] & 3] / total;
+    if (!importances(wide_[path[k] >> kSlotBits], p, n, imp, total)) return 0.f;
+    pmf *= imp[path[k] & kSlotMask] / total;
   }
   return pmf;
 }

@@ -31,13 +31,16 @@
 // pmf() recomputes it bit for bit from the leaf's parents: a light that a BSDF ray hits gets
 // exactly the probability with which it is picked. Built once per scene: binned split choice
 // by the paper's surface-area-orientation heuristic, O(n log n), as a binary tree, which is then
-// collapsed into 4-wide nodes (each binary node's two children, the inner child of the largest
-// box opened into its two until there are four, as wide BVHs for rays are built):
-// a walk reads half as many levels, and the four bounds of a node are one pass of SSE
-// arithmetic (the children stored side by side), where the binary walk evaluated two bounds
-// per level one at a time.
+// collapsed into 8-wide nodes (each binary node's two children, the inner child of the largest
+// box opened into its two until there are eight, as wide BVHs for rays are built): a walk
+// reads a third as many levels as the binary tree's, and the eight bounds of a node are one
+// pass of vector arithmetic over the children stored side by side: AVX where the processor has
+// AVX2 (light_tree_avx2.cpp, chosen at run time), two passes of SSE otherwise, the same bounds
+// bit for bit. (A pick and a pmf at 10,000 emitters: 469 ns with 4-wide nodes and SSE, 482 ns
+// with 8-wide nodes and SSE, 362 ns with 8-wide nodes and AVX; docs/measurements/many-lights.md.)
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -64,12 +67,14 @@ class LightTree {
 
   bool empty() const { return wide_.empty(); }
   size_t leafCount() const { return leaf_.size(); }
-  /// Wide (4-child) nodes.
+  /// Children per wide node.
+  static constexpr int kWidth = 8;
+  /// Wide (kWidth-child) nodes.
   size_t nodeCount() const { return wide_.size(); }
   /// Levels of wide nodes.
   int depth() const { return depth_; }
   /// The importance of emitter `id` alone, seen from (p, n), as the traversal computes it
-  /// (4-wide).
+  /// (wide).
   float leafImportance(uint32_t id, const vec3& p, const vec3& n) const;
   /// Bytes held by the tree (wide nodes, parent links, leaf index).
   size_t memoryBytes() const;
@@ -84,8 +89,14 @@ class LightTree {
   /// Probability that sample() from (p, n) returns `id`.
   float pmf(uint32_t id, const vec3& p, const vec3& n) const;
 
+  /// Whether the bounds are computed with AVX2 (true by default where the processor has it and
+  /// the build has the AVX2 path; the same picks and pmfs bit for bit either way). `on` false:
+  /// SSE only, as on a processor without AVX2 (for tests and benchmarks). Returns the setting.
+  static bool useAvx2(bool on);
+  static bool usesAvx2();
+
   /// The importance above of a box, power and cone, seen from (p, n); `oriented` false:
-  /// power / max(d^2, r^2 / 4) alone. Scalar: the reference the 4-wide traversal is tested
+  /// power / max(d^2, r^2 / 4) alone. Scalar: the reference the wide traversal is tested
   /// against.
   static float importance(const LightBounds& b, const vec3& p, const vec3& n, bool oriented = true);
 
@@ -114,29 +125,41 @@ class LightTree {
     bool leaf = false;
     bool twoSided = false;
   };
-  /// What the traversal reads: four children's bounds side by side (structure of arrays), so
-  /// that one pass of 4-wide arithmetic gives all four importance bounds. An empty slot has no
-  /// power (its bound is 0). 192 bytes, three cache lines.
+  /// What the traversal reads: the children's bounds side by side (structure of arrays), so
+  /// that a pass of vector arithmetic gives all their importance bounds. An empty slot has no
+  /// power (its bound is 0).
   struct alignas(64) WideNode {
-    float cx[4] = {}, cy[4] = {}, cz[4] = {};
-    float radius[4] = {};                      ///< of the bounding sphere
-    float ax[4] = {}, ay[4] = {}, az[4] = {};  ///< cone axis
-    float cosO[4] = {-1.f, -1.f, -1.f, -1.f};  ///< cone half-angle theta_o (cos -1, sin 0:
-    float sinO[4] = {};                        ///< every direction)
-    float power[4] = {};
-    uint32_t absMask[4] = {~0u, ~0u, ~0u, ~0u};  ///< 0x7fffffff: two-sided (|cos theta_w|)
-    uint32_t child[4] = {};                      ///< kEmitter | id, or a wide node's index
+    WideNode();
+    float cx[kWidth], cy[kWidth], cz[kWidth];
+    float radius[kWidth];                    ///< of the bounding sphere
+    float ax[kWidth], ay[kWidth], az[kWidth];  ///< cone axis
+    float cosO[kWidth];                      ///< cone half-angle theta_o (cos -1, sin 0:
+    float sinO[kWidth];                      ///< every direction)
+    float power[kWidth];
+    uint32_t absMask[kWidth];  ///< 0x7fffffff: two-sided (|cos theta_w|)
+    uint32_t child[kWidth];    ///< kEmitter | id, or a wide node's index
   };
+  static constexpr int kSlotBits = kWidth == 4 ? 2 : kWidth == 8 ? 3 : 4;
+  static constexpr uint32_t kSlotMask = (1u << kSlotBits) - 1;
   /// Slot k of wide node w: binary node `bin` (its emitter, if a leaf).
   void setSlot(uint32_t w, int k, uint32_t bin);
   static constexpr uint32_t kEmitter = 0x80000000u;
   static Node compact(const LightBounds& b);
   static float bound(const Node& b, const vec3& p, const vec3& n, bool oriented);
-  /// The four children's importance bounds at wide node w (the scalar bound() lane by lane).
-  static void bound4(const WideNode& w, const vec3& p, const vec3& n, bool oriented, float out[4]);
-  /// The four children's importances at wide node w from (p, n) and their sum `total` (child k's
+  /// The children's importance bounds at wide node w (the scalar bound() lane by lane).
+  static void boundW(const WideNode& w, const vec3& p, const vec3& n, bool oriented,
+                     float out[kWidth]);
+  /// Children g.. of boundW(), as many as the vector type V has lanes (light_tree_simd.h).
+  template <class V>
+  static void boundV(const WideNode& w, int g, const vec3& p, const vec3& n, bool hasNormal,
+                     bool oriented, float* out);
+  /// boundW() by 8-lane AVX (light_tree_avx2.cpp): the same bounds bit for bit.
+  static void boundW8Avx2(const WideNode& w, const vec3& p, const vec3& n, bool hasNormal,
+                          bool oriented, float out[kWidth]);
+  static std::atomic<bool> avx2_;
+  /// The children's importances at wide node w from (p, n) and their sum `total` (child k's
   /// probability: imp[k] / total); false when none can light p.
-  bool importances(const WideNode& w, const vec3& p, const vec3& n, float imp[4],
+  bool importances(const WideNode& w, const vec3& p, const vec3& n, float imp[kWidth],
                    float& total) const;
   struct Item;
   /// Builds the binary subtree of [begin, end) at node `index`; returns its height.
@@ -144,12 +167,18 @@ class LightTree {
   /// Collapses the binary subtree at `bin` into the wide node `w` and those below it; returns
   /// the height in wide nodes.
   int collapse(uint32_t bin, uint32_t w);
+  /// The children of the wide node that binary node `bin` becomes (binary node indices);
+  /// returns how many (2 to kWidth).
+  int wideChildren(uint32_t bin, uint32_t kids[kWidth]) const;
+  /// The wide nodes the binary subtree at `bin` collapses into.
+  size_t wideCount(uint32_t bin) const;
   /// Subtrees of at least this many emitters build their two children in parallel.
   static constexpr size_t kParallelCount = 16384;
 
   std::vector<WideNode> wide_;
-  std::vector<uint32_t> wideParent_;  ///< per wide node: parent << 2 | slot; the root's: ~0
-  std::vector<uint32_t> leaf_;        ///< per id: wide node << 2 | slot
+  std::vector<uint32_t> wideParent_;  ///< per wide node: parent << kSlotBits | slot; the
+                                      ///< root's: ~0
+  std::vector<uint32_t> leaf_;        ///< per id: wide node << kSlotBits | slot
   std::vector<uint32_t> binChild_;    ///< during the build, per binary node: kEmitter | id, or
                                       ///< the second child (the first follows the node)
   std::vector<float> theta_;          ///< during the build: each node's cone half-angle

@@ -1,0 +1,17 @@
+// The light tree's bounds by AVX, eight children at a time. Built with -mavx2 (renderer/
+// CMakeLists.txt) and called by LightTree::boundW() only where the processor has AVX2: this
+// file must define nothing but that, since any inline function it instantiated could be
+// linked in place of the SSE build's copy.
+#include "lights/light_tree_simd.h"
+
+namespace paprsek {
+
+#ifdef PAPRSEK_LIGHT_TREE_F8
+void LightTree::boundW8Avx2(const WideNode& w, const vec3& p, const vec3& n, bool hasNormal,
+                            bool oriented, float out[kWidth]) {
+  static_assert(kWidth % 8 == 0);
+  for (int g = 0; g < kWidth; g += 8) boundV<F8>(w, g, p, n, hasNormal, oriented, out + g);
+}
+#endif
+
+}  // namespace paprsek

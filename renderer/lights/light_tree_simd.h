@@ -1,0 +1,205 @@
+// The vector arithmetic of the light tree's importance bounds, shared by light_tree.cpp (SSE,
+// four children at a time) and light_tree_avx2.cpp (AVX, eight at a time; built with -mavx2 and
+// called only where the processor has AVX2). Internal: include it from those two files only.
+// Everything here is a template or has internal linkage, so no function compiled with AVX
+// instructions can stand in for one that runs everywhere.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#include "lights/light_tree.h"
+
+#if !defined(PAPRSEK_NO_SIMD) && (defined(__SSE2__) || defined(_M_X64))
+#include <emmintrin.h>
+#define PAPRSEK_LIGHT_TREE_SSE 1
+#endif
+#if !defined(PAPRSEK_NO_SIMD) && defined(__AVX2__)
+#include <immintrin.h>
+#define PAPRSEK_LIGHT_TREE_F8 1
+#endif
+
+namespace paprsek {
+namespace {
+
+// Four floats computed side by side: SSE where there is SSE, a loop of four otherwise (the same
+// IEEE operations lane by lane either way: add, sub, mul, div, sqrt, min, max are exact-rounded).
+#ifdef PAPRSEK_LIGHT_TREE_SSE
+struct F4 {
+  __m128 v;
+  static F4 load(const float* p) { return {_mm_load_ps(p)}; }
+  static F4 loadMask(const uint32_t* p) {
+    return {_mm_castsi128_ps(_mm_load_si128(reinterpret_cast<const __m128i*>(p)))};
+  }
+  static F4 all(float x) { return {_mm_set1_ps(x)}; }
+  void store(float* p) const { _mm_storeu_ps(p, v); }
+};
+inline F4 operator+(F4 a, F4 b) { return {_mm_add_ps(a.v, b.v)}; }
+inline F4 operator-(F4 a, F4 b) { return {_mm_sub_ps(a.v, b.v)}; }
+inline F4 operator*(F4 a, F4 b) { return {_mm_mul_ps(a.v, b.v)}; }
+inline F4 operator/(F4 a, F4 b) { return {_mm_div_ps(a.v, b.v)}; }
+inline F4 operator&(F4 a, F4 b) { return {_mm_and_ps(a.v, b.v)}; }
+inline F4 sqrtv(F4 a) { return {_mm_sqrt_ps(a.v)}; }
+inline F4 minv(F4 a, F4 b) { return {_mm_min_ps(a.v, b.v)}; }
+inline F4 maxv(F4 a, F4 b) { return {_mm_max_ps(a.v, b.v)}; }
+inline F4 lt(F4 a, F4 b) { return {_mm_cmplt_ps(a.v, b.v)}; }
+inline F4 le(F4 a, F4 b) { return {_mm_cmple_ps(a.v, b.v)}; }
+/// m ? a : b, lane by lane (m: all ones or all zeros).
+inline F4 select(F4 m, F4 a, F4 b) {
+  return {_mm_or_ps(_mm_and_ps(m.v, a.v), _mm_andnot_ps(m.v, b.v))};
+}
+#else
+struct F4 {
+  float v[4];
+  static F4 load(const float* p) { return {{p[0], p[1], p[2], p[3]}}; }
+  static F4 loadMask(const uint32_t* p) {
+    F4 r;
+    std::memcpy(r.v, p, sizeof r.v);
+    return r;
+  }
+  static F4 all(float x) { return {{x, x, x, x}}; }
+  void store(float* p) const { std::memcpy(p, v, sizeof v); }
+};
+template <typename Op>
+inline F4 lanes(F4 a, F4 b, Op op) {
+  F4 r;
+  for (int k = 0; k < 4; ++k) r.v[k] = op(a.v[k], b.v[k]);
+  return r;
+}
+inline uint32_t bitsOf(float x) {
+  uint32_t u;
+  std::memcpy(&u, &x, 4);
+  return u;
+}
+inline float floatOf(uint32_t u) {
+  float x;
+  std::memcpy(&x, &u, 4);
+  return x;
+}
+inline F4 operator+(F4 a, F4 b) {
+  return lanes(a, b, [](float x, float y) { return x + y; });
+}
+inline F4 operator-(F4 a, F4 b) {
+  return lanes(a, b, [](float x, float y) { return x - y; });
+}
+inline F4 operator*(F4 a, F4 b) {
+  return lanes(a, b, [](float x, float y) { return x * y; });
+}
+inline F4 operator/(F4 a, F4 b) {
+  return lanes(a, b, [](float x, float y) { return x / y; });
+}
+inline F4 operator&(F4 a, F4 b) {
+  return lanes(a, b, [](float x, float y) { return floatOf(bitsOf(x) & bitsOf(y)); });
+}
+inline F4 sqrtv(F4 a) {
+  return lanes(a, a, [](float x, float) { return std::sqrt(x); });
+}
+inline F4 minv(F4 a, F4 b) {
+  return lanes(a, b, [](float x, float y) { return x < y ? x : y; });
+}
+inline F4 maxv(F4 a, F4 b) {
+  return lanes(a, b, [](float x, float y) { return x > y ? x : y; });
+}
+inline F4 lt(F4 a, F4 b) {
+  return lanes(a, b, [](float x, float y) { return floatOf(x < y ? ~0u : 0u); });
+}
+inline F4 le(F4 a, F4 b) {
+  return lanes(a, b, [](float x, float y) { return floatOf(x <= y ? ~0u : 0u); });
+}
+inline F4 select(F4 m, F4 a, F4 b) {
+  F4 r;
+  for (int k = 0; k < 4; ++k) r.v[k] = bitsOf(m.v[k]) ? a.v[k] : b.v[k];
+  return r;
+}
+#endif
+
+#ifdef PAPRSEK_LIGHT_TREE_F8
+// Eight floats: AVX (compiled only into light_tree_avx2.cpp, which runs where the processor has
+// AVX2). The same IEEE operations as F4's lane by lane, so the same bounds bit for bit.
+struct F8 {
+  __m256 v;
+  static F8 load(const float* p) { return {_mm256_load_ps(p)}; }
+  static F8 loadMask(const uint32_t* p) {
+    return {_mm256_castsi256_ps(_mm256_load_si256(reinterpret_cast<const __m256i*>(p)))};
+  }
+  static F8 all(float x) { return {_mm256_set1_ps(x)}; }
+  void store(float* p) const { _mm256_storeu_ps(p, v); }
+};
+inline F8 operator+(F8 a, F8 b) { return {_mm256_add_ps(a.v, b.v)}; }
+inline F8 operator-(F8 a, F8 b) { return {_mm256_sub_ps(a.v, b.v)}; }
+inline F8 operator*(F8 a, F8 b) { return {_mm256_mul_ps(a.v, b.v)}; }
+inline F8 operator/(F8 a, F8 b) { return {_mm256_div_ps(a.v, b.v)}; }
+inline F8 operator&(F8 a, F8 b) { return {_mm256_and_ps(a.v, b.v)}; }
+inline F8 sqrtv(F8 a) { return {_mm256_sqrt_ps(a.v)}; }
+inline F8 minv(F8 a, F8 b) { return {_mm256_min_ps(a.v, b.v)}; }
+inline F8 maxv(F8 a, F8 b) { return {_mm256_max_ps(a.v, b.v)}; }
+inline F8 lt(F8 a, F8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LT_OS)}; }
+inline F8 le(F8 a, F8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LE_OS)}; }
+/// m ? a : b, lane by lane (m: all ones or all zeros).
+inline F8 select(F8 m, F8 a, F8 b) { return {_mm256_blendv_ps(b.v, a.v, m.v)}; }
+#endif
+
+}  // namespace
+
+// bound() for the children g.. of a wide node, as many as V has lanes, written without
+// branches: outside the bounding sphere theta_b is its half-angle (cos, sin), inside it
+// cos theta_b = -1 and sin theta_b = 0, for which both orientation factors below are 1, as are
+// they for a cone of every direction (cos theta_o = -1, sin theta_o = 0); an empty slot has no
+// power. hasNormal: n is not 0.
+template <class V>
+void LightTree::boundV(const WideNode& w, int g, const vec3& p, const vec3& n, bool hasNormal,
+                      bool oriented, float* out) {
+  const V dx = V::all(p.x) - V::load(w.cx + g), dy = V::all(p.y) - V::load(w.cy + g),
+           dz = V::all(p.z) - V::load(w.cz + g);
+  const V d2 = dx * dx + dy * dy + dz * dz;
+  const V r = V::load(w.radius + g), r2 = r * r;
+  // power / clamped d^2 first: the division then runs beside the cosines' dependent chain,
+  // which the walk's next step waits for, instead of at its end.
+  const V clamped = maxv(maxv(d2, V::all(0.25f) * r2), V::all(1e-12f));
+  // At most 1e30, as below, and so never infinite (infinity x a cosine of 0 would be NaN).
+  const V scale = minv(V::load(w.power + g) / clamped, V::all(1e30f));
+  if (!oriented) {
+    scale.store(out);
+    return;
+  }
+  // The cosines and sines of the angles below times D = |d| (as dot products with d give
+  // them), so that no quotient waits on the square root of d^2: one reciprocal 1 / d^2, which
+  // runs beside them, scales the products at the end. Inside the bounding sphere (no direction)
+  // every factor is the bound's 1.
+  const V zero = V::all(0.f), one = V::all(1.f);
+  const V outside = lt(r2, d2);
+  const V invD2 = one / maxv(d2, V::all(1e-30f));
+  const V dist = sqrtv(d2);
+  const V cosBD = sqrtv(maxv(zero, d2 - r2));  // cos theta_b x D; sin theta_b x D = r
+  // theta_x = max(0, theta_w - theta_o), then cos theta' = cos max(0, theta_x - theta_b).
+  const V cosWD =
+      (V::load(w.ax + g) * dx + V::load(w.ay + g) * dy + V::load(w.az + g) * dz) &
+      V::loadMask(w.absMask + g);
+  const V sinWD = sqrtv(maxv(zero, d2 - cosWD * cosWD));
+  const V cosO = V::load(w.cosO + g), sinO = V::load(w.sinO + g);
+  const V cut = lt(cosWD, cosO * dist);
+  const V cosXD = select(cut, cosWD * cosO + sinWD * sinO, dist);
+  const V sinXD = select(cut, sinWD * cosO - cosWD * sinO, zero);
+  // cos theta' x d^2; theta' >= pi/2 (at most 0): nothing below emits towards p.
+  const V f2 = maxv(select(le(cosXD, cosBD), cosXD * cosBD + sinXD * r, d2), zero);
+  V fc2 = maxv(cosXD, zero);  // the same cosine towards the centre (no theta_b), x D
+  V f = f2 * invD2;
+  if (hasNormal) {
+    const V ciD = V::all(-n.x) * dx + V::all(-n.y) * dy + V::all(-n.z) * dz;  // cos theta_i x D
+    const V siD = sqrtv(maxv(zero, d2 - ciD * ciD));
+    // cos theta'_i x d^2; 0: the node lies under p's horizon.
+    const V fi2 = maxv(select(le(ciD, cosBD), ciD * cosBD + siD * r, d2), zero);
+    f = f * (fi2 * invD2);
+    fc2 = fc2 * maxv(ciD, zero);
+  } else {
+    fc2 = fc2 * dist;
+  }
+  f = select(outside, f, one);
+  // Never above the bound (rounding), so that exactly the bound's zeros rule out.
+  V fc = minv(select(outside, fc2 * invD2, one), f);
+  f = V::all(kBoundWeight) * f + V::all(1.f - kBoundWeight) * fc;
+  (scale * f).store(out);
+}
+
+}  // namespace paprsek
