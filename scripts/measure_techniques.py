@@ -146,7 +146,9 @@ def veach():
 LIGHT_SCENES = [
     # name, description, resolution, reference spp
     ("many-lights", "72 lights whose powers span five orders of magnitude", (320, 200), 4096),
-    ("many-lights-rooms", "11,200 emitters in eight rooms, almost all occluded or far", (160, 100), 4096),
+    # The rooms at 16384 spp: tree's error at 10 s is about 1/300 of a sample's, and a 4096-spp
+    # reference's own noise added about 6 % to it (to power's, nine times larger, under 1 %).
+    ("many-lights-rooms", "11,200 emitters in eight rooms, almost all occluded or far", (160, 100), 16384),
 ]
 LIGHT_STRATEGIES = ["all", "uniform", "power", "heuristic", "tree"]
 
