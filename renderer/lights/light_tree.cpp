@@ -89,9 +89,8 @@ bool LightTree::usesAvx2() { return avx2_.load(std::memory_order_relaxed); }
 
 LightTree::WideNode::WideNode() {
   for (int k = 0; k < kWidth; ++k) {
-    cx[k] = cy[k] = cz[k] = radius[k] = ax[k] = ay[k] = az[k] = sinO[k] = power[k] = 0.f;
+    cx[k] = cy[k] = cz[k] = radius[k] = ax[k] = ay[k] = az[k] = power[k] = 0.f;
     cosO[k] = -1.f;
-    absMask[k] = ~0u;
     child[k] = 0;
   }
 }
@@ -334,12 +333,11 @@ void LightTree::setSlot(uint32_t w, int k, uint32_t bin) {
   const Node nd = compact(bounds_[bin]);
   WideNode& wn = wide_[w];
   wn.cx[k] = nd.center.x, wn.cy[k] = nd.center.y, wn.cz[k] = nd.center.z;
-  wn.radius[k] = std::sqrt(nd.radius2);
+  const float radius = std::sqrt(nd.radius2);
+  wn.radius[k] = nd.twoSided ? -radius : radius;  // -0 for a two-sided point: the sign bit
   wn.ax[k] = nd.axis.x, wn.ay[k] = nd.axis.y, wn.az[k] = nd.axis.z;
   wn.cosO[k] = nd.cosTheta0 <= -1.f ? -1.f : std::min(nd.cosTheta0, 1.f);
-  wn.sinO[k] = safeSqrt(1.f - wn.cosO[k] * wn.cosO[k]);
   wn.power[k] = nd.power;
-  wn.absMask[k] = nd.twoSided ? 0x7fffffffu : ~0u;
   if (binChild_[bin] & kEmitter) {
     wn.child[k] = binChild_[bin];
     leaf_[binChild_[bin] & ~kEmitter] = w << kSlotBits | uint32_t(k);

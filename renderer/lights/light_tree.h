@@ -131,13 +131,11 @@ class LightTree {
   struct alignas(64) WideNode {
     WideNode();
     float cx[kWidth], cy[kWidth], cz[kWidth];
-    float radius[kWidth];                    ///< of the bounding sphere
+    float radius[kWidth];  ///< of the bounding sphere; negative (the sign bit): two-sided
     float ax[kWidth], ay[kWidth], az[kWidth];  ///< cone axis
-    float cosO[kWidth];                      ///< cone half-angle theta_o (cos -1, sin 0:
-    float sinO[kWidth];                      ///< every direction)
+    float cosO[kWidth];  ///< cos of the cone's half-angle theta_o (-1: every direction)
     float power[kWidth];
-    uint32_t absMask[kWidth];  ///< 0x7fffffff: two-sided (|cos theta_w|)
-    uint32_t child[kWidth];    ///< kEmitter | id, or a wide node's index
+    uint32_t child[kWidth];  ///< kEmitter | id, or a wide node's index
   };
   static constexpr int kSlotBits = kWidth == 4 ? 2 : kWidth == 8 ? 3 : 4;
   static constexpr uint32_t kSlotMask = (1u << kSlotBits) - 1;

@@ -29,10 +29,8 @@ namespace {
 struct F4 {
   __m128 v;
   static F4 load(const float* p) { return {_mm_load_ps(p)}; }
-  static F4 loadMask(const uint32_t* p) {
-    return {_mm_castsi128_ps(_mm_load_si128(reinterpret_cast<const __m128i*>(p)))};
-  }
   static F4 all(float x) { return {_mm_set1_ps(x)}; }
+  static F4 allBits(uint32_t b) { return {_mm_castsi128_ps(_mm_set1_epi32(int(b)))}; }
   void store(float* p) const { _mm_storeu_ps(p, v); }
 };
 inline F4 operator+(F4 a, F4 b) { return {_mm_add_ps(a.v, b.v)}; }
@@ -40,6 +38,8 @@ inline F4 operator-(F4 a, F4 b) { return {_mm_sub_ps(a.v, b.v)}; }
 inline F4 operator*(F4 a, F4 b) { return {_mm_mul_ps(a.v, b.v)}; }
 inline F4 operator/(F4 a, F4 b) { return {_mm_div_ps(a.v, b.v)}; }
 inline F4 operator&(F4 a, F4 b) { return {_mm_and_ps(a.v, b.v)}; }
+/// ~a & b, bit by bit.
+inline F4 andnot(F4 a, F4 b) { return {_mm_andnot_ps(a.v, b.v)}; }
 inline F4 sqrtv(F4 a) { return {_mm_sqrt_ps(a.v)}; }
 inline F4 minv(F4 a, F4 b) { return {_mm_min_ps(a.v, b.v)}; }
 inline F4 maxv(F4 a, F4 b) { return {_mm_max_ps(a.v, b.v)}; }
@@ -53,12 +53,8 @@ inline F4 select(F4 m, F4 a, F4 b) {
 struct F4 {
   float v[4];
   static F4 load(const float* p) { return {{p[0], p[1], p[2], p[3]}}; }
-  static F4 loadMask(const uint32_t* p) {
-    F4 r;
-    std::memcpy(r.v, p, sizeof r.v);
-    return r;
-  }
   static F4 all(float x) { return {{x, x, x, x}}; }
+  static F4 allBits(uint32_t b);
   void store(float* p) const { std::memcpy(p, v, sizeof v); }
 };
 template <typename Op>
@@ -89,8 +85,12 @@ inline F4 operator*(F4 a, F4 b) {
 inline F4 operator/(F4 a, F4 b) {
   return lanes(a, b, [](float x, float y) { return x / y; });
 }
+inline F4 F4::allBits(uint32_t b) { return all(floatOf(b)); }
 inline F4 operator&(F4 a, F4 b) {
   return lanes(a, b, [](float x, float y) { return floatOf(bitsOf(x) & bitsOf(y)); });
+}
+inline F4 andnot(F4 a, F4 b) {
+  return lanes(a, b, [](float x, float y) { return floatOf(~bitsOf(x) & bitsOf(y)); });
 }
 inline F4 sqrtv(F4 a) {
   return lanes(a, a, [](float x, float) { return std::sqrt(x); });
@@ -120,10 +120,8 @@ inline F4 select(F4 m, F4 a, F4 b) {
 struct F8 {
   __m256 v;
   static F8 load(const float* p) { return {_mm256_load_ps(p)}; }
-  static F8 loadMask(const uint32_t* p) {
-    return {_mm256_castsi256_ps(_mm256_load_si256(reinterpret_cast<const __m256i*>(p)))};
-  }
   static F8 all(float x) { return {_mm256_set1_ps(x)}; }
+  static F8 allBits(uint32_t b) { return {_mm256_castsi256_ps(_mm256_set1_epi32(int(b)))}; }
   void store(float* p) const { _mm256_storeu_ps(p, v); }
 };
 inline F8 operator+(F8 a, F8 b) { return {_mm256_add_ps(a.v, b.v)}; }
@@ -131,6 +129,7 @@ inline F8 operator-(F8 a, F8 b) { return {_mm256_sub_ps(a.v, b.v)}; }
 inline F8 operator*(F8 a, F8 b) { return {_mm256_mul_ps(a.v, b.v)}; }
 inline F8 operator/(F8 a, F8 b) { return {_mm256_div_ps(a.v, b.v)}; }
 inline F8 operator&(F8 a, F8 b) { return {_mm256_and_ps(a.v, b.v)}; }
+inline F8 andnot(F8 a, F8 b) { return {_mm256_andnot_ps(a.v, b.v)}; }
 inline F8 sqrtv(F8 a) { return {_mm256_sqrt_ps(a.v)}; }
 inline F8 minv(F8 a, F8 b) { return {_mm256_min_ps(a.v, b.v)}; }
 inline F8 maxv(F8 a, F8 b) { return {_mm256_max_ps(a.v, b.v)}; }
@@ -153,7 +152,10 @@ void LightTree::boundV(const WideNode& w, int g, const vec3& p, const vec3& n, b
   const V dx = V::all(p.x) - V::load(w.cx + g), dy = V::all(p.y) - V::load(w.cy + g),
            dz = V::all(p.z) - V::load(w.cz + g);
   const V d2 = dx * dx + dy * dy + dz * dz;
-  const V r = V::load(w.radius + g), r2 = r * r;
+  // The radius's sign bit marks a two-sided slot (|cos theta_w| below).
+  const V signedR = V::load(w.radius + g);
+  const V twoSided = signedR & V::allBits(0x80000000u);
+  const V r = andnot(V::allBits(0x80000000u), signedR), r2 = r * r;
   // power / clamped d^2 first: the division then runs beside the cosines' dependent chain,
   // which the walk's next step waits for, instead of at its end.
   const V clamped = maxv(maxv(d2, V::all(0.25f) * r2), V::all(1e-12f));
@@ -173,11 +175,10 @@ void LightTree::boundV(const WideNode& w, int g, const vec3& p, const vec3& n, b
   const V dist = sqrtv(d2);
   const V cosBD = sqrtv(maxv(zero, d2 - r2));  // cos theta_b x D; sin theta_b x D = r
   // theta_x = max(0, theta_w - theta_o), then cos theta' = cos max(0, theta_x - theta_b).
-  const V cosWD =
-      (V::load(w.ax + g) * dx + V::load(w.ay + g) * dy + V::load(w.az + g) * dz) &
-      V::loadMask(w.absMask + g);
+  const V cosWD = andnot(
+      twoSided, V::load(w.ax + g) * dx + V::load(w.ay + g) * dy + V::load(w.az + g) * dz);
   const V sinWD = sqrtv(maxv(zero, d2 - cosWD * cosWD));
-  const V cosO = V::load(w.cosO + g), sinO = V::load(w.sinO + g);
+  const V cosO = V::load(w.cosO + g), sinO = sqrtv(maxv(zero, one - cosO * cosO));
   const V cut = lt(cosWD, cosO * dist);
   const V cosXD = select(cut, cosWD * cosO + sinWD * sinO, dist);
   const V sinXD = select(cut, sinWD * cosO - cosWD * sinO, zero);
