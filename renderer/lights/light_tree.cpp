@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cassert>
 
-#include <cstring>
-
 #include <tbb/parallel_invoke.h>
 
 #include "lights/light_tree_simd.h"
@@ -66,9 +64,6 @@ float surfaceArea(const vec3& lo, const vec3& hi) {
   return 2.f * (d.x * d.y + d.y * d.z + d.z * d.x);
 }
 
-}  // namespace
-
-namespace {
 bool cpuHasAvx2() {
 #if defined(PAPRSEK_LIGHT_TREE_AVX2) && (defined(__GNUC__) || defined(__clang__))
   return __builtin_cpu_supports("avx2");
@@ -76,6 +71,17 @@ bool cpuHasAvx2() {
   return false;
 #endif
 }
+
+// The sum of the importances in a fixed order (pairwise), the same in sample() and pmf().
+template <int W>
+inline float sumOf(const float* imp) {
+  if constexpr (W == 1) {
+    return imp[0];
+  } else {
+    return sumOf<W / 2>(imp) + sumOf<W / 2>(imp + W / 2);
+  }
+}
+
 }  // namespace
 
 std::atomic<bool> LightTree::avx2_{cpuHasAvx2()};
@@ -414,18 +420,6 @@ void LightTree::boundW(const WideNode& w, const vec3& p, const vec3& n, bool ori
 #endif
   for (int g = 0; g < kWidth; g += 4) boundV<F4>(w, g, p, n, hasNormal, oriented, out + g);
 }
-
-namespace {
-// The sum of the importances in a fixed order (pairwise), the same in sample() and pmf().
-template <int W>
-inline float sumOf(const float* imp) {
-  if constexpr (W == 1) {
-    return imp[0];
-  } else {
-    return sumOf<W / 2>(imp) + sumOf<W / 2>(imp + W / 2);
-  }
-}
-}  // namespace
 
 bool LightTree::importances(const WideNode& w, const vec3& p, const vec3& n, float imp[kWidth],
                             float& total) const {

@@ -41,6 +41,7 @@
 #pragma once
 
 #include <atomic>
+#include <bit>
 #include <cstdint>
 #include <vector>
 
@@ -137,7 +138,8 @@ class LightTree {
     float power[kWidth];
     uint32_t child[kWidth];  ///< kEmitter | id, or a wide node's index
   };
-  static constexpr int kSlotBits = kWidth == 4 ? 2 : kWidth == 8 ? 3 : 4;
+  static_assert(std::has_single_bit(unsigned(kWidth)));
+  static constexpr int kSlotBits = std::countr_zero(unsigned(kWidth));
   static constexpr uint32_t kSlotMask = (1u << kSlotBits) - 1;
   /// Slot k of wide node w: binary node `bin` (its emitter, if a leaf).
   void setSlot(uint32_t w, int k, uint32_t bin);
