@@ -119,6 +119,9 @@ settings (any command that renders; the scene file's "render" object sets defaul
   --sampler independent|sobol|zsobol|correlated   random numbers (default sobol)
   --sampler-spp N         zsobol: the spp its blue noise is laid out for (default: --spp)
   --light-sampling area|solid-angle|auto  emitting triangles by area or solid angle (default area)
+  --tree-importance bsdf|cosine           what --lights tree weighs nodes by at the receiver:
+                          the BSDF's lobe (GGX: near the mirror direction) or the cosine alone
+                          (default bsdf)
 )";
 
 }  // namespace

@@ -149,8 +149,19 @@ LIGHT_SCENES = [
     # The rooms at 16384 spp: tree's error at 10 s is about 1/300 of a sample's, and a 4096-spp
     # reference's own noise added about 6 % to it (to power's, nine times larger, under 1 %).
     ("many-lights-rooms", "11,200 emitters in eight rooms, almost all occluded or far", (160, 100), 16384),
+    # Four lights over four glossy plates: where the tree's GGX lobe weighs most.
+    ("veach-mis", "four lights of four sizes over four glossy plates (full path tracing)", (384, 256), 4096),
 ]
-LIGHT_STRATEGIES = ["all", "uniform", "power", "heuristic", "tree"]
+# label: flags. `tree` weighs GGX receivers by their lobe (the default); `tree-cosine` by the
+# cosine alone, as before 2026-12-22.
+LIGHT_STRATEGIES = {
+    "all": ["--lights", "all"],
+    "uniform": ["--lights", "uniform"],
+    "power": ["--lights", "power"],
+    "heuristic": ["--lights", "heuristic"],
+    "tree": ["--lights", "tree"],
+    "tree-cosine": ["--lights", "tree", "--tree-importance", "cosine"],
+}
 
 
 def lights():
@@ -162,6 +173,8 @@ def lights():
         "reference's own noise is part of every relMSE). Efficiency = 1 / (relMSE x seconds).",
         "`uniform`, `power` and `tree` pick among emitters (each triangle of a mesh light is one);",
         "`all` and `heuristic`'s first vertices shoot one ray per light (a mesh is one light).",
+        "`tree` weighs a GGX receiver's nodes by its lobe, `tree-cosine` by the cosine alone",
+        "(`--tree-importance`).",
         f"Produced by `scripts/measure_techniques.py{f' --rounds {ROUNDS}' if ROUNDS > 1 else ''} lights`"
         " (scenes: `scripts/make_many_lights_scene.py`).",
         "",
@@ -175,8 +188,9 @@ def lights():
         for rnd in range(ROUNDS):
             for i, ls in enumerate(LIGHT_STRATEGIES):
                 img = os.path.join(OUT, f"{name}-{ls}.exr")
-                seed = i + 1 + len(LIGHT_STRATEGIES) * rnd
-                secs, msps, mrps = render(scene, img, res + ["--time", str(t), "--lights", ls, "--seed", str(seed)])
+                # The first five keep the seeds of the runs before `tree-cosine` was added.
+                seed = i + 1 + 5 * rnd if i < 5 else 101 + rnd
+                secs, msps, mrps = render(scene, img, res + ["--time", str(t), "--seed", str(seed)] + LIGHT_STRATEGIES[ls])
                 out, _, _ = run(["compare", img, ref])
                 rel = float(re.search(r"relMSE\s+([0-9.e+-]+)", out).group(1))
                 got = int(re.search(r"\((\d+) spp\)", out).group(1))

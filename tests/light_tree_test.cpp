@@ -12,6 +12,7 @@
 #include "core/rng.h"
 #include "integrator/light_sampling.h"
 #include "integrator/light_selection.h"
+#include "materials/ggx.h"
 #include "sampling/warp.h"
 #include "stats.h"
 #include "test_util.h"
@@ -28,20 +29,33 @@ LightSelector selectorFor(const Scene& scene, LightSelection mode) {
   return LightSelector(scene, s);
 }
 
-// A random shading point inside the scene's bounds and a random unit normal.
+// A GGX lobe at normal n for a random wo above it and a roughness in [0.01, 1], most of them
+// small (sharp lobes).
+ReceiverLobe randomLobe(const vec3& n, Pcg32& rng) {
+  const Frame f(n);
+  const vec3 wo = f.toWorld(squareToCosineHemisphere(rng.next2D()));
+  const float u = rng.next1D();
+  return ReceiverLobe::ggx(wo, n, 0.01f + 0.99f * u * u);
+}
+
+// A random shading point inside the scene's bounds and a random unit normal; `glossy`: with a
+// random GGX lobe (else a cosine receiver).
 struct Shading {
   vec3 p, n;
+  ReceiverLobe lobe;
 };
-Shading randomShading(const Scene& scene, Pcg32& rng) {
+Shading randomShading(const Scene& scene, Pcg32& rng, bool glossy = false) {
   const vec3 lo = scene.boundsMin(), hi = scene.boundsMax();
   const vec3 t(rng.next1D(), rng.next1D(), rng.next1D());
-  return {lo + t * (hi - lo), squareToUniformSphere(rng.next2D())};
+  Shading s{lo + t * (hi - lo), squareToUniformSphere(rng.next2D()), {}};
+  if (glossy) s.lobe = randomLobe(s.n, rng);
+  return s;
 }
 
 double pmfSum(const Scene& scene, const LightPicker& picker, const Shading& s) {
   double sum = 0;
   for (const Emitter& e : scene.emitters())
-    sum += picker.pmf(e.light, e.triangle == kWholeLight ? 0 : e.triangle, s.p, s.n);
+    sum += picker.pmf(e.light, e.triangle == kWholeLight ? 0 : e.triangle, s.p, s.n, s.lobe);
   return sum;
 }
 
@@ -55,7 +69,7 @@ TEST(LightTree, PmfSumsToOneOverEveryEmitter) {
       const LightPicker picker = sel.picker(true);
       Pcg32 rng(15, uint64_t(mode));
       for (int i = 0; i < 24; ++i) {
-        const Shading s = randomShading(*scene, rng);
+        const Shading s = randomShading(*scene, rng, i % 2 == 1);
         EXPECT_NEAR(pmfSum(*scene, picker, s), 1.0, 1e-4)
             << asset << " " << name(mode) << " point " << i;
       }
@@ -68,33 +82,33 @@ TEST(LightTree, PmfSumsToOneOverEveryEmitter) {
   EXPECT_FLOAT_EQ(uni.distribution().pmf(0), 1.f / float(scene->emitters().size()));
 }
 
-// Picks at a few shading points against pmf(); every pick's own pmf equals pmf() of its
-// emitter bit for bit.
+// Picks at a few shading points (cosine and GGX receivers) against pmf(); every pick's own pmf
+// equals pmf() of its emitter bit for bit.
 TEST(LightTree, PicksFollowThePmf) {
   const auto scene = test::loadAsset("assets/scenes/many-lights.json");
   const LightSelector sel = selectorFor(*scene, LightSelection::Tree);
   const LightPicker picker = sel.picker(true);
   const size_t n = scene->emitters().size();
   Pcg32 rng(16, 1);
-  constexpr int kPoints = 4, kN = 200000;
+  constexpr int kPoints = 6, kN = 200000;
   int tested = 0;
   for (int pt = 0; tested < kPoints && pt < 100; ++pt) {
-    const Shading s = randomShading(*scene, rng);
+    const Shading s = randomShading(*scene, rng, pt % 2 == 1);
     ++tested;
     std::vector<double> obs(n, 0.0), exp(n, 0.0);
     for (int i = 0; i < kN; ++i) {
-      const LightPick pk = picker.pick(rng.next1D(), s.p, s.n);
+      const LightPick pk = picker.pick(rng.next1D(), s.p, s.n, s.lobe);
       ASSERT_GT(pk.pmf, 0.f);
       const Emitter e = pk.emitter;
       const uint32_t prim = e.triangle == kWholeLight ? 0 : e.triangle;
       const uint32_t k = scene->emitterIndex(e.light, prim);
-      ASSERT_EQ(pk.pmf, picker.pmf(e.light, prim, s.p, s.n)) << "pick and pmf disagree";
+      ASSERT_EQ(pk.pmf, picker.pmf(e.light, prim, s.p, s.n, s.lobe)) << "pick and pmf disagree";
       obs[k] += 1;
     }
     for (size_t k = 0; k < n; ++k) {
       const Emitter& e = scene->emitters()[k];
-      exp[k] =
-          kN * double(picker.pmf(e.light, e.triangle == kWholeLight ? 0 : e.triangle, s.p, s.n));
+      exp[k] = kN * double(picker.pmf(e.light, e.triangle == kWholeLight ? 0 : e.triangle, s.p,
+                                      s.n, s.lobe));
     }
     const auto r = test::chiSquareTest(obs, exp);
     EXPECT_GT(r.pValue, test::sidak(kAlpha, kPoints)) << "point " << pt << "\n" << r.report;
@@ -111,11 +125,11 @@ TEST(LightTree, PmfOfALightABsdfRayHitsIsItsPickProbability) {
   Pcg32 rng(17, 2);
   int hits = 0, checked = 0;
   for (int pt = 0; pt < 40; ++pt) {
-    const Shading s = randomShading(*scene, rng);
+    const Shading s = randomShading(*scene, rng, pt % 2 == 1);
     // The picks' probabilities per emitter, for comparison with pmf() of the hits.
     std::map<uint32_t, float> picked;
     for (int i = 0; i < 20000; ++i) {
-      const LightPick pk = picker.pick(rng.next1D(), s.p, s.n);
+      const LightPick pk = picker.pick(rng.next1D(), s.p, s.n, s.lobe);
       if (!(pk.pmf > 0.f)) break;
       const Emitter& e = pk.emitter;
       picked[scene->emitterIndex(e.light, e.triangle == kWholeLight ? 0 : e.triangle)] = pk.pmf;
@@ -131,7 +145,7 @@ TEST(LightTree, PmfOfALightABsdfRayHitsIsItsPickProbability) {
       if (scene->lights()[e.light].type == LightType::Mesh) {
         ASSERT_EQ(e.triangle, hit.primitive);
       }
-      const float pmf = picker.pmf(uint32_t(hit.light), hit.primitive, s.p, s.n);
+      const float pmf = picker.pmf(uint32_t(hit.light), hit.primitive, s.p, s.n, s.lobe);
       const auto it = picked.find(k);
       if (it == picked.end()) {
         // Never picked in 20000 tries: its probability must be small.
@@ -174,7 +188,8 @@ TEST(LightTree, TriangleSamplesAgreeWithTheirPdf) {
 }
 
 // The importance bound rules out an emitter only where it cannot light the point: a light
-// sample that would count (radiance towards p, above p's horizon) always has a positive bound.
+// sample that would count (radiance towards p, above p's horizon) always has a positive bound,
+// for cosine and GGX receivers alike.
 TEST(LightTree, NeverRulesOutAnEmitterThatCanShine) {
   const auto scene = test::loadAsset("assets/scenes/many-lights-rooms.json");
   const LightTree& tree = scene->lightTree();
@@ -183,11 +198,11 @@ TEST(LightTree, NeverRulesOutAnEmitterThatCanShine) {
   const size_t n = scene->emitters().size() - (scene->environmentLight() >= 0 ? 1 : 0);
   ASSERT_EQ(tree.leafCount(), n);
   for (int i = 0; i < 20000; ++i) {
-    const Shading s = randomShading(*scene, rng);
+    const Shading s = randomShading(*scene, rng, i % 2 == 1);
     const uint32_t k = uint32_t(std::min(size_t(rng.next1D() * n), n - 1));
     const Emitter& e = scene->emitters()[k];
     const LightSample ls = sampleEmitter(*scene, e, s.p, rng.next2D());
-    const float imp = tree.leafImportance(k, s.p, s.n);
+    const float imp = tree.leafImportance(k, s.p, s.n, s.lobe);
     if (imp == 0.f) ++ruledOut;
     if (!(ls.pdf > 0.f) || isBlack(ls.Li) || glm::dot(ls.wi, s.n) <= 0.f) continue;
     ++shining;
@@ -221,7 +236,7 @@ std::vector<LightBounds> syntheticEmitters(size_t n, uint64_t seed) {
 
 // The wide bound of every emitter, as the traversal computes it, is the scalar reference
 // bound (up to rounding), and rules out (0) the same emitters except within rounding of the
-// edge.
+// edge; for cosine and GGX receivers.
 TEST(LightTree, WideBoundIsTheScalarBound) {
   const std::vector<LightBounds> e = syntheticEmitters(500, 1);
   const LightTree tree(e);
@@ -230,16 +245,53 @@ TEST(LightTree, WideBoundIsTheScalarBound) {
   for (int i = 0; i < 20000; ++i) {
     const vec3 p = vec3(-2.f) + 14.f * vec3(rng.next1D(), rng.next1D(), rng.next1D());
     const vec3 n = i % 5 == 0 ? vec3(0.f) : squareToUniformSphere(rng.next2D());
+    const ReceiverLobe lobe = i % 5 == 2 || i % 5 == 4 ? randomLobe(n, rng) : ReceiverLobe{};
     const uint32_t k = uint32_t(std::min(size_t(rng.next1D() * e.size()), e.size() - 1));
-    const float ref = LightTree::importance(e[k], p, n);
+    const float ref = LightTree::importance(e[k], p, n, true, lobe);
     const float scale = LightTree::importance(e[k], p, n, false);  // power / clamped d^2
-    const float wide = tree.leafImportance(k, p, n);
+    const float wide = tree.leafImportance(k, p, n, lobe);
     ASSERT_NEAR(wide, ref, 2e-4f * scale) << "emitter " << k << " point " << i;
     zeros += ref == 0.f;
     mismatches += (ref == 0.f) != (wide == 0.f);
   }
   EXPECT_GT(zeros, 2000);
   EXPECT_LT(mismatches, 20);
+}
+
+// The GGX factor bounds D: for any wo and wi above the surface, D(h) / D(0) is at most
+// ggxLobe(cos gamma), gamma the angle between wi and wo's mirror direction, and the bound is
+// tight (attained in the plane of incidence).
+TEST(LightTree, GgxLobeBoundsD) {
+  Pcg32 rng(42, 7);
+  const vec3 n(0, 0, 1);
+  const auto hemisphere = [&] {
+    vec3 v = squareToUniformSphere(rng.next2D());
+    v.z = std::abs(v.z);
+    return v;
+  };
+  double tightest = 0;
+  int tested = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const float alpha = 0.01f + 0.99f * rng.next1D() * rng.next1D();
+    const vec3 wo = hemisphere();
+    // Half of the directions near the mirror direction, where D is large.
+    const vec3 m = 2.f * wo.z * n - wo;
+    const vec3 wi = i % 2 ? hemisphere()
+                          : glm::normalize(m + 0.3f * alpha * squareToUniformSphere(rng.next2D()));
+    if (wi.z <= 0.f || wo.z <= 1e-3f) continue;
+    ++tested;
+    const vec3 h = glm::normalize(wo + wi);
+    const float ratio = ggx::D(h, alpha) / ggx::D(n, alpha);
+    // cos gamma in double, then a few float ulps towards 1: near the mirror direction of a sharp
+    // lobe, 1 - cos gamma is a few 1e-6 and one ulp of a float cosine moves the bound by 1e-3.
+    const double cosG = double(wi.x) * m.x + double(wi.y) * m.y + double(wi.z) * m.z;
+    const float bound = LightTree::ggxLobe(float(std::min(1.0, cosG + 3e-7)), alpha * alpha);
+    ASSERT_LE(ratio, bound * (1.f + 1e-4f) + 1e-6f)
+        << "alpha " << alpha << " wo " << wo.x << " " << wo.y << " " << wo.z;
+    if (ratio > 1e-3f) tightest = std::max(tightest, double(ratio / bound));
+  }
+  EXPECT_GT(tested, 150000);
+  EXPECT_GT(tightest, 0.99);
 }
 
 // Trees of every small size (wide nodes with 1-8 occupied slots, lone emitters) and a large
@@ -256,10 +308,11 @@ TEST(LightTree, SyntheticTreesPickByTheirPmf) {
     for (int pt = 0; pt < 3; ++pt) {
       const vec3 p = vec3(-2.f) + 14.f * vec3(rng.next1D(), rng.next1D(), rng.next1D());
       const vec3 n = pt == 2 ? vec3(0.f) : squareToUniformSphere(rng.next2D());
+      const ReceiverLobe lobe = pt == 1 ? randomLobe(n, rng) : ReceiverLobe{};
       std::vector<double> exp(count), obs(count, 0.0);
       double sum = 0;
       for (uint32_t k = 0; k < count; ++k) {
-        exp[k] = tree.pmf(k, p, n);
+        exp[k] = tree.pmf(k, p, n, lobe);
         sum += exp[k];
         if (e[k].power == 0.f) {
           EXPECT_EQ(exp[k], 0.0);
@@ -269,10 +322,10 @@ TEST(LightTree, SyntheticTreesPickByTheirPmf) {
       EXPECT_NEAR(sum, 1.0, 1e-5) << count << " emitters, point " << pt;
       const int kN = 20000 + 20 * int(count);
       for (int i = 0; i < kN; ++i) {
-        const LightTree::Pick pk = tree.sample(rng.next1D(), p, n);
+        const LightTree::Pick pk = tree.sample(rng.next1D(), p, n, lobe);
         ASSERT_GT(pk.pmf, 0.f);
         ASSERT_LT(pk.id, count);
-        ASSERT_EQ(pk.pmf, tree.pmf(pk.id, p, n)) << count << " emitters";
+        ASSERT_EQ(pk.pmf, tree.pmf(pk.id, p, n, lobe)) << count << " emitters";
         obs[pk.id] += 1;
       }
       for (double& x : exp) x *= kN;
@@ -302,10 +355,11 @@ TEST(LightTree, Avx2AndSsePicksAreTheSameBitForBit) {
     for (int i = 0; i < 4000; ++i) {
       const vec3 p = vec3(-2.f) + 14.f * vec3(r.next1D(), r.next1D(), r.next1D());
       const vec3 n = i % 5 == 0 ? vec3(0.f) : squareToUniformSphere(r.next2D());
-      out.picks.push_back(tree.sample(r.next1D(), p, n));
+      const ReceiverLobe lobe = i % 3 == 1 ? randomLobe(n, r) : ReceiverLobe{};
+      out.picks.push_back(tree.sample(r.next1D(), p, n, lobe));
       const uint32_t k = uint32_t(std::min(size_t(r.next1D() * e.size()), e.size() - 1));
-      out.pmfs.push_back(tree.pmf(k, p, n));
-      out.imps.push_back(tree.leafImportance(k, p, n));
+      out.pmfs.push_back(tree.pmf(k, p, n, lobe));
+      out.imps.push_back(tree.leafImportance(k, p, n, lobe));
     }
     return out;
   };
@@ -349,6 +403,26 @@ TEST(LightTree, AgreesWithPowerOnTheManyLightsScenes) {
     std::string r;
     EXPECT_LT(test::maxRegionZ(p, t, 4, 2, &r), kMaxZ) << r;
   }
+}
+
+// Veach's MIS scene (glossy plates of four roughnesses, four lights of four sizes): the tree
+// weighing GGX receivers by their lobe (the default) renders what the cosine-weighted tree
+// renders, within the bound; a pick pmf that disagreed with the one the MIS weights read at the
+// next hit would bias the plates' highlights.
+TEST(LightTree, BsdfAndCosineImportanceAgreeOnVeachMis) {
+  const auto scene = test::loadAsset("assets/scenes/veach-mis.json");
+  RenderSettings s;
+  s.width = 48;
+  s.height = 32;
+  s.spp = 256;
+  s.lights = LightSelection::Tree;
+  s.seed = 35;
+  const FilmSnapshot b = test::render(scene, s);
+  s.treeImportance = TreeImportance::Cosine;
+  s.seed = 36;
+  const FilmSnapshot c = test::render(scene, s);
+  std::string r;
+  EXPECT_LT(test::maxRegionZ(b, c, 4, 4, &r), kMaxZ) << r;
 }
 
 // ---- edge scenes ---------------------------------------------------------------------------

@@ -23,6 +23,7 @@ std::vector<const char*> settingChoices(const std::string& key) {
   if (key == "env-sampling") return names(kEnvSamplingNames);
   if (key == "sampler") return names(kSamplerNames);
   if (key == "light-sampling") return names(kLightSamplingNames);
+  if (key == "tree-importance") return names(kTreeImportanceNames);
   return {};
 }
 
@@ -30,6 +31,7 @@ bool settingMatters(const RenderSettings& s, const std::string& key) {
   if (key == "heuristic") return s.direct == DirectTechnique::Mis;
   if (key == "threshold") return s.survival == Survival::Threshold;
   if (key == "sampler-spp") return s.sampler == SamplerType::ZSobol;
+  if (key == "tree-importance") return s.lights == LightSelection::Tree;
   if (key == "rr-start")
     return s.survival == Survival::RrAlbedo || s.survival == Survival::RrRatio ||
            s.survival == Survival::RrThroughput;
@@ -63,10 +65,11 @@ const char* settingHelp(const std::string& key) {
            "pixel order, or one sequence for all pixels";
   if (key == "sampler-spp")
     return "zsobol: the spp its blue noise is laid out for (0: the spp target)";
-  if (key == "sampler-spp")
-    return "zsobol: the spp its blue noise is laid out for (0: the spp target)";
   if (key == "light-sampling")
     return "emitting triangles sampled by area, by solid angle, or by solid angle where large";
+  if (key == "tree-importance")
+    return "light tree: weigh nodes by the BSDF's lobe (glossy: near the mirror direction) or "
+           "by the cosine alone";
   if (key == "max-depth")
     return "scattering vertices per path (a safety cap for unbiased strategies)";
   if (key == "rr-start") return "first vertex where Russian roulette may end a path";

@@ -73,6 +73,7 @@ std::vector<SettingField> describe(const RenderSettings& s) {
       {"env-sampling", name(s.envSampling)},
       {"sampler", name(s.sampler)},
       {"light-sampling", name(s.lightSampling)},
+      {"tree-importance", name(s.treeImportance)},
       {"sampler-spp", std::to_string(s.samplerSpp)},
       {"max-depth", std::to_string(s.maxDepth)},
       {"rr-start", std::to_string(s.rrStartDepth)},
@@ -97,6 +98,7 @@ std::string setField(RenderSettings& s, std::string_view key, std::string_view v
   if (key == "env-sampling") return setEnum(s.envSampling, value, kEnvSamplingNames);
   if (key == "sampler") return setEnum(s.sampler, value, kSamplerNames);
   if (key == "light-sampling") return setEnum(s.lightSampling, value, kLightSamplingNames);
+  if (key == "tree-importance") return setEnum(s.treeImportance, value, kTreeImportanceNames);
   if (key == "sampler-spp") return setNumber(s.samplerSpp, value, 0, 1 << 30);
   if (key == "max-depth") return setNumber(s.maxDepth, value, 1, 100000);
   if (key == "rr-start") return setNumber(s.rrStartDepth, value, 1, 100000);

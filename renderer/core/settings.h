@@ -66,6 +66,14 @@ inline constexpr std::array kSamplerNames = {"independent", "sobol", "zsobol", "
 enum class LightSampling : uint8_t { Area, SolidAngle, Auto };
 inline constexpr std::array kLightSamplingNames = {"area", "solid-angle", "auto"};
 
+/// What `--lights tree` weighs a node's power, distance and emission cone by at the receiver
+/// (lights/light_tree.h).
+///  bsdf    the BSDF's lobe: a Lambertian point the cosine to the node, a GGX point a bound of
+///          its D over the node's directions (its light comes from near the mirror direction);
+///  cosine  the cosine to the node alone, at every point (Conty Estevez and Kulla 2018).
+enum class TreeImportance : uint8_t { Bsdf, Cosine };
+inline constexpr std::array kTreeImportanceNames = {"bsdf", "cosine"};
+
 struct RenderSettings {
   DirectTechnique direct = DirectTechnique::Mis;
   MisHeuristic heuristic = MisHeuristic::Balance;
@@ -74,6 +82,7 @@ struct RenderSettings {
   EnvSampling envSampling = EnvSampling::Mis;
   SamplerType sampler = SamplerType::Independent;
   LightSampling lightSampling = LightSampling::Area;
+  TreeImportance treeImportance = TreeImportance::Bsdf;
   int maxDepth = 64;        ///< scattering vertices per path; the whole path for `max-depth`
   int rrStartDepth = 1;     ///< first vertex (1 = first hit) at which roulette may end a path
   float threshold = 0.01f;  ///< throughput cut-off of the `threshold` strategy
@@ -123,6 +132,7 @@ inline const char* name(Survival v) { return enumName(v, kSurvivalNames); }
 inline const char* name(EnvSampling v) { return enumName(v, kEnvSamplingNames); }
 inline const char* name(SamplerType v) { return enumName(v, kSamplerNames); }
 inline const char* name(LightSampling v) { return enumName(v, kLightSamplingNames); }
+inline const char* name(TreeImportance v) { return enumName(v, kTreeImportanceNames); }
 inline bool isBiased(Survival s) { return s == Survival::MaxDepth || s == Survival::Threshold; }
 
 /// One settings field as text: its key (the command-line flag without "--", the scene file's

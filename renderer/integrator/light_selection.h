@@ -65,11 +65,12 @@ class LightPicker {
   /// The picks are whole lights, sampled by sampleLight (all(), or a lone light under `power`).
   bool wholeLights() const { return kind_ == Kind::All || sel_->wholeSingle_; }
   /// Picks one emitter for the shading point p with unit normal n (oriented to the side the
-  /// light must arrive from); only when !all().
-  LightPick pick(float u, const vec3& p, const vec3& n) const;
+  /// light must arrive from) and BSDF lobe `lobe` (`tree` weighs by it); only when !all().
+  LightPick pick(float u, const vec3& p, const vec3& n, const ReceiverLobe& lobe = {}) const;
   /// Probability that the emitter of light `light` at primitive `primitive` (a Hit's) gets a
-  /// shadow ray at the vertex (p, n), for a sampled light.
-  float pmf(uint32_t light, uint32_t primitive, const vec3& p, const vec3& n) const;
+  /// shadow ray at the vertex (p, n, lobe), for a sampled light.
+  float pmf(uint32_t light, uint32_t primitive, const vec3& p, const vec3& n,
+            const ReceiverLobe& lobe = {}) const;
 
  private:
   friend class LightSelector;
@@ -102,7 +103,8 @@ inline bool LightPicker::single() const {
   return sel_->pEnv_ == 0.f && sel_->scene_->lightTree().leafCount() == 1;
 }
 
-inline LightPick LightPicker::pick(float u, const vec3& p, const vec3& n) const {
+inline LightPick LightPicker::pick(float u, const vec3& p, const vec3& n,
+                                   const ReceiverLobe& lobe) const {
   const Scene& scene = *sel_->scene_;
   if (kind_ == Kind::Distribution) {
     if (sel_->wholeSingle_) return {Emitter{sel_->sampled_[0]}, 1.f};
@@ -113,12 +115,12 @@ inline LightPick LightPicker::pick(float u, const vec3& p, const vec3& n) const 
   if (pEnv > 0.f && (u < pEnv || !sel_->treeSampled_)) return {scene.emitters().back(), pEnv};
   if (!sel_->treeSampled_) return {};
   u = std::min((u - pEnv) / (1.f - pEnv), 0x1.fffffep-1f);
-  const LightTree::Pick t = scene.lightTree().sample(u, p, n);
+  const LightTree::Pick t = scene.lightTree().sample(u, p, n, lobe);
   return {scene.emitters()[t.id], t.pmf * (1.f - pEnv)};
 }
 
-inline float LightPicker::pmf(uint32_t light, uint32_t primitive, const vec3& p,
-                              const vec3& n) const {
+inline float LightPicker::pmf(uint32_t light, uint32_t primitive, const vec3& p, const vec3& n,
+                              const ReceiverLobe& lobe) const {
   if (kind_ == Kind::All) return 1.f;
   const Scene& scene = *sel_->scene_;
   switch (kind_) {
@@ -131,7 +133,7 @@ inline float LightPicker::pmf(uint32_t light, uint32_t primitive, const vec3& p,
       if (int32_t(light) == scene.environmentLight()) return sel_->pEnv_;
       if (!sel_->treeSampled_) return 0.f;
       return (1.f - sel_->pEnv_) *
-             scene.lightTree().pmf(scene.emitterIndex(light, primitive), p, n);
+             scene.lightTree().pmf(scene.emitterIndex(light, primitive), p, n, lobe);
   }
   return 1.f;
 }

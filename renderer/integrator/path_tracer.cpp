@@ -47,6 +47,7 @@ struct PathTracer::State {
   // The previous scattering vertex, for weighting emission found by its BSDF ray.
   vec3 prevP{0.f};
   vec3 prevN{0.f};          // its geometric normal, towards the side the path left by
+  ReceiverLobe prevLobe;    // its BSDF's lobe, as light selection weighed it
   float prevPdfBsdf = 0.f;  // q * p_bsdf: the density of the path actually continuing there
   bool prevDelta = true;    // the camera, or a delta lobe: no light sample competed
   LightPicker prevPicker;
@@ -88,7 +89,8 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
         break;
     }
     const LightPicker& pk = st.prevPicker;
-    const float pLight = pk.pmf(uint32_t(l), prim, st.prevP, st.prevN) * pdfLight(pk.wholeLights());
+    const float pLight =
+        pk.pmf(uint32_t(l), prim, st.prevP, st.prevN, st.prevLobe) * pdfLight(pk.wholeLights());
     return misWeight(st.prevPdfBsdf, pLight, s_.heuristic);
   };
 
@@ -148,6 +150,10 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
 
   // Light sampling (next-event estimation).
   const LightPicker picker = selector_.picker(st.afterNonGlossy);
+  const ReceiverLobe lobe =
+      mat.type == MaterialType::Ggx && s_.treeImportance == TreeImportance::Bsdf
+          ? ReceiverLobe::ggx(woWorld, frame.n, mat.alpha)
+          : ReceiverLobe{};
   if (!bsdf.isDelta() && selector_.anySampled()) {
     // `k`: the how-manieth light of this vertex (dimensions of their own under `all`).
     // `e`: a picked emitter, or a whole light under `all`.
@@ -183,7 +189,7 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
       // as it always has: its images stay bit for bit the same).
       const float u = picker.single() && smp.lowDiscrepancy() ? 0.5f
                                                                : smp.get1D(dims::lightPick(depth));
-      const LightPick pk = picker.pick(u, hit.p, ng);
+      const LightPick pk = picker.pick(u, hit.p, ng, lobe);
       if (pk.pmf > 0.f) sampleOne(pk.emitter, pk.pmf, 0);
     }
   }
@@ -200,6 +206,7 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
 
   st.prevP = hit.p;
   st.prevN = ng;
+  st.prevLobe = lobe;
   st.prevPdfBsdf = bs->pdf * q;
   st.prevDelta = bs->delta;
   st.prevPicker = picker;

@@ -119,11 +119,13 @@ LightTree::Node LightTree::compact(const LightBounds& b) {
   return nd;
 }
 
-float LightTree::importance(const LightBounds& b, const vec3& p, const vec3& n, bool oriented) {
-  return bound(compact(b), p, n, oriented);
+float LightTree::importance(const LightBounds& b, const vec3& p, const vec3& n, bool oriented,
+                            const ReceiverLobe& lobe) {
+  return bound(compact(b), p, n, oriented, lobe);
 }
 
-float LightTree::bound(const Node& b, const vec3& p, const vec3& n, bool oriented) {
+float LightTree::bound(const Node& b, const vec3& p, const vec3& n, bool oriented,
+                       const ReceiverLobe& lobe) {
   if (!(b.power > 0.f)) return 0.f;
   const vec3& c = b.center;
   const float r2 = b.radius2;
@@ -168,9 +170,17 @@ float LightTree::bound(const Node& b, const vec3& p, const vec3& n, bool oriente
       if (ci <= cosB) {
         const float f = ci * cosB + safeSqrt(1.f - ci * ci) * sinB;
         if (f <= 0.f) return 0.f;  // the node lies under p's horizon
-        cosI *= f;
+        if (!lobe.glossy()) cosI *= f;
       }
-      cosC *= std::max(ci, 0.f);
+      if (lobe.glossy()) {
+        // cos gamma: wi against the mirror direction; gamma' = max(0, gamma - theta_b).
+        const float cg = -glm::dot(lobe.mirror, d) * invD;
+        const float cgB = cg <= cosB ? cg * cosB + safeSqrt(1.f - cg * cg) * sinB : 1.f;
+        cosI *= ggxLobe(cgB, lobe.alpha2);
+        cosC *= ci > 0.f ? ggxLobe(cg, lobe.alpha2) : 0.f;
+      } else {
+        cosC *= std::max(ci, 0.f);
+      }
     }
   }
   const float f = kBoundWeight * cosI + (1.f - kBoundWeight) * std::min(cosC, cosI);
@@ -410,46 +420,48 @@ size_t LightTree::memoryBytes() const {
 }
 
 void LightTree::boundW(const WideNode& w, const vec3& p, const vec3& n, bool oriented,
-                       float out[kWidth]) {
+                       const ReceiverLobe& lobe, float out[kWidth]) {
   const bool hasNormal = n != vec3(0.f);
 #ifdef PAPRSEK_LIGHT_TREE_AVX2
   if (avx2_.load(std::memory_order_relaxed)) {
-    boundW8Avx2(w, p, n, hasNormal, oriented, out);
+    boundW8Avx2(w, p, n, hasNormal, oriented, lobe, out);
     return;
   }
 #endif
-  for (int g = 0; g < kWidth; g += 4) boundV<F4>(w, g, p, n, hasNormal, oriented, out + g);
+  for (int g = 0; g < kWidth; g += 4) boundV<F4>(w, g, p, n, hasNormal, oriented, lobe, out + g);
 }
 
-bool LightTree::importances(const WideNode& w, const vec3& p, const vec3& n, float imp[kWidth],
-                            float& total) const {
-  boundW(w, p, n, true, imp);
+bool LightTree::importances(const WideNode& w, const vec3& p, const vec3& n,
+                            const ReceiverLobe& lobe, float imp[kWidth], float& total) const {
+  boundW(w, p, n, true, lobe, imp);
   total = sumOf<kWidth>(imp);
   if (!(total > 0.f)) {
     // A node's bound can be positive where all its children's are zero: then by power and
     // distance alone, so that no pick ends without an emitter and the pmf sums to one.
-    boundW(w, p, n, false, imp);
+    boundW(w, p, n, false, lobe, imp);
     total = sumOf<kWidth>(imp);
     if (!(total > 0.f)) return false;
   }
   return true;
 }
 
-float LightTree::leafImportance(uint32_t id, const vec3& p, const vec3& n) const {
+float LightTree::leafImportance(uint32_t id, const vec3& p, const vec3& n,
+                                const ReceiverLobe& lobe) const {
   const uint32_t loc = leaf_[id];
   alignas(16) float imp[kWidth];
-  boundW(wide_[loc >> kSlotBits], p, n, true, imp);
+  boundW(wide_[loc >> kSlotBits], p, n, true, lobe, imp);
   return imp[loc & kSlotMask];
 }
 
-LightTree::Pick LightTree::sample(float u, const vec3& p, const vec3& n) const {
+LightTree::Pick LightTree::sample(float u, const vec3& p, const vec3& n,
+                                  const ReceiverLobe& lobe) const {
   if (wide_.empty()) return {};
   uint32_t w = 0;
   float pmf = 1.f;
   for (;;) {
     alignas(16) float imp[kWidth];
     float total;
-    if (!importances(wide_[w], p, n, imp, total)) return {};
+    if (!importances(wide_[w], p, n, lobe, imp, total)) return {};
     // The child k whose share of [0, total) holds x = u total: the first with x < c_k, c_k =
     // imp[0] + ... + imp[k] summed in order. Counted without branches, since no predictor can
     // guess where x falls; a child of importance 0 repeats the sum before it, so it is never
@@ -478,7 +490,7 @@ LightTree::Pick LightTree::sample(float u, const vec3& p, const vec3& n) const {
   }
 }
 
-float LightTree::pmf(uint32_t id, const vec3& p, const vec3& n) const {
+float LightTree::pmf(uint32_t id, const vec3& p, const vec3& n, const ReceiverLobe& lobe) const {
   if (id >= leaf_.size()) return 0.f;
   // The root path, then the product from the top, in sample()'s order (bit for bit).
   uint32_t path[kMaxDepth];
@@ -489,7 +501,7 @@ float LightTree::pmf(uint32_t id, const vec3& p, const vec3& n) const {
   for (int k = len - 1; k >= 0; --k) {
     alignas(16) float imp[kWidth];
     float total;
-    if (!importances(wide_[path[k] >> kSlotBits], p, n, imp, total)) return 0.f;
+    if (!importances(wide_[path[k] >> kSlotBits], p, n, lobe, imp, total)) return 0.f;
     pmf *= imp[path[k] & kSlotMask] / total;
   }
   return pmf;

@@ -18,9 +18,16 @@
 // has), so a light sample there would have been rejected anyway. The second is the same towards
 // the node's centre, without the bounding sphere's widening theta_b (inside the sphere, where
 // there is no direction, 1 as the bound; never above the bound, so that exactly the bound's
-// zeros rule out). w = kBoundWeight = 1/2: the bound alone is loose for large nodes near p,
-// which it widens most and then weighs alike; the central cosines tell them apart, and half
-// of the bound keeps every node that can light p at least at half its bound's share. (Cycles'
+// zeros rule out). At a GGX receiver (ReceiverLobe, `--tree-importance bsdf`, the default) the
+// cosines theta'_i and theta_i are replaced by D's share ggxLobe() at the angle gamma' = max(0,
+// gamma - theta_b), gamma between the direction to the node and the mirror direction of wo
+// (and at gamma itself for the centre), kept 0 under the horizon: GGX's f |cos theta_i| is
+// C D G / (4 cos theta_o), and within one shading point only D tells directions apart (G <= 1).
+// Veach's MIS scene has 3.1x less error per sample by it, many-lights.json 1.2x
+// (docs/measurements/many-lights.md). w = kBoundWeight = 1/2: the bound alone is loose for
+// large nodes near p, which it widens most and then weighs alike; the central cosines tell
+// them apart, and half of the bound keeps every node that can light p at least at half its
+// bound's share. (Cycles'
 // light tree averages the probabilities by an upper and by a lower bound instead, the lower at
 // theta_w + theta_o + theta_b and theta_i + theta_b: here that had 1.2-4.5x the error per
 // sample, docs/measurements/many-lights.md, as the lower bound is 0 for every node around or
@@ -40,6 +47,7 @@
 // with 8-wide nodes and SSE, 362 ns with 8-wide nodes and AVX; docs/measurements/many-lights.md.)
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <bit>
 #include <cstdint>
@@ -60,6 +68,21 @@ struct LightBounds {
   bool twoSided = false;
 };
 
+/// How the BSDF at a shading point weighs light by its direction, as far as the tree's
+/// importance tells: a cosine (Lambertian, the default), or a GGX lobe of roughness alpha
+/// around the mirror direction of wo. For GGX, f |cos theta_i| = C D(h) G / (4 cos theta_o):
+/// within one shading point the importance of a node is then its power, distance and emission
+/// cone times a bound of D over the node's directions instead of the cosine (see LightTree).
+struct ReceiverLobe {
+  vec3 mirror{0.f};     ///< glossy: the unit mirror direction of wo about the shading normal
+  float alpha2 = -1.f;  ///< glossy: GGX alpha^2 (> 0); negative: a cosine receiver
+  bool glossy() const { return alpha2 > 0.f; }
+  /// GGX of roughness alpha, seen from wo (unit, away from the surface) with shading normal ns.
+  static ReceiverLobe ggx(const vec3& wo, const vec3& ns, float alpha) {
+    return {2.f * glm::dot(wo, ns) * ns - wo, std::max(alpha * alpha, 1e-7f)};
+  }
+};
+
 class LightTree {
  public:
   LightTree() = default;
@@ -76,7 +99,8 @@ class LightTree {
   int depth() const { return depth_; }
   /// The importance of emitter `id` alone, seen from (p, n), as the traversal computes it
   /// (wide).
-  float leafImportance(uint32_t id, const vec3& p, const vec3& n) const;
+  float leafImportance(uint32_t id, const vec3& p, const vec3& n,
+                       const ReceiverLobe& lobe = {}) const;
   /// Bytes held by the tree (wide nodes, parent links, leaf index).
   size_t memoryBytes() const;
 
@@ -86,9 +110,10 @@ class LightTree {
   };
   /// Picks an emitter for the shading point p with unit normal n (n = 0: no hemisphere bound).
   /// u in [0, 1).
-  Pick sample(float u, const vec3& p, const vec3& n) const;
-  /// Probability that sample() from (p, n) returns `id`.
-  float pmf(uint32_t id, const vec3& p, const vec3& n) const;
+  /// `lobe`: the BSDF's (the default: a cosine around n).
+  Pick sample(float u, const vec3& p, const vec3& n, const ReceiverLobe& lobe = {}) const;
+  /// Probability that sample() from (p, n, lobe) returns `id`.
+  float pmf(uint32_t id, const vec3& p, const vec3& n, const ReceiverLobe& lobe = {}) const;
 
   /// Whether the bounds are computed with AVX2 (true by default where the processor has it and
   /// the build has the AVX2 path; the same picks and pmfs bit for bit either way). `on` false:
@@ -99,7 +124,18 @@ class LightTree {
   /// The importance above of a box, power and cone, seen from (p, n); `oriented` false:
   /// power / max(d^2, r^2 / 4) alone. Scalar: the reference the wide traversal is tested
   /// against.
-  static float importance(const LightBounds& b, const vec3& p, const vec3& n, bool oriented = true);
+  static float importance(const LightBounds& b, const vec3& p, const vec3& n, bool oriented = true,
+                          const ReceiverLobe& lobe = {});
+  /// A GGX receiver's factor for light from a direction at angle gamma from its mirror
+  /// direction: D(theta_h) / D(0) at theta_h = gamma / 2, an upper bound, since the half
+  /// vector's angle from the normal is at least gamma / 2 (wi is wo reflected about h, the
+  /// mirror direction wo reflected about n, and the two reflections differ by a rotation of
+  /// 2 angle(h, n)). With sin^2(gamma / 2) = (1 - cos gamma) / 2:
+  ///     (alpha^2 / (alpha^2 + sin^2(gamma / 2) (1 - alpha^2)))^2, in (0, 1].
+  static float ggxLobe(float cosGamma, float alpha2) {
+    const float t = alpha2 / (alpha2 + std::max(0.f, (1.f - cosGamma) * 0.5f) * (1.f - alpha2));
+    return t * t;
+  }
 
   /// w above: the share of the bound's cosines in the importance (the rest: the cosines towards
   /// the node's centre). 1: the bound alone (Conty Estevez and Kulla, pbrt-v4). 0.3-0.5 gave the
@@ -145,22 +181,23 @@ class LightTree {
   void setSlot(uint32_t w, int k, uint32_t bin);
   static constexpr uint32_t kEmitter = 0x80000000u;
   static Node compact(const LightBounds& b);
-  static float bound(const Node& b, const vec3& p, const vec3& n, bool oriented);
+  static float bound(const Node& b, const vec3& p, const vec3& n, bool oriented,
+                     const ReceiverLobe& lobe);
   /// The children's importance bounds at wide node w (the scalar bound() lane by lane).
   static void boundW(const WideNode& w, const vec3& p, const vec3& n, bool oriented,
-                     float out[kWidth]);
+                     const ReceiverLobe& lobe, float out[kWidth]);
   /// Children g.. of boundW(), as many as the vector type V has lanes (light_tree_simd.h).
   template <class V>
   static void boundV(const WideNode& w, int g, const vec3& p, const vec3& n, bool hasNormal,
-                     bool oriented, float* out);
+                     bool oriented, const ReceiverLobe& lobe, float* out);
   /// boundW() by 8-lane AVX (light_tree_avx2.cpp): the same bounds bit for bit.
   static void boundW8Avx2(const WideNode& w, const vec3& p, const vec3& n, bool hasNormal,
-                          bool oriented, float out[kWidth]);
+                          bool oriented, const ReceiverLobe& lobe, float out[kWidth]);
   static std::atomic<bool> avx2_;
   /// The children's importances at wide node w from (p, n) and their sum `total` (child k's
   /// probability: imp[k] / total); false when none can light p.
-  bool importances(const WideNode& w, const vec3& p, const vec3& n, float imp[kWidth],
-                   float& total) const;
+  bool importances(const WideNode& w, const vec3& p, const vec3& n, const ReceiverLobe& lobe,
+                   float imp[kWidth], float& total) const;
   struct Item;
   /// Builds the binary subtree of [begin, end) at node `index`; returns its height.
   int build(Item* begin, Item* end, int depth, uint32_t index);

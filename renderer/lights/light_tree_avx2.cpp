@@ -8,9 +8,9 @@ namespace paprsek {
 
 #ifdef PAPRSEK_LIGHT_TREE_F8
 void LightTree::boundW8Avx2(const WideNode& w, const vec3& p, const vec3& n, bool hasNormal,
-                            bool oriented, float out[kWidth]) {
+                            bool oriented, const ReceiverLobe& lobe, float out[kWidth]) {
   static_assert(kWidth % 8 == 0);
-  for (int g = 0; g < kWidth; g += 8) boundV<F8>(w, g, p, n, hasNormal, oriented, out + g);
+  for (int g = 0; g < kWidth; g += 8) boundV<F8>(w, g, p, n, hasNormal, oriented, lobe, out + g);
 }
 #endif
 

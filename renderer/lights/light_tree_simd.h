@@ -148,7 +148,7 @@ inline F8 select(F8 m, F8 a, F8 b) { return {_mm256_blendv_ps(b.v, a.v, m.v)}; }
 // power. hasNormal: n is not 0.
 template <class V>
 void LightTree::boundV(const WideNode& w, int g, const vec3& p, const vec3& n, bool hasNormal,
-                      bool oriented, float* out) {
+                       bool oriented, const ReceiverLobe& lobe, float* out) {
   const V dx = V::all(p.x) - V::load(w.cx + g), dy = V::all(p.y) - V::load(w.cy + g),
            dz = V::all(p.z) - V::load(w.cz + g);
   const V d2 = dx * dx + dy * dy + dz * dz;
@@ -191,8 +191,23 @@ void LightTree::boundV(const WideNode& w, int g, const vec3& p, const vec3& n, b
     const V siD = sqrtv(maxv(zero, d2 - ciD * ciD));
     // cos theta'_i x d^2; 0: the node lies under p's horizon.
     const V fi2 = maxv(select(le(ciD, cosBD), ciD * cosBD + siD * r, d2), zero);
-    f = f * (fi2 * invD2);
-    fc2 = fc2 * maxv(ciD, zero);
+    if (lobe.glossy()) {
+      // GGX: D(theta_h) for the half-vector angle theta_h >= gamma / 2 (gamma: wi's angle from
+      // the mirror direction m), gamma' = max(0, gamma - theta_b) over the node; relative to
+      // D(0): (a2 / (a2 + sin^2(gamma / 2) (1 - a2)))^2, sin^2(gamma / 2) = (1 - cos gamma) / 2.
+      const V a2 = V::all(lobe.alpha2), k = V::all(1.f - lobe.alpha2), half = V::all(0.5f);
+      const V cgD = V::all(-lobe.mirror.x) * dx + V::all(-lobe.mirror.y) * dy +
+                    V::all(-lobe.mirror.z) * dz;  // cos gamma x D
+      const V sgD = sqrtv(maxv(zero, d2 - cgD * cgD));
+      const V g2 = select(le(cgD, cosBD), cgD * cosBD + sgD * r, d2);  // cos gamma' x d^2
+      const V t = a2 / (a2 + maxv(zero, (one - g2 * invD2) * half) * k);
+      f = f * select(lt(zero, fi2), t * t, zero);
+      const V tc = a2 / (a2 + maxv(zero, (one - cgD * dist * invD2) * half) * k);
+      fc2 = fc2 * dist * select(lt(zero, ciD), tc * tc, zero);
+    } else {
+      f = f * (fi2 * invD2);
+      fc2 = fc2 * maxv(ciD, zero);
+    }
   } else {
     fc2 = fc2 * dist;
   }
