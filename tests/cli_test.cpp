@@ -245,6 +245,22 @@ TEST(CliOutput, LayersAreWrittenExactlyAsAskedFor) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("b.exr")));
 }
 
+// The commands weigh the light tree's nodes by the BSDF's lobe unless told otherwise (the
+// library's RenderSettings{} keeps the cosine), and the EXR says which.
+TEST(CliOutput, TreeImportanceDefaultsToTheBsdfAndIsRecorded) {
+  test::TempDir dir;
+  for (const std::string flag : {"", "cosine", "bsdf"}) {
+    std::vector<std::string> args = quickRender(dir.file("t.exr"));
+    if (!flag.empty()) args.insert(args.end(), {"--tree-importance", flag});
+    const RunResult r = runPaprsek(dir, args);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const ExrImage img = readExr(dir.file("t.exr"));
+    const std::string* v = img.attribute("paprsek.setting.tree-importance");
+    ASSERT_NE(v, nullptr);
+    EXPECT_EQ(*v, flag.empty() ? "bsdf" : flag);
+  }
+}
+
 TEST(CliLimits, AbsurdResolutionsAreRefusedBeforeAllocating) {
   test::TempDir dir;
   std::vector<std::string> args = quickRender(dir.file("big.exr"));

@@ -229,6 +229,7 @@ TEST(Exr, SnapshotRoundTripWithSettingsMetadata) {
   rs.direct = DirectTechnique::Light;
   rs.heuristic = MisHeuristic::Power;
   rs.lights = LightSelection::Uniform;
+  rs.treeImportance = TreeImportance::Bsdf;  // not RenderSettings{}'s: read back, not defaulted
   rs.survival = Survival::Threshold;
   rs.threshold = 0.125f;
   rs.maxDepth = 7;
@@ -267,6 +268,17 @@ TEST(Exr, SnapshotRoundTripWithSettingsMetadata) {
   EXPECT_EQ(*img.attribute("paprsek.camera.resolution"), "6 4");
   ASSERT_NE(img.attribute("paprsek.camera.eye"), nullptr);
   EXPECT_EQ(*img.attribute("paprsek.camera.eye"), "0 0 5");  // world coordinates
+}
+
+// A snapshot written before `tree-importance` existed has no such attribute: it reads back as
+// `cosine`, the importance it was rendered with, not as the commands' newer default.
+TEST(Exr, SettingsOfSnapshotsBeforeTreeImportanceReadAsCosine) {
+  std::string problem;
+  const RenderSettings s = settingsFromMetadata(
+      {{"paprsek.setting.lights", "tree"}, {"paprsek.setting.direct", "mis"}}, &problem);
+  EXPECT_EQ(problem, "");
+  EXPECT_EQ(s.lights, LightSelection::Tree);
+  EXPECT_EQ(s.treeImportance, TreeImportance::Cosine);
 }
 
 TEST(Exr, SettingsFromBadMetadataReportTheProblem) {

@@ -384,6 +384,7 @@ FilmSnapshot renderWith(const std::shared_ptr<const Scene>& scene, int w, int h,
   s.height = h;
   s.spp = spp;
   s.lights = ls;
+  s.treeImportance = TreeImportance::Bsdf;  // the commands' default
   s.seed = seed;
   return test::render(scene, s);
 }
@@ -416,6 +417,7 @@ TEST(LightTree, BsdfAndCosineImportanceAgreeOnVeachMis) {
   s.height = 32;
   s.spp = 256;
   s.lights = LightSelection::Tree;
+  s.treeImportance = TreeImportance::Bsdf;
   s.seed = 35;
   const FilmSnapshot b = test::render(scene, s);
   s.treeImportance = TreeImportance::Cosine;

@@ -78,6 +78,7 @@ RenderSettings settingsFor(const Scene& scene, const std::vector<SettingField>& 
   RenderSettings s;
   s.sampler = kDefaultSampler;
   s.rrStartDepth = kDefaultRrStart;
+  s.treeImportance = kDefaultTreeImportance;
   for (const SettingField& f : scene.renderDefaults()) setField(s, f.key, f.value);
   // --time without --spp means "for this long", not "for this long or the scene's spp".
   bool sppGiven = false, timeGiven = false;

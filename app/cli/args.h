@@ -62,8 +62,14 @@ inline constexpr SamplerType kDefaultSampler = SamplerType::Sobol;
 /// (docs/measurements/sampling.md, section 6). Still unbiased: roulette only starts later.
 inline constexpr int kDefaultRrStart = 3;
 
-/// Settings: defaults (RenderSettings{} with kDefaultSampler and kDefaultRrStart), then the scene's "render"
-/// object, then `flags` (command line wins).
+/// What `--lights tree` weighs nodes by at the receiver, for the same commands: the BSDF's lobe,
+/// which gives 3.0x less error per sample on Veach's scene and 1.29x on many-lights.json than
+/// the cosine alone, at the same speed (docs/measurements/many-lights.md). RenderSettings{}
+/// keeps `cosine`, which snapshots written before the setting existed were rendered with.
+inline constexpr TreeImportance kDefaultTreeImportance = TreeImportance::Bsdf;
+
+/// Settings: defaults (RenderSettings{} with kDefaultSampler, kDefaultRrStart and
+/// kDefaultTreeImportance), then the scene's "render" object, then `flags` (command line wins).
 RenderSettings settingsFor(const Scene& scene, const std::vector<SettingField>& flags);
 
 /// A float command-line value; throws UsageError naming `flag`.

@@ -82,7 +82,9 @@ struct RenderSettings {
   EnvSampling envSampling = EnvSampling::Mis;
   SamplerType sampler = SamplerType::Independent;
   LightSampling lightSampling = LightSampling::Area;
-  TreeImportance treeImportance = TreeImportance::Bsdf;
+  /// The commands' default is `bsdf` (app/cli/args.h); RenderSettings{} keeps `cosine`, the
+  /// estimator of snapshots written before the setting existed (their metadata lacks it).
+  TreeImportance treeImportance = TreeImportance::Cosine;
   int maxDepth = 64;        ///< scattering vertices per path; the whole path for `max-depth`
   int rrStartDepth = 1;     ///< first vertex (1 = first hit) at which roulette may end a path
   float threshold = 0.01f;  ///< throughput cut-off of the `threshold` strategy
