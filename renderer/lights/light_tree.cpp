@@ -173,15 +173,19 @@ float LightTree::bound(const Node& b, const vec3& p, const vec3& n, bool oriente
         if (!lobe.glossy()) cosI *= f;
       }
       if (lobe.glossy()) {
-        // cos gamma: wi against the mirror direction; gamma' = max(0, gamma - theta_b).
+        // cos gamma: wi against the mirror direction; gamma' = max(0, gamma - theta_b). At most
+        // the lobe's share of the node's solid angle, lobe.cap / (1 - cos theta_b).
         const float cg = -glm::dot(lobe.mirror, d) * invD;
         const float cgB = cg <= cosB ? cg * cosB + safeSqrt(1.f - cg * cg) * sinB : 1.f;
-        cosI *= ggxLobe(cgB, lobe.alpha2);
-        cosC *= ci > 0.f ? ggxLobe(cg, lobe.alpha2) : 0.f;
+        const float cap = std::min(1.f, lobe.cap * (1.f + cosB) / (sinB * sinB));
+        cosI *= std::min(ggxLobe(cgB, lobe.alpha2), cap);
+        cosC *= ci > 0.f ? std::min(ggxLobe(cg, lobe.alpha2), cap) : 0.f;
       } else {
         cosC *= std::max(ci, 0.f);
       }
     }
+  } else if (lobe.glossy() && n != vec3(0.f)) {
+    cosI = cosC = std::min(1.f, lobe.cap);  // the node fills the hemisphere: the lobe's share
   }
   const float f = kBoundWeight * cosI + (1.f - kBoundWeight) * std::min(cosC, cosI);
   return std::min(b.power / clamped, 1e30f) * f;

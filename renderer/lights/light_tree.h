@@ -76,10 +76,15 @@ struct LightBounds {
 struct ReceiverLobe {
   vec3 mirror{0.f};     ///< glossy: the unit mirror direction of wo about the shading normal
   float alpha2 = -1.f;  ///< glossy: GGX alpha^2 (> 0); negative: a cosine receiver
+  /// glossy: 2 alpha^2 cos theta_o: the lobe's solid angle in wi, 4 pi alpha^2 cos theta_o
+  /// (D's, pi alpha^2, times dwi / dh = 4 wo.h), over the hemisphere's 2 pi
+  float cap = 1.f;
   bool glossy() const { return alpha2 > 0.f; }
   /// GGX of roughness alpha, seen from wo (unit, away from the surface) with shading normal ns.
   static ReceiverLobe ggx(const vec3& wo, const vec3& ns, float alpha) {
-    return {2.f * glm::dot(wo, ns) * ns - wo, std::max(alpha * alpha, 1e-7f)};
+    const float a2 = std::max(alpha * alpha, 1e-7f), c = glm::dot(wo, ns);
+    // cap > 0: no node above the horizon weighs 0 (so the bound's zeros stay those that rule out).
+    return {2.f * c * ns - wo, a2, std::max(2.f * a2 * c, 1e-12f)};
   }
 };
 

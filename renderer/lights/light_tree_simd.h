@@ -186,6 +186,7 @@ void LightTree::boundV(const WideNode& w, int g, const vec3& p, const vec3& n, b
   const V f2 = maxv(select(le(cosXD, cosBD), cosXD * cosBD + sinXD * r, d2), zero);
   V fc2 = maxv(cosXD, zero);  // the same cosine towards the centre (no theta_b), x D
   V f = f2 * invD2;
+  V inside = one;  // every factor inside the bounding sphere, where there is no direction
   if (hasNormal) {
     const V ciD = V::all(-n.x) * dx + V::all(-n.y) * dy + V::all(-n.z) * dz;  // cos theta_i x D
     const V siD = sqrtv(maxv(zero, d2 - ciD * ciD));
@@ -201,9 +202,15 @@ void LightTree::boundV(const WideNode& w, int g, const vec3& p, const vec3& n, b
       const V sgD = sqrtv(maxv(zero, d2 - cgD * cgD));
       const V g2 = select(le(cgD, cosBD), cgD * cosBD + sgD * r, d2);  // cos gamma' x d^2
       const V t = a2 / (a2 + maxv(zero, (one - g2 * invD2) * half) * k);
-      f = f * select(lt(zero, fi2), t * t, zero);
+      // The lobe sees at most its own solid angle of the node's, 2 pi (1 - cos theta_b): capped
+      // at lobe.cap / (1 - cos theta_b) = lobe.cap (d^2 + D cos theta_b D) / r^2; inside the
+      // sphere, at lobe.cap (the node fills the hemisphere, 2 pi).
+      const V lobeCap = V::all(lobe.cap);
+      const V cap = minv(one, lobeCap * (d2 + dist * cosBD) / r2);
+      inside = minv(one, lobeCap);
+      f = f * select(lt(zero, fi2), minv(t * t, cap), zero);
       const V tc = a2 / (a2 + maxv(zero, (one - cgD * dist * invD2) * half) * k);
-      fc2 = fc2 * dist * select(lt(zero, ciD), tc * tc, zero);
+      fc2 = fc2 * dist * select(lt(zero, ciD), minv(tc * tc, cap), zero);
     } else {
       f = f * (fi2 * invD2);
       fc2 = fc2 * maxv(ciD, zero);
@@ -211,9 +218,9 @@ void LightTree::boundV(const WideNode& w, int g, const vec3& p, const vec3& n, b
   } else {
     fc2 = fc2 * dist;
   }
-  f = select(outside, f, one);
+  f = select(outside, f, inside);
   // Never above the bound (rounding), so that exactly the bound's zeros rule out.
-  V fc = minv(select(outside, fc2 * invD2, one), f);
+  V fc = minv(select(outside, fc2 * invD2, inside), f);
   f = V::all(kBoundWeight) * f + V::all(1.f - kBoundWeight) * fc;
   (scale * f).store(out);
 }
