@@ -63,7 +63,7 @@ inline constexpr SamplerType kDefaultSampler = SamplerType::Sobol;
 inline constexpr int kDefaultRrStart = 3;
 
 /// What `--lights tree` weighs nodes by at the receiver, for the same commands: the BSDF's lobe,
-/// which gives 3.0x less error per sample on Veach's scene and 1.29x on many-lights.json than
+/// which gives 3.5x less error per sample on Veach's scene and 1.57x on many-lights.json than
 /// the cosine alone, at the same speed (docs/measurements/many-lights.md). RenderSettings{}
 /// keeps `cosine`, which snapshots written before the setting existed were rendered with.
 inline constexpr TreeImportance kDefaultTreeImportance = TreeImportance::Bsdf;

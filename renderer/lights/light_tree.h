@@ -23,8 +23,10 @@
 // gamma - theta_b), gamma between the direction to the node and the mirror direction of wo
 // (and at gamma itself for the centre), kept 0 under the horizon: GGX's f |cos theta_i| is
 // C D G / (4 cos theta_o), and within one shading point only D tells directions apart (G <= 1).
-// Veach's MIS scene has 3.0x less error per sample by it, many-lights.json 1.3x
-// (docs/measurements/many-lights.md). w = kBoundWeight = 1/2: the bound alone is loose for
+// D's share is capped by the lobe's solid angle, 4 pi alpha^2 cos theta_o, over the node's,
+// 2 pi (1 - cos theta_b) (inside the node, the hemisphere's 2 pi): the lobe sees no more of a
+// node than that. Veach's MIS scene has 3.5x less error per sample by it, many-lights.json
+// 1.57x (docs/measurements/many-lights.md). w = kBoundWeight = 1/2: the bound alone is loose for
 // large nodes near p, which it widens most and then weighs alike; the central cosines tell
 // them apart, and half of the bound keeps every node that can light p at least at half its
 // bound's share. (Cycles'
