@@ -26,16 +26,16 @@
 // D's share is capped by the lobe's solid angle, 4 pi alpha^2 cos theta_o, over the node's,
 // 2 pi (1 - cos theta_b) (inside the node, the hemisphere's 2 pi): the lobe sees no more of a
 // node than that. Veach's MIS scene has 3.5x less error per sample by it, many-lights.json
-// 1.57x (docs/measurements/many-lights.md). w = kBoundWeight = 1/2: the bound alone is loose for
-// large nodes near p, which it widens most and then weighs alike; the central cosines tell
+// 1.57x (docs/measurements/many-lights.md). w = kBoundWeight = 1/2: the bound alone is loose
+// for large nodes near p, which it widens most and then weighs alike; the central cosines tell
 // them apart, and half of the bound keeps every node that can light p at least at half its
-// bound's share. (Cycles'
-// light tree averages the probabilities by an upper and by a lower bound instead, the lower at
-// theta_w + theta_o + theta_b and theta_i + theta_b: here that had 1.2-4.5x the error per
-// sample, docs/measurements/many-lights.md, as the lower bound is 0 for every node around or
-// near p, the ones that matter most.) Where all children of a node reached have I = 0 (a node's
-// bound is looser than its children's), the walk goes on by power / max(d^2, r^2 / 4) alone:
-// every pick ends at an emitter of positive power, and the pmf over the emitters sums to one.
+// bound's share. (Cycles' light tree averages the probabilities by an upper and by a lower
+// bound instead, the lower at theta_w + theta_o + theta_b and theta_i + theta_b: here that had
+// 1.2-4.5x the error per sample, docs/measurements/many-lights.md, as the lower bound is 0 for
+// every node around or near p, the ones that matter most.) Where all children of a node
+// reached have I = 0 (a node's bound is looser than its children's), the walk goes on by
+// power / max(d^2, r^2 / 4) alone: every pick ends at an emitter of positive power, and the
+// pmf over the emitters sums to one.
 // The pick pmf of an emitter is the product of the child probabilities on its root path, and
 // pmf() recomputes it bit for bit from the leaf's parents: a light that a BSDF ray hits gets
 // exactly the probability with which it is picked. Built once per scene: binned split choice
