@@ -132,6 +132,18 @@ const std::vector<Preset>& presets() {
        "Cornell box, relMSE sobol / independent: 0.454 at 64 spp, 0.431 at 1024 spp; independent's "
        "error at 1024 spp is reached by sobol at 434 spp.",
        "docs/measurements/sampling.md"},
+      {"tree-lobe",
+       "Light tree: the cosine vs the BSDF's lobe (Veach's scene)",
+       "veach-mis.json",
+       {{"lights", "tree"}},
+       {{"tree-importance", "cosine"}},
+       {{"tree-importance", "bsdf"}},
+       "colour",
+       "A glossy plate reflects the light near its mirror direction: a tree that weighs its nodes "
+       "by the GGX lobe there, not by the cosine, picks the light the plate shows.",
+       "Veach's scene 384 x 256, 10 s each (3 rounds): relMSE cosine 4.02e-4, lobe 1.04e-4; "
+       "efficiency 246 against 951 (3.9x); 3.5x less error per sample.",
+       "docs/measurements/many-lights.md"},
   };
   return table;
 }

@@ -79,6 +79,8 @@ RenderSettings presetReferenceSettings(const Preset& p, const RenderSettings& sc
     if (f.key == "max-depth") setField(s, f.key, f.value);  // checked by presetSettings
   s.width = width;
   s.height = height;
+  s.lights = LightSelection::Tree;
+  s.treeImportance = TreeImportance::Bsdf;
   s.sampler = SamplerType::Sobol;
   s.samplerSpp = 0;
   s.seed = kPresetReferenceSeed;

@@ -45,7 +45,10 @@ int presetReferenceSpp(const char* value, std::string* problem);
 /// The settings a preset's reference is rendered with: the scene's defaults `sceneDefaults`
 /// at width x height, unbiased survival (rr-albedo where the scene's default is biased), the
 /// max-depth the preset sets on both sides (if any; never a side's own, like section 1's
-/// fixed depth), sobol, kPresetReferenceSeed, `spp` samples, no time limit.
+/// fixed depth), the light tree weighing GGX points by their lobe (unbiased like every
+/// selection, and the least error per sample on the scenes measured: 78x `power`'s efficiency
+/// on Veach's, docs/measurements/many-lights.md), sobol, kPresetReferenceSeed, `spp` samples,
+/// no time limit.
 RenderSettings presetReferenceSettings(const Preset& p, const RenderSettings& sceneDefaults,
                                        int width, int height, int spp);
 

@@ -53,6 +53,9 @@ TEST(ReferenceCache, ReferenceSettingsAreUnbiasedAndIndependentOfTheSides) {
   EXPECT_EQ(s.survival, Survival::RrAlbedo);
   EXPECT_EQ(s.maxDepth, defaults.maxDepth);
   EXPECT_EQ(s.sampler, SamplerType::Sobol);
+  // The light tree by the BSDF's lobe, whatever the scene's default: the same image, less noise.
+  EXPECT_EQ(s.lights, LightSelection::Tree);
+  EXPECT_EQ(s.treeImportance, TreeImportance::Bsdf);
   EXPECT_EQ(s.seed, kPresetReferenceSeed);
   EXPECT_EQ(s.spp, 64);
   EXPECT_EQ(s.width, 32);
