@@ -3,7 +3,9 @@
 // orders of magnitude; every tenth a sphere-like emitter with a full cone), built as
 // Scene::buildEmitters builds the tree. The pick by the AVX2 bounds (the default where the
 // processor has AVX2) and by SSE alone (as on processors without): the same picks bit for bit,
-// so the ratio of their times in one run is what AVX2 saves. `--smoke`: 1,000 emitters, once.
+// so the ratio of their times in one run is what AVX2 saves. `ggx` 1: the shading points are
+// GGX receivers (alpha 0.1, wo random above the normal; both variants draw wo, so the ratio is
+// what the lobe's importance costs). `--smoke`: 1,000 emitters, once.
 #include <chrono>
 #include <cstdio>
 
@@ -54,15 +56,19 @@ void pick(benchmark::State& state) {
   const LightTree t(emitters(n));
   const bool had = LightTree::usesAvx2();
   const bool avx2 = LightTree::useAvx2(state.range(1) != 0);
-  state.SetLabel(avx2 ? "avx2" : "sse");
+  const bool ggx = state.range(2) != 0;
+  state.SetLabel(std::string(avx2 ? "avx2" : "sse") + (ggx ? " ggx" : " cosine"));
   if (state.range(1) != 0 && !avx2) state.SkipWithError("no AVX2 on this processor or build");
   Pcg32 rng(7, 7);
   float sum = 0.f;
   for (auto _ : state) {
     const vec3 p = 100.f * vec3(rng.next1D(), rng.next1D(), rng.next1D());
     const vec3 nrm = squareToUniformSphere(rng.next2D());
-    const LightTree::Pick pk = t.sample(rng.next1D(), p, nrm);
-    sum += pk.pmf + t.pmf(pk.id, p, nrm);
+    vec3 wo = squareToUniformSphere(rng.next2D());
+    if (glm::dot(wo, nrm) < 0.f) wo = -wo;
+    const ReceiverLobe lobe = ggx ? ReceiverLobe::ggx(wo, nrm, 0.1f) : ReceiverLobe{};
+    const LightTree::Pick pk = t.sample(rng.next1D(), p, nrm, lobe);
+    sum += pk.pmf + t.pmf(pk.id, p, nrm, lobe);
   }
   benchmark::DoNotOptimize(sum);
   LightTree::useAvx2(had);
@@ -81,11 +87,14 @@ int main(int argc, char** argv) {
             ->Arg(1000000)
             ->Unit(benchmark::kMillisecond);
         benchmark::RegisterBenchmark("light-tree-pick+pmf", pick)
-            ->ArgNames({"emitters", "avx2"})
-            ->Args({10000, 1})
-            ->Args({10000, 0})
-            ->Args({1000000, 1})
-            ->Args({1000000, 0});
+            ->ArgNames({"emitters", "avx2", "ggx"})
+            ->Args({10000, 1, 0})
+            ->Args({10000, 1, 1})
+            ->Args({10000, 0, 0})
+            ->Args({10000, 0, 1})
+            ->Args({1000000, 1, 0})
+            ->Args({1000000, 1, 1})
+            ->Args({1000000, 0, 0});
       },
       [](const Results&) {});
 }
