@@ -150,10 +150,11 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
 
   // Light sampling (next-event estimation).
   const LightPicker picker = selector_.picker(st.afterNonGlossy);
-  const ReceiverLobe lobe =
-      mat.type == MaterialType::Ggx && s_.treeImportance == TreeImportance::Bsdf
-          ? ReceiverLobe::ggx(woWorld, frame.n, mat.alpha)
-          : ReceiverLobe{};
+  // Only the tree weighs by the lobe.
+  const ReceiverLobe lobe = mat.type == MaterialType::Ggx && s_.lights == LightSelection::Tree &&
+                                    s_.treeImportance == TreeImportance::Bsdf
+                                ? ReceiverLobe::ggx(woWorld, frame.n, mat.alpha)
+                                : ReceiverLobe{};
   if (!bsdf.isDelta() && selector_.anySampled()) {
     // `k`: the how-manieth light of this vertex (dimensions of their own under `all`).
     // `e`: a picked emitter, or a whole light under `all`.

@@ -167,11 +167,9 @@ float LightTree::bound(const Node& b, const vec3& p, const vec3& n, bool oriente
     }
     if (n != vec3(0.f)) {
       const float ci = -glm::dot(n, d) * invD;  // cos theta_i: n against the direction to the node
-      if (ci <= cosB) {
-        const float f = ci * cosB + safeSqrt(1.f - ci * ci) * sinB;
-        if (f <= 0.f) return 0.f;  // the node lies under p's horizon
-        if (!lobe.glossy()) cosI *= f;
-      }
+      // cos theta'_i; at most 0: the node lies under p's horizon.
+      const float fi = ci <= cosB ? ci * cosB + safeSqrt(1.f - ci * ci) * sinB : 1.f;
+      if (fi <= 0.f) return 0.f;
       if (lobe.glossy()) {
         // cos gamma: wi against the mirror direction; gamma' = max(0, gamma - theta_b). At most
         // the lobe's share of the node's solid angle, lobe.cap / (1 - cos theta_b).
@@ -181,6 +179,7 @@ float LightTree::bound(const Node& b, const vec3& p, const vec3& n, bool oriente
         cosI *= std::min(ggxLobe(cgB, lobe.alpha2), cap);
         cosC *= ci > 0.f ? std::min(ggxLobe(cg, lobe.alpha2), cap) : 0.f;
       } else {
+        cosI *= fi;
         cosC *= std::max(ci, 0.f);
       }
     }
