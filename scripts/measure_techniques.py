@@ -84,6 +84,14 @@ def compare_regions(img, ref, regions):
 REGION_NAMES = set()
 
 
+def mean_se(xs):
+    """'m +- se': the mean and its standard error (the rounds' ratios scatter with the seeds: three
+    rounds' median of the rooms was 10x where nine gave 8.9x)."""
+    m = sum(xs) / len(xs)
+    sd = math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1))
+    return f"{m:.2f} +- {sd / math.sqrt(len(xs)):.2f}"
+
+
 def fmt(x):
     return f"{x:.3g}"
 
@@ -208,7 +216,8 @@ def lights():
             "",
             f"{w} x {h}; reference {spp(nref)} spp."
             + (f" Medians of {ROUNDS} interleaved rounds (`vs power`: the median of the rounds' ratios);"
-               f" tree / power efficiency per round: {', '.join(f'{x:.2f}' for x in ratios)}." if ROUNDS > 1 else ""),
+               f" tree / power efficiency per round: {', '.join(f'{x:.2f}' for x in ratios)}"
+               f" (mean {mean_se(ratios)})." if ROUNDS > 1 else ""),
             "",
             "| lights | spp | seconds | Msamples/s | Mrays/s | relMSE | efficiency | vs power |",
             "|---|---:|---:|---:|---:|---:|---:|---:|",
