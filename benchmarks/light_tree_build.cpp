@@ -53,11 +53,12 @@ void build(benchmark::State& state) {
 
 void pick(benchmark::State& state) {
   const size_t n = smokeMode() ? 1000 : size_t(state.range(0));
-  const LightTree t(emitters(n));
+  const LightTree t(emitters(n), uint32_t(state.range(3)));
   const bool had = LightTree::usesAvx2();
   const bool avx2 = LightTree::useAvx2(state.range(1) != 0);
   const bool ggx = state.range(2) != 0;
-  state.SetLabel(std::string(avx2 ? "avx2" : "sse") + (ggx ? " ggx" : " cosine"));
+  state.SetLabel(std::string(avx2 ? "avx2" : "sse") + (ggx ? " ggx" : " cosine") + " flat " +
+                 std::to_string(state.range(3)));
   if (state.range(1) != 0 && !avx2) state.SkipWithError("no AVX2 on this processor or build");
   Pcg32 rng(7, 7);
   float sum = 0.f;
@@ -87,14 +88,21 @@ int main(int argc, char** argv) {
             ->Arg(1000000)
             ->Unit(benchmark::kMillisecond);
         benchmark::RegisterBenchmark("light-tree-pick+pmf", pick)
-            ->ArgNames({"emitters", "avx2", "ggx"})
-            ->Args({10000, 1, 0})
-            ->Args({10000, 1, 1})
-            ->Args({10000, 0, 0})
-            ->Args({10000, 0, 1})
-            ->Args({1000000, 1, 0})
-            ->Args({1000000, 1, 1})
-            ->Args({1000000, 0, 0});
+            ->ArgNames({"emitters", "avx2", "ggx", "flat"})
+            ->Args({10000, 1, 0, 0})
+            ->Args({10000, 1, 0, 32})
+            ->Args({10000, 1, 0, 64})
+            ->Args({10000, 1, 0, 128})
+            ->Args({10000, 1, 0, 256})
+            ->Args({10000, 1, 1, 0})
+            ->Args({10000, 1, 1, paprsek::LightTree::kFlatCount})
+            ->Args({10000, 0, 0, paprsek::LightTree::kFlatCount})
+            ->Args({10000, 0, 1, paprsek::LightTree::kFlatCount})
+            ->Args({100, 1, 0, 0})
+            ->Args({100, 1, 0, paprsek::LightTree::kFlatCount})
+            ->Args({1000000, 1, 0, paprsek::LightTree::kFlatCount})
+            ->Args({1000000, 1, 1, paprsek::LightTree::kFlatCount})
+            ->Args({1000000, 0, 0, paprsek::LightTree::kFlatCount});
       },
       [](const Results&) {});
 }

@@ -295,14 +295,19 @@ TEST(LightTree, GgxLobeBoundsD) {
 }
 
 // Trees of every small size (wide nodes with 1-8 occupied slots, lone emitters) and a large
-// one: the pmf sums to one, every pick's pmf is pmf() of its emitter bit for bit, zero-power
-// emitters are never picked, and the picks follow the pmf (chi-square).
+// one, walked to the emitters (flat count 0), walked to nodes of at most 8 or 20 emitters and
+// picked flat there (blocks of the depth-first order that begin and end inside a node), and by
+// the default: the pmf sums to one, every pick's pmf is pmf() of its emitter bit for bit,
+// zero-power emitters are never picked, and the picks follow the pmf (chi-square).
 TEST(LightTree, SyntheticTreesPickByTheirPmf) {
   const size_t sizes[] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 16, 17, 33, 64, 65, 100, 2000};
-  const int kChi = 3 * int(std::size(sizes));
-  for (const size_t count : sizes) {
+  const uint32_t flats[] = {0, 8, 20, LightTree::kFlatCount};
+  const int kChi = 3 * int(std::size(sizes) * std::size(flats));
+  for (const size_t count : sizes)
+  for (const uint32_t flat : flats) {
+    SCOPED_TRACE("flat count " + std::to_string(flat));
     const std::vector<LightBounds> e = syntheticEmitters(count, count);
-    const LightTree tree(e);
+    const LightTree tree(e, flat);
     ASSERT_EQ(tree.leafCount(), count);
     Pcg32 rng(23, count);
     for (int pt = 0; pt < 3; ++pt) {
@@ -342,7 +347,9 @@ TEST(LightTree, Avx2AndSsePicksAreTheSameBitForBit) {
   const bool had = LightTree::usesAvx2();
   if (!LightTree::useAvx2(true)) std::cout << "[ note ] no AVX2 here: SSE against itself\n";
   const std::vector<LightBounds> e = syntheticEmitters(3000, 7);
-  const LightTree tree(e);
+  for (const uint32_t flat : {0u, LightTree::kFlatCount}) {
+  SCOPED_TRACE("flat count " + std::to_string(flat));
+  const LightTree tree(e, flat);
   Pcg32 rng(41, 3);
   struct Run {
     std::vector<LightTree::Pick> picks;
@@ -375,6 +382,33 @@ TEST(LightTree, Avx2AndSsePicksAreTheSameBitForBit) {
     picked += a.picks[i].pmf > 0.f;
   }
   EXPECT_GT(picked, 3900);
+  }
+}
+
+// Picked flat, an emitter's pmf is its own importance (as the walk's last level weighs it)
+// over the sum of all: a tree of 200 emitters under the default flat count is one flat node,
+// and the same tree walked (flat count 0) picks differently.
+TEST(LightTree, FlatPicksFollowTheEmittersOwnImportances) {
+  const std::vector<LightBounds> e = syntheticEmitters(200, 11);
+  static_assert(LightTree::kFlatCount >= 200);
+  const LightTree flat(e), walked(e, 0);
+  Pcg32 rng(43, 1);
+  double walkDiff = 0;
+  for (int pt = 0; pt < 30; ++pt) {
+    const vec3 p = vec3(-2.f) + 14.f * vec3(rng.next1D(), rng.next1D(), rng.next1D());
+    const vec3 n = squareToUniformSphere(rng.next2D());
+    const ReceiverLobe lobe = pt % 2 == 1 ? randomLobe(n, rng) : ReceiverLobe{};
+    double sum = 0;
+    std::vector<double> imp(e.size());
+    for (uint32_t k = 0; k < e.size(); ++k) sum += imp[k] = flat.leafImportance(k, p, n, lobe);
+    if (!(sum > 0.0)) continue;
+    for (uint32_t k = 0; k < e.size(); ++k) {
+      EXPECT_NEAR(flat.pmf(k, p, n, lobe), imp[k] / sum, 1e-6 + 1e-5 * imp[k] / sum)
+          << "point " << pt << " emitter " << k;
+      walkDiff += std::abs(double(walked.pmf(k, p, n, lobe)) - imp[k] / sum);
+    }
+  }
+  EXPECT_GT(walkDiff, 0.1);  // the walk's products are not the emitters' shares
 }
 
 FilmSnapshot renderWith(const std::shared_ptr<const Scene>& scene, int w, int h, int spp,

@@ -190,7 +190,8 @@ float LightTree::bound(const Node& b, const vec3& p, const vec3& n, bool oriente
   return std::min(b.power / clamped, 1e30f) * f;
 }
 
-LightTree::LightTree(const std::vector<LightBounds>& emitters) {
+LightTree::LightTree(const std::vector<LightBounds>& emitters, uint32_t flatCount)
+    : flatCount_(std::min(flatCount, kMaxFlatCount)) {
   if (emitters.empty()) return;
   std::vector<Item> items(emitters.size());
   for (size_t i = 0; i < emitters.size(); ++i)
@@ -219,8 +220,40 @@ LightTree::LightTree(const std::vector<LightBounds>& emitters) {
   } else {
     depth_ = collapse(0, 0);
   }
+  // The emitters depth-first, as blocks of slots: a node's emitters then are one range.
+  std::vector<uint32_t> order;
+  order.reserve(leaf_.size());
+  flat_.resize(wide_.size());
+  orderLeaves(0, order);
+  leafPos_.resize(leaf_.size());
+  leafBlocks_.resize((order.size() + kWidth - 1) / kWidth);
+  for (uint32_t i = 0; i < order.size(); ++i) {
+    const uint32_t loc = leaf_[order[i]];
+    const WideNode& from = wide_[loc >> kSlotBits];
+    const int k = int(loc & kSlotMask), j = int(i % kWidth);
+    WideNode& to = leafBlocks_[i / kWidth];
+    to.cx[j] = from.cx[k], to.cy[j] = from.cy[k], to.cz[j] = from.cz[k];
+    to.radius[j] = from.radius[k];
+    to.ax[j] = from.ax[k], to.ay[j] = from.ay[k], to.az[j] = from.az[k];
+    to.cosO[j] = from.cosO[k];
+    to.power[j] = from.power[k];
+    to.child[j] = from.child[k];
+    leafPos_[order[i]] = i;
+  }
   std::vector<uint32_t>().swap(binChild_);
   std::vector<LightBounds>().swap(bounds_);
+}
+
+void LightTree::orderLeaves(uint32_t w, std::vector<uint32_t>& order) {
+  const uint32_t begin = uint32_t(order.size());
+  for (int k = 0; k < kWidth; ++k) {
+    const uint32_t c = wide_[w].child[k];
+    if (c & kEmitter)
+      order.push_back(c & ~kEmitter);
+    else if (c != 0)  // 0: an empty slot (the root is no one's child)
+      orderLeaves(c, order);
+  }
+  flat_[w] = {begin, uint32_t(order.size()) - begin};
 }
 
 int LightTree::build(Item* begin, Item* end, int depth, uint32_t index) {
@@ -418,20 +451,23 @@ int LightTree::collapse(uint32_t bin, uint32_t w) {
 }
 
 size_t LightTree::memoryBytes() const {
-  return wide_.capacity() * sizeof(WideNode) + wideParent_.capacity() * sizeof(uint32_t) +
-         leaf_.capacity() * sizeof(uint32_t);
+  return (wide_.capacity() + leafBlocks_.capacity()) * sizeof(WideNode) +
+         (wideParent_.capacity() + leaf_.capacity() + leafPos_.capacity()) * sizeof(uint32_t) +
+         flat_.capacity() * sizeof(Range);
 }
 
-void LightTree::boundW(const WideNode& w, const vec3& p, const vec3& n, bool oriented,
-                       const ReceiverLobe& lobe, float out[kWidth]) {
+void LightTree::boundW(const WideNode* w, uint32_t count, const vec3& p, const vec3& n,
+                       bool oriented, const ReceiverLobe& lobe, float* out) {
   const bool hasNormal = n != vec3(0.f);
 #ifdef PAPRSEK_LIGHT_TREE_AVX2
   if (avx2_.load(std::memory_order_relaxed)) {
-    boundW8Avx2(w, p, n, hasNormal, oriented, lobe, out);
+    boundW8Avx2(w, count, p, n, hasNormal, oriented, lobe, out);
     return;
   }
 #endif
-  for (int g = 0; g < kWidth; g += 4) boundV<F4>(w, g, p, n, hasNormal, oriented, lobe, out + g);
+  for (uint32_t i = 0; i < count; ++i)
+    for (int g = 0; g < kWidth; g += 4)
+      boundV<F4>(w[i], g, p, n, hasNormal, oriented, lobe, out + i * kWidth + g);
 }
 
 bool LightTree::importances(const WideNode& w, const vec3& p, const vec3& n,
@@ -448,6 +484,24 @@ bool LightTree::importances(const WideNode& w, const vec3& p, const vec3& n,
   return true;
 }
 
+bool LightTree::flatImportances(uint32_t w, const vec3& p, const vec3& n,
+                                const ReceiverLobe& lobe, float* imp, float* blocks,
+                                float& total) const {
+  const Range r = flat_[w];
+  const uint32_t b0 = r.begin / kWidth, b1 = (r.begin + r.count + kWidth - 1) / kWidth;
+  const uint32_t lo = r.begin - b0 * kWidth, hi = lo + r.count;  // the range within imp
+  for (bool oriented : {true, false}) {
+    boundW(leafBlocks_.data() + b0, b1 - b0, p, n, oriented, lobe, imp);
+    for (uint32_t i = 0; i < lo; ++i) imp[i] = 0.f;
+    for (uint32_t i = hi; i < (b1 - b0) * kWidth; ++i) imp[i] = 0.f;
+    total = 0.f;
+    for (uint32_t b = 0; b < b1 - b0; ++b) total += blocks[b] = sumOf<kWidth>(imp + b * kWidth);
+    // As in importances(): by power and distance alone where none has an oriented bound.
+    if (total > 0.f) return true;
+  }
+  return false;
+}
+
 float LightTree::leafImportance(uint32_t id, const vec3& p, const vec3& n,
                                 const ReceiverLobe& lobe) const {
   const uint32_t loc = leaf_[id];
@@ -462,6 +516,36 @@ LightTree::Pick LightTree::sample(float u, const vec3& p, const vec3& n,
   uint32_t w = 0;
   float pmf = 1.f;
   for (;;) {
+    if (flat_[w].count <= flatCount_) {
+      // Among the node's emitters by their own importances: the block whose share of [0,
+      // total) holds u total, then the emitter within it (a block or an emitter of importance
+      // 0 is never the first whose running sum exceeds x >= 0); past the rounded sums, the last
+      // of positive importance.
+      alignas(32) float imp[kMaxFlatCount + 2 * kWidth];
+      float blocks[kMaxFlatCount / kWidth + 2];
+      float total;
+      if (!flatImportances(w, p, n, lobe, imp, blocks, total)) return {};
+      const uint32_t nb = (flat_[w].begin % kWidth + flat_[w].count + kWidth - 1) / kWidth;
+      const float x = u * total;
+      float below = 0.f;
+      uint32_t b = 0;
+      while (b < nb && !(x < below + blocks[b])) below += blocks[b++];
+      int pick = -1;
+      if (b < nb) {
+        float c = below;
+        for (int k = 0; k < kWidth; ++k) {
+          c += imp[b * kWidth + k];
+          if (imp[b * kWidth + k] > 0.f) pick = int(b * kWidth) + k;
+          if (x < c && pick >= 0) break;
+        }
+      } else {
+        for (int i = int(nb * kWidth) - 1; i >= 0 && pick < 0; --i)
+          if (imp[i] > 0.f) pick = i;
+      }
+      const uint32_t pos = (flat_[w].begin / kWidth) * kWidth + uint32_t(pick);
+      const uint32_t c = leafBlocks_[pos / kWidth].child[pos % kWidth];
+      return {c & ~kEmitter, pmf * (imp[pick] / total)};
+    }
     alignas(16) float imp[kWidth];
     float total;
     if (!importances(wide_[w], p, n, lobe, imp, total)) return {};
@@ -502,9 +586,17 @@ float LightTree::pmf(uint32_t id, const vec3& p, const vec3& n, const ReceiverLo
     path[len++] = loc;
   float pmf = 1.f;
   for (int k = len - 1; k >= 0; --k) {
+    const uint32_t w = path[k] >> kSlotBits;
+    if (flat_[w].count <= flatCount_) {
+      alignas(32) float imp[kMaxFlatCount + 2 * kWidth];
+      float blocks[kMaxFlatCount / kWidth + 2];
+      float total;
+      if (!flatImportances(w, p, n, lobe, imp, blocks, total)) return 0.f;
+      return pmf * (imp[leafPos_[id] - (flat_[w].begin / kWidth) * kWidth] / total);
+    }
     alignas(16) float imp[kWidth];
     float total;
-    if (!importances(wide_[path[k] >> kSlotBits], p, n, lobe, imp, total)) return 0.f;
+    if (!importances(wide_[w], p, n, lobe, imp, total)) return 0.f;
     pmf *= imp[path[k] & kSlotMask] / total;
   }
   return pmf;

@@ -36,9 +36,12 @@
 // reached have I = 0 (a node's bound is looser than its children's), the walk goes on by
 // power / max(d^2, r^2 / 4) alone: every pick ends at an emitter of positive power, and the
 // pmf over the emitters sums to one.
-// The pick pmf of an emitter is the product of the child probabilities on its root path, and
-// pmf() recomputes it bit for bit from the leaf's parents: a light that a BSDF ray hits gets
-// exactly the probability with which it is picked. Built once per scene: binned split choice
+// A walk that reaches a node of at most kFlatCount emitters stops there and picks among them by
+// each one's own importance (the same bound, of the emitter alone): the last levels are picked
+// flat. The pick pmf of an emitter is the product of the child probabilities on its root path
+// down to that node, times its share there, and pmf() recomputes it bit for bit from the
+// leaf's parents: a light that a BSDF ray hits gets exactly the probability with which it is
+// picked. Built once per scene: binned split choice
 // by the paper's surface-area-orientation heuristic, O(n log n), as a binary tree, which is then
 // collapsed into 8-wide nodes (each binary node's two children, the inner child of the largest
 // box opened into its two until there are eight, as wide BVHs for rays are built): a walk
@@ -93,8 +96,10 @@ struct ReceiverLobe {
 class LightTree {
  public:
   LightTree() = default;
-  /// A tree whose leaf i is `emitters[i]` (the ids the picks return).
-  explicit LightTree(const std::vector<LightBounds>& emitters);
+  /// A tree whose leaf i is `emitters[i]` (the ids the picks return). A walk that reaches a
+  /// node of at most `flatCount` emitters picks among them by their own importances (see
+  /// kFlatCount); 0: the walk goes down to an emitter.
+  explicit LightTree(const std::vector<LightBounds>& emitters, uint32_t flatCount = kFlatCount);
 
   bool empty() const { return wide_.empty(); }
   size_t leafCount() const { return leaf_.size(); }
@@ -149,6 +154,16 @@ class LightTree {
   /// least error per sample on both many-lights scenes, 0.1 and 0.7 more (see
   /// docs/measurements/many-lights.md).
   static constexpr float kBoundWeight = 0.5f;
+  /// A node of at most this many emitters is not walked: each of its emitters gets its own
+  /// importance (the bound above of the emitter alone, eight per pass of vector arithmetic),
+  /// and one of them is picked with probability its importance over their sum. A walk's pick
+  /// is a product of the inner nodes' shares, each node weighed by a bound of its own that is
+  /// looser the larger the node and the nearer p; the emitters' own importances are what those
+  /// shares approximate. 256: on many-lights.json (80 emitters, all picked flat) 1.7x less
+  /// error per sample than the walk at 1.1x its time, on the rooms (11,200; flat below the
+  /// second level) 1.2x less at 1.2x the time (docs/measurements/many-lights.md, "Flat picks
+  /// below 256 emitters").
+  static constexpr uint32_t kFlatCount = 256;
   /// Deeper than this, the build splits at the median (so the depth stays bounded).
   static constexpr int kMaxSahDepth = 40;
   /// Nodes of fewer emitters split at the median too: the heuristic's cone unions cost more
@@ -190,21 +205,36 @@ class LightTree {
   static Node compact(const LightBounds& b);
   static float bound(const Node& b, const vec3& p, const vec3& n, bool oriented,
                      const ReceiverLobe& lobe);
-  /// The children's importance bounds at wide node w (the scalar bound() lane by lane).
+  /// The children's importance bounds at wide nodes w[0], ..., w[count - 1] (the scalar
+  /// bound() lane by lane): node i's into out[i kWidth ...].
+  static void boundW(const WideNode* w, uint32_t count, const vec3& p, const vec3& n,
+                     bool oriented, const ReceiverLobe& lobe, float* out);
   static void boundW(const WideNode& w, const vec3& p, const vec3& n, bool oriented,
-                     const ReceiverLobe& lobe, float out[kWidth]);
+                     const ReceiverLobe& lobe, float out[kWidth]) {
+    boundW(&w, 1, p, n, oriented, lobe, out);
+  }
   /// Children g.. of boundW(), as many as the vector type V has lanes (light_tree_simd.h).
   template <class V>
   static void boundV(const WideNode& w, int g, const vec3& p, const vec3& n, bool hasNormal,
                      bool oriented, const ReceiverLobe& lobe, float* out);
   /// boundW() by 8-lane AVX (light_tree_avx2.cpp): the same bounds bit for bit.
-  static void boundW8Avx2(const WideNode& w, const vec3& p, const vec3& n, bool hasNormal,
-                          bool oriented, const ReceiverLobe& lobe, float out[kWidth]);
+  static void boundW8Avx2(const WideNode* w, uint32_t count, const vec3& p, const vec3& n,
+                          bool hasNormal, bool oriented, const ReceiverLobe& lobe, float* out);
   static std::atomic<bool> avx2_;
   /// The children's importances at wide node w from (p, n) and their sum `total` (child k's
   /// probability: imp[k] / total); false when none can light p.
   bool importances(const WideNode& w, const vec3& p, const vec3& n, const ReceiverLobe& lobe,
                    float imp[kWidth], float& total) const;
+  /// The importances of the emitters of wide node w's subtree (flat_[w], at most flatCount_),
+  /// each alone: imp[i] for the emitter at position begin + i of the depth-first order, begin =
+  /// the first position rounded down to a multiple of kWidth (the lanes outside the subtree
+  /// 0); `blocks`: the sums of each kWidth of them, `total` theirs. False when none can light p.
+  bool flatImportances(uint32_t w, const vec3& p, const vec3& n, const ReceiverLobe& lobe,
+                       float* imp, float* blocks, float& total) const;
+  /// Largest flatCount_ (the buffers of a flat pick live on the stack).
+  static constexpr uint32_t kMaxFlatCount = 1024;
+  /// Numbers the emitters depth-first from wide node w on (leafBlocks_, leafPos_, flat_).
+  void orderLeaves(uint32_t w, std::vector<uint32_t>& order);
   struct Item;
   /// Builds the binary subtree of [begin, end) at node `index`; returns its height.
   int build(Item* begin, Item* end, int depth, uint32_t index);
@@ -223,6 +253,16 @@ class LightTree {
   std::vector<uint32_t> wideParent_;  ///< per wide node: parent << kSlotBits | slot; the
                                       ///< root's: ~0
   std::vector<uint32_t> leaf_;        ///< per id: wide node << kSlotBits | slot
+  /// The emitters in the wide tree's depth-first order, kWidth per block (block b, slot k:
+  /// position b kWidth + k; the last block's empty slots have no power), so that every wide
+  /// node's emitters are consecutive.
+  std::vector<WideNode> leafBlocks_;
+  std::vector<uint32_t> leafPos_;  ///< per id: its position in that order
+  struct Range {
+    uint32_t begin, count;
+  };
+  std::vector<Range> flat_;  ///< per wide node: its emitters' positions
+  uint32_t flatCount_ = kFlatCount;
   std::vector<uint32_t> binChild_;    ///< during the build, per binary node: kEmitter | id, or
                                       ///< the second child (the first follows the node)
   std::vector<float> theta_;          ///< during the build: each node's cone half-angle

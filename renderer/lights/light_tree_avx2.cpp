@@ -7,10 +7,12 @@
 namespace paprsek {
 
 #ifdef PAPRSEK_LIGHT_TREE_F8
-void LightTree::boundW8Avx2(const WideNode& w, const vec3& p, const vec3& n, bool hasNormal,
-                            bool oriented, const ReceiverLobe& lobe, float out[kWidth]) {
+void LightTree::boundW8Avx2(const WideNode* w, uint32_t count, const vec3& p, const vec3& n,
+                            bool hasNormal, bool oriented, const ReceiverLobe& lobe, float* out) {
   static_assert(kWidth % 8 == 0);
-  for (int g = 0; g < kWidth; g += 8) boundV<F8>(w, g, p, n, hasNormal, oriented, lobe, out + g);
+  for (uint32_t i = 0; i < count; ++i)
+    for (int g = 0; g < kWidth; g += 8)
+      boundV<F8>(w[i], g, p, n, hasNormal, oriented, lobe, out + i * kWidth + g);
 }
 #endif
 
