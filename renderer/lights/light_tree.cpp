@@ -510,6 +510,37 @@ float LightTree::leafImportance(uint32_t id, const vec3& p, const vec3& n,
   return imp[loc & kSlotMask];
 }
 
+LightTree::Pick LightTree::flatPick(uint32_t w, float u, const vec3& p, const vec3& n,
+                                    const ReceiverLobe& lobe) const {
+  alignas(32) float imp[kMaxFlatCount + 2 * kWidth];
+  float blocks[kMaxFlatCount / kWidth + 2];
+  float total;
+  if (!flatImportances(w, p, n, lobe, imp, blocks, total)) return {};
+  // The block whose share of [0, total) holds x = u total, then the emitter within it: a block
+  // or an emitter of importance 0 is never the first whose running sum exceeds x >= 0. Past
+  // the rounded sums, the last of positive importance.
+  const uint32_t first = flat_[w].begin / kWidth * kWidth;
+  const uint32_t nb = (flat_[w].begin - first + flat_[w].count + kWidth - 1) / kWidth;
+  const float x = u * total;
+  float below = 0.f;
+  uint32_t b = 0;
+  while (b < nb && !(x < below + blocks[b])) below += blocks[b++];
+  int pick = -1;
+  if (b < nb) {
+    float c = below;
+    for (int k = 0; k < kWidth; ++k) {
+      c += imp[b * kWidth + k];
+      if (imp[b * kWidth + k] > 0.f) pick = int(b * kWidth) + k;
+      if (x < c && pick >= 0) break;
+    }
+  } else {
+    for (int i = int(nb * kWidth) - 1; i >= 0 && pick < 0; --i)
+      if (imp[i] > 0.f) pick = i;
+  }
+  const uint32_t pos = first + uint32_t(pick);
+  return {leafBlocks_[pos / kWidth].child[pos % kWidth] & ~kEmitter, imp[pick] / total};
+}
+
 LightTree::Pick LightTree::sample(float u, const vec3& p, const vec3& n,
                                   const ReceiverLobe& lobe) const {
   if (wide_.empty()) return {};
@@ -517,34 +548,9 @@ LightTree::Pick LightTree::sample(float u, const vec3& p, const vec3& n,
   float pmf = 1.f;
   for (;;) {
     if (flat_[w].count <= flatCount_) {
-      // Among the node's emitters by their own importances: the block whose share of [0,
-      // total) holds u total, then the emitter within it (a block or an emitter of importance
-      // 0 is never the first whose running sum exceeds x >= 0); past the rounded sums, the last
-      // of positive importance.
-      alignas(32) float imp[kMaxFlatCount + 2 * kWidth];
-      float blocks[kMaxFlatCount / kWidth + 2];
-      float total;
-      if (!flatImportances(w, p, n, lobe, imp, blocks, total)) return {};
-      const uint32_t nb = (flat_[w].begin % kWidth + flat_[w].count + kWidth - 1) / kWidth;
-      const float x = u * total;
-      float below = 0.f;
-      uint32_t b = 0;
-      while (b < nb && !(x < below + blocks[b])) below += blocks[b++];
-      int pick = -1;
-      if (b < nb) {
-        float c = below;
-        for (int k = 0; k < kWidth; ++k) {
-          c += imp[b * kWidth + k];
-          if (imp[b * kWidth + k] > 0.f) pick = int(b * kWidth) + k;
-          if (x < c && pick >= 0) break;
-        }
-      } else {
-        for (int i = int(nb * kWidth) - 1; i >= 0 && pick < 0; --i)
-          if (imp[i] > 0.f) pick = i;
-      }
-      const uint32_t pos = (flat_[w].begin / kWidth) * kWidth + uint32_t(pick);
-      const uint32_t c = leafBlocks_[pos / kWidth].child[pos % kWidth];
-      return {c & ~kEmitter, pmf * (imp[pick] / total)};
+      Pick pk = flatPick(w, u, p, n, lobe);
+      pk.pmf *= pmf;
+      return pk;
     }
     alignas(16) float imp[kWidth];
     float total;

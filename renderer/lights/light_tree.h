@@ -231,6 +231,9 @@ class LightTree {
   /// 0); `blocks`: the sums of each kWidth of them, `total` theirs. False when none can light p.
   bool flatImportances(uint32_t w, const vec3& p, const vec3& n, const ReceiverLobe& lobe,
                        float* imp, float* blocks, float& total) const;
+  /// Picks among the emitters of wide node w's subtree by flatImportances() (the pmf: the
+  /// share within the node).
+  Pick flatPick(uint32_t w, float u, const vec3& p, const vec3& n, const ReceiverLobe& lobe) const;
   /// Largest flatCount_ (the buffers of a flat pick live on the stack).
   static constexpr uint32_t kMaxFlatCount = 1024;
   /// Numbers the emitters depth-first from wide node w on (leafBlocks_, leafPos_, flat_).
