@@ -153,7 +153,10 @@ def veach():
 
 LIGHT_SCENES = [
     # name, description, resolution, reference spp
-    ("many-lights", "72 lights whose powers span five orders of magnitude", (320, 200), 4096),
+    # many-lights.json at 65536 spp: the 4096-spp reference's own noise (relMSE 1.0e-4,
+    # estimated against this one) was a fifth of tree's measured relMSE at 10 s and 8 % of
+    # power's, so tree / power read 2.6x where three rounds against this one gave 2.8-2.9x.
+    ("many-lights", "72 lights whose powers span five orders of magnitude", (320, 200), 65536),
     # The rooms at 16384 spp: tree's error at 10 s is about 1/300 of a sample's, and a 4096-spp
     # reference's own noise added about 6 % to it (to power's, nine times larger, under 1 %).
     ("many-lights-rooms", "11,200 emitters in eight rooms, almost all occluded or far", (160, 100), 16384),

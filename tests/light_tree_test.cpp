@@ -236,10 +236,13 @@ std::vector<LightBounds> syntheticEmitters(size_t n, uint64_t seed) {
 
 // The wide bound of every emitter, as the traversal computes it, is the scalar reference
 // bound (up to rounding), and rules out (0) the same emitters except within rounding of the
-// edge; for cosine and GGX receivers.
+// edge; for cosine and GGX receivers. Walked (flat count 0), the wide nodes' general bound;
+// picked flat, the leaf blocks' bound of each kind (unoriented, a cone of angle 0, any cone).
 TEST(LightTree, WideBoundIsTheScalarBound) {
   const std::vector<LightBounds> e = syntheticEmitters(500, 1);
-  const LightTree tree(e);
+  for (const uint32_t flat : {0u, LightTree::kFlatCount}) {
+  SCOPED_TRACE("flat count " + std::to_string(flat));
+  const LightTree tree(e, flat);
   Pcg32 rng(22, 1);
   int zeros = 0, mismatches = 0;
   for (int i = 0; i < 20000; ++i) {
@@ -256,6 +259,7 @@ TEST(LightTree, WideBoundIsTheScalarBound) {
   }
   EXPECT_GT(zeros, 2000);
   EXPECT_LT(mismatches, 20);
+  }
 }
 
 // The GGX factor bounds D: for any wo and wi above the surface, D(h) / D(0) is at most
@@ -296,8 +300,9 @@ TEST(LightTree, GgxLobeBoundsD) {
 
 // Trees of every small size (wide nodes with 1-8 occupied slots, lone emitters) and a large
 // one, walked to the emitters (flat count 0), walked to nodes of at most 8 or 20 emitters and
-// picked flat there (blocks of the depth-first order that begin and end inside a node), and by
-// the default: the pmf sums to one, every pick's pmf is pmf() of its emitter bit for bit,
+// picked flat there (mostly blocks of mixed kinds, a few whole blocks of one), and by the
+// default (whole blocks of unoriented and of Cone0 emitters, then mixed ones at 2,000
+// emitters): the pmf sums to one, every pick's pmf is pmf() of its emitter bit for bit,
 // zero-power emitters are never picked, and the picks follow the pmf (chi-square).
 TEST(LightTree, SyntheticTreesPickByTheirPmf) {
   const size_t sizes[] = {1, 2, 3, 4, 5, 6, 7, 8, 9, 16, 17, 33, 64, 65, 100, 2000};

@@ -220,40 +220,86 @@ LightTree::LightTree(const std::vector<LightBounds>& emitters, uint32_t flatCoun
   } else {
     depth_ = collapse(0, 0);
   }
-  // The emitters depth-first, as blocks of slots: a node's emitters then are one range.
-  std::vector<uint32_t> order;
-  order.reserve(leaf_.size());
+  // The flat roots' emitters as blocks of slots, each root's consecutive, by kind.
   flat_.resize(wide_.size());
-  orderLeaves(0, order);
-  leafPos_.resize(leaf_.size());
-  leafBlocks_.resize((order.size() + kWidth - 1) / kWidth);
-  for (uint32_t i = 0; i < order.size(); ++i) {
-    const uint32_t loc = leaf_[order[i]];
-    const WideNode& from = wide_[loc >> kSlotBits];
-    const int k = int(loc & kSlotMask), j = int(i % kWidth);
-    WideNode& to = leafBlocks_[i / kWidth];
-    to.cx[j] = from.cx[k], to.cy[j] = from.cy[k], to.cz[j] = from.cz[k];
-    to.radius[j] = from.radius[k];
-    to.ax[j] = from.ax[k], to.ay[j] = from.ay[k], to.az[j] = from.az[k];
-    to.cosO[j] = from.cosO[k];
-    to.power[j] = from.power[k];
-    to.child[j] = from.child[k];
-    leafPos_[order[i]] = i;
-  }
+  countLeaves(0);
+  leafPos_.assign(leaf_.size(), ~0u);
+  leafBlocks_.reserve(leaf_.size() / kWidth + 1);
+  placeLeaves(0);
+  leafBlocks_.shrink_to_fit();  // the roots' last blocks part empty: a few more than reserved
+  blockKind_.shrink_to_fit();
   std::vector<uint32_t>().swap(binChild_);
   std::vector<LightBounds>().swap(bounds_);
 }
 
-void LightTree::orderLeaves(uint32_t w, std::vector<uint32_t>& order) {
-  const uint32_t begin = uint32_t(order.size());
+uint32_t LightTree::countLeaves(uint32_t w) {
+  uint32_t count = 0;
   for (int k = 0; k < kWidth; ++k) {
     const uint32_t c = wide_[w].child[k];
     if (c & kEmitter)
-      order.push_back(c & ~kEmitter);
+      ++count;
     else if (c != 0)  // 0: an empty slot (the root is no one's child)
-      orderLeaves(c, order);
+      count += countLeaves(c);
   }
-  flat_[w] = {begin, uint32_t(order.size()) - begin};
+  return flat_[w].count = count;
+}
+
+void LightTree::collectLeaves(uint32_t w, std::vector<uint32_t>& slots) const {
+  for (int k = 0; k < kWidth; ++k) {
+    const uint32_t c = wide_[w].child[k];
+    if (c & kEmitter)
+      slots.push_back(w << kSlotBits | uint32_t(k));
+    else if (c != 0)
+      collectLeaves(c, slots);
+  }
+}
+
+void LightTree::placeLeaves(uint32_t w) {
+  if (flat_[w].count > flatCount_) {
+    for (int k = 0; k < kWidth; ++k) {
+      const uint32_t c = wide_[w].child[k];
+      if (!(c & kEmitter) && c != 0) placeLeaves(c);
+    }
+    return;
+  }
+  std::vector<uint32_t> slots;
+  collectLeaves(w, slots);
+  // Whole blocks of unoriented emitters, then of Cone0 ones; the rest (the general cones, and
+  // each kind's last part block) in General blocks, so that a root wastes at most one block's
+  // slots, as an unsorted root would.
+  std::vector<uint32_t> byKind[kLeafKinds];
+  for (const uint32_t loc : slots)
+    byKind[leafKind(wide_[loc >> kSlotBits].cosO[loc & kSlotMask])].push_back(loc);
+  for (int kind = 0; kind < General; ++kind) {
+    const size_t whole = byKind[kind].size() / kWidth * kWidth;
+    byKind[General].insert(byKind[General].end(), byKind[kind].begin() + whole,
+                           byKind[kind].end());
+    byKind[kind].resize(whole);
+  }
+  Flat& f = flat_[w];
+  f.block = uint32_t(leafBlocks_.size());
+  for (int kind = 0; kind < kLeafKinds; ++kind) {
+    uint32_t j = 0;
+    for (const uint32_t loc : byKind[kind]) {
+      const WideNode& from = wide_[loc >> kSlotBits];
+      const int k = int(loc & kSlotMask);
+      if (j % kWidth == 0) {
+        leafBlocks_.emplace_back();
+        blockKind_.push_back(LeafKind(kind));
+      }
+      WideNode& to = leafBlocks_.back();
+      const int s = int(j++ % kWidth);
+      to.cx[s] = from.cx[k], to.cy[s] = from.cy[k], to.cz[s] = from.cz[k];
+      to.radius[s] = from.radius[k];
+      to.ax[s] = from.ax[k], to.ay[s] = from.ay[k], to.az[s] = from.az[k];
+      const float r = std::abs(from.radius[k]);
+      to.cosO[s] = kind == General ? from.cosO[k] : 1.f / (r * r);  // inf for a point
+      to.power[s] = from.power[k];
+      to.child[s] = from.child[k];
+      leafPos_[from.child[k] & ~kEmitter] = uint32_t(leafBlocks_.size() - 1) * kWidth + uint32_t(s);
+    }
+    f.blocks[kind] = uint16_t((j + kWidth - 1) / kWidth);
+  }
 }
 
 int LightTree::build(Item* begin, Item* end, int depth, uint32_t index) {
@@ -453,7 +499,7 @@ int LightTree::collapse(uint32_t bin, uint32_t w) {
 size_t LightTree::memoryBytes() const {
   return (wide_.capacity() + leafBlocks_.capacity()) * sizeof(WideNode) +
          (wideParent_.capacity() + leaf_.capacity() + leafPos_.capacity()) * sizeof(uint32_t) +
-         flat_.capacity() * sizeof(Range);
+         flat_.capacity() * sizeof(Flat) + blockKind_.capacity() * sizeof(LeafKind);
 }
 
 void LightTree::boundW(const WideNode* w, uint32_t count, const vec3& p, const vec3& n,
@@ -468,6 +514,32 @@ void LightTree::boundW(const WideNode* w, uint32_t count, const vec3& p, const v
   for (uint32_t i = 0; i < count; ++i)
     for (int g = 0; g < kWidth; g += 4)
       boundV<F4>(w[i], g, p, n, hasNormal, oriented, lobe, out + i * kWidth + g);
+}
+
+void LightTree::boundLeafW(LeafKind kind, const WideNode* w, uint32_t count, const vec3& p,
+                           const vec3& n, const ReceiverLobe& lobe, float* out, float* sums) {
+  if (kind == General) {
+    boundW(w, count, p, n, true, lobe, out);
+    for (uint32_t i = 0; i < count; ++i) sums[i] = sumOf<kWidth>(out + i * kWidth);
+    return;
+  }
+  const bool hasNormal = n != vec3(0.f);
+#ifdef PAPRSEK_LIGHT_TREE_AVX2
+  if (avx2_.load(std::memory_order_relaxed)) {
+    boundLeaf8Avx2(kind, w, count, p, n, hasNormal, lobe, out, sums);
+    return;
+  }
+#endif
+  static_assert(kWidth == 8);  // two halves of four, summed as sumOf<8>() sums them
+  for (uint32_t i = 0; i < count; ++i) {
+    float* o = out + i * kWidth;
+    if (kind == Unoriented)
+      sums[i] = boundLeafV<F4, Unoriented>(w[i], 0, p, n, hasNormal, lobe, o) +
+                boundLeafV<F4, Unoriented>(w[i], 4, p, n, hasNormal, lobe, o + 4);
+    else
+      sums[i] = boundLeafV<F4, Cone0>(w[i], 0, p, n, hasNormal, lobe, o) +
+                boundLeafV<F4, Cone0>(w[i], 4, p, n, hasNormal, lobe, o + 4);
+  }
 }
 
 bool LightTree::importances(const WideNode& w, const vec3& p, const vec3& n,
@@ -487,46 +559,59 @@ bool LightTree::importances(const WideNode& w, const vec3& p, const vec3& n,
 bool LightTree::flatImportances(uint32_t w, const vec3& p, const vec3& n,
                                 const ReceiverLobe& lobe, float* imp, float* blocks,
                                 float& total) const {
-  const Range r = flat_[w];
-  const uint32_t b0 = r.begin / kWidth, b1 = (r.begin + r.count + kWidth - 1) / kWidth;
-  const uint32_t lo = r.begin - b0 * kWidth, hi = lo + r.count;  // the range within imp
-  for (bool oriented : {true, false}) {
-    boundW(leafBlocks_.data() + b0, b1 - b0, p, n, oriented, lobe, imp);
-    for (uint32_t i = 0; i < lo; ++i) imp[i] = 0.f;
-    for (uint32_t i = hi; i < (b1 - b0) * kWidth; ++i) imp[i] = 0.f;
-    total = 0.f;
-    for (uint32_t b = 0; b < b1 - b0; ++b) total += blocks[b] = sumOf<kWidth>(imp + b * kWidth);
-    // As in importances(): by power and distance alone where none has an oriented bound.
-    if (total > 0.f) return true;
+  const Flat& f = flat_[w];
+  const uint32_t nb = uint32_t(f.blocks[0]) + f.blocks[1] + f.blocks[2];
+  const WideNode* first = leafBlocks_.data() + f.block;
+  uint32_t b = 0;
+  for (int kind = 0; kind < kLeafKinds; ++kind) {
+    if (f.blocks[kind] == 0) continue;
+    boundLeafW(LeafKind(kind), first + b, f.blocks[kind], p, n, lobe, imp + b * kWidth,
+               blocks + b);
+    b += f.blocks[kind];
   }
-  return false;
+  total = 0.f;
+  for (b = 0; b < nb; ++b) total += blocks[b];
+  if (total > 0.f) return true;
+  // As in importances(): by power and distance alone where none has an oriented bound.
+  boundW(first, nb, p, n, false, lobe, imp);
+  total = 0.f;
+  for (b = 0; b < nb; ++b) total += blocks[b] = sumOf<kWidth>(imp + b * kWidth);
+  return total > 0.f;
 }
 
 float LightTree::leafImportance(uint32_t id, const vec3& p, const vec3& n,
                                 const ReceiverLobe& lobe) const {
-  const uint32_t loc = leaf_[id];
   alignas(16) float imp[kWidth];
+  if (leafPos_[id] != ~0u) {  // picked flat: the leaf block's bound
+    const uint32_t b = leafPos_[id] / kWidth;
+    float sum;
+    boundLeafW(blockKind_[b], &leafBlocks_[b], 1, p, n, lobe, imp, &sum);
+    return imp[leafPos_[id] % kWidth];
+  }
+  const uint32_t loc = leaf_[id];
   boundW(wide_[loc >> kSlotBits], p, n, true, lobe, imp);
   return imp[loc & kSlotMask];
 }
 
 LightTree::Pick LightTree::flatPick(uint32_t w, float u, const vec3& p, const vec3& n,
                                     const ReceiverLobe& lobe) const {
-  alignas(32) float imp[kMaxFlatCount + 2 * kWidth];
-  float blocks[kMaxFlatCount / kWidth + 2];
+  alignas(32) float imp[kMaxFlatBlocks * kWidth];
+  float blocks[kMaxFlatBlocks];
   float total;
   if (!flatImportances(w, p, n, lobe, imp, blocks, total)) return {};
   // The block whose share of [0, total) holds x = u total, then the emitter within it: a block
   // or an emitter of importance 0 is never the first whose running sum exceeds x >= 0. Past
   // the rounded sums, the last of positive importance.
-  const uint32_t first = flat_[w].begin / kWidth * kWidth;
-  const uint32_t nb = (flat_[w].begin - first + flat_[w].count + kWidth - 1) / kWidth;
+  const Flat& f = flat_[w];
+  const uint32_t nb = uint32_t(f.blocks[0]) + f.blocks[1] + f.blocks[2];
   const float x = u * total;
   float below = 0.f;
   uint32_t b = 0;
   while (b < nb && !(x < below + blocks[b])) below += blocks[b++];
   int pick = -1;
   if (b < nb) {
+    // Within block b, the first lane of positive importance whose running sum from `below`
+    // exceeds x; past the rounded sums, the block's last of positive importance.
     float c = below;
     for (int k = 0; k < kWidth; ++k) {
       c += imp[b * kWidth + k];
@@ -537,7 +622,7 @@ LightTree::Pick LightTree::flatPick(uint32_t w, float u, const vec3& p, const ve
     for (int i = int(nb * kWidth) - 1; i >= 0 && pick < 0; --i)
       if (imp[i] > 0.f) pick = i;
   }
-  const uint32_t pos = first + uint32_t(pick);
+  const uint32_t pos = f.block * kWidth + uint32_t(pick);
   return {leafBlocks_[pos / kWidth].child[pos % kWidth] & ~kEmitter, imp[pick] / total};
 }
 
@@ -594,11 +679,11 @@ float LightTree::pmf(uint32_t id, const vec3& p, const vec3& n, const ReceiverLo
   for (int k = len - 1; k >= 0; --k) {
     const uint32_t w = path[k] >> kSlotBits;
     if (flat_[w].count <= flatCount_) {
-      alignas(32) float imp[kMaxFlatCount + 2 * kWidth];
-      float blocks[kMaxFlatCount / kWidth + 2];
+      alignas(32) float imp[kMaxFlatBlocks * kWidth];
+      float blocks[kMaxFlatBlocks];
       float total;
       if (!flatImportances(w, p, n, lobe, imp, blocks, total)) return 0.f;
-      return pmf * (imp[leafPos_[id] - (flat_[w].begin / kWidth) * kWidth] / total);
+      return pmf * (imp[leafPos_[id] - flat_[w].block * kWidth] / total);
     }
     alignas(16) float imp[kWidth];
     float total;

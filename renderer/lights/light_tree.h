@@ -38,11 +38,13 @@
 // pmf over the emitters sums to one.
 // A walk that reaches a node of at most kFlatCount emitters stops there and picks among them by
 // each one's own importance (the same bound, of the emitter alone): the last levels are picked
-// flat. The pick pmf of an emitter is the product of the child probabilities on its root path
-// down to that node, times its share there, and pmf() recomputes it bit for bit from the
-// leaf's parents: a light that a BSDF ray hits gets exactly the probability with which it is
-// picked. Built once per scene: binned split choice
-// by the paper's surface-area-orientation heuristic, O(n log n), as a binary tree, which is then
+// flat. Those emitters are stored again in blocks of eight of one kind where they fill a
+// block (unoriented ones; ones whose cone has angle 0, a triangle's), whose bound skips what
+// the kind makes constant (LeafKind). The pick pmf of an emitter is the product of the child
+// probabilities on its root path down to that node, times its share there, and pmf()
+// recomputes it bit for bit from the leaf's parents: a light that a BSDF ray hits gets exactly
+// the probability with which it is picked. Built once per scene: binned split choice by the
+// paper's surface-area-orientation heuristic, O(n log n), as a binary tree, which is then
 // collapsed into 8-wide nodes (each binary node's two children, the inner child of the largest
 // box opened into its two until there are eight, as wide BVHs for rays are built): a walk
 // reads a third as many levels as the binary tree's, and the eight bounds of a node are one
@@ -220,15 +222,41 @@ class LightTree {
   /// boundW() by 8-lane AVX (light_tree_avx2.cpp): the same bounds bit for bit.
   static void boundW8Avx2(const WideNode* w, uint32_t count, const vec3& p, const vec3& n,
                           bool hasNormal, bool oriented, const ReceiverLobe& lobe, float* out);
+  /// What the emitters of a block of leaves (leafBlocks_) have in common, which spares the
+  /// flat picks the general bound's work:
+  ///  Unoriented  every one emits in every direction (cos theta_o = -1: spheres, points): the
+  ///              cone's factor is 1, no cone is read;
+  ///  Cone0       every one emits around its axis alone (cos theta_o = 1: a triangle, one- or
+  ///              two-sided): theta_x = theta_w, no sin theta_o;
+  ///  General     any mix, any cones: boundV().
+  /// Unoriented and Cone0 blocks keep 1 / r^2 (the GGX lobe's cap divides by r^2) where the
+  /// others keep cos theta_o. The same bound as boundV() up to rounding (f = 1 exactly for an
+  /// unoriented emitter outside its sphere, where boundV() rounds d^2 / d^2; the reciprocals
+  /// multiplied in, not divided by).
+  enum LeafKind : uint8_t { Unoriented, Cone0, General };
+  static constexpr int kLeafKinds = 3;
+  static LeafKind leafKind(float cosO) {
+    return cosO <= -1.f ? Unoriented : cosO == 1.f ? Cone0 : General;
+  }
+  /// The oriented bounds of `count` leaf blocks of one kind (as boundW()), and each block's
+  /// sum (sumOf<kWidth>() of its lanes, bit for bit) into sums[0 ... count - 1].
+  static void boundLeafW(LeafKind kind, const WideNode* w, uint32_t count, const vec3& p,
+                         const vec3& n, const ReceiverLobe& lobe, float* out, float* sums);
+  template <class V, LeafKind K>
+  static float boundLeafV(const WideNode& w, int g, const vec3& p, const vec3& n, bool hasNormal,
+                          const ReceiverLobe& lobe, float* out);
+  /// boundLeafW() by 8-lane AVX (light_tree_avx2.cpp): the same bounds bit for bit.
+  static void boundLeaf8Avx2(LeafKind kind, const WideNode* w, uint32_t count, const vec3& p,
+                             const vec3& n, bool hasNormal, const ReceiverLobe& lobe, float* out,
+                             float* sums);
   static std::atomic<bool> avx2_;
   /// The children's importances at wide node w from (p, n) and their sum `total` (child k's
   /// probability: imp[k] / total); false when none can light p.
   bool importances(const WideNode& w, const vec3& p, const vec3& n, const ReceiverLobe& lobe,
                    float imp[kWidth], float& total) const;
-  /// The importances of the emitters of wide node w's subtree (flat_[w], at most flatCount_),
-  /// each alone: imp[i] for the emitter at position begin + i of the depth-first order, begin =
-  /// the first position rounded down to a multiple of kWidth (the lanes outside the subtree
-  /// 0); `blocks`: the sums of each kWidth of them, `total` theirs. False when none can light p.
+  /// The importances of the emitters of flat root w (at most flatCount_), each alone: imp[i]
+  /// for the emitter at lane i of the root's blocks (flat_[w].block on; empty lanes 0);
+  /// `blocks`: the sums of each kWidth of them, `total` theirs. False when none can light p.
   bool flatImportances(uint32_t w, const vec3& p, const vec3& n, const ReceiverLobe& lobe,
                        float* imp, float* blocks, float& total) const;
   /// Picks among the emitters of wide node w's subtree by flatImportances() (the pmf: the
@@ -236,8 +264,14 @@ class LightTree {
   Pick flatPick(uint32_t w, float u, const vec3& p, const vec3& n, const ReceiverLobe& lobe) const;
   /// Largest flatCount_ (the buffers of a flat pick live on the stack).
   static constexpr uint32_t kMaxFlatCount = 1024;
-  /// Numbers the emitters depth-first from wide node w on (leafBlocks_, leafPos_, flat_).
-  void orderLeaves(uint32_t w, std::vector<uint32_t>& order);
+  /// Blocks a flat root can take: its emitters, the last block part empty.
+  static constexpr uint32_t kMaxFlatBlocks = kMaxFlatCount / kWidth + 1;
+  /// Counts the emitters below wide node w (flat_[].count) and returns them.
+  uint32_t countLeaves(uint32_t w);
+  /// Copies the emitters of the flat roots at and below wide node w into leafBlocks_.
+  void placeLeaves(uint32_t w);
+  /// Appends wide node w's subtree's emitters (their slots: wide node << kSlotBits | slot).
+  void collectLeaves(uint32_t w, std::vector<uint32_t>& slots) const;
   struct Item;
   /// Builds the binary subtree of [begin, end) at node `index`; returns its height.
   int build(Item* begin, Item* end, int depth, uint32_t index);
@@ -256,15 +290,18 @@ class LightTree {
   std::vector<uint32_t> wideParent_;  ///< per wide node: parent << kSlotBits | slot; the
                                       ///< root's: ~0
   std::vector<uint32_t> leaf_;        ///< per id: wide node << kSlotBits | slot
-  /// The emitters in the wide tree's depth-first order, kWidth per block (block b, slot k:
-  /// position b kWidth + k; the last block's empty slots have no power), so that every wide
-  /// node's emitters are consecutive.
+  /// The emitters of each flat root (a wide node of at most flatCount_ emitters whose parent
+  /// has more), kWidth per block, consecutive: whole blocks of Unoriented emitters, of Cone0
+  /// ones, then General blocks of the rest (the last one's empty slots have no power).
   std::vector<WideNode> leafBlocks_;
-  std::vector<uint32_t> leafPos_;  ///< per id: its position in that order
-  struct Range {
-    uint32_t begin, count;
+  std::vector<LeafKind> blockKind_;  ///< per leaf block
+  std::vector<uint32_t> leafPos_;  ///< per id: block kWidth + slot there; ~0: in no flat root
+  struct Flat {
+    uint32_t count = 0;  ///< emitters below the node
+    uint32_t block = 0;  ///< flat root: its first leaf block
+    uint16_t blocks[kLeafKinds] = {};  ///< flat root: its blocks of each kind, in kind order
   };
-  std::vector<Range> flat_;  ///< per wide node: its emitters' positions
+  std::vector<Flat> flat_;  ///< per wide node
   uint32_t flatCount_ = kFlatCount;
   std::vector<uint32_t> binChild_;    ///< during the build, per binary node: kEmitter | id, or
                                       ///< the second child (the first follows the node)

@@ -14,6 +14,17 @@ void LightTree::boundW8Avx2(const WideNode* w, uint32_t count, const vec3& p, co
     for (int g = 0; g < kWidth; g += 8)
       boundV<F8>(w[i], g, p, n, hasNormal, oriented, lobe, out + i * kWidth + g);
 }
+
+void LightTree::boundLeaf8Avx2(LeafKind kind, const WideNode* w, uint32_t count, const vec3& p,
+                               const vec3& n, bool hasNormal, const ReceiverLobe& lobe,
+                               float* out, float* sums) {
+  if (kind == Unoriented)
+    for (uint32_t i = 0; i < count; ++i)
+      sums[i] = boundLeafV<F8, Unoriented>(w[i], 0, p, n, hasNormal, lobe, out + i * kWidth);
+  else
+    for (uint32_t i = 0; i < count; ++i)
+      sums[i] = boundLeafV<F8, Cone0>(w[i], 0, p, n, hasNormal, lobe, out + i * kWidth);
+}
 #endif
 
 }  // namespace paprsek

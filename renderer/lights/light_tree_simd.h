@@ -139,6 +139,24 @@ inline F8 le(F8 a, F8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LE_OS)}; }
 inline F8 select(F8 m, F8 a, F8 b) { return {_mm256_blendv_ps(b.v, a.v, m.v)}; }
 #endif
 
+// The sum of a vector's lanes in sumOf()'s pairwise order, ((0 + 1) + (2 + 3)) + ..., so the
+// same bits as sumOf<lanes>() over its stored lanes.
+#ifdef PAPRSEK_LIGHT_TREE_SSE
+inline float pairwiseSum(F4 a) {
+  const __m128 t = _mm_add_ps(a.v, _mm_shuffle_ps(a.v, a.v, _MM_SHUFFLE(2, 3, 0, 1)));
+  return _mm_cvtss_f32(_mm_add_ps(t, _mm_shuffle_ps(t, t, _MM_SHUFFLE(1, 0, 3, 2))));
+}
+#else
+inline float pairwiseSum(F4 a) { return (a.v[0] + a.v[1]) + (a.v[2] + a.v[3]); }
+#endif
+#ifdef PAPRSEK_LIGHT_TREE_F8
+inline float pairwiseSum(F8 a) {
+  const __m256 t = _mm256_add_ps(a.v, _mm256_permute_ps(a.v, 0b10110001));
+  const __m256 u = _mm256_add_ps(t, _mm256_permute_ps(t, 0b01001110));
+  return _mm256_cvtss_f32(_mm256_add_ps(u, _mm256_permute2f128_ps(u, u, 1)));
+}
+#endif
+
 }  // namespace
 
 // bound() for the children g.. of a wide node, as many as V has lanes, written without
@@ -223,6 +241,79 @@ void LightTree::boundV(const WideNode& w, int g, const vec3& p, const vec3& n, b
   V fc = minv(select(outside, fc2 * invD2, inside), f);
   f = V::all(kBoundWeight) * f + V::all(1.f - kBoundWeight) * fc;
   (scale * f).store(out);
+}
+
+// boundV() for a leaf block of kind K (LightTree::LeafKind; not General), oriented: the same
+// bound, without the work that the kind makes constant. Unoriented: cos theta' = 1 outside the
+// sphere and cos theta_x = 1 towards the centre, no cone read. Cone0: theta_x = theta_w (sin
+// theta_o = 0). w.cosO holds 1 / r^2. One reciprocal, 1 / clamped d^2, for the power's
+// quotient and the cosines' (1 / d^2 outside the sphere), and at a GGX receiver one for both
+// lobe factors' quotients. Returns the sum of the lanes (in sumOf()'s order).
+template <class V, LightTree::LeafKind K>
+float LightTree::boundLeafV(const WideNode& w, int g, const vec3& p, const vec3& n, bool hasNormal,
+                            const ReceiverLobe& lobe, float* out) {
+  static_assert(K == Unoriented || K == Cone0);
+  const V dx = V::all(p.x) - V::load(w.cx + g), dy = V::all(p.y) - V::load(w.cy + g),
+          dz = V::all(p.z) - V::load(w.cz + g);
+  const V d2 = dx * dx + dy * dy + dz * dz;
+  const V signedR = V::load(w.radius + g);
+  const V r = andnot(V::allBits(0x80000000u), signedR), r2 = r * r;
+  const V clamped = maxv(maxv(d2, V::all(0.25f) * r2), V::all(1e-12f));
+  // 1 / d^2 outside the sphere (where only it is used; for d^2 < 1e-12, 1e12 instead).
+  const V zero = V::all(0.f), one = V::all(1.f);
+  const V invD2 = one / clamped;
+  const V scale = minv(V::load(w.power + g) * invD2, V::all(1e30f));
+  const V outside = lt(r2, d2);
+  const V dist = sqrtv(d2);
+  const V cosBD = sqrtv(maxv(zero, d2 - r2));  // cos theta_b x D; sin theta_b x D = r
+  V f, fc2;  // cos theta' (x 1), cos theta_x x D
+  if constexpr (K == Unoriented) {
+    f = one;
+    fc2 = dist;
+  } else {
+    const V twoSided = signedR & V::allBits(0x80000000u);
+    const V cosWD = andnot(
+        twoSided, V::load(w.ax + g) * dx + V::load(w.ay + g) * dy + V::load(w.az + g) * dz);
+    const V sinWD = sqrtv(maxv(zero, d2 - cosWD * cosWD));
+    const V cut = lt(cosWD, dist);
+    const V cosXD = select(cut, cosWD, dist), sinXD = select(cut, sinWD, zero);
+    f = maxv(select(le(cosXD, cosBD), cosXD * cosBD + sinXD * r, d2), zero) * invD2;
+    fc2 = maxv(cosXD, zero);
+  }
+  V inside = one;
+  if (hasNormal) {
+    const V ciD = V::all(-n.x) * dx + V::all(-n.y) * dy + V::all(-n.z) * dz;
+    const V siD = sqrtv(maxv(zero, d2 - ciD * ciD));
+    const V fi2 = maxv(select(le(ciD, cosBD), ciD * cosBD + siD * r, d2), zero);
+    if (lobe.glossy()) {
+      const V a2 = V::all(lobe.alpha2), k = V::all(1.f - lobe.alpha2), half = V::all(0.5f);
+      const V cgD = V::all(-lobe.mirror.x) * dx + V::all(-lobe.mirror.y) * dy +
+                    V::all(-lobe.mirror.z) * dz;
+      const V sgD = sqrtv(maxv(zero, d2 - cgD * cgD));
+      const V g2 = select(le(cgD, cosBD), cgD * cosBD + sgD * r, d2);
+      // t = a2 / A, tc = a2 / B by one reciprocal (A, B >= a2 > 0).
+      const V A = a2 + maxv(zero, (one - g2 * invD2) * half) * k;
+      const V B = a2 + maxv(zero, (one - cgD * dist * invD2) * half) * k;
+      const V inv = one / (A * B);
+      const V t = a2 * B * inv, tc = a2 * A * inv;
+      const V lobeCap = V::all(lobe.cap);
+      const V cap = minv(one, lobeCap * (d2 + dist * cosBD) * V::load(w.cosO + g));
+      inside = minv(one, lobeCap);
+      f = f * select(lt(zero, fi2), minv(t * t, cap), zero);
+      fc2 = fc2 * dist * select(lt(zero, ciD), minv(tc * tc, cap), zero);
+    } else {
+      f = f * (fi2 * invD2);
+      fc2 = fc2 * maxv(ciD, zero);
+    }
+  } else {
+    fc2 = fc2 * dist;
+  }
+  f = select(outside, f, inside);
+  V fc = minv(select(outside, fc2 * invD2, inside), f);
+  f = V::all(kBoundWeight) * f + V::all(1.f - kBoundWeight) * fc;
+  const V imp = scale * f;
+  imp.store(out);
+  return pairwiseSum(imp);
 }
 
 }  // namespace paprsek
