@@ -224,10 +224,12 @@ LightTree::LightTree(const std::vector<LightBounds>& emitters, uint32_t flatCoun
   flat_.resize(wide_.size());
   countLeaves(0);
   leafPos_.assign(leaf_.size(), ~0u);
-  leafBlocks_.reserve(leaf_.size() / kWidth + 1);
-  placeLeaves(0);
-  leafBlocks_.shrink_to_fit();  // the roots' last blocks part empty: a few more than reserved
-  blockKind_.shrink_to_fit();
+  std::vector<uint32_t> roots;
+  flatRoots(0, roots);
+  // A root of m emitters takes at most m / kWidth + 1 blocks.
+  leafBlocks_.reserve(leaf_.size() / kWidth + roots.size());
+  blockKind_.reserve(leafBlocks_.capacity());
+  for (const uint32_t w : roots) placeLeaves(w);
   std::vector<uint32_t>().swap(binChild_);
   std::vector<LightBounds>().swap(bounds_);
 }
@@ -254,14 +256,18 @@ void LightTree::collectLeaves(uint32_t w, std::vector<uint32_t>& slots) const {
   }
 }
 
-void LightTree::placeLeaves(uint32_t w) {
-  if (flat_[w].count > flatCount_) {
-    for (int k = 0; k < kWidth; ++k) {
-      const uint32_t c = wide_[w].child[k];
-      if (!(c & kEmitter) && c != 0) placeLeaves(c);
-    }
+void LightTree::flatRoots(uint32_t w, std::vector<uint32_t>& roots) const {
+  if (flat_[w].count <= flatCount_) {
+    roots.push_back(w);
     return;
   }
+  for (int k = 0; k < kWidth; ++k) {
+    const uint32_t c = wide_[w].child[k];
+    if (!(c & kEmitter) && c != 0) flatRoots(c, roots);
+  }
+}
+
+void LightTree::placeLeaves(uint32_t w) {
   std::vector<uint32_t> slots;
   collectLeaves(w, slots);
   // Whole blocks of unoriented emitters, then of Cone0 ones; the rest (the general cones, and

@@ -268,7 +268,9 @@ class LightTree {
   static constexpr uint32_t kMaxFlatBlocks = kMaxFlatCount / kWidth + 1;
   /// Counts the emitters below wide node w (flat_[].count) and returns them.
   uint32_t countLeaves(uint32_t w);
-  /// Copies the emitters of the flat roots at and below wide node w into leafBlocks_.
+  /// The flat roots at and below wide node w, depth-first.
+  void flatRoots(uint32_t w, std::vector<uint32_t>& roots) const;
+  /// Appends the emitters of flat root w to leafBlocks_.
   void placeLeaves(uint32_t w);
   /// Appends wide node w's subtree's emitters (their slots: wide node << kSlotBits | slot).
   void collectLeaves(uint32_t w, std::vector<uint32_t>& slots) const;
