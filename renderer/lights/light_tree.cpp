@@ -227,7 +227,9 @@ LightTree::LightTree(const std::vector<LightBounds>& emitters, uint32_t flatCoun
   std::vector<uint32_t> roots;
   flatRoots(0, roots);
   // A root of m emitters takes at most m / kWidth + 1 blocks.
-  leafBlocks_.reserve(leaf_.size() / kWidth + roots.size());
+  size_t blocks = 0;
+  for (const uint32_t w : roots) blocks += flat_[w].count / kWidth + 1;
+  leafBlocks_.reserve(blocks);
   blockKind_.reserve(leafBlocks_.capacity());
   for (const uint32_t w : roots) placeLeaves(w);
   std::vector<uint32_t>().swap(binChild_);
