@@ -157,6 +157,16 @@ inline float pairwiseSum(F8 a) {
 }
 #endif
 
+// The importance from the bound's factor f and the centre's fc2 x d^2 (both boundV()'s and
+// boundLeafV()'s): inside the bounding sphere `inside`, the centre's never above the bound
+// (rounding), so that exactly the bound's zeros rule out; then weighed kBoundWeight : the rest.
+template <class V>
+inline V blend(V f, V fc2, V invD2, V outside, V inside, V scale) {
+  f = select(outside, f, inside);
+  const V fc = minv(select(outside, fc2 * invD2, inside), f);
+  return scale * (V::all(LightTree::kBoundWeight) * f + V::all(1.f - LightTree::kBoundWeight) * fc);
+}
+
 }  // namespace
 
 // bound() for the children g.. of a wide node, as many as V has lanes, written without
@@ -236,11 +246,7 @@ void LightTree::boundV(const WideNode& w, int g, const vec3& p, const vec3& n, b
   } else {
     fc2 = fc2 * dist;
   }
-  f = select(outside, f, inside);
-  // Never above the bound (rounding), so that exactly the bound's zeros rule out.
-  V fc = minv(select(outside, fc2 * invD2, inside), f);
-  f = V::all(kBoundWeight) * f + V::all(1.f - kBoundWeight) * fc;
-  (scale * f).store(out);
+  blend(f, fc2, invD2, outside, inside, scale).store(out);
 }
 
 // boundV() for a leaf block of kind K (LightTree::LeafKind; not General), oriented: the same
@@ -308,10 +314,7 @@ float LightTree::boundLeafV(const WideNode& w, int g, const vec3& p, const vec3&
   } else {
     fc2 = fc2 * dist;
   }
-  f = select(outside, f, inside);
-  V fc = minv(select(outside, fc2 * invD2, inside), f);
-  f = V::all(kBoundWeight) * f + V::all(1.f - kBoundWeight) * fc;
-  const V imp = scale * f;
+  const V imp = blend(f, fc2, invD2, outside, inside, scale);
   imp.store(out);
   return pairwiseSum(imp);
 }
