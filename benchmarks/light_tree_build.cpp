@@ -54,12 +54,12 @@ void build(benchmark::State& state) {
 void pick(benchmark::State& state) {
   const size_t n = smokeMode() ? 1000 : size_t(state.range(0));
   const LightTree t(emitters(n), uint32_t(state.range(3)));
-  const bool had = LightTree::usesAvx2();
-  const bool avx2 = LightTree::useAvx2(state.range(1) != 0);
+  // simd: at most that path (0 SSE, 1 AVX2, 2 AVX-512); the label names the one used.
+  const LightTree::Simd had = LightTree::simd();
+  const LightTree::Simd simd = LightTree::useSimd(LightTree::Simd(state.range(1)));
   const bool ggx = state.range(2) != 0;
-  state.SetLabel(std::string(avx2 ? "avx2" : "sse") + (ggx ? " ggx" : " cosine") + " flat " +
-                 std::to_string(state.range(3)));
-  if (state.range(1) != 0 && !avx2) state.SkipWithError("no AVX2 on this processor or build");
+  state.SetLabel(std::string(LightTree::simdName(simd)) + (ggx ? " ggx" : " cosine") +
+                 " flat " + std::to_string(state.range(3)));
   Pcg32 rng(7, 7);
   float sum = 0.f;
   for (auto _ : state) {
@@ -72,7 +72,7 @@ void pick(benchmark::State& state) {
     sum += pk.pmf + t.pmf(pk.id, p, nrm, lobe);
   }
   benchmark::DoNotOptimize(sum);
-  LightTree::useAvx2(had);
+  LightTree::useSimd(had);
 }
 
 }  // namespace
@@ -88,20 +88,24 @@ int main(int argc, char** argv) {
             ->Arg(1000000)
             ->Unit(benchmark::kMillisecond);
         benchmark::RegisterBenchmark("light-tree-pick+pmf", pick)
-            ->ArgNames({"emitters", "avx2", "ggx", "flat"})
-            ->Args({10000, 1, 0, 0})
-            ->Args({10000, 1, 0, 32})
-            ->Args({10000, 1, 0, 64})
-            ->Args({10000, 1, 0, 128})
-            ->Args({10000, 1, 0, 256})
-            ->Args({10000, 1, 1, 0})
+            ->ArgNames({"emitters", "simd", "ggx", "flat"})
+            ->Args({10000, 2, 0, 0})
+            ->Args({10000, 2, 0, 32})
+            ->Args({10000, 2, 0, 64})
+            ->Args({10000, 2, 0, 128})
+            ->Args({10000, 2, 0, 256})
+            ->Args({10000, 2, 1, 0})
+            ->Args({10000, 2, 1, paprsek::LightTree::kFlatCount})
+            ->Args({10000, 1, 0, paprsek::LightTree::kFlatCount})
             ->Args({10000, 1, 1, paprsek::LightTree::kFlatCount})
             ->Args({10000, 0, 0, paprsek::LightTree::kFlatCount})
             ->Args({10000, 0, 1, paprsek::LightTree::kFlatCount})
-            ->Args({100, 1, 0, 0})
+            ->Args({100, 2, 0, 0})
+            ->Args({100, 2, 0, paprsek::LightTree::kFlatCount})
             ->Args({100, 1, 0, paprsek::LightTree::kFlatCount})
+            ->Args({1000000, 2, 0, paprsek::LightTree::kFlatCount})
+            ->Args({1000000, 2, 1, paprsek::LightTree::kFlatCount})
             ->Args({1000000, 1, 0, paprsek::LightTree::kFlatCount})
-            ->Args({1000000, 1, 1, paprsek::LightTree::kFlatCount})
             ->Args({1000000, 0, 0, paprsek::LightTree::kFlatCount});
       },
       [](const Results&) {});

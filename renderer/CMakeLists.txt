@@ -52,12 +52,22 @@ add_library(paprsek_renderer STATIC
   snapshot/snapshot.cpp
   ${EMBEDDED_CPP}
 )
-# The light tree's bounds by AVX2 where the compiler can build them for x86-64; chosen at run
-# time by the processor (lights/light_tree.cpp), so the binary still runs without AVX2.
+# The light tree's bounds by AVX2 and AVX-512 where the compiler can build them for x86-64;
+# chosen at run time by the processor (lights/light_tree.cpp), so the binary still runs
+# without them. -ffp-contract=off: AVX-512 implies FMA, and a fused multiply-add rounds once
+# where SSE rounds twice; the bounds must stay the same bits on every processor.
+# -Wno-maybe-uninitialized: GCC 12's AVX-512 intrinsics fill their unused operands from
+# _mm512_undefined_ps(), which its own warning then reports (a false positive, in its headers).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_sources(paprsek_renderer PRIVATE lights/light_tree_avx2.cpp)
-  set_source_files_properties(lights/light_tree_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
-  target_compile_definitions(paprsek_renderer PRIVATE PAPRSEK_LIGHT_TREE_AVX2=1)
+  target_sources(paprsek_renderer PRIVATE lights/light_tree_avx2.cpp lights/light_tree_avx512.cpp)
+  set_source_files_properties(lights/light_tree_avx2.cpp PROPERTIES COMPILE_OPTIONS
+                              "-mavx2;-ffp-contract=off")
+  set(avx512_options -mavx2 -mavx512f -mavx512dq -ffp-contract=off
+                     $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+  set_source_files_properties(lights/light_tree_avx512.cpp PROPERTIES COMPILE_OPTIONS
+                              "${avx512_options}")
+  target_compile_definitions(paprsek_renderer PRIVATE PAPRSEK_LIGHT_TREE_AVX2=1
+                                                      PAPRSEK_LIGHT_TREE_AVX512=1)
 endif()
 target_include_directories(paprsek_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # No errno from the math functions (nothing reads it): sqrt becomes one instruction, without

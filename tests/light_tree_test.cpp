@@ -345,12 +345,16 @@ TEST(LightTree, SyntheticTreesPickByTheirPmf) {
   }
 }
 
-// The AVX2 bounds (8 lanes) and the SSE ones (4 lanes, twice), which processors without AVX2
-// run, give the same picks and pmfs bit for bit. Where this processor or build has no AVX2
-// path, both runs take SSE and the test says so.
-TEST(LightTree, Avx2AndSsePicksAreTheSameBitForBit) {
-  const bool had = LightTree::usesAvx2();
-  if (!LightTree::useAvx2(true)) std::cout << "[ note ] no AVX2 here: SSE against itself\n";
+// The AVX2 bounds (8 lanes) and the AVX-512 ones (the flat picks' leaf blocks two at a time,
+// 16 lanes) give the same picks and pmfs bit for bit as the SSE ones (4 lanes, twice), which
+// processors without AVX2 run. Where this processor or build lacks a path, the test says so
+// and compares what it has.
+TEST(LightTree, SimdPathsPickTheSameBitForBit) {
+  using Simd = LightTree::Simd;
+  const Simd had = LightTree::simd();
+  const Simd best = LightTree::useSimd(Simd::Avx512);
+  if (best != Simd::Avx512)
+    std::cout << "[ note ] best vector path here: " << LightTree::simdName(best) << "\n";
   const std::vector<LightBounds> e = syntheticEmitters(3000, 7);
   for (const uint32_t flat : {0u, LightTree::kFlatCount}) {
   SCOPED_TRACE("flat count " + std::to_string(flat));
@@ -360,8 +364,8 @@ TEST(LightTree, Avx2AndSsePicksAreTheSameBitForBit) {
     std::vector<LightTree::Pick> picks;
     std::vector<float> pmfs, imps;
   };
-  const auto run = [&](bool avx2, uint64_t seed) {
-    LightTree::useAvx2(avx2);
+  const auto run = [&](Simd simd, uint64_t seed) {
+    EXPECT_EQ(LightTree::useSimd(simd), simd);
     Pcg32 r(seed, 5);
     Run out;
     for (int i = 0; i < 4000; ++i) {
@@ -376,18 +380,22 @@ TEST(LightTree, Avx2AndSsePicksAreTheSameBitForBit) {
     return out;
   };
   const uint64_t seed = rng.nextUint();
-  const Run a = run(true, seed), b = run(false, seed);
-  LightTree::useAvx2(had);
-  int picked = 0;
-  for (size_t i = 0; i < a.picks.size(); ++i) {
-    ASSERT_EQ(a.picks[i].id, b.picks[i].id) << i;
-    ASSERT_EQ(std::memcmp(&a.picks[i].pmf, &b.picks[i].pmf, 4), 0) << i;
-    ASSERT_EQ(std::memcmp(&a.pmfs[i], &b.pmfs[i], 4), 0) << i;
-    ASSERT_EQ(std::memcmp(&a.imps[i], &b.imps[i], 4), 0) << i;
-    picked += a.picks[i].pmf > 0.f;
+  const Run sse = run(Simd::Sse, seed);
+  for (Simd simd = Simd::Avx2; simd <= best; simd = Simd(int(simd) + 1)) {
+    SCOPED_TRACE(LightTree::simdName(simd));
+    const Run a = run(simd, seed);
+    int picked = 0;
+    for (size_t i = 0; i < a.picks.size(); ++i) {
+      ASSERT_EQ(a.picks[i].id, sse.picks[i].id) << i;
+      ASSERT_EQ(std::memcmp(&a.picks[i].pmf, &sse.picks[i].pmf, 4), 0) << i;
+      ASSERT_EQ(std::memcmp(&a.pmfs[i], &sse.pmfs[i], 4), 0) << i;
+      ASSERT_EQ(std::memcmp(&a.imps[i], &sse.imps[i], 4), 0) << i;
+      picked += a.picks[i].pmf > 0.f;
+    }
+    EXPECT_GT(picked, 3900);
   }
-  EXPECT_GT(picked, 3900);
   }
+  LightTree::useSimd(had);
 }
 
 // Picked flat, an emitter's pmf is its own importance (as the walk's last level weighs it)

@@ -64,11 +64,18 @@ float surfaceArea(const vec3& lo, const vec3& hi) {
   return 2.f * (d.x * d.y + d.y * d.z + d.z * d.x);
 }
 
-bool cpuHasAvx2() {
+// The best vector instructions that this processor runs and this build has a path for.
+LightTree::Simd cpuSimd() {
 #if defined(PAPRSEK_LIGHT_TREE_AVX2) && (defined(__GNUC__) || defined(__clang__))
-  return __builtin_cpu_supports("avx2");
+  if (!__builtin_cpu_supports("avx2")) return LightTree::Simd::Sse;
+#if defined(PAPRSEK_LIGHT_TREE_AVX512)
+  // (__builtin_cpu_supports also asks the OS whether it keeps the 512-bit registers.)
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq"))
+    return LightTree::Simd::Avx512;
+#endif
+  return LightTree::Simd::Avx2;
 #else
-  return false;
+  return LightTree::Simd::Sse;
 #endif
 }
 
@@ -84,14 +91,26 @@ inline float sumOf(const float* imp) {
 
 }  // namespace
 
-std::atomic<bool> LightTree::avx2_{cpuHasAvx2()};
+std::atomic<LightTree::Simd> LightTree::simd_{cpuSimd()};
 
-bool LightTree::useAvx2(bool on) {
-  avx2_.store(on && cpuHasAvx2(), std::memory_order_relaxed);
-  return usesAvx2();
+LightTree::Simd LightTree::useSimd(Simd max) {
+  simd_.store(std::min(max, cpuSimd()), std::memory_order_relaxed);
+  return simd();
 }
 
-bool LightTree::usesAvx2() { return avx2_.load(std::memory_order_relaxed); }
+LightTree::Simd LightTree::simd() { return simd_.load(std::memory_order_relaxed); }
+
+const char* LightTree::simdName(Simd s) {
+  switch (s) {
+    case Simd::Sse:
+      return "sse";
+    case Simd::Avx2:
+      return "avx2";
+    case Simd::Avx512:
+      return "avx512";
+  }
+  return "?";
+}
 
 LightTree::WideNode::WideNode() {
   for (int k = 0; k < kWidth; ++k) {
@@ -514,7 +533,7 @@ void LightTree::boundW(const WideNode* w, uint32_t count, const vec3& p, const v
                        bool oriented, const ReceiverLobe& lobe, float* out) {
   const bool hasNormal = n != vec3(0.f);
 #ifdef PAPRSEK_LIGHT_TREE_AVX2
-  if (avx2_.load(std::memory_order_relaxed)) {
+  if (simd() >= Simd::Avx2) {
     boundW8Avx2(w, count, p, n, hasNormal, oriented, lobe, out);
     return;
   }
@@ -533,7 +552,14 @@ void LightTree::boundLeafW(LeafKind kind, const WideNode* w, uint32_t count, con
   }
   const bool hasNormal = n != vec3(0.f);
 #ifdef PAPRSEK_LIGHT_TREE_AVX2
-  if (avx2_.load(std::memory_order_relaxed)) {
+  const Simd simd = LightTree::simd();
+#ifdef PAPRSEK_LIGHT_TREE_AVX512
+  if (simd == Simd::Avx512) {
+    boundLeaf16Avx512(kind, w, count, p, n, hasNormal, lobe, out, sums);
+    return;
+  }
+#endif
+  if (simd == Simd::Avx2) {
     boundLeaf8Avx2(kind, w, count, p, n, hasNormal, lobe, out, sums);
     return;
   }

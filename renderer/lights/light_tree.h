@@ -50,7 +50,8 @@
 // reads a third as many levels as the binary tree's, and the eight bounds of a node are one
 // pass of vector arithmetic over the children stored side by side: AVX where the processor has
 // AVX2 (light_tree_avx2.cpp, chosen at run time), two passes of SSE otherwise, the same bounds
-// bit for bit. (A pick and a pmf at 10,000 emitters: 469 ns with 4-wide nodes and SSE, 482 ns
+// bit for bit; where it has AVX-512, the flat picks' leaf blocks two to a pass
+// (light_tree_avx512.cpp: 6 % less time per sample on both many-lights scenes, the same bits). (A pick and a pmf at 10,000 emitters: 469 ns with 4-wide nodes and SSE, 482 ns
 // with 8-wide nodes and SSE, 362 ns with 8-wide nodes and AVX; docs/measurements/many-lights.md.)
 #pragma once
 
@@ -129,11 +130,17 @@ class LightTree {
   /// Probability that sample() from (p, n, lobe) returns `id`.
   float pmf(uint32_t id, const vec3& p, const vec3& n, const ReceiverLobe& lobe = {}) const;
 
-  /// Whether the bounds are computed with AVX2 (true by default where the processor has it and
-  /// the build has the AVX2 path; the same picks and pmfs bit for bit either way). `on` false:
-  /// SSE only, as on a processor without AVX2 (for tests and benchmarks). Returns the setting.
-  static bool useAvx2(bool on);
-  static bool usesAvx2();
+  /// The vector instructions the bounds are computed with: SSE (four lanes: every x86-64
+  /// processor, and scalar code elsewhere), AVX2 (eight: a wide node's children in one pass),
+  /// or AVX-512 (F and DQ: the flat picks' leaf blocks two at a time, sixteen lanes; the walk
+  /// as AVX2). By default the best that the processor and the build have; the same picks and
+  /// pmfs bit for bit whichever.
+  enum class Simd : uint8_t { Sse, Avx2, Avx512 };
+  /// Uses at most `max` (for tests and benchmarks: as on a processor without the rest);
+  /// returns what is used from now on.
+  static Simd useSimd(Simd max);
+  static Simd simd();
+  static const char* simdName(Simd s);
 
   /// The importance above of a box, power and cone, seen from (p, n); `oriented` false:
   /// power / max(d^2, r^2 / 4) alone. Scalar: the reference the wide traversal is tested
@@ -242,6 +249,9 @@ class LightTree {
   /// sum (sumOf<kWidth>() of its lanes, bit for bit) into sums[0 ... count - 1].
   static void boundLeafW(LeafKind kind, const WideNode* w, uint32_t count, const vec3& p,
                          const vec3& n, const ReceiverLobe& lobe, float* out, float* sums);
+  template <class V, LeafKind K, class L>
+  static V boundLeafLanes(const L& ld, const vec3& p, const vec3& n, bool hasNormal,
+                          const ReceiverLobe& lobe);
   template <class V, LeafKind K>
   static float boundLeafV(const WideNode& w, int g, const vec3& p, const vec3& n, bool hasNormal,
                           const ReceiverLobe& lobe, float* out);
@@ -249,7 +259,12 @@ class LightTree {
   static void boundLeaf8Avx2(LeafKind kind, const WideNode* w, uint32_t count, const vec3& p,
                              const vec3& n, bool hasNormal, const ReceiverLobe& lobe, float* out,
                              float* sums);
-  static std::atomic<bool> avx2_;
+  /// boundLeafW() by 16-lane AVX-512, two blocks at a time (light_tree_avx512.cpp; an odd last
+  /// block by AVX): the same bounds bit for bit.
+  static void boundLeaf16Avx512(LeafKind kind, const WideNode* w, uint32_t count,
+                                const vec3& p, const vec3& n, bool hasNormal,
+                                const ReceiverLobe& lobe, float* out, float* sums);
+  static std::atomic<Simd> simd_;
   /// The children's importances at wide node w from (p, n) and their sum `total` (child k's
   /// probability: imp[k] / total); false when none can light p.
   bool importances(const WideNode& w, const vec3& p, const vec3& n, const ReceiverLobe& lobe,

@@ -1,6 +1,8 @@
 // The vector arithmetic of the light tree's importance bounds, shared by light_tree.cpp (SSE,
-// four children at a time) and light_tree_avx2.cpp (AVX, eight at a time; built with -mavx2 and
-// called only where the processor has AVX2). Internal: include it from those two files only.
+// four children at a time), light_tree_avx2.cpp (AVX, eight at a time; built with -mavx2 and
+// called only where the processor has AVX2) and light_tree_avx512.cpp (two leaf blocks, sixteen
+// lanes, at a time; called only where it has AVX-512). Internal: include it from those files
+// only.
 // Everything here is a template or has internal linkage, so no function compiled with AVX
 // instructions can stand in for one that runs everywhere.
 #pragma once
@@ -139,6 +141,41 @@ inline F8 le(F8 a, F8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LE_OS)}; }
 inline F8 select(F8 m, F8 a, F8 b) { return {_mm256_blendv_ps(b.v, a.v, m.v)}; }
 #endif
 
+
+#if !defined(PAPRSEK_NO_SIMD) && defined(__AVX512F__) && defined(__AVX512DQ__)
+#define PAPRSEK_LIGHT_TREE_F16 1
+// Sixteen floats: two leaf blocks side by side (AVX-512, compiled only into
+// light_tree_avx512.cpp, which runs where the processor has AVX-512 F and DQ). The same IEEE
+// operations lane by lane as F4's and F8's. A comparison gives a mask register (M16), which
+// select() takes.
+struct M16 {
+  __mmask16 m;
+};
+struct F16 {
+  __m512 v;
+  static F16 all(float x) { return {_mm512_set1_ps(x)}; }
+  static F16 allBits(uint32_t b) { return {_mm512_castsi512_ps(_mm512_set1_epi32(int(b)))}; }
+  /// Eight lanes from a (aligned), then eight from b.
+  static F16 load2(const float* a, const float* b) {
+    return {_mm512_insertf32x8(_mm512_zextps256_ps512(_mm256_load_ps(a)), _mm256_load_ps(b), 1)};
+  }
+  void store(float* p) const { _mm512_storeu_ps(p, v); }
+};
+inline F16 operator+(F16 a, F16 b) { return {_mm512_add_ps(a.v, b.v)}; }
+inline F16 operator-(F16 a, F16 b) { return {_mm512_sub_ps(a.v, b.v)}; }
+inline F16 operator*(F16 a, F16 b) { return {_mm512_mul_ps(a.v, b.v)}; }
+inline F16 operator/(F16 a, F16 b) { return {_mm512_div_ps(a.v, b.v)}; }
+inline F16 operator&(F16 a, F16 b) { return {_mm512_and_ps(a.v, b.v)}; }
+inline F16 andnot(F16 a, F16 b) { return {_mm512_andnot_ps(a.v, b.v)}; }
+inline F16 sqrtv(F16 a) { return {_mm512_sqrt_ps(a.v)}; }
+inline F16 minv(F16 a, F16 b) { return {_mm512_min_ps(a.v, b.v)}; }
+inline F16 maxv(F16 a, F16 b) { return {_mm512_max_ps(a.v, b.v)}; }
+inline M16 lt(F16 a, F16 b) { return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_LT_OS)}; }
+inline M16 le(F16 a, F16 b) { return {_mm512_cmp_ps_mask(a.v, b.v, _CMP_LE_OS)}; }
+/// m ? a : b, lane by lane.
+inline F16 select(M16 m, F16 a, F16 b) { return {_mm512_mask_blend_ps(m.m, b.v, a.v)}; }
+#endif
+
 // The sum of a vector's lanes in sumOf()'s pairwise order, ((0 + 1) + (2 + 3)) + ..., so the
 // same bits as sumOf<lanes>() over its stored lanes.
 #ifdef PAPRSEK_LIGHT_TREE_SSE
@@ -156,12 +193,19 @@ inline float pairwiseSum(F8 a) {
   return _mm256_cvtss_f32(_mm256_add_ps(u, _mm256_permute2f128_ps(u, u, 1)));
 }
 #endif
+#ifdef PAPRSEK_LIGHT_TREE_F16
+/// Each half's (each block's) pairwiseSum() into sums[0] and sums[1].
+inline void pairwiseSums(F16 a, float* sums) {
+  sums[0] = pairwiseSum(F8{_mm512_castps512_ps256(a.v)});
+  sums[1] = pairwiseSum(F8{_mm512_extractf32x8_ps(a.v, 1)});
+}
+#endif
 
 // The importance from the bound's factor f and the centre's fc2 x d^2 (both boundV()'s and
 // boundLeafV()'s): inside the bounding sphere `inside`, the centre's never above the bound
 // (rounding), so that exactly the bound's zeros rule out; then weighed kBoundWeight : the rest.
-template <class V>
-inline V blend(V f, V fc2, V invD2, V outside, V inside, V scale) {
+template <class V, class M>
+inline V blend(V f, V fc2, V invD2, M outside, V inside, V scale) {
   f = select(outside, f, inside);
   const V fc = minv(select(outside, fc2 * invD2, inside), f);
   return scale * (V::all(LightTree::kBoundWeight) * f + V::all(1.f - LightTree::kBoundWeight) * fc);
@@ -254,22 +298,23 @@ void LightTree::boundV(const WideNode& w, int g, const vec3& p, const vec3& n, b
 // sphere and cos theta_x = 1 towards the centre, no cone read. Cone0: theta_x = theta_w (sin
 // theta_o = 0). w.cosO holds 1 / r^2. One reciprocal, 1 / clamped d^2, for the power's
 // quotient and the cosines' (1 / d^2 outside the sphere), and at a GGX receiver one for both
-// lobe factors' quotients. Returns the sum of the lanes (in sumOf()'s order).
-template <class V, LightTree::LeafKind K>
-float LightTree::boundLeafV(const WideNode& w, int g, const vec3& p, const vec3& n, bool hasNormal,
-                            const ReceiverLobe& lobe, float* out) {
+// lobe factors' quotients. `ld(&WideNode::field)` gives the lanes' values of a field: of one
+// block (boundLeafV()), or of two side by side (F16).
+template <class V, LightTree::LeafKind K, class L>
+V LightTree::boundLeafLanes(const L& ld, const vec3& p, const vec3& n, bool hasNormal,
+                            const ReceiverLobe& lobe) {
   static_assert(K == Unoriented || K == Cone0);
-  const V dx = V::all(p.x) - V::load(w.cx + g), dy = V::all(p.y) - V::load(w.cy + g),
-          dz = V::all(p.z) - V::load(w.cz + g);
+  const V dx = V::all(p.x) - ld(&WideNode::cx), dy = V::all(p.y) - ld(&WideNode::cy),
+          dz = V::all(p.z) - ld(&WideNode::cz);
   const V d2 = dx * dx + dy * dy + dz * dz;
-  const V signedR = V::load(w.radius + g);
+  const V signedR = ld(&WideNode::radius);
   const V r = andnot(V::allBits(0x80000000u), signedR), r2 = r * r;
   const V clamped = maxv(maxv(d2, V::all(0.25f) * r2), V::all(1e-12f));
   // 1 / d^2 outside the sphere (where only it is used; for d^2 < 1e-12, 1e12 instead).
   const V zero = V::all(0.f), one = V::all(1.f);
   const V invD2 = one / clamped;
-  const V scale = minv(V::load(w.power + g) * invD2, V::all(1e30f));
-  const V outside = lt(r2, d2);
+  const V scale = minv(ld(&WideNode::power) * invD2, V::all(1e30f));
+  const auto outside = lt(r2, d2);
   const V dist = sqrtv(d2);
   const V cosBD = sqrtv(maxv(zero, d2 - r2));  // cos theta_b x D; sin theta_b x D = r
   V f, fc2;  // cos theta' (x 1), cos theta_x x D
@@ -279,9 +324,9 @@ float LightTree::boundLeafV(const WideNode& w, int g, const vec3& p, const vec3&
   } else {
     const V twoSided = signedR & V::allBits(0x80000000u);
     const V cosWD = andnot(
-        twoSided, V::load(w.ax + g) * dx + V::load(w.ay + g) * dy + V::load(w.az + g) * dz);
+        twoSided, ld(&WideNode::ax) * dx + ld(&WideNode::ay) * dy + ld(&WideNode::az) * dz);
     const V sinWD = sqrtv(maxv(zero, d2 - cosWD * cosWD));
-    const V cut = lt(cosWD, dist);
+    const auto cut = lt(cosWD, dist);
     const V cosXD = select(cut, cosWD, dist), sinXD = select(cut, sinWD, zero);
     f = maxv(select(le(cosXD, cosBD), cosXD * cosBD + sinXD * r, d2), zero) * invD2;
     fc2 = maxv(cosXD, zero);
@@ -303,7 +348,7 @@ float LightTree::boundLeafV(const WideNode& w, int g, const vec3& p, const vec3&
       const V inv = one / (A * B);
       const V t = a2 * B * inv, tc = a2 * A * inv;
       const V lobeCap = V::all(lobe.cap);
-      const V cap = minv(one, lobeCap * (d2 + dist * cosBD) * V::load(w.cosO + g));
+      const V cap = minv(one, lobeCap * (d2 + dist * cosBD) * ld(&WideNode::cosO));
       inside = minv(one, lobeCap);
       f = f * select(lt(zero, fi2), minv(t * t, cap), zero);
       fc2 = fc2 * dist * select(lt(zero, ciD), minv(tc * tc, cap), zero);
@@ -314,7 +359,16 @@ float LightTree::boundLeafV(const WideNode& w, int g, const vec3& p, const vec3&
   } else {
     fc2 = fc2 * dist;
   }
-  const V imp = blend(f, fc2, invD2, outside, inside, scale);
+  return blend(f, fc2, invD2, outside, inside, scale);
+}
+
+// boundLeafLanes() of lanes g.. of one block (as many as V has), stored to out; returns their
+// sum (in sumOf()'s order).
+template <class V, LightTree::LeafKind K>
+float LightTree::boundLeafV(const WideNode& w, int g, const vec3& p, const vec3& n, bool hasNormal,
+                            const ReceiverLobe& lobe, float* out) {
+  const auto ld = [&](const float (WideNode::*f)[kWidth]) { return V::load((w.*f) + g); };
+  const V imp = boundLeafLanes<V, K>(ld, p, n, hasNormal, lobe);
   imp.store(out);
   return pairwiseSum(imp);
 }
