@@ -51,8 +51,9 @@
 // pass of vector arithmetic over the children stored side by side: AVX where the processor has
 // AVX2 (light_tree_avx2.cpp, chosen at run time), two passes of SSE otherwise, the same bounds
 // bit for bit; where it has AVX-512, the flat picks' leaf blocks two to a pass
-// (light_tree_avx512.cpp: 6 % less time per sample on both many-lights scenes, the same bits). (A pick and a pmf at 10,000 emitters: 469 ns with 4-wide nodes and SSE, 482 ns
-// with 8-wide nodes and SSE, 362 ns with 8-wide nodes and AVX; docs/measurements/many-lights.md.)
+// (light_tree_avx512.cpp: 6 % less time per sample on both many-lights scenes, the same
+// bits). (A pick and a pmf at 10,000 emitters: 469 ns with 4-wide nodes and SSE, 482 ns with
+// 8-wide nodes and SSE, 362 ns with 8-wide nodes and AVX; docs/measurements/many-lights.md.)
 #pragma once
 
 #include <algorithm>
