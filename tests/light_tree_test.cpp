@@ -351,7 +351,11 @@ TEST(LightTree, SyntheticTreesPickByTheirPmf) {
 // and compares what it has.
 TEST(LightTree, SimdPathsPickTheSameBitForBit) {
   using Simd = LightTree::Simd;
-  const Simd had = LightTree::simd();
+  // The path in use before, restored however the test ends (a failed ASSERT returns early).
+  struct Restore {
+    Simd had = LightTree::simd();
+    ~Restore() { LightTree::useSimd(had); }
+  } restore;
   const Simd best = LightTree::useSimd(Simd::Avx512);
   if (best != Simd::Avx512)
     std::cout << "[ note ] best vector path here: " << LightTree::simdName(best) << "\n";
@@ -395,7 +399,6 @@ TEST(LightTree, SimdPathsPickTheSameBitForBit) {
     EXPECT_GT(picked, 3900);
   }
   }
-  LightTree::useSimd(had);
 }
 
 // Picked flat, an emitter's pmf is its own importance (as the walk's last level weighs it)

@@ -141,7 +141,6 @@ inline F8 le(F8 a, F8 b) { return {_mm256_cmp_ps(a.v, b.v, _CMP_LE_OS)}; }
 inline F8 select(F8 m, F8 a, F8 b) { return {_mm256_blendv_ps(b.v, a.v, m.v)}; }
 #endif
 
-
 #if !defined(PAPRSEK_NO_SIMD) && defined(__AVX512F__) && defined(__AVX512DQ__)
 #define PAPRSEK_LIGHT_TREE_F16 1
 // Sixteen floats: two leaf blocks side by side (AVX-512, compiled only into
