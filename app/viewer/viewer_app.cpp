@@ -368,12 +368,16 @@ void ViewerApp::checkTarget(const SessionCapture& cap) {
     pausedByTarget_ = true;
     applyPause();
   }
+  // The samples of the film estimated (its fewest per pixel): the session's stats are read
+  // before its film is copied, while the workers go on, so cap.stats.spp can be a pass or two
+  // behind the film.
+  const uint32_t spp = estimate_.minSpp();
   log("target-reached epoch=" + std::to_string(cap.stats.epoch) +
-      " spp=" + std::to_string(cap.stats.spp) + " seconds=" + fmt("%.3f", cap.stats.seconds) +
+      " spp=" + std::to_string(spp) + " seconds=" + fmt("%.3f", cap.stats.seconds) +
       " estimated_relmse=" + fmt("%.6g", estimate_.relMse()) +
       " target=" + fmt("%.6g", options_.targetRelMse));
   setStatus("estimated relMSE " + fmt("%.3g", estimate_.relMse()) + " reached the target at " +
-                std::to_string(cap.stats.spp) + " spp: paused (Space resumes)",
+                std::to_string(spp) + " spp: paused (Space resumes)",
             false);
 }
 
