@@ -50,6 +50,7 @@ add_library(paprsek_renderer STATIC
   snapshot/render_view.cpp
   snapshot/sample_ranges.cpp
   snapshot/snapshot.cpp
+  textures/texture.cpp
   ${EMBEDDED_CPP}
 )
 # The light tree's bounds by AVX2 and AVX-512 where the compiler can build them for x86-64;

@@ -7,6 +7,7 @@ The order, lowest first, and what each folder is:
   core        math, settings, random numbers, ray offsets: used everywhere, uses nothing
   io          files as bytes and images: errors, atomic writes, EXR, PNG, Radiance HDR
   sampling    warps, distributions, spherical triangles, the samplers
+  textures    decoded images, glTF samplers and texture lookups
   materials   the material description and the BSDFs
   lights      emitters as data, the environment map, the light tree
   scene       the scene description, its loader and the render-ready Scene (Embree)
@@ -21,7 +22,7 @@ import os
 import re
 import sys
 
-LAYERS = ["core", "io", "sampling", "materials", "lights", "scene", "integrator", "film",
+LAYERS = ["core", "io", "sampling", "textures", "materials", "lights", "scene", "integrator", "film",
           "metrics", "session", "snapshot"]
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"/]+)/[^"]*"')

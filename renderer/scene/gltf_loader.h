@@ -1,0 +1,39 @@
+// Reads glTF 2.0 scenes (.gltf with its .bin and images, or binary .glb) into a SceneDesc:
+// the node hierarchy's meshes as instances (a mesh used by several nodes once), their
+// metallic-roughness materials and textures, KHR_lights_punctual lights and the chosen
+// camera. Parsing is tinygltf's; images are decoded by libpng and libjpeg-turbo through its
+// image-loading hook. Every problem is a SceneError naming the file, the JSON path or
+// accessor index, and the problem; nothing the file states is allocated before it has been
+// checked against what the file holds. What is read, what warns and what is ignored:
+// docs/scene-format.md, "glTF".
+#pragma once
+
+#include <string>
+
+#include "scene/scene_desc.h"
+
+namespace paprsek {
+
+struct GltfOptions {
+  /// The scene to render: -1 the file's default `scene` (or scene 0 without one).
+  int scene = -1;
+  /// The camera: a camera node's name, or the index of a camera among the scene's camera
+  /// nodes in depth-first order (decimal). Empty: the first camera node. A file without
+  /// one gets a camera framing the scene's bounds.
+  std::string camera;
+  /// The larger side of the image when the file gives a camera's aspect ratio (or none).
+  int imageSize = 800;
+};
+
+/// True for a path ending in .gltf or .glb (any case).
+bool isGltfPath(const std::string& path);
+
+/// Loads a glTF file. Throws SceneError.
+SceneDesc loadGltfFile(const std::string& path, const GltfOptions& options = {});
+
+/// Parses a glTF file held in memory (`bytes`: the .gltf's JSON or a .glb). `source` names it
+/// in messages; `baseDir` resolves relative URIs (empty: external files are refused).
+SceneDesc parseGltf(const std::string& bytes, const std::string& source,
+                    const std::string& baseDir, const GltfOptions& options = {});
+
+}  // namespace paprsek
