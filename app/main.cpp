@@ -16,7 +16,8 @@ const char* kUsage = R"(paprsek — an interactive, progressive CPU path tracer
 usage:
   paprsek                            the viewer on the embedded Cornell box (no display:
                                      a headless render of it instead)
-  paprsek view [SCENE] [options]     the interactive viewer (paprsek SCENE.json too)
+  paprsek view [SCENE] [options]     the interactive viewer (paprsek SCENE too); a SCENE
+                                     is a .json scene or a glTF 2.0 file (.gltf, .glb)
   paprsek render [SCENE] [options]   headless render to EXR + PNG (default scene: the
                                      embedded Cornell box)
   paprsek reference [SCENE] --spp N -o REF.exr [options]
@@ -31,6 +32,13 @@ usage:
   paprsek converge --combine PREFIX.part-*.json -o PREFIX
                                      the same outputs from the parts of converge --only
   paprsek --help | --version
+
+scene options (view, render, reference, converge):
+  --gltf-scene N          a glTF file's scene N (default: the file's default scene)
+  --camera NAME|INDEX     a glTF file's camera: a node or camera name, or the index among
+                          the scene's camera nodes (default: the first; none: framed)
+  --env FILE.exr          an environment map (.exr, .hdr) replacing the scene's; a glTF file
+                          without any light is lit by the embedded studio map otherwise
 
 view options (keys: press H in the viewer):
   --ref REF.exr           a reference: live error metrics, difference views, error plot
@@ -154,8 +162,8 @@ int main(int argc, char** argv) {
         cli::Args args(argc, argv, 2);
         return run(args);
       }
-    // `paprsek`, `paprsek --flags` and `paprsek SCENE.json` open the viewer too.
-    const bool sceneFile = cmd.size() > 5 && cmd.compare(cmd.size() - 5, 5, ".json") == 0;
+    // `paprsek`, `paprsek --flags` and `paprsek SCENE.json|.gltf|.glb` open the viewer too.
+    const bool sceneFile = cli::isScenePath(cmd);
     const bool bare = cmd.empty() || cmd[0] == '-';
     if (bare || cmd == "view" || sceneFile) {
 #ifdef PAPRSEK_HAVE_VIEWER

@@ -9,6 +9,15 @@ add_custom_command(
           -P ${PROJECT_SOURCE_DIR}/renderer/embed_file.cmake
   DEPENDS ${PAPRSEK_DEFAULT_SCENE} ${PROJECT_SOURCE_DIR}/renderer/embed_file.cmake
   COMMENT "Embedding the default scene")
+# The default environment of scenes without a light (a glTF model, most often).
+set(PAPRSEK_DEFAULT_ENV ${PROJECT_SOURCE_DIR}/assets/envmaps/studio.exr)
+set(EMBEDDED_ENV_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_environment.cpp)
+add_custom_command(
+  OUTPUT ${EMBEDDED_ENV_CPP}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${PAPRSEK_DEFAULT_ENV} -DOUTPUT=${EMBEDDED_ENV_CPP}
+          -DFUNCTION=embeddedStudioEnvironment -P ${PROJECT_SOURCE_DIR}/renderer/embed_file.cmake
+  DEPENDS ${PAPRSEK_DEFAULT_ENV} ${PROJECT_SOURCE_DIR}/renderer/embed_file.cmake
+  COMMENT "Embedding the default environment")
 
 add_library(paprsek_renderer STATIC
   film/film.cpp
@@ -41,6 +50,8 @@ add_library(paprsek_renderer STATIC
   scene/camera.cpp
   scene/json_parse.cpp
   scene/scene.cpp
+  scene/scene_embree.cpp
+  scene/scene_shading.cpp
   scene/scene_fingerprint.cpp
   scene/scene_loader.cpp
   session/convergence_run.cpp
@@ -52,6 +63,7 @@ add_library(paprsek_renderer STATIC
   snapshot/snapshot.cpp
   textures/texture.cpp
   ${EMBEDDED_CPP}
+  ${EMBEDDED_ENV_CPP}
 )
 # The light tree's bounds by AVX2 and AVX-512 where the compiler can build them for x86-64;
 # chosen at run time by the processor (lights/light_tree.cpp), so the binary still runs

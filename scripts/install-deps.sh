@@ -9,12 +9,16 @@ packages=(
   # renderer
   libembree-dev libtbb-dev libopenexr-dev libglm-dev libstb-dev libpng-dev
   nlohmann-json3-dev libtinyobjloader-dev
+  # glTF scenes: the parser (on nlohmann-json) and JPEG decoding (PNG: libpng above)
+  libtinygltf-dev libjpeg62-turbo-dev
   # viewer
   libglfw3-dev libimgui-dev python3-glad
   # tests and benchmarks (python3: scripts/bench-ab.sh, scripts/measure_techniques.py)
   googletest libgtest-dev libgmock-dev libbenchmark-dev python3
   # viewer tests (virtual display, software OpenGL) and convergence plots
   xvfb xauth libgl1-mesa-dri xdotool gnuplot-nox
+  # Khronos glTF sample and conformance files (broken ones too): the glTF tests and fuzz seeds
+  assimp-testmodels
   # the Slurm test's private cluster (tests/slurm/): munged, slurmctld, slurmd, sbatch & co.
   munge slurm-wlm
 )

@@ -1,10 +1,15 @@
 #include "cli/args.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
+#include "io/io_error.h"
+#include "io/rgb_image.h"
+#include "scene/gltf_loader.h"
+#include "scene/scene_error.h"
 #include "scene/scene_loader.h"
 
 namespace paprsek::cli {
@@ -63,14 +68,83 @@ std::vector<std::string> Args::positionals() {
   return out;
 }
 
-LoadedScene loadScene(const std::string& path) {
-  SceneDesc desc = path.empty() ? parseScene(embeddedDefaultScene(), kEmbeddedSceneName, "")
-                                : loadSceneFile(path);
+SceneOptions takeSceneOptions(Args& args) {
+  SceneOptions o;
+  if (const auto v = args.take("--gltf-scene")) {
+    char* end = nullptr;
+    const long n = std::strtol(v->c_str(), &end, 10);
+    if (v->empty() || *end != '\0' || n < 0 || n > 1000000)
+      throw UsageError("--gltf-scene: '" + *v + "' is not a scene index (0, 1, ...)");
+    o.gltfScene = int(n);
+  }
+  if (const auto v = args.take("--camera")) o.camera = *v;
+  if (const auto v = args.take("--env")) o.env = *v;
+  return o;
+}
+
+bool isScenePath(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".json" || isGltfPath(path);
+}
+
+namespace {
+
+// Whether anything in the scene emits: an emissive material on a shape, a punctual light, an
+// environment or a background.
+bool hasLight(const SceneDesc& d) {
+  if (!d.pointLights.empty() || !d.directionalLights.empty() || d.environment ||
+      !isBlack(d.background))
+    return true;
+  for (const MeshDesc& m : d.meshes)
+    if (m.material < d.materials.size() && d.materials[m.material].isEmissive()) return true;
+  for (const SphereDesc& s : d.spheres)
+    if (s.material < d.materials.size() && d.materials[s.material].isEmissive()) return true;
+  return false;
+}
+
+}  // namespace
+
+LoadedScene loadScene(const std::string& path, const SceneOptions& options) {
+  const bool gltf = !path.empty() && isGltfPath(path);
+  if (!gltf && (options.gltfScene >= 0 || !options.camera.empty()))
+    throw UsageError(std::string(options.gltfScene >= 0 ? "--gltf-scene" : "--camera") +
+                     " applies to a glTF file (.gltf, .glb) only");
+  SceneDesc desc;
+  if (path.empty()) {
+    desc = parseScene(embeddedDefaultScene(), kEmbeddedSceneName, "");
+  } else if (gltf) {
+    GltfOptions g;
+    g.scene = options.gltfScene;
+    g.camera = options.camera;
+    desc = loadGltfFile(path, g);
+  } else {
+    desc = loadSceneFile(path);
+  }
   LoadedScene out;
+  if (!options.env.empty()) {
+    RgbImage img;
+    try {
+      img = loadRgbImage(options.env);
+    } catch (const IoError& e) {
+      throw SceneError(options.env, "--env", e.what());
+    }
+    desc.environment = environmentFromImage(std::move(img), options.env, 1.f, options.env,
+                                            "--env", desc.warnings);
+  } else if (gltf && !hasLight(desc)) {
+    // Most sample models carry no light: they are shown under the studio map at once.
+    desc.environment = environmentFromImage(
+        decodeRgbExr(embeddedStudioEnvironment(), kDefaultEnvironmentName), kDefaultEnvironmentName,
+        1.f, kDefaultEnvironmentName, "", desc.warnings);
+    out.note = std::filesystem::path(path).filename().string() +
+               " has no light: lit by the default studio environment "
+               "(assets/envmaps/studio.exr; --env FILE.exr replaces it)";
+  }
   out.scene = Scene::build(desc);
   out.name = path.empty() ? "cornell-box" : std::filesystem::path(path).stem().string();
   for (const std::string& w : out.scene->warnings())
     std::fprintf(stderr, "warning: %s\n", w.c_str());
+  if (!out.note.empty()) std::fprintf(stderr, "paprsek: %s\n", out.note.c_str());
   return out;
 }
 

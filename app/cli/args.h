@@ -40,11 +40,29 @@ class Args {
 struct LoadedScene {
   std::shared_ptr<const Scene> scene;
   std::string name;  ///< file stem or "cornell-box"
+  /// What the user should know about how the scene is lit or seen (the default environment
+  /// of a glTF file without lights), said once on the terminal; the viewer's panel shows it.
+  std::string note;
 };
 
-/// Loads a scene file, or the embedded default when `path` is empty; prints warnings to
-/// stderr. Throws SceneError.
-LoadedScene loadScene(const std::string& path);
+/// How a scene file is opened: a glTF file's scene and camera (--gltf-scene, --camera) and an
+/// environment map that replaces the scene's (--env).
+struct SceneOptions {
+  int gltfScene = -1;   ///< -1: the file's default scene
+  std::string camera;   ///< a camera node's name or index; "": the first
+  std::string env;      ///< an .exr or .hdr; "": the scene's (a glTF without lights: the studio)
+  bool operator==(const SceneOptions&) const = default;
+};
+/// Takes --gltf-scene N, --camera NAME|INDEX and --env FILE.
+SceneOptions takeSceneOptions(Args& args);
+
+/// Loads a scene file (.json, .gltf, .glb), or the embedded default when `path` is empty;
+/// prints warnings and the note to stderr. Throws SceneError (UsageError for options that do
+/// not apply to the file).
+LoadedScene loadScene(const std::string& path, const SceneOptions& options = {});
+
+/// True for a path the scene loaders open: .json, .gltf or .glb (any case).
+bool isScenePath(const std::string& path);
 
 /// The sampler of `render`, `view`, `reference` and `converge` when neither the scene nor the
 /// command line names one: sobol, whose error per sample is 10x lower than independent

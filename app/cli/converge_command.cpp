@@ -91,6 +91,7 @@ int convergeCommand(Args& args) {
   const bool combine = args.takeFlag("--combine");
   const bool quiet = args.takeFlag("--quiet");
   const std::vector<SettingField> common = args.takeSettingFlags();
+  const SceneOptions sceneOptions = takeSceneOptions(args);
   const std::vector<std::string> pos = args.positionals();
   if (combine) {
     if (refPath || !configTexts.empty() || onlyArg || !common.empty())
@@ -125,7 +126,7 @@ int convergeCommand(Args& args) {
     configs.push_back(std::move(f));
   }
 
-  const LoadedScene loaded = loadScene(pos.empty() ? "" : pos[0]);
+  const LoadedScene loaded = loadScene(pos.empty() ? "" : pos[0], sceneOptions);
   const std::string prefix = prefixArg.value_or(loaded.name + "-converge");
   const std::string partPath =
       only ? prefix + ".part-" + std::to_string(*only) + ".json" : std::string();

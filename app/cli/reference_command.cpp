@@ -49,6 +49,7 @@ int referenceCommand(Args& args) {
   const std::optional<std::string> targetFlag = args.take("--target-relmse");
   const unsigned layers = parseLayers(args.take("--layers").value_or("none"));
   const std::vector<SettingField> flags = args.takeSettingFlags();
+  const SceneOptions sceneOptions = takeSceneOptions(args);
   const std::vector<std::string> pos = args.positionals();
   if (pos.size() > 1)
     throw UsageError("reference takes one scene file, got " + std::to_string(pos.size()));
@@ -72,7 +73,7 @@ int referenceCommand(Args& args) {
   }
   if (!printRange) checkWritableFolder(*out);
 
-  const LoadedScene loaded = loadScene(pos.empty() ? "" : pos[0]);
+  const LoadedScene loaded = loadScene(pos.empty() ? "" : pos[0], sceneOptions);
   RenderSettings settings = settingsFor(*loaded.scene, flags);
   if (printRange) {
     const SampleRange all{settings.seed, uint64_t(settings.firstSample), uint64_t(settings.spp)};

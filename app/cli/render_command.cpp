@@ -72,11 +72,12 @@ int renderCommand(Args& args) {
       compressionFlag ? parseCompression(*compressionFlag) : kDefaultCompression;
   const std::optional<std::string> targetFlag = args.take("--target-relmse");
   const std::vector<SettingField> flags = args.takeSettingFlags();
+  const SceneOptions sceneOptions = takeSceneOptions(args);
   const std::vector<std::string> pos = args.positionals();
   if (pos.size() > 1)
     throw UsageError("render takes one scene file, got " + std::to_string(pos.size()));
   const double target = targetFlag ? parseTargetRelMse(*targetFlag) : 0.0;
-  const LoadedScene loaded = loadScene(pos.empty() ? "" : pos[0]);
+  const LoadedScene loaded = loadScene(pos.empty() ? "" : pos[0], sceneOptions);
   RenderSettings settings = settingsFor(*loaded.scene, flags);
   int cap = settings.spp;  // --target-relmse: the spp cap (0: none)
   if (targetFlag) {

@@ -47,6 +47,11 @@ void ViewerApp::drawPanel() {
   ImGui::Text("paprsek  %s", scene_.name.c_str());
   ImGui::SameLine(kPanelWidth - 70.f);
   if (ImGui::SmallButton("help (H)")) showHelp_ = !showHelp_;
+  if (!scene_.note.empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.95f, 0.85f, 0.5f, 1.f));
+    ImGui::TextWrapped("%s", scene_.note.c_str());
+    ImGui::PopStyleColor();
+  }
   if (!status_.empty()) {
     ImGui::PushStyleColor(ImGuiCol_Text, statusError_ ? ImVec4(1.f, 0.45f, 0.35f, 1.f)
                                                       : ImVec4(0.6f, 0.9f, 0.6f, 1.f));

@@ -61,6 +61,7 @@ int viewCommand(Args& args, bool renderWithoutDisplay) {
   if (auto t = args.take("--target-relmse")) o.targetRelMse = parseTargetRelMse(*t);
   if (auto l = args.take("--layers")) o.layers = cli::parseLayers(*l);
   const std::vector<SettingField> flags = args.takeSettingFlags();
+  o.sceneOptions = cli::takeSceneOptions(args);
   const std::vector<std::string> pos = args.positionals();
   if (pos.size() > 1)
     throw UsageError("view takes one scene file, got " + std::to_string(pos.size()));

@@ -70,7 +70,7 @@ ViewerApp::ViewerApp(const ViewerOptions& options)
   params_.exposure = options_.exposure;
   startTime_ = nowSeconds();
 
-  cli::LoadedScene loaded = cli::loadScene(options_.scenePath);
+  cli::LoadedScene loaded = cli::loadScene(options_.scenePath, options_.sceneOptions);
   const RenderSettings s = cli::settingsFor(*loaded.scene, options_.flags);
   const CameraDesc cam = resolved(loaded.scene->camera(), s);
   int w = options_.windowWidth, h = options_.windowHeight;
@@ -164,7 +164,10 @@ std::string ViewerApp::open(const std::string& path) {
   if (loading_.valid()) return "a scene is already loading";
   loadingPath_ = path;
   loadingPreset_ = nullptr;
-  loading_ = std::async(std::launch::async, [path] { return cli::loadScene(path); });
+  // A scene opened later keeps --env; its glTF scene and camera are its own defaults.
+  cli::SceneOptions o;
+  o.env = options_.sceneOptions.env;
+  loading_ = std::async(std::launch::async, [path, o] { return cli::loadScene(path, o); });
   setStatus("loading " + path + " ...", false);
   return "";
 }

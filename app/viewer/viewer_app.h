@@ -34,6 +34,9 @@ namespace paprsek::viewer {
 
 struct ViewerOptions {
   std::string scenePath;  ///< "" for the embedded Cornell box
+  /// --gltf-scene, --camera, --env: how the first scene is opened (a dropped or opened glTF
+  /// file keeps --env, and takes its own default scene and first camera)
+  cli::SceneOptions sceneOptions;
   std::vector<SettingField> flags;
   std::string referencePath;
   std::string script;  ///< script text ("" for none)

@@ -158,10 +158,10 @@ void ViewerApp::drop(const std::vector<std::string>& paths) {
     for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
     if (ext == ".exr")
       loadReference(p);
-    else if (ext == ".json")
+    else if (ext == ".json" || ext == ".gltf" || ext == ".glb")
       open(p);
     else
-      setStatus(p + ": drop a scene (.json) or a reference (.exr)", true);
+      setStatus(p + ": drop a scene (.json, .gltf, .glb) or a reference (.exr)", true);
   }
 }
 

@@ -45,6 +45,11 @@ LightSample meshPoint(const Light& light, const TriangleMesh& m, uint32_t ti, ve
     return ls;
   }
   ls.Li = emittedRadiance(light, n, -ls.wi);
+  if (light.textured && !isBlack(ls.Li)) {
+    const vec2 uv =
+        light.emissionRef.transform(m.uv(ti, b.x, b.y, light.emissionRef.texCoord));
+    ls.Li *= vec3(light.emissionTexture.sample(uv, true));
+  }
   ls.point = offsetRayOrigin(p, cosL > 0.f ? n : -n,
                              triangleHitError(p0, p1, p2, 1.f - b.x - b.y, b.x, b.y));
   return ls;
@@ -249,7 +254,15 @@ LightSample sampleLight(const Scene& scene, const Light& light, const vec3& ref,
       if (!(dist2 > 0.f)) return ls;
       ls.wi = d / std::sqrt(dist2);
       ls.point = light.position;
-      ls.Li = light.intensity / dist2;
+      ls.Li = light.intensity * (spotFalloff(light, -ls.wi) / dist2);
+      ls.pdf = 1.f;
+      ls.delta = true;
+      return ls;
+    }
+    case LightType::Directional: {
+      LightSample ls;
+      ls.wi = -light.direction;
+      ls.Li = light.intensity;
       ls.pdf = 1.f;
       ls.delta = true;
       return ls;
@@ -275,6 +288,7 @@ float lightPdf(const Scene& scene, const Light& light, const vec3& ref, const ve
     case LightType::Environment:
       return scene.environment()->pdf(wi);
     case LightType::Point:
+    case LightType::Directional:
       return 0.f;
   }
   return 0.f;

@@ -44,14 +44,27 @@ LightSelector::LightSelector(const Scene& scene, const RenderSettings& settings)
     for (uint32_t i = 0; i < lights.size(); ++i)
       if (!lights[i].isInfinite() && sampled[i]) treeSampled_ = true;
     treeSampled_ = treeSampled_ && !scene.lightTree().empty();
-    const int32_t env = scene.environmentLight();
-    if (env >= 0 && sampled[env]) {
-      // The environment's share of the power, as under `power`.
+    // The infinitely distant lights' share of the power, as under `power`, and among them
+    // each one's.
+    const uint32_t first = scene.firstInfiniteEmitter();
+    std::vector<double> inf;
+    double pInf = 0.0;
+    bool anyInf = false;
+    for (uint32_t e = first; e < emitters.size(); ++e) {
+      const bool s = sampled[emitters[e].light] != 0;
+      anyInf = anyInf || s;
+      inf.push_back(s ? std::max(double(powers[e]), 1e-12) : 0.0);
+      pInf += inf.back();
+    }
+    if (anyInf) {
       double total = 0.0;
       if (treeSampled_)
-        for (uint32_t e = 0; e + 1 < emitters.size(); ++e) total += powers[e];
-      const double pe = lights[env].power;
-      pEnv_ = treeSampled_ ? float(pe / std::max(pe + total, 1e-30)) : 1.f;
+        for (uint32_t e = 0; e < first; ++e) total += powers[e];
+      pEnv_ = treeSampled_ ? float(pInf / std::max(pInf + total, 1e-30)) : 1.f;
+      uint32_t n = 0;
+      for (const double w : inf) n += w > 0.0;
+      infSingle_ = n == 1 && inf[0] > 0.0;
+      if (!infSingle_) infDist_ = Distribution1D(inf);
     }
     return;
   }

@@ -33,7 +33,8 @@ class LightSelector {
   LightPicker picker(bool afterNonGlossy) const;
   /// `uniform`, `power`, `heuristic`: the distribution over Scene::emitters() they pick by.
   const Distribution1D& distribution() const { return dist_; }
-  /// `tree`: the probability of picking the environment (else the tree picks).
+  /// `tree`: the probability of picking one of the infinitely distant lights (directional
+  /// lights and the environment, by their power among them; else the tree picks).
   float environmentProbability() const { return pEnv_; }
 
  private:
@@ -47,6 +48,10 @@ class LightSelector {
   // the same distribution as by power, without a number drawn for the pick).
   bool wholeSingle_ = false;
   float pEnv_ = 0.f;
+  // `tree`: the infinitely distant emitters (from Scene::firstInfiniteEmitter() on) by power;
+  // `infSingle_`: there is one (no number needed to choose among them).
+  Distribution1D infDist_;
+  bool infSingle_ = true;
 };
 
 /// One picked emitter and the probability of picking it.
@@ -99,7 +104,8 @@ inline LightPicker LightSelector::picker(bool afterNonGlossy) const {
 
 inline bool LightPicker::single() const {
   if (kind_ == Kind::Distribution) return sel_->wholeSingle_ || sel_->dist_.size() == 1;
-  if (!sel_->treeSampled_) return true;  // the environment only
+  if (!sel_->treeSampled_) return sel_->infSingle_;  // the infinitely distant lights only
+  if (sel_->pEnv_ == 1.f) return sel_->infSingle_;
   return sel_->pEnv_ == 0.f && sel_->scene_->lightTree().leafCount() == 1;
 }
 
@@ -112,7 +118,13 @@ inline LightPick LightPicker::pick(float u, const vec3& p, const vec3& n,
     return {scene.emitters()[i], sel_->dist_.pmf(i)};
   }
   const float pEnv = sel_->pEnv_;
-  if (pEnv > 0.f && (u < pEnv || !sel_->treeSampled_)) return {scene.emitters().back(), pEnv};
+  if (pEnv > 0.f && (u < pEnv || !sel_->treeSampled_)) {
+    const uint32_t first = scene.firstInfiniteEmitter();
+    if (sel_->infSingle_) return {scene.emitters()[first], pEnv};
+    const float ui = std::min(u / pEnv, 0x1.fffffep-1f);
+    const uint32_t i = sel_->infDist_.sample(ui);
+    return {scene.emitters()[first + i], pEnv * sel_->infDist_.pmf(i)};
+  }
   if (!sel_->treeSampled_) return {};
   u = std::min((u - pEnv) / (1.f - pEnv), 0x1.fffffep-1f);
   const LightTree::Pick t = scene.lightTree().sample(u, p, n, lobe);
@@ -130,7 +142,11 @@ inline float LightPicker::pmf(uint32_t light, uint32_t primitive, const vec3& p,
       if (sel_->wholeSingle_) return light == sel_->sampled_[0] ? 1.f : 0.f;
       return sel_->dist_.pmf(scene.emitterIndex(light, primitive));
     case Kind::Tree:
-      if (int32_t(light) == scene.environmentLight()) return sel_->pEnv_;
+      if (scene.lights()[light].isInfinite()) {
+        if (sel_->infSingle_) return sel_->pEnv_;
+        return sel_->pEnv_ *
+               sel_->infDist_.pmf(scene.emitterIndex(light, primitive) - scene.firstInfiniteEmitter());
+      }
       if (!sel_->treeSampled_) return 0.f;
       return (1.f - sel_->pEnv_) *
              scene.lightTree().pmf(scene.emitterIndex(light, primitive), p, n, lobe);

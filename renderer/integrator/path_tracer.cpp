@@ -1,5 +1,7 @@
 #include "integrator/path_tracer.h"
 
+#include <optional>
+
 #include "core/ray_offset.h"
 #include "integrator/light_sampling.h"
 #include "integrator/light_selection.h"
@@ -106,7 +108,9 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
 
   if (hit.light >= 0) {
     const Light& light = lights[hit.light];
-    const vec3 Le = emittedRadiance(light, hit.ng, -ray.d);
+    vec3 Le = emittedRadiance(light, hit.ng, -ray.d);
+    if (light.textured && !isBlack(Le))
+      Le *= scene_.emissionScale(hit.mesh, hit.primitive, hit.u, hit.v);
     if (!isBlack(Le)) {
       const float w = emissionWeight(hit.light, hit.primitive, [&](bool whole) {
         if (whole || light.type != LightType::Mesh)
@@ -123,17 +127,24 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
     out.capped = !isBiased(s_.survival);
     return false;
   }
-  const MaterialDesc& mat = scene_.materials()[hit.material];
-  const Bsdf bsdf(mat);
+  // Two-sided: orient the normals towards the viewer. A textured or refracting material reads
+  // its textures (and the side it is seen from) first.
+  const vec3 woWorld = -ray.d;
+  const bool front = glm::dot(hit.ng, woWorld) >= 0.f;
+  vec3 ng = hit.ng, ns = hit.ns;
+  const uint32_t mi = hit.material;
+  std::optional<SurfaceShading> shading;
+  if (scene_.needsShading(mi)) {
+    shading = scene_.shade(hit, front);
+    ns = shading->ns;
+  }
+  const Bsdf bsdf(shading ? shading->bsdf : scene_.materialBsdf(mi));
   if (bsdf.isBlack()) return false;
   // The vertex's points, computed before the frame and the albedo that do not need them, so
   // that their chains of dependent multiplies overlap that work (sampler.h).
   smp.prepareVertex(depth, !isBiased(s_.survival) && depth >= s_.rrStartDepth);
 
-  // Two-sided: orient the normals towards the viewer.
-  const vec3 woWorld = -ray.d;
-  vec3 ng = hit.ng, ns = hit.ns;
-  if (glm::dot(ng, woWorld) < 0.f) ng = -ng, ns = -ns;
+  if (!front) ng = -ng, ns = -ns;
   Frame frame(ns);
   vec3 wo = frame.toLocal(woWorld);
   if (wo.z <= 0.f) {  // the shading normal faces away: fall back to the geometric one
@@ -146,14 +157,19 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
     out.normal = frame.n;
   }
   const vec3 origin = offsetRayOrigin(hit.p, ng, hit.error);
+  // A refracting BSDF takes light from both sides: its rays may leave below the surface, and
+  // light selection weighs lights without a side (normal 0).
+  const bool transmits = bsdf.hasTransmission();
+  const vec3 pickN = transmits ? vec3(0.f) : ng;
   const vec3& beta = st.beta;
 
   // Light sampling (next-event estimation).
   const LightPicker picker = selector_.picker(st.afterNonGlossy);
   // Only the tree weighs by the lobe.
-  const ReceiverLobe lobe = mat.type == MaterialType::Ggx && s_.lights == LightSelection::Tree &&
+  const float lobeAlpha = bsdf.treeLobeAlpha();
+  const ReceiverLobe lobe = lobeAlpha > 0.f && s_.lights == LightSelection::Tree &&
                                     s_.treeImportance == TreeImportance::Bsdf
-                                ? ReceiverLobe::ggx(woWorld, frame.n, mat.alpha)
+                                ? ReceiverLobe::ggx(woWorld, frame.n, lobeAlpha)
                                 : ReceiverLobe{};
   if (!bsdf.isDelta() && selector_.anySampled()) {
     // `k`: the how-manieth light of this vertex (dimensions of their own under `all`).
@@ -165,7 +181,8 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
       const LightSample ls = e.triangle == kWholeLight
                                  ? sampleLight(scene_, light, hit.p, u, s_.lightSampling)
                                  : sampleEmitter(scene_, e, hit.p, u, s_.lightSampling);
-      if (!(ls.pdf > 0.f) || isBlack(ls.Li) || glm::dot(ls.wi, ng) <= 0.f) return;
+      const float side = glm::dot(ls.wi, ng);
+      if (!(ls.pdf > 0.f) || isBlack(ls.Li) || side == 0.f || (side < 0.f && !transmits)) return;
       const vec3 wi = frame.toLocal(ls.wi);
       const vec3 f = bsdf.eval(wo, wi);
       if (isBlack(f)) return;
@@ -178,8 +195,9 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
       }
       if (w == 0.f) return;
       ++out.rays;
-      shadow(PendingShadow{light.isInfinite() ? ShadowRay::toInfinity(origin, ls.wi)
-                                              : ShadowRay::segment(origin, ls.point),
+      const vec3 o = side > 0.f ? origin : offsetRayOrigin(hit.p, -ng, hit.error);
+      shadow(PendingShadow{light.isInfinite() ? ShadowRay::toInfinity(o, ls.wi)
+                                              : ShadowRay::segment(o, ls.point),
                            beta * f * ls.Li * (w * cosI / (pick * ls.pdf)), depth});
     };
     if (picker.all()) {
@@ -190,29 +208,33 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
       // as it always has: its images stay bit for bit the same).
       const float u = picker.single() && smp.lowDiscrepancy() ? 0.5f
                                                                : smp.get1D(dims::lightPick(depth));
-      const LightPick pk = picker.pick(u, hit.p, ng, lobe);
+      const LightPick pk = picker.pick(u, hit.p, pickN, lobe);
       if (pk.pmf > 0.f) sampleOne(pk.emitter, pk.pmf, 0);
     }
   }
 
   // BSDF sampling: the same ray gathers direct light and continues the path.
-  const auto bs = bsdf.sample(wo, smp.get2D(dims::bsdf(depth)));
+  const vec2 ub = smp.get2D(dims::bsdf(depth));
+  const auto bs = bsdf.needsLobeNumber() ? bsdf.sample(wo, ub, smp.get1D(dims::bsdfLobe(depth)))
+                                         : bsdf.sample(wo, ub);
   if (!bs) return false;
   // Unit up to rounding (an orthonormal frame and a unit wi): not renormalised.
   const vec3 wiWorld = frame.toWorld(bs->wi);
-  if (glm::dot(wiWorld, ng) <= 0.f) return false;  // shading normal points under the surface
+  // The shading normal must not send a reflection under the surface, nor a refraction above.
+  const float sideOut = glm::dot(wiWorld, ng);
+  if (bs->wi.z >= 0.f ? sideOut <= 0.f : sideOut >= 0.f) return false;
   const float q = survival(depth, beta, bs->weight, albedo);
   if (!(q > 0.f) || (q < 1.f && smp.get1D(dims::roulette(depth)) >= q)) return false;
   st.beta *= bs->weight / q;
 
   st.prevP = hit.p;
-  st.prevN = ng;
+  st.prevN = pickN;
   st.prevLobe = lobe;
   st.prevPdfBsdf = bs->pdf * q;
   st.prevDelta = bs->delta;
   st.prevPicker = picker;
   st.afterNonGlossy = st.afterNonGlossy || !bsdf.isGlossy();
-  st.ray = Ray{origin, wiWorld};
+  st.ray = Ray{sideOut > 0.f ? origin : offsetRayOrigin(hit.p, -ng, hit.error), wiWorld};
   ++st.depth;
   return true;
 }

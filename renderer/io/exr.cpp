@@ -231,10 +231,13 @@ void writeExr(const std::string& path, const ExrImage& img, ExrCompression compr
 }
 
 ExrImage readExr(const std::string& path) {
-  ExrImage img;
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw IoError(path, "is a folder, not an image");
-  const std::string bytes = readFile(path);  // throws IoError
+  return decodeExr(readFile(path), path);  // readFile throws IoError
+}
+
+ExrImage decodeExr(const std::string& bytes, const std::string& path) {
+  ExrImage img;
   checkExrHeaders(bytes, path);
   setOpenExrLimits();
   try {

@@ -56,5 +56,7 @@ void writeExr(const std::string& path, const ExrImage& image,
               ExrCompression compression = ExrCompression::Zip);
 /// Throws IoError.
 ExrImage readExr(const std::string& path);
+/// The same for an OpenEXR file held in memory; `name` names it in messages.
+ExrImage decodeExr(const std::string& bytes, const std::string& name);
 
 }  // namespace paprsek

@@ -10,14 +10,26 @@
 
 namespace paprsek {
 
+namespace {
+RgbImage rgbOfExr(const ExrImage& exr, const std::string& path);
+}  // namespace
+
 RgbImage loadRgbImage(const std::string& path) {
   std::string ext = path.size() >= 4 ? path.substr(path.size() - 4) : "";
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return char(std::tolower(c)); });
-  RgbImage img;
   if (ext == ".hdr") return decodeRadianceHdr(readFile(path), path);
   if (ext != ".exr") throw IoError(path, "unsupported image type (use .exr or .hdr)");
-  const ExrImage exr = readExr(path);
+  return rgbOfExr(readExr(path), path);
+}
+
+RgbImage decodeRgbExr(const std::string& bytes, const std::string& name) {
+  return rgbOfExr(decodeExr(bytes, name), name);
+}
+
+namespace {
+RgbImage rgbOfExr(const ExrImage& exr, const std::string& path) {
+  RgbImage img;
   const ExrLayer* l = exr.layer("");
   if (!l && !exr.layers.empty()) l = &exr.layers.front();
   if (!l) throw IoError(path, "OpenEXR file has no channels");
@@ -29,5 +41,6 @@ RgbImage loadRgbImage(const std::string& path) {
                                      : vec3(l->data[i]);
   return img;
 }
+}  // namespace
 
 }  // namespace paprsek

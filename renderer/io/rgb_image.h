@@ -16,5 +16,7 @@ struct RgbImage {
 
 /// Throws IoError naming the file and the problem.
 RgbImage loadRgbImage(const std::string& path);
+/// An OpenEXR file held in memory (`name` for messages), as loadRgbImage reads one.
+RgbImage decodeRgbExr(const std::string& bytes, const std::string& name);
 
 }  // namespace paprsek

@@ -21,9 +21,47 @@ struct BsdfSample {
   bool delta;
 };
 
+/// TEMPORARY (integration branch): the BSDF helper's full version replaces this.
+struct BsdfParams {
+  MaterialType type = MaterialType::Lambert;
+  vec3 albedo{0.f};
+  vec3 specular{0.f};
+  float alpha = 0.f;
+  vec3 baseColor{1.f};
+  float metallic = 0.f, roughness = 1.f, transmission = 0.f, ior = 1.5f, specularFactor = 1.f;
+  vec3 specularColor{1.f};
+  float eta = 1.5f;
+  static BsdfParams of(const MaterialDesc& m, bool front = true) {
+    BsdfParams p;
+    p.type = m.type;
+    p.albedo = m.albedo;
+    p.specular = m.specular;
+    p.alpha = m.alpha;
+    p.baseColor = m.baseColor;
+    p.metallic = m.metallic;
+    p.roughness = m.roughness;
+    p.transmission = m.transmission;
+    p.ior = m.ior;
+    p.specularFactor = m.specularFactor;
+    p.specularColor = m.specularColor;
+    p.eta = front ? m.ior : 1.f / m.ior;
+    if (m.type == MaterialType::MetallicRoughness) {
+      p.type = MaterialType::Lambert;
+      p.albedo = m.baseColor * (1.f - m.metallic);
+    }
+    return p;
+  }
+};
+
 class Bsdf {
  public:
-  Bsdf(const MaterialDesc& m) : m_(&m) {}
+  Bsdf(const MaterialDesc& m) : p_(BsdfParams::of(m)), m_(&p_) {}
+  Bsdf(const BsdfParams& p) : p_(p), m_(&p_) {}
+  Bsdf(const Bsdf& o) : p_(o.p_), m_(&p_) {}
+  std::optional<BsdfSample> sample(const vec3& wo, vec2 u, float) const { return sample(wo, u); }
+  bool needsLobeNumber() const { return false; }
+  bool hasTransmission() const { return false; }
+  float treeLobeAlpha() const { return m_->type == MaterialType::Ggx ? m_->alpha : 0.f; }
 
   vec3 eval(const vec3& wo, const vec3& wi) const;
   float pdf(const vec3& wo, const vec3& wi) const;
@@ -39,7 +77,8 @@ class Bsdf {
   bool isBlack() const;
 
  private:
-  const MaterialDesc* m_;
+  BsdfParams p_;
+  const BsdfParams* m_;
 };
 
 // Inline: the path tracer calls these four times per vertex, and the Lambertian cases are a

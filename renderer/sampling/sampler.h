@@ -187,6 +187,9 @@ static_assert(isRoulette(roulette(5)) && bsdf(5) == roulette(5) - 1 && !isRoulet
               !isRoulette(lightPick(5)) && !isRoulette(lightSample(5)) && !isRoulette(bsdf(5)));
 // PathSampler::prepareVertex relies on this order: light sample, BSDF sample, roulette.
 static_assert(bsdf(7) == lightSample(7) + 1 && roulette(7) == lightSample(7) + 2);
+/// 1D: the lobe a BSDF of several lobes samples at vertex `depth` (glTF's metallic-roughness
+/// material); a padded dimension of its own.
+constexpr uint32_t bsdfLobe(int depth) { return 0xC0000000u | uint32_t(depth); }
 /// 2D: the sample of the k-th light (k >= 1) at one vertex under `--lights all`; the first
 /// light takes lightSample(depth).
 inline uint32_t extraLightSample(int depth, uint32_t k) {

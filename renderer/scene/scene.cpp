@@ -1,123 +1,83 @@
+// Scene::build: the description checked and turned into render-ready meshes (placed, or
+// instanced), materials, textures and lights. Embree's side is scene_embree.cpp, the shading
+// of a hit (textures, normal maps) scene_shading.cpp.
 #include "scene/scene.h"
 
 #include <chrono>
-#include <cstdio>
 #include <limits>
 
-#include "core/ray_offset.h"
-#include "scene/ray_recorder.h"
+#include "sampling/warp.h"
 #include "scene/scene_error.h"
 
 namespace paprsek {
 namespace {
 
-void embreeError(void*, RTCError code, const char* str) {
-  std::fprintf(stderr, "paprsek: embree error %d: %s\n", int(code), str ? str : "");
-}
-
-// ---- exact spheres as Embree user geometry ------------------------------------------------
-// Ray-sphere intersection in the form of Haines et al., "Precision Improvements for Ray/Sphere
-// Intersection", Ray Tracing Gems (2019), ch. 7: the discriminant is computed from the
-// distance of the centre to the ray line, and the near root as c / q, so both tiny and distant
-// spheres keep their precision.
-
-bool sphereRoots(const Sphere& s, const vec3& o, const vec3& d, float& t0, float& t1) {
-  const vec3 f = o - s.center;
-  const float a = glm::dot(d, d);
-  const float b = glm::dot(f, d);
-  const vec3 l = f - (b / a) * d;
-  const float r2 = s.radius * s.radius;
-  const float disc = r2 - glm::dot(l, l);
-  if (disc < 0.f) return false;
-  const float c = glm::dot(f, f) - r2;
-  const float q = -b - std::copysign(std::sqrt(a * disc), b);
-  t0 = c / q;
-  t1 = q / a;
-  if (t0 > t1) std::swap(t0, t1);
-  return true;
-}
-
-void sphereBounds(const RTCBoundsFunctionArguments* args) {
-  const auto* spheres = static_cast<const Sphere*>(args->geometryUserPtr);
-  const Sphere& s = spheres[args->primID];
-  RTCBounds* b = args->bounds_o;
-  // Pad by a few ulps: the bounds must contain every point the intersector can report.
-  const float r = s.radius * (1.f + 1e-6f) + 1e-7f * std::max(1.f, glm::length(s.center));
-  b->lower_x = s.center.x - r;
-  b->lower_y = s.center.y - r;
-  b->lower_z = s.center.z - r;
-  b->upper_x = s.center.x + r;
-  b->upper_y = s.center.y + r;
-  b->upper_z = s.center.z + r;
-}
-
-// Embree calls these with N == 1 for rtcIntersect1 / rtcOccluded1 and with N up to 16 for
-// packets (Scene::intersect16, occluded16); `valid` masks the active lanes.
-void sphereIntersect(const RTCIntersectFunctionNArguments* args) {
-  const auto* spheres = static_cast<const Sphere*>(args->geometryUserPtr);
-  const Sphere& s = spheres[args->primID];
-  const unsigned N = args->N;
-  RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, N);
-  RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, N);
-  for (unsigned i = 0; i < N; ++i) {
-    if (!args->valid[i]) continue;
-    const vec3 o(RTCRayN_org_x(ray, N, i), RTCRayN_org_y(ray, N, i), RTCRayN_org_z(ray, N, i));
-    const vec3 d(RTCRayN_dir_x(ray, N, i), RTCRayN_dir_y(ray, N, i), RTCRayN_dir_z(ray, N, i));
-    const float tnear = RTCRayN_tnear(ray, N, i);
-    float& tfar = RTCRayN_tfar(ray, N, i);
-    float t0, t1;
-    if (!sphereRoots(s, o, d, t0, t1)) continue;
-    float t = t0;
-    if (!(t > tnear && t < tfar)) {
-      t = t1;
-      if (!(t > tnear && t < tfar)) continue;
-    }
-    const vec3 n = o + t * d - s.center;
-    tfar = t;
-    RTCHitN_Ng_x(hit, N, i) = n.x;
-    RTCHitN_Ng_y(hit, N, i) = n.y;
-    RTCHitN_Ng_z(hit, N, i) = n.z;
-    RTCHitN_u(hit, N, i) = RTCHitN_v(hit, N, i) = 0.f;
-    RTCHitN_primID(hit, N, i) = args->primID;
-    RTCHitN_geomID(hit, N, i) = args->geomID;
-    RTCHitN_instID(hit, N, i, 0) = args->context->instID[0];
-  }
-}
-
-void sphereOccluded(const RTCOccludedFunctionNArguments* args) {
-  const auto* spheres = static_cast<const Sphere*>(args->geometryUserPtr);
-  const Sphere& s = spheres[args->primID];
-  const unsigned N = args->N;
-  RTCRayN* ray = args->ray;
-  for (unsigned i = 0; i < N; ++i) {
-    if (!args->valid[i]) continue;
-    const vec3 o(RTCRayN_org_x(ray, N, i), RTCRayN_org_y(ray, N, i), RTCRayN_org_z(ray, N, i));
-    const vec3 d(RTCRayN_dir_x(ray, N, i), RTCRayN_dir_y(ray, N, i), RTCRayN_dir_z(ray, N, i));
-    const float tnear = RTCRayN_tnear(ray, N, i);
-    float& tfar = RTCRayN_tfar(ray, N, i);
-    float t0, t1;
-    if (!sphereRoots(s, o, d, t0, t1)) continue;
-    if ((t0 > tnear && t0 < tfar) || (t1 > tnear && t1 < tfar))
-      tfar = -std::numeric_limits<float>::infinity();
-  }
-}
-
 // Light powers feed the selection distribution: keep them finite in float (a huge emitter over
 // a huge area would overflow), so its cumulative sums stay well defined.
 float finitePower(double p) { return float(std::min(p, 1e30)); }
 
-// The calling thread's ray recorder (benchmarks only); see ray_recorder.h. The append is out
-// of line and cold so the tracing functions pay only the load and the branch.
-thread_local RayRecorder* tRecorder = nullptr;
-
-[[gnu::noinline, gnu::cold]] void recordRay(const vec3& org, const vec3& dir, float tfar,
-                                            bool shadow) {
-  tRecorder->rays.push_back({org, dir, tfar, shadow});
-}
-
 std::string where(const std::string& field, const std::string& name) {
   if (!field.empty()) return field;
   return "'" + name + "'";
+}
+
+dvec3 transformPoint(const glm::dmat4& m, const dvec3& p) { return dvec3(m * glm::dvec4(p, 1.0)); }
+
+bool finiteMatrix(const glm::dmat4& m) {
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      if (!std::isfinite(m[c][r])) return false;
+  return true;
+}
+
+// The corners of a box, mapped by m: a box around the image of the box.
+void transformedBounds(const glm::dmat4& m, const dvec3& lo, const dvec3& hi, dvec3& outLo,
+                       dvec3& outHi) {
+  for (int k = 0; k < 8; ++k) {
+    const dvec3 c((k & 1) ? hi.x : lo.x, (k & 2) ? hi.y : lo.y, (k & 4) ? hi.z : lo.z);
+    const dvec3 p = transformPoint(m, c);
+    outLo = glm::min(outLo, p);
+    outHi = glm::max(outHi, p);
+  }
+}
+
+vec3 unitOrZero(const vec3& n) {
+  const float len = glm::length(n);
+  return len > 0.f && std::isfinite(len) ? n / len : vec3(0.f);
+}
+
+// Checks that the optional attribute `values` has no entry or one per vertex.
+template <typename T>
+void checkAttribute(const std::string& source, const MeshDesc& md, const std::vector<T>& values,
+                    const char* name) {
+  if (!values.empty() && values.size() != md.positions.size())
+    throw SceneError(source, where(md.field, md.name) + "." + name,
+                     std::to_string(values.size()) + " values for " +
+                         std::to_string(md.positions.size()) + " vertices");
+}
+
+// The mean of an emissive texture's rgb over triangle t of mesh m: stratified points, about one
+// per texel the triangle covers (at least 4, at most 256).
+vec3 meanEmissionScale(const Light& l, const TriangleMesh& m, uint32_t t) {
+  const glm::uvec3 tri = m.triangles[t];
+  const int set = l.emissionRef.texCoord;
+  const std::vector<vec2>& uv = set == 0 ? m.uv0 : m.uv1;
+  if (uv.empty()) return vec3(l.emissionTexture.sample(l.emissionRef.transform(vec2(0.f)), true));
+  const vec2 a = l.emissionRef.transform(uv[tri.x]), b = l.emissionRef.transform(uv[tri.y]),
+             c = l.emissionRef.transform(uv[tri.z]);
+  const vec2 e1 = b - a, e2 = c - a;
+  const double texels = 0.5 * std::abs(double(e1.x) * e2.y - double(e1.y) * e2.x) *
+                        l.emissionTexture.width() * l.emissionTexture.height();
+  const int k = std::clamp(int(std::ceil(std::sqrt(std::isfinite(texels) ? texels : 256.0))), 2, 16);
+  dvec3 sum(0.0);
+  for (int i = 0; i < k; ++i)
+    for (int j = 0; j < k; ++j) {
+      const vec2 bc = squareToUniformTriangle(vec2((float(i) + 0.5f) / float(k),
+                                                   (float(j) + 0.5f) / float(k)));
+      const vec2 p = (1.f - bc.x - bc.y) * a + bc.x * b + bc.y * c;
+      sum += dvec3(vec3(l.emissionTexture.sample(p, true)));
+    }
+  return vec3(sum / double(k * k));
 }
 
 }  // namespace
@@ -130,69 +90,87 @@ std::shared_ptr<const Scene> Scene::build(const SceneDesc& desc) {
   s->warnings_ = desc.warnings;
   if (s->materials_.empty()) throw SceneError(desc.source, "materials", "no materials");
 
-  // Bounds of all geometry in double; their centre becomes the local origin.
+  // Images and textures: every reference checked once here, so lookups need no checks.
+  s->images_ = desc.images;
+  for (size_t i = 0; i < s->images_.size(); ++i)
+    if (!s->images_[i].valid())
+      throw SceneError(desc.source, "images[" + std::to_string(i) + "]",
+                       "image '" + s->images_[i].name + "' has no valid texels");
+  for (size_t i = 0; i < desc.textures.size(); ++i) {
+    const TextureDesc& t = desc.textures[i];
+    if (t.image >= s->images_.size())
+      throw SceneError(desc.source, "textures[" + std::to_string(i) + "].source",
+                       "no such image");
+    s->textures_.emplace_back(s->images_[t.image], t);
+  }
+  for (size_t i = 0; i < s->materials_.size(); ++i) {
+    const MaterialDesc& m = s->materials_[i];
+    const std::string path = "materials[" + std::to_string(i) + "] ('" + m.name + "')";
+    for (const auto& [ref, name] :
+         {std::pair{&m.baseColorTexture, "baseColorTexture"},
+          {&m.metallicRoughnessTexture, "metallicRoughnessTexture"},
+          {&m.normalTexture, "normalTexture"}, {&m.emissiveTexture, "emissiveTexture"},
+          {&m.transmissionTexture, "transmissionTexture"}}) {
+      if (ref->texture >= int32_t(s->textures_.size()) || ref->texture < -1)
+        throw SceneError(desc.source, path + "." + name, "no such texture");
+      if (ref->texCoord > 1)
+        throw SceneError(desc.source, path + "." + name + ".texCoord",
+                         "only TEXCOORD_0 and TEXCOORD_1 are read");
+    }
+    if (m.type == MaterialType::MetallicRoughness && !(m.ior >= 1.f && m.ior < 1e3f))
+      throw SceneError(desc.source, path + ".ior", "must be at least 1 and finite");
+  }
+
+  // Where each instanced mesh is placed.
+  std::vector<std::vector<const InstanceDesc*>> placements(desc.meshes.size());
+  for (size_t i = 0; i < desc.instances.size(); ++i) {
+    const InstanceDesc& in = desc.instances[i];
+    const std::string field = "instances[" + std::to_string(i) + "] ('" + in.name + "')";
+    if (in.mesh >= desc.meshes.size()) throw SceneError(desc.source, field, "no such mesh");
+    if (!desc.meshes[in.mesh].instanced)
+      throw SceneError(desc.source, field,
+                       "places mesh '" + desc.meshes[in.mesh].name + "', which is not instanced");
+    if (!finiteMatrix(in.toWorld)) throw SceneError(desc.source, field, "transform is not finite");
+    const double det = glm::determinant(glm::dmat3(in.toWorld));
+    if (!(std::abs(det) > 0.0) || !std::isfinite(det))
+      throw SceneError(desc.source, field, "transform is singular (it flattens the mesh)");
+    placements[in.mesh].push_back(&in);
+  }
+
+  // Bounds of all geometry in double; their centre becomes the local origin. An instanced
+  // mesh adds the image of its own box.
   dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
-  for (const MeshDesc& m : desc.meshes)
-    for (const dvec3& p : m.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  for (size_t mi = 0; mi < desc.meshes.size(); ++mi) {
+    const MeshDesc& m = desc.meshes[mi];
+    dvec3 mlo(std::numeric_limits<double>::infinity()), mhi(-mlo);
+    for (size_t i = 0; i < m.positions.size(); ++i) {
+      const dvec3& p = m.positions[i];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        throw SceneError(desc.source, where(m.field, m.name) + ".positions",
+                         "vertex " + std::to_string(i) + " is not finite (NaN or Inf)");
+      mlo = glm::min(mlo, p), mhi = glm::max(mhi, p);
+    }
+    if (m.positions.empty()) continue;
+    if (!m.instanced) {
+      lo = glm::min(lo, mlo), hi = glm::max(hi, mhi);
+      continue;
+    }
+    for (const InstanceDesc* in : placements[mi]) transformedBounds(in->toWorld, mlo, mhi, lo, hi);
+  }
   for (const SphereDesc& sp : desc.spheres)
     lo = glm::min(lo, sp.center - sp.radius), hi = glm::max(hi, sp.center + sp.radius);
   for (const PointLightDesc& pl : desc.pointLights)
     lo = glm::min(lo, pl.position), hi = glm::max(hi, pl.position);
   if (!(lo.x <= hi.x)) lo = hi = dvec3(0.0);
+  for (int c = 0; c < 3; ++c)
+    if (!(std::abs(lo[c]) < 1e18 && std::abs(hi[c]) < 1e18))
+      throw SceneError(desc.source, "", "the geometry reaches beyond +-1e18 (after transforms)");
   s->origin_ = 0.5 * (lo + hi);
   s->boundsMin_ = vec3(lo - s->origin_);
   s->boundsMax_ = vec3(hi - s->origin_);
   const auto local = [&](const dvec3& p) { return vec3(p - s->origin_); };
 
-  for (size_t mi = 0; mi < desc.meshes.size(); ++mi) {
-    const MeshDesc& md = desc.meshes[mi];
-    if (md.material >= s->materials_.size())
-      throw SceneError(desc.source, where(md.field, md.name) + ".material", "no such material");
-    TriangleMesh m;
-    m.name = md.name;
-    m.material = md.material;
-    m.positions.reserve(md.positions.size());
-    for (const dvec3& p : md.positions) m.positions.push_back(local(p));
-    const bool hasNormals = !md.normals.empty();
-    if (hasNormals && md.normals.size() != md.positions.size())
-      throw SceneError(desc.source, where(md.field, md.name) + ".normals",
-                       "normal count differs from vertex count");
-    size_t skipped = 0;
-    for (const glm::uvec3& t : md.triangles) {
-      if (t.x >= md.positions.size() || t.y >= md.positions.size() || t.z >= md.positions.size())
-        throw SceneError(desc.source, where(md.field, md.name) + ".triangles",
-                         "vertex index out of range");
-      // Degenerate in double or after rounding to float: either way it cannot be hit or sampled.
-      const dvec3 cd =
-          glm::cross(md.positions[t.y] - md.positions[t.x], md.positions[t.z] - md.positions[t.x]);
-      const vec3 cf =
-          glm::cross(m.positions[t.y] - m.positions[t.x], m.positions[t.z] - m.positions[t.x]);
-      if (!(glm::length(cd) > 0.0) || !(glm::length(cf) > 0.f)) {
-        ++skipped;
-        continue;
-      }
-      m.triangles.push_back(t);
-    }
-    if (skipped)
-      s->warnings_.push_back(desc.source + ": " + where(md.field, md.name) + ": skipped " +
-                             std::to_string(skipped) + " degenerate triangle(s)");
-    if (hasNormals) {
-      m.normals.reserve(md.normals.size());
-      for (vec3 n : md.normals) {
-        const float len = glm::length(n);
-        m.normals.push_back(len > 0.f && std::isfinite(len) ? n / len : vec3(0.f));
-      }
-    }
-    if (m.triangles.empty()) {
-      if (s->materials_[m.material].isEmissive())
-        throw SceneError(desc.source, where(md.field, md.name),
-                         "emitter has zero area (no non-degenerate triangles)");
-      s->warnings_.push_back(desc.source + ": " + where(md.field, md.name) +
-                             ": mesh has no usable triangles, ignored");
-      continue;
-    }
-    s->meshes_.push_back(std::move(m));
-  }
+  s->buildMeshes(desc, placements);
 
   for (const SphereDesc& sd : desc.spheres) {
     if (sd.material >= s->materials_.size())
@@ -211,12 +189,35 @@ std::shared_ptr<const Scene> Scene::build(const SceneDesc& desc) {
     s->spheres_.push_back(sp);
   }
 
-  for (const PointLightDesc& pd : desc.pointLights) {
+  for (size_t i = 0; i < desc.pointLights.size(); ++i) {
+    const PointLightDesc& pd = desc.pointLights[i];
+    const std::string field = "lights[" + std::to_string(i) + "] ('" + pd.name + "')";
+    if (!isFinite(pd.intensity) || pd.intensity.x < 0.f || pd.intensity.y < 0.f ||
+        pd.intensity.z < 0.f)
+      throw SceneError(desc.source, field + ".intensity", "must be finite and non-negative");
     Light l;
     l.type = LightType::Point;
     l.position = local(pd.position);
     l.intensity = pd.intensity;
-    l.power = finitePower(4.0 * M_PI * luminance(pd.intensity));
+    double solidAngle = 4.0 * M_PI;  // the integral of the falloff over the sphere
+    if (pd.spot) {
+      const float inner = pd.innerConeAngle, outer = pd.outerConeAngle;
+      if (!(inner >= 0.f && inner < outer && outer <= 0.5f * kPi + 1e-6f))
+        throw SceneError(desc.source, field + ".spot",
+                         "cone angles must satisfy 0 <= inner < outer <= pi/2");
+      l.direction = unitOrZero(pd.direction);
+      if (isBlack(l.direction))
+        throw SceneError(desc.source, field + ".direction", "is not a direction");
+      const double cosO = std::cos(double(outer)), cosI = std::cos(double(inner));
+      const double w = std::max(0.001, cosI - cosO);
+      l.spotScale = float(1.0 / w);
+      l.spotOffset = float(-cosO / w);
+      // 2 pi times the integral over cos of saturate((cos - cos_o) / w)^2.
+      const double ramp = cosO + w <= 1.0 ? w / 3.0 + (1.0 - cosO - w)
+                                          : std::pow(1.0 - cosO, 3.0) / (3.0 * w * w);
+      solidAngle = 2.0 * M_PI * ramp;
+    }
+    l.power = finitePower(solidAngle * luminance(pd.intensity));
     s->lights_.push_back(l);
   }
 
@@ -247,12 +248,137 @@ std::shared_ptr<const Scene> Scene::build(const SceneDesc& desc) {
     }
   }
 
-  s->buildLights();
+  s->buildMaterials();
+  s->buildLights(desc);
   s->buildEmbree();
   return s;
 }
 
-void Scene::buildLights() {
+void Scene::buildMeshes(const SceneDesc& desc,
+                        const std::vector<std::vector<const InstanceDesc*>>& placements) {
+  for (size_t mi = 0; mi < desc.meshes.size(); ++mi) {
+    const MeshDesc& md = desc.meshes[mi];
+    if (md.material >= materials_.size())
+      throw SceneError(desc.source, where(md.field, md.name) + ".material", "no such material");
+    checkAttribute(desc.source, md, md.normals, "normals");
+    checkAttribute(desc.source, md, md.uv0, "uv0");
+    checkAttribute(desc.source, md, md.uv1, "uv1");
+    checkAttribute(desc.source, md, md.tangents, "tangents");
+    checkAttribute(desc.source, md, md.colors, "colors");
+    for (const glm::uvec3& t : md.triangles)
+      if (t.x >= md.positions.size() || t.y >= md.positions.size() || t.z >= md.positions.size())
+        throw SceneError(desc.source, where(md.field, md.name) + ".triangles",
+                         "vertex index out of range");
+    const bool emissive = materials_[md.material].isEmissive();
+    if (!md.instanced) {
+      placeMesh(desc, md, nullptr);
+    } else if (placements[mi].empty()) {
+      continue;  // a mesh no node uses
+    } else if (emissive || placements[mi].size() == 1) {
+      // Every triangle of an emitter is an emitter with world-space bounds of its own: copied
+      // per placement, as is a mesh placed once (no instance to pay for).
+      for (const InstanceDesc* in : placements[mi]) placeMesh(desc, md, in);
+    } else {
+      const uint32_t mesh = placeMesh(desc, md, nullptr, true);
+      if (mesh == Hit::kNoMesh) continue;
+      for (const InstanceDesc* in : placements[mi]) {
+        MeshInstance inst;
+        inst.name = in->name;
+        inst.mesh = mesh;
+        const glm::dmat3 lin(in->toWorld);
+        inst.linear = glm::mat3(lin);
+        inst.translation = vec3(dvec3(in->toWorld[3]) - origin_);
+        inst.normalMatrix = glm::mat3(glm::transpose(glm::inverse(lin)));
+        float scale = 0.f;
+        for (int r = 0; r < 3; ++r)
+          scale = std::max(scale, std::abs(inst.linear[0][r]) + std::abs(inst.linear[1][r]) +
+                                      std::abs(inst.linear[2][r]));
+        inst.errorScale = scale;
+        instances_.push_back(std::move(inst));
+      }
+    }
+  }
+}
+
+uint32_t Scene::placeMesh(const SceneDesc& desc, const MeshDesc& md, const InstanceDesc* in,
+                          bool asInstanced) {
+  TriangleMesh m;
+  m.name = in ? md.name + " (" + in->name + ")" : md.name;
+  m.material = md.material;
+  m.instanced = asInstanced;
+  const glm::dmat4 toWorld = in ? in->toWorld : glm::dmat4(1.0);
+  const glm::dmat3 lin(toWorld);
+  const bool flip = in && glm::determinant(lin) < 0.0;
+  // The points the triangles are tested in, in double: world coordinates, or the mesh's own.
+  std::vector<dvec3> world;
+  const std::vector<dvec3>* pts = &md.positions;
+  if (in) {
+    world.reserve(md.positions.size());
+    for (const dvec3& p : md.positions) world.push_back(transformPoint(toWorld, p));
+    pts = &world;
+  }
+  m.positions.reserve(pts->size());
+  for (const dvec3& p : *pts) m.positions.push_back(asInstanced ? vec3(p) : vec3(p - origin_));
+
+  size_t skipped = 0;
+  m.triangles.reserve(md.triangles.size());
+  for (glm::uvec3 t : md.triangles) {
+    // Degenerate in double or after rounding to float: either way it cannot be hit or sampled.
+    const dvec3 cd = glm::cross((*pts)[t.y] - (*pts)[t.x], (*pts)[t.z] - (*pts)[t.x]);
+    const vec3 cf =
+        glm::cross(m.positions[t.y] - m.positions[t.x], m.positions[t.z] - m.positions[t.x]);
+    if (!(glm::length(cd) > 0.0) || !(glm::length(cf) > 0.f)) {
+      ++skipped;
+      continue;
+    }
+    // A mirroring transform turns the winding: the front face stays the front face.
+    if (flip) std::swap(t.y, t.z);
+    m.triangles.push_back(t);
+  }
+  if (skipped)
+    warnings_.push_back(desc.source + ": " + where(md.field, m.name) + ": skipped " +
+                        std::to_string(skipped) + " degenerate triangle(s)");
+  if (m.triangles.empty()) {
+    if (materials_[m.material].isEmissive())
+      throw SceneError(desc.source, where(md.field, m.name),
+                       "emitter has zero area (no non-degenerate triangles)");
+    warnings_.push_back(desc.source + ": " + where(md.field, m.name) +
+                        ": mesh has no usable triangles, ignored");
+    return Hit::kNoMesh;
+  }
+  if (!md.normals.empty()) {
+    const glm::dmat3 nm = glm::transpose(glm::inverse(lin));
+    m.normals.reserve(md.normals.size());
+    for (const vec3& n : md.normals)
+      m.normals.push_back(unitOrZero(in ? vec3(nm * dvec3(n)) : n));
+  }
+  if (!md.tangents.empty()) {
+    const float sign = flip ? -1.f : 1.f;
+    m.tangents.reserve(md.tangents.size());
+    for (const glm::vec4& t : md.tangents) {
+      const vec3 d = unitOrZero(in ? vec3(lin * dvec3(vec3(t))) : vec3(t));
+      m.tangents.emplace_back(d, (t.w < 0.f ? -1.f : 1.f) * sign);
+    }
+  }
+  m.uv0 = md.uv0;
+  m.uv1 = md.uv1;
+  m.colors = md.colors;
+  meshes_.push_back(std::move(m));
+  return uint32_t(meshes_.size() - 1);
+}
+
+void Scene::buildMaterials() {
+  materialBsdf_.reserve(materials_.size());
+  needsShading_.reserve(materials_.size());
+  for (const MaterialDesc& m : materials_) {
+    materialBsdf_.push_back(BsdfParams::of(m, true));
+    // Textures, or a refraction whose index depends on the side the ray arrives from.
+    needsShading_.push_back(m.textured() || (m.type == MaterialType::MetallicRoughness &&
+                                              m.transmission > 0.f));
+  }
+}
+
+void Scene::buildLights(const SceneDesc& desc) {
   for (size_t mi = 0; mi < meshes_.size(); ++mi) {
     TriangleMesh& m = meshes_[mi];
     const MaterialDesc& mat = materials_[m.material];
@@ -262,17 +388,28 @@ void Scene::buildLights() {
     l.shape = uint32_t(mi);
     l.emission = mat.emission;
     l.twoSided = mat.twoSidedEmission;
+    if (mat.hasEmissionTexture()) {
+      l.textured = true;
+      l.emissionTexture = textures_[mat.emissiveTexture.texture];
+      l.emissionRef = mat.emissiveTexture;
+    }
     std::vector<double> areas;
     areas.reserve(m.triangles.size());
     l.normals.reserve(m.triangles.size());
-    double total = 0.0;
-    for (const glm::uvec3& t : m.triangles) {
+    double total = 0.0, lumTotal = 0.0;
+    for (uint32_t ti = 0; ti < m.triangles.size(); ++ti) {
+      const glm::uvec3 t = m.triangles[ti];
       const vec3 &p0 = m.positions[t.x], &p1 = m.positions[t.y], &p2 = m.positions[t.z];
       l.normals.push_back(glm::normalize(glm::cross(p1 - p0, p2 - p0)));
       const double a = 0.5 * glm::length(glm::cross(dvec3(m.positions[t.y] - m.positions[t.x]),
                                                     dvec3(m.positions[t.z] - m.positions[t.x])));
       areas.push_back(a);
       total += a;
+      if (l.textured) {
+        const float lum = luminance(l.emission * meanEmissionScale(l, m, ti));
+        l.triangleLuminance.push_back(lum);
+        lumTotal += a * lum;
+      }
     }
     l.triangles = Distribution1D(areas);
     l.triangleAreas.assign(areas.begin(), areas.end());
@@ -292,7 +429,9 @@ void Scene::buildLights() {
           r = std::max(r, glm::length(dvec3(m.positions[v]) - dvec3(l.boundCenter)));
       l.boundRadius = float(r * (1.0 + 1e-5));
     }
-    l.power = finitePower(M_PI * l.area * luminance(l.emission) * (l.twoSided ? 2.0 : 1.0));
+    const double sides = l.twoSided ? 2.0 : 1.0;
+    l.power = finitePower(l.textured ? M_PI * lumTotal * sides
+                                     : M_PI * l.area * luminance(l.emission) * sides);
     m.light = int32_t(lights_.size());
     lights_.push_back(std::move(l));
   }
@@ -310,11 +449,29 @@ void Scene::buildLights() {
     sp.light = int32_t(lights_.size());
     lights_.push_back(std::move(l));
   }
+  // Infinitely distant lights last: the directional ones, then the environment. Their power
+  // is the flux through the disk of the bounding sphere (pi R^2 x irradiance, or x the
+  // integral of L over the sphere).
+  const double r = std::max(double(boundingRadius()), 1e-6);
+  for (size_t i = 0; i < desc.directionalLights.size(); ++i) {
+    const DirectionalLightDesc& dd = desc.directionalLights[i];
+    const std::string field = "directional_lights[" + std::to_string(i) + "] ('" + dd.name + "')";
+    if (!isFinite(dd.irradiance) || dd.irradiance.x < 0.f || dd.irradiance.y < 0.f ||
+        dd.irradiance.z < 0.f)
+      throw SceneError(desc.source, field + ".irradiance", "must be finite and non-negative");
+    Light l;
+    l.type = LightType::Directional;
+    l.direction = unitOrZero(dd.direction);
+    if (isBlack(l.direction))
+      throw SceneError(desc.source, field + ".direction", "is not a direction");
+    l.intensity = dd.irradiance;
+    l.power = finitePower(M_PI * r * r * luminance(dd.irradiance));
+    if (isBlack(dd.irradiance)) continue;
+    lights_.push_back(std::move(l));
+  }
   if (env_ && env_->integratedLuminance() > 0.0) {
-    // Flux through the disk of the bounding sphere: pi R^2 x integral of L over the sphere.
     Light l;
     l.type = LightType::Environment;
-    const double r = std::max(double(boundingRadius()), 1e-6);
     l.power = finitePower(M_PI * r * r * env_->integratedLuminance());
     envLight_ = int32_t(lights_.size());
     lights_.push_back(std::move(l));
@@ -324,11 +481,14 @@ void Scene::buildLights() {
 
 void Scene::buildEmitters() {
   // One selection entry per triangle of a mesh light, per other light; and the light tree
-  // over all of them but the environment (which lights() holds last).
+  // over all of them at a finite distance (lights() holds the infinitely distant ones last).
   std::vector<LightBounds> bounds;
+  firstInfiniteEmitter_ = ~0u;
   for (uint32_t li = 0; li < lights_.size(); ++li) {
     const Light& l = lights_[li];
     emitterBase_.push_back(uint32_t(emitters_.size()));
+    if (l.isInfinite() && firstInfiniteEmitter_ == ~0u)
+      firstInfiniteEmitter_ = uint32_t(emitters_.size());
     const double sides = l.twoSided ? 2.0 : 1.0;
     switch (l.type) {
       case LightType::Mesh: {
@@ -336,7 +496,9 @@ void Scene::buildEmitters() {
         const float lum = luminance(l.emission);
         for (uint32_t ti = 0; ti < m.triangles.size(); ++ti) {
           emitters_.push_back({li, ti});
-          const float power = finitePower(M_PI * l.triangleAreas[ti] * lum * sides);
+          // A textured emitter's importance: its emission averaged over the triangle.
+          const float power = finitePower(M_PI * l.triangleAreas[ti] *
+                                          (l.textured ? l.triangleLuminance[ti] : lum) * sides);
           emitterPowers_.push_back(power);
           const glm::uvec3 t = m.triangles[ti];
           const vec3 &p0 = m.positions[t.x], &p1 = m.positions[t.y], &p2 = m.positions[t.z];
@@ -367,226 +529,37 @@ void Scene::buildEmitters() {
         LightBounds b;
         b.lo = b.hi = l.position;
         b.power = l.power;
+        // A spot shines within its outer cone, at most pi/2 from its axis: as a one-sided
+        // emitter of that normal (the tree's bound allows pi/2 around the normal cone).
+        if (!isBlack(l.direction)) b.axis = l.direction, b.cosTheta0 = 1.f;
         bounds.push_back(b);
         break;
       }
+      case LightType::Directional:
       case LightType::Environment:
         emitters_.push_back({li, kWholeLight});
         emitterPowers_.push_back(l.power);
         break;
     }
   }
+  if (firstInfiniteEmitter_ == ~0u) firstInfiniteEmitter_ = uint32_t(emitters_.size());
   const auto t0 = std::chrono::steady_clock::now();
   lightTree_ = LightTree(bounds);
   lightTreeSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void Scene::buildEmbree() {
-  device_ = rtcNewDevice(nullptr);
-  if (!device_) throw SceneError(source_, "", "cannot create the Embree device");
-  rtcSetDeviceErrorFunction(device_, embreeError, nullptr);
-  // An Embree built without EMBREE_RAY_PACKETS reports no native packet width and rejects
-  // rtcIntersect16; with packets, a width the CPU lacks is emulated (the sphere callbacks take
-  // any N).
-  packets_ = rtcGetDeviceProperty(device_, RTC_DEVICE_PROPERTY_NATIVE_RAY4_SUPPORTED) ||
-             rtcGetDeviceProperty(device_, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED) ||
-             rtcGetDeviceProperty(device_, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED);
-  rtc_ = rtcNewScene(device_);
-  rtcSetSceneFlags(rtc_, RTC_SCENE_FLAG_ROBUST);
-  rtcSetSceneBuildQuality(rtc_, RTC_BUILD_QUALITY_HIGH);
-
-  for (size_t mi = 0; mi < meshes_.size(); ++mi) {
-    const TriangleMesh& m = meshes_[mi];
-    RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
-        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m.positions.size()));
-    auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-        g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m.triangles.size()));
-    if (!vb || !ib) throw SceneError(source_, m.name, "out of memory building the BVH");
-    for (size_t i = 0; i < m.positions.size(); ++i)
-      for (int k = 0; k < 3; ++k) vb[3 * i + k] = m.positions[i][k];
-    for (size_t i = 0; i < m.triangles.size(); ++i)
-      for (int k = 0; k < 3; ++k) ib[3 * i + k] = m.triangles[i][k];
-    rtcCommitGeometry(g);
-    const unsigned id = rtcAttachGeometry(rtc_, g);
-    rtcReleaseGeometry(g);
-    if (meshOfGeom_.size() <= id) meshOfGeom_.resize(id + 1, UINT32_MAX);
-    meshOfGeom_[id] = uint32_t(mi);
-  }
-  if (!spheres_.empty()) {
-    RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
-    rtcSetGeometryUserPrimitiveCount(g, unsigned(spheres_.size()));
-    rtcSetGeometryUserData(g, spheres_.data());
-    rtcSetGeometryBoundsFunction(g, sphereBounds, nullptr);
-    rtcSetGeometryIntersectFunction(g, sphereIntersect);
-    rtcSetGeometryOccludedFunction(g, sphereOccluded);
-    rtcCommitGeometry(g);
-    sphereGeomId_ = rtcAttachGeometry(rtc_, g);
-    rtcReleaseGeometry(g);
-  }
-  rtcCommitScene(rtc_);
-  const RTCError err = rtcGetDeviceError(device_);
-  if (err != RTC_ERROR_NONE)
-    throw SceneError(source_, "",
-                     err == RTC_ERROR_OUT_OF_MEMORY ? std::string("out of memory building the BVH")
-                                                    : "Embree failed to build the scene (error " +
-                                                          std::to_string(int(err)) + ")");
-}
-
-RayRecorder* setThreadRayRecorder(RayRecorder* recorder) {
-  RayRecorder* old = tRecorder;
-  tRecorder = recorder;
-  return old;
-}
-
-Scene::~Scene() {
-  if (rtc_) rtcReleaseScene(rtc_);
-  if (device_) rtcReleaseDevice(device_);
-}
-
 size_t Scene::triangleCount() const {
   size_t n = 0;
-  for (const TriangleMesh& m : meshes_) n += m.triangles.size();
+  for (const TriangleMesh& m : meshes_)
+    if (!m.instanced) n += m.triangles.size();
+  for (const MeshInstance& in : instances_) n += meshes_[in.mesh].triangles.size();
   return n;
 }
 
-bool Scene::intersect(const Ray& ray, Hit& hit, float tMax) const {
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  RTCRayHit rh;
-  rh.ray.org_x = ray.o.x;
-  rh.ray.org_y = ray.o.y;
-  rh.ray.org_z = ray.o.z;
-  rh.ray.dir_x = ray.d.x;
-  rh.ray.dir_y = ray.d.y;
-  rh.ray.dir_z = ray.d.z;
-  rh.ray.tnear = 0.f;
-  rh.ray.tfar = tMax;
-  rh.ray.mask = 0xffffffffu;
-  rh.ray.time = 0.f;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  if (tRecorder) [[unlikely]]
-    recordRay(ray.o, ray.d, tMax, false);
-  rtcIntersect1(rtc_, &ctx, &rh);
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-  reconstruct(rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
-              vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), rh.ray.tfar, hit);
-  return true;
-}
-
-namespace {
-// Lane i of a 16-wide packet: the ray from o along d up to tfar.
-inline void setLane(RTCRay16& r, int i, const vec3& o, const vec3& d, float tfar) {
-  r.org_x[i] = o.x;
-  r.org_y[i] = o.y;
-  r.org_z[i] = o.z;
-  r.dir_x[i] = d.x;
-  r.dir_y[i] = d.y;
-  r.dir_z[i] = d.z;
-  r.tnear[i] = 0.f;
-  r.tfar[i] = tfar;
-  r.mask[i] = 0xffffffffu;
-  r.time[i] = 0.f;
-  r.flags[i] = 0;
-}
-
-}  // namespace
-
-void Scene::intersect16(const Ray* rays, int n, Hit* hits, bool* found) const {
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  alignas(64) int valid[16];
-  alignas(64) RTCRayHit16 rh;
-  for (int i = 0; i < 16; ++i) {
-    const bool on = i < n;
-    const Ray& r = rays[on ? i : 0];
-    valid[i] = on ? -1 : 0;
-    setLane(rh.ray, i, r.o, r.d, INFINITY);
-    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-    if (on && tRecorder) [[unlikely]]
-      recordRay(r.o, r.d, INFINITY, false);
-  }
-  rtcIntersect16(valid, rtc_, &ctx, &rh);
-  for (int i = 0; i < n; ++i) {
-    found[i] = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
-    if (found[i])
-      reconstruct(rh.hit.geomID[i], rh.hit.primID[i], rh.hit.u[i], rh.hit.v[i],
-                  vec3(rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]), rh.ray.tfar[i], hits[i]);
-  }
-}
-
-void Scene::reconstruct(unsigned geomID, unsigned primID, float u, float v, const vec3& embreeNg,
-                        float t, Hit& hit) const {
-  hit.t = t;
-  hit.primitive = primID;
-  if (geomID == sphereGeomId_) {
-    const Sphere& s = spheres_[primID];
-    const vec3 n = glm::normalize(embreeNg);
-    hit.p = s.center + s.radius * n;  // re-projected onto the sphere
-    hit.error = sphereHitError(s.center, s.radius);
-    hit.ng = hit.ns = n;
-    hit.material = s.material;
-    hit.light = s.light;
-    return;
-  }
-  const TriangleMesh& m = meshes_[meshOfGeom_[geomID]];
-  const glm::uvec3 tri = m.triangles[primID];
-  const vec3 &p0 = m.positions[tri.x], &p1 = m.positions[tri.y], &p2 = m.positions[tri.z];
-  const float w = 1.f - u - v;
-  hit.p = w * p0 + u * p1 + v * p2;
-  hit.error = triangleHitError(p0, p1, p2, w, u, v);
-  hit.ng = glm::normalize(glm::cross(p1 - p0, p2 - p0));
-  hit.ns = hit.ng;
-  if (!m.normals.empty()) {
-    const vec3 n = w * m.normals[tri.x] + u * m.normals[tri.y] + v * m.normals[tri.z];
-    const float len = glm::length(n);
-    if (len > 0.f) hit.ns = glm::dot(n, hit.ng) < 0.f ? -n / len : n / len;
-  }
-  hit.material = m.material;
-  hit.light = m.light;
-}
-
-bool Scene::occluded(const ShadowRay& s) const {
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  RTCRay r;
-  r.org_x = s.o.x;
-  r.org_y = s.o.y;
-  r.org_z = s.o.z;
-  r.dir_x = s.d.x;
-  r.dir_y = s.d.y;
-  r.dir_z = s.d.z;
-  r.tnear = 0.f;
-  r.tfar = s.tfar;
-  r.mask = 0xffffffffu;
-  r.time = 0.f;
-  r.flags = 0;
-  if (tRecorder) [[unlikely]]
-    recordRay(s.o, s.d, s.tfar, true);
-  rtcOccluded1(rtc_, &ctx, &r);
-  return r.tfar < 0.f;
-}
-
-void Scene::occluded16(const ShadowRay* rays, int n, bool* blocked) const {
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  alignas(64) int valid[16];
-  alignas(64) RTCRay16 r;
-  for (int i = 0; i < 16; ++i) {
-    const bool on = i < n;
-    const ShadowRay& s = rays[on ? i : 0];
-    valid[i] = on ? -1 : 0;
-    setLane(r, i, s.o, s.d, s.tfar);
-    if (on && tRecorder) [[unlikely]]
-      recordRay(s.o, s.d, s.tfar, true);
-  }
-  rtcOccluded16(valid, rtc_, &ctx, &r);
-  for (int i = 0; i < n; ++i) blocked[i] = r.tfar[i] < 0.f;
+size_t Scene::textureBytes() const {
+  size_t n = 0;
+  for (const Image& im : images_) n += im.bytes();
+  return n;
 }
 
 }  // namespace paprsek

@@ -51,6 +51,35 @@ uint64_t sceneFingerprint(const Scene& scene) {
     h.u(uint64_t(m.type));
     h.v3(m.albedo), h.v3(m.specular), h.f(m.alpha), h.v3(m.emission);
     h.u(m.twoSidedEmission);
+    // The glTF material's fields only where they exist: older scenes keep their fingerprints.
+    if (m.type == MaterialType::MetallicRoughness) {
+      h.v3(m.baseColor), h.f(m.baseAlpha), h.f(m.metallic), h.f(m.roughness);
+      h.f(m.transmission), h.f(m.ior), h.f(m.specularFactor), h.v3(m.specularColor);
+      h.f(m.normalScale), h.u(uint64_t(m.alphaMode)), h.f(m.alphaCutoff);
+      for (const TextureRef* r : {&m.baseColorTexture, &m.metallicRoughnessTexture,
+                                  &m.normalTexture, &m.emissiveTexture, &m.transmissionTexture}) {
+        h.u(uint64_t(int64_t(r->texture))), h.u(r->texCoord);
+        h.f(r->offset.x), h.f(r->offset.y), h.f(r->scale.x), h.f(r->scale.y), h.f(r->rotation);
+      }
+    }
+  }
+  if (!scene.images().empty() || !scene.instances().empty()) {
+    h.u(scene.images().size());
+    for (const Image& im : scene.images()) {
+      h.u(uint64_t(im.width)), h.u(uint64_t(im.height)), h.u(uint64_t(im.channels));
+      h.u(uint64_t(im.bytesPerChannel));
+      h.bytes(im.data.data(), im.data.size());
+    }
+    h.u(scene.textures().size());
+    for (const Texture& t : scene.textures())
+      h.u(uint64_t(t.desc().image)), h.u(uint64_t(t.desc().wrapS)), h.u(uint64_t(t.desc().wrapT)),
+          h.u(uint64_t(t.desc().filter));
+    h.u(scene.instances().size());
+    for (const MeshInstance& in : scene.instances()) {
+      h.u(in.mesh);
+      h.bytes(&in.linear, sizeof in.linear);
+      h.v3(in.translation);
+    }
   }
   h.u(scene.meshes().size());
   for (const TriangleMesh& m : scene.meshes()) {
@@ -61,12 +90,20 @@ uint64_t sceneFingerprint(const Scene& scene) {
     h.bytes(m.normals.data(), m.normals.size() * sizeof(vec3));
     h.u(m.triangles.size());
     h.bytes(m.triangles.data(), m.triangles.size() * sizeof(glm::uvec3));
+    if (!m.uv0.empty() || !m.uv1.empty() || !m.tangents.empty() || !m.colors.empty()) {
+      h.bytes(m.uv0.data(), m.uv0.size() * sizeof(vec2));
+      h.bytes(m.uv1.data(), m.uv1.size() * sizeof(vec2));
+      h.bytes(m.tangents.data(), m.tangents.size() * sizeof(glm::vec4));
+      h.bytes(m.colors.data(), m.colors.size() * sizeof(glm::vec4));
+    }
   }
   h.u(scene.spheres().size());
   for (const Sphere& s : scene.spheres()) h.u(s.material), h.v3(s.center), h.f(s.radius);
   h.u(scene.lights().size());
-  for (const Light& l : scene.lights())
+  for (const Light& l : scene.lights()) {
     h.u(uint64_t(l.type)), h.v3(l.position), h.v3(l.intensity), h.v3(l.emission);
+    if (l.direction != vec3(0.f)) h.v3(l.direction), h.f(l.spotScale), h.f(l.spotOffset);
+  }
   return h.value();
 }
 

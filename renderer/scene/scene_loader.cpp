@@ -462,27 +462,39 @@ void readEnvironment(const Reader& r, const json& j, SceneDesc& scene) {
   } catch (const IoError& e) {
     r.fail(fileField, e.what());
   }
+  EnvironmentDesc loaded = environmentFromImage(std::move(img), env.file, scale, r.file(),
+                                                fileField, scene.warnings);
+  loaded.rotationDeg = env.rotationDeg;
+  scene.environment = std::move(loaded);
+}
+
+}  // namespace
+
+EnvironmentDesc environmentFromImage(RgbImage img, const std::string& imageName, float scale,
+                                     const std::string& source, const std::string& field,
+                                     std::vector<std::string>& warnings) {
   if (img.width < 1 || img.height < 1 || size_t(img.width) * img.height > (size_t(1) << 27))
-    r.fail(fileField, "image '" + env.file + "' has an unsupported size");
+    throw SceneError(source, field, "image '" + imageName + "' has an unsupported size");
   size_t negative = 0;
   for (size_t i = 0; i < img.pixels.size(); ++i) {
     vec3& t = img.pixels[i];
     if (!isFinite(t))
-      r.fail(fileField, "image '" + env.file + "': texel (" + std::to_string(i % img.width) + ", " +
-                            std::to_string(i / img.width) + ") is NaN or infinite");
+      throw SceneError(source, field,
+                       "image '" + imageName + "': texel (" + std::to_string(i % img.width) +
+                           ", " + std::to_string(i / img.width) + ") is NaN or infinite");
     if (t.x < 0.f || t.y < 0.f || t.z < 0.f) ++negative;
     t = glm::max(t, vec3(0.f)) * scale;
   }
   if (negative)
-    scene.warnings.push_back(r.file() + ": environment.file: " + std::to_string(negative) +
-                             " negative texel(s) in '" + env.file + "' clamped to zero");
+    warnings.push_back(source + ": " + field + ": " + std::to_string(negative) +
+                       " negative texel(s) in '" + imageName + "' clamped to zero");
+  EnvironmentDesc env;
+  env.file = imageName;
   env.width = img.width;
   env.height = img.height;
   env.texels = std::move(img.pixels);
-  scene.environment = std::move(env);
+  return env;
 }
-
-}  // namespace
 
 SceneDesc parseScene(const std::string& text, const std::string& source,
                      const std::string& baseDir) {
