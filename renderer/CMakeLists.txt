@@ -20,6 +20,7 @@ add_library(paprsek_renderer STATIC
   io/atomic_file.cpp
   io/exr.cpp
   io/exr_header_check.cpp
+  io/image_decode.cpp
   io/png.cpp
   io/radiance_hdr.cpp
   io/rgb_image.cpp
@@ -39,6 +40,7 @@ add_library(paprsek_renderer STATIC
   sampling/spherical_triangle.cpp
   sampling/warp.cpp
   scene/camera.cpp
+  scene/gltf_loader.cpp
   scene/json_parse.cpp
   scene/scene.cpp
   scene/scene_fingerprint.cpp
@@ -79,4 +81,4 @@ target_compile_definitions(paprsek_renderer PUBLIC GLM_FORCE_XYZW_ONLY
 target_link_libraries(paprsek_renderer
   PUBLIC embree glm::glm Threads::Threads
   PRIVATE OpenEXR::OpenEXR Imath::Imath nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader
-          PkgConfig::STB PNG::PNG TBB::tbb)
+          PkgConfig::STB PNG::PNG JPEG::JPEG TinyGLTF::TinyGLTF TBB::tbb)

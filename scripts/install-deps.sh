@@ -8,11 +8,13 @@ packages=(
   build-essential cmake pkg-config git clang libclang-rt-14-dev
   # renderer
   libembree-dev libtbb-dev libopenexr-dev libglm-dev libstb-dev libpng-dev
-  nlohmann-json3-dev libtinyobjloader-dev
+  nlohmann-json3-dev libtinyobjloader-dev libtinygltf-dev libjpeg62-turbo-dev
   # viewer
   libglfw3-dev libimgui-dev python3-glad
   # tests and benchmarks (python3: scripts/bench-ab.sh, scripts/measure_techniques.py)
   googletest libgtest-dev libgmock-dev libbenchmark-dev python3
+  # the glTF importer's sweep (tests/gltf_test.cpp) and extra fuzz seeds: Khronos sample models
+  assimp-testmodels
   # viewer tests (virtual display, software OpenGL) and convergence plots
   xvfb xauth libgl1-mesa-dri xdotool gnuplot-nox
   # the Slurm test's private cluster (tests/slurm/): munged, slurmctld, slurmd, sbatch & co.

@@ -8,6 +8,7 @@
 // docs/scene-format.md, "glTF".
 #pragma once
 
+#include <glm/mat4x4.hpp>
 #include <string>
 
 #include "scene/scene_desc.h"
@@ -35,5 +36,12 @@ SceneDesc loadGltfFile(const std::string& path, const GltfOptions& options = {})
 /// in messages; `baseDir` resolves relative URIs (empty: external files are refused).
 SceneDesc parseGltf(const std::string& bytes, const std::string& source,
                     const std::string& baseDir, const GltfOptions& options = {});
+
+/// Appends a loaded glTF scene to another (the JSON format's `gltf` shape): its images,
+/// textures, materials, meshes, instances and lights, with indices offset past `into`'s own;
+/// every instance and light is moved by `transform` (applied after the glTF's own world
+/// matrices). `into` keeps its camera, background, environment and render defaults; the
+/// glTF's camera is dropped. Warnings are appended.
+void appendGltf(SceneDesc& into, SceneDesc gltf, const glm::dmat4& transform);
 
 }  // namespace paprsek

@@ -3,6 +3,8 @@
 #include <tiny_obj_loader.h>
 
 #include <filesystem>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -10,6 +12,7 @@
 #include "io/atomic_file.h"
 #include "io/io_error.h"
 #include "io/rgb_image.h"
+#include "scene/gltf_loader.h"
 #include "scene/json_parse.h"
 #include "scene/scene_error.h"
 
@@ -395,10 +398,75 @@ void readObj(const Reader& r, const std::string& file, const std::string& field,
   if (m.triangles.empty()) r.fail(field, "OBJ '" + path + "' has no faces");
 }
 
+// A `gltf` shape's placement: "matrix" (16 numbers, column-major as in glTF), or any of
+// "translate" [x, y, z], "rotate" [x, y, z] (Euler angles in degrees, applied about X first,
+// then Y, then Z, all about the fixed world axes) and "scale" (a number or [x, y, z]), composed
+// as translate * rotate * scale.
+glm::dmat4 readTransform(const Reader& r, const json& j, const std::string& path) {
+  r.expectObject(j, path);
+  if (const json* m = r.optional(j, "matrix")) {
+    r.checkKeys(j, path, {"matrix"});
+    const std::string mp = Reader::key(path, "matrix");
+    if (!m->is_array() || m->size() != 16) r.fail(mp, "expected an array of 16 numbers");
+    double v[16];
+    for (size_t i = 0; i < 16; ++i) v[i] = r.number((*m)[i], Reader::index(mp, i), -1e18, 1e18);
+    const glm::dmat4 t = glm::make_mat4(v);
+    const double det = glm::determinant(glm::dmat3(t));
+    if (!(std::abs(det) > 1e-30) || !std::isfinite(det)) r.fail(mp, "is not invertible");
+    return t;
+  }
+  r.checkKeys(j, path, {"matrix", "translate", "rotate", "scale"});
+  glm::dmat4 t(1.0);
+  if (const json* tr = r.optional(j, "translate"))
+    t = glm::translate(t, r.position(*tr, Reader::key(path, "translate")));
+  if (const json* rot = r.optional(j, "rotate")) {
+    const dvec3 deg = r.vec3d(*rot, Reader::key(path, "rotate"));
+    for (int c = 0; c < 3; ++c)
+      if (std::abs(deg[c]) > 1e6) r.fail(Reader::index(Reader::key(path, "rotate"), c), "too large");
+    const dvec3 rad = glm::radians(deg);
+    // X first, then Y, then Z: the rightmost factor acts first.
+    t = glm::rotate(t, rad.z, dvec3(0, 0, 1));
+    t = glm::rotate(t, rad.y, dvec3(0, 1, 0));
+    t = glm::rotate(t, rad.x, dvec3(1, 0, 0));
+  }
+  if (const json* sc = r.optional(j, "scale")) {
+    const std::string sp = Reader::key(path, "scale");
+    const dvec3 s = sc->is_number() ? dvec3(r.number(*sc, sp)) : r.vec3d(*sc, sp);
+    for (int c = 0; c < 3; ++c)
+      if (!(std::abs(s[c]) > 1e-12 && std::abs(s[c]) < 1e12))
+        r.fail(sc->is_number() ? sp : Reader::index(sp, c),
+               "must be non-zero and within +-1e12");
+    t = glm::scale(t, s);
+  }
+  return t;
+}
+
+void readGltfShape(const Reader& r, const json& j, const std::string& path, SceneDesc& scene) {
+  r.checkKeys(j, path, {"type", "name", "file", "transform"});
+  const std::string fp = Reader::key(path, "file");
+  const std::string file = r.resolve(r.string(r.require(j, path, "file"), fp));
+  glm::dmat4 transform(1.0);
+  if (const json* t = r.optional(j, "transform"))
+    transform = readTransform(r, *t, Reader::key(path, "transform"));
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) r.fail(fp, "glTF file '" + file + "' does not exist");
+  SceneDesc gltf;
+  try {
+    gltf = loadGltfFile(file);
+  } catch (const SceneError& e) {
+    r.fail(fp, e.what());
+  }
+  appendGltf(scene, std::move(gltf), transform);
+}
+
 void readShape(const Reader& r, const json& j, const std::string& path,
                const std::map<std::string, uint32_t>& materials, SceneDesc& scene) {
   r.expectObject(j, path);
   const std::string type = r.string(r.require(j, path, "type"), Reader::key(path, "type"));
+  if (type == "gltf") {
+    readGltfShape(r, j, path, scene);
+    return;
+  }
   std::string name = path;
   if (const json* n = r.optional(j, "name")) name = r.string(*n, Reader::key(path, "name"));
   if (type == "sphere") {
@@ -436,7 +504,7 @@ void readShape(const Reader& r, const json& j, const std::string& path,
     readObj(r, r.string(r.require(j, path, "file"), fp), fp, m);
   } else {
     r.fail(Reader::key(path, "type"),
-           "'" + type + "' is not a shape type (mesh, quad, obj, sphere)");
+           "'" + type + "' is not a shape type (mesh, quad, obj, sphere, gltf)");
   }
   scene.meshes.push_back(std::move(m));
 }
