@@ -215,7 +215,8 @@ def setup_world(scene, env, strength):
 def main():
     args = parse_args()
     if numpy is None:
-        raise SystemExit("Blender's glTF importer needs numpy: apt-get install python3-numpy")
+        raise SystemExit("Blender's glTF importer needs numpy: apt-get install python3-numpy, and "
+                         "run Blender with the system's python3 first on PATH (not pyenv's)")
     out = os.path.abspath(args.out)
     doc = read_gltf_json(args.gltf)
 
