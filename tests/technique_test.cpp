@@ -363,6 +363,127 @@ TEST(Analytic, PointLightIrradiance) {
                                        "direct=bsdf a scene lit only by one must render black";
 }
 
+// A spot light (glTF KHR_lights_punctual's falloff): E = I f(cos) cos(theta) / d^2 with the
+// spec's f = saturate((cos - cos_outer) / (cos_inner - cos_outer))^2, computed here in double.
+// The receiver sits inside the ramp between the cones (f = 0.39), so the falloff is tested
+// where it is neither 0 nor 1; a delta light, so exact to rounding.
+TEST(Analytic, SpotLightIrradiance) {
+  PointProbe p = probe({0, 0, 0}, {-2, 3, 2});
+  PointLightDesc l;
+  l.position = {-1, 2, 0.5};
+  l.intensity = vec3(5.f);
+  l.spot = true;
+  l.innerConeAngle = 0.2f;
+  l.outerConeAngle = 0.6f;
+  const dvec3 toPoint = glm::normalize(-l.position);
+  // The axis 0.35 rad off the direction to the point, inside the ramp.
+  const dvec3 side = glm::normalize(glm::cross(toPoint, dvec3(0, 0, 1)));
+  const dvec3 axis = std::cos(0.35) * toPoint + std::sin(0.35) * side;
+  l.direction = vec3(axis);
+  p.desc.pointLights.push_back(l);
+  const double cosO = std::cos(0.6), cosI = std::cos(0.2);
+  const double t = std::clamp((glm::dot(glm::dvec3(vec3(axis)), toPoint) - cosO) / (cosI - cosO), 0.0, 1.0);
+  ASSERT_GT(t, 0.1);
+  ASSERT_LT(t, 0.9);
+  const double d2 = 1 + 4 + 0.25, cosTheta = 2 / std::sqrt(d2);
+  p.expected = 0.5 / M_PI * 5.0 * t * t * cosTheta / d2;
+  expectAllTechniquesMatch(p, 256, {DirectTechnique::Light, DirectTechnique::Mis}, "spot",
+                           LightSampling::Area, kPointRounding);
+  // Outside the outer cone: black.
+  p.desc.pointLights[0].direction = -p.desc.pointLights[0].direction;
+  RenderSettings s;
+  s.maxDepth = 1;
+  s.spp = 16;
+  const FilmSnapshot f = test::render(Scene::build(p.desc), s);
+  for (const vec3& v : f.mean) EXPECT_EQ(v, vec3(0.f)) << "a spot lights nothing behind it";
+}
+
+// A directional light (a delta direction) of irradiance E normal to it: E cos(theta) on the
+// receiver, at every distance; under the light tree too (it is picked among the infinitely
+// distant lights, beside the environment).
+TEST(Analytic, DirectionalLightIrradiance) {
+  PointProbe p = probe({0, 0, 0}, {-2, 3, 2});
+  DirectionalLightDesc l;
+  const dvec3 travel = glm::normalize(dvec3(0.3, -1.0, 0.2));
+  l.direction = vec3(travel);
+  l.irradiance = vec3(2.f);
+  p.desc.directionalLights.push_back(l);
+  p.expected = 0.5 / M_PI * 2.0 * -travel.y;
+  expectAllTechniquesMatch(p, 256, {DirectTechnique::Light, DirectTechnique::Mis}, "directional",
+                           LightSampling::Area, kPointRounding);
+  // With a point light beside it, picked by power under `power` and `tree`.
+  PointLightDesc pl;
+  pl.position = {-1, 2, 0.5};
+  pl.intensity = vec3(5.f);
+  p.desc.pointLights.push_back(pl);
+  const double d2 = 1 + 4 + 0.25, cosTheta = 2 / std::sqrt(d2);
+  p.expected += 0.5 / M_PI * 5.0 * cosTheta / d2;
+  const auto scene = Scene::build(p.desc);
+  for (const LightSelection ls : {LightSelection::Power, LightSelection::Tree, LightSelection::All}) {
+    RenderSettings s;
+    s.maxDepth = 1;
+    s.spp = 4096;
+    s.lights = ls;
+    s.seed = 7;
+    const FilmSnapshot f = test::render(scene, s);
+    const auto e = test::regionMean(f, 0, 0, 2, 2, 0);
+    EXPECT_NEAR(e.mean, p.expected, 5 * e.standardError + 1e-5 * p.expected) << name(ls);
+    EXPECT_LT(e.standardError, 0.02 * p.expected) << name(ls);
+  }
+}
+
+// A quad emitter whose emission an emissive texture scales (2 x 2 texels, nearest filtering:
+// four constant quarters): every technique matches the irradiance integrated here by a
+// midpoint rule over the quad (each quarter's emission times its polygon irradiance, exact).
+// Light sampling reads the texture at the sampled point, BSDF sampling where the ray hits, and
+// the pick probabilities use each triangle's mean emission.
+TEST(Analytic, TexturedQuadLightIrradiance) {
+  PointProbe p = probe({0, 0, 0}, {-2, 3, 2});
+  Image img;
+  img.width = img.height = 2;
+  img.channels = 3;
+  img.data = {255, 255, 255, 40, 40, 40, 128, 200, 60, 0, 0, 0};
+  p.desc.images.push_back(img);
+  TextureDesc td;
+  td.filter = TextureFilter::Nearest;
+  td.wrapS = td.wrapT = TextureWrap::ClampToEdge;
+  p.desc.textures.push_back(td);
+  MaterialDesc e;
+  e.name = "light";
+  e.type = MaterialType::MetallicRoughness;
+  e.baseColor = vec3(0.f);
+  e.metallic = 0.f;
+  e.emission = vec3(3.f);
+  e.emissiveTexture.texture = 0;
+  p.desc.materials.push_back(e);
+  MeshDesc m;
+  m.material = 1;
+  // Corners in uv order: (0,0), (1,0), (1,1), (0,1); glTF's v runs down the image.
+  const dvec3 c[4] = {{0.5, 2.0, -0.5}, {1.5, 1.5, -0.5}, {1.5, 1.5, 0.7}, {0.5, 2.0, 0.7}};
+  m.positions.assign(c, c + 4);
+  m.uv0 = {{0.f, 0.f}, {1.f, 0.f}, {1.f, 1.f}, {0.f, 1.f}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  p.desc.meshes.push_back(m);
+  // The probe reads channel 0 (red): each quarter's red emission times its irradiance.
+  double expected0 = 0;
+  for (int ty = 0; ty < 2; ++ty)
+    for (int tx = 0; tx < 2; ++tx) {
+      const auto at = [&](double u, double v) {
+        return (1 - u) * (1 - v) * c[0] + u * (1 - v) * c[1] + u * v * c[2] + (1 - u) * v * c[3];
+      };
+      const double u0 = tx / 2.0, u1 = u0 + 0.5, v0 = ty / 2.0, v1 = v0 + 0.5;
+      const std::vector<dvec3> quarter = {at(u0, v0), at(u1, v0), at(u1, v1), at(u0, v1)};
+      const double r = srgbToLinear(img.data[size_t(3 * (ty * 2 + tx))] / 255.f);
+      expected0 += polygonIrradiance(quarter, {0, 0, 0}, {0, 1, 0}, 3.0 * r);
+    }
+  p.expected = 0.5 / M_PI * expected0;
+  expectAllTechniquesMatch(p, 100000,
+                           {DirectTechnique::Bsdf, DirectTechnique::Light, DirectTechnique::Mis},
+                           "textured quad");
+  expectAllTechniquesMatch(p, 100000, {DirectTechnique::Light, DirectTechnique::Mis},
+                           "textured quad", LightSampling::SolidAngle);
+}
+
 // A point light beside a sphere light: MIS and light sampling pick one of the two by power
 // (so the pick probability enters the delta light's estimate and the sphere's MIS weights)
 // and see both; BSDF sampling sees the sphere alone.

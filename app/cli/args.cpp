@@ -132,10 +132,12 @@ LoadedScene loadScene(const std::string& path, const SceneOptions& options) {
     desc.environment = environmentFromImage(std::move(img), options.env, 1.f, options.env,
                                             "--env", desc.warnings);
   } else if (gltf && !hasLight(desc)) {
-    // Most sample models carry no light: they are shown under the studio map at once.
+    // Most sample models carry no light: they are shown under the studio map at once (its
+    // few negative texels, clamped as any map's, are not the user's concern).
+    std::vector<std::string> ignored;
     desc.environment = environmentFromImage(
         decodeRgbExr(embeddedStudioEnvironment(), kDefaultEnvironmentName), kDefaultEnvironmentName,
-        1.f, kDefaultEnvironmentName, "", desc.warnings);
+        1.f, kDefaultEnvironmentName, "environment", ignored);
     out.note = std::filesystem::path(path).filename().string() +
                " has no light: lit by the default studio environment "
                "(assets/envmaps/studio.exr; --env FILE.exr replaces it)";
