@@ -26,6 +26,7 @@ add_library(paprsek_renderer STATIC
   lights/environment.cpp
   lights/light_tree.cpp
   materials/ggx.cpp
+  materials/pbr.cpp
   metrics/convergence.cpp
   metrics/convergence_part.cpp
   metrics/error_metrics.cpp
