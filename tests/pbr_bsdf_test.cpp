@@ -402,10 +402,7 @@ TEST(PbrDelta, SmoothGlassSplitsEnergyExactly) {
 // White furnace: integral of f |cos| over the sphere, by the sampling estimator (delta lobes
 // included). Metals and glass conserve energy (single scattering loses some); the glass's
 // transmission is counted as flux (times eta^2) so that the back side, where radiance grows
-// by 1 / eta^2 going out, conserves too. The opaque dielectric is the specification's, whose
-// diffuse coupling (1 - F(v.h)) does not conserve energy at grazing angles (its appendix B,
-// "Coupling Diffuse and Specular Reflection"): it is checked against the specification's own
-// formula integrated independently, and reported.
+// by 1 / eta^2 going out, conserves too. (The opaque dielectric: PbrFurnace.OpaqueDielectric.)
 TEST(PbrFurnace, WhiteConservesEnergy) {
   struct Case {
     Mr c;
@@ -512,6 +509,58 @@ TEST(PbrSpec, EvalMatchesAppendixB) {
       }
     }
   EXPECT_GT(checked, 1500);
+}
+
+// The opaque white dielectric is the specification's, whose diffuse coupling (1 - F(v.h), h
+// of the pair) does not conserve energy towards grazing angles (its appendix B, "Coupling
+// Diffuse and Specular Reflection"). Its furnace by the sampling estimator equals the
+// specification's formula integrated independently (specBrdf over HalfMap's cells; smooth:
+// F(wo.z) for the mirror plus the diffuse part), is at most 1 up to 30 degrees, and is
+// reported beyond.
+TEST(PbrFurnace, OpaqueDielectric) {
+  Pcg32 rng(11, 12);
+  for (const float rough : {0.f, 0.3f, 1.f}) {
+    std::printf("[ furnace  ] opaque r%-4.2g     (sampled / specification):", rough);
+    for (const float th : {0.f, 30.f, 60.f, 75.f, 85.f, 89.f}) {
+      const BsdfParams p = params({0.f, rough, 0.f});
+      const Bsdf bsdf(p);
+      const vec3 wo = fromTheta(th, 30);
+      test::RunningStats st;
+      for (int i = 0; i < 200000; ++i) {
+        const auto s = bsdf.sample(wo, rng.next2D(), rng.next1D());
+        st.add(s ? s->weight.x : 0.0);
+      }
+      // The specification, integrated over the reflected directions.
+      const dvec3 wod(wo);
+      const HalfMap map(rough > 0.f ? double(rough) * rough : 0.5);
+      double spec = 0;
+      const double w5 = std::pow(1 - wod.z, 5);
+      if (rough == 0.f) spec = 0.04 + 0.96 * w5;  // the mirror
+      constexpr int kG = 600;
+      for (int a = 0; a < kG; ++a)
+        for (int e = 0; e < kG; ++e) {
+          double jac;
+          const dvec3 h = map.toH((a + 0.5) / kG, (e + 0.5) / kG, jac);
+          const double woh = glm::dot(wod, h);
+          if (woh <= 0) continue;
+          const dvec3 wi = 2 * woh * h - wod;
+          if (wi.z <= 0) continue;
+          double f;
+          if (rough == 0.f) {
+            f = (1 - (0.04 + 0.96 * std::pow(1 - woh, 5))) / M_PI;
+          } else {
+            f = specBrdf(dvec3(1.0), 0, rough, 1.5, 1, dvec3(1.0), wod, wi).x;
+          }
+          spec += f * wi.z * 4 * woh * jac / (double(kG) * kG);
+        }
+      std::printf(" %2.0f: %.4f / %.4f", th, st.mean, spec);
+      EXPECT_NEAR(st.mean, spec, 4 * st.standardError() + 2e-3) << "rough " << rough << " theta " << th;
+      if (th <= 30.f) {
+        EXPECT_LE(st.mean, 1.0 + 4 * st.standardError()) << rough << " " << th;
+      }
+    }
+    std::printf("\n");
+  }
 }
 
 // Reciprocity: reflection f(wo, wi) = f(wi, wo); transmission, for the radiance BTDF,

@@ -121,12 +121,21 @@ Lobes lobes(const Mr& q, float cosO) {
   // Schlick's weight at wo.z kept off 0 and 1: a lobe that f can use keeps a probability.
   const float w = std::clamp(schlickWeight(cosO), 0.02f, 0.9f);
   const vec3 fd = q.s * (q.f0 + (vec3(1.f) - q.f0) * w);
-  const float baseW = (1.f - q.m) * std::max(0.f, 1.f - maxComponent(fd)) * avg(q.base);
+  // The transmissive part's at the outside's cosine (fDielT): seen from inside beyond the
+  // critical angle almost everything is reflected.
+  vec3 fdT = fd;
+  if (q.refracts && q.eta < 1.f) {
+    const float sin2t = (1.f - cosO * cosO) / (q.eta * q.eta);
+    const float wt = sin2t >= 1.f ? 1.f : schlickWeight(std::sqrt(1.f - sin2t));
+    fdT = q.s * (q.f0 + (vec3(1.f) - q.f0) * std::clamp(wt, 0.02f, 0.98f));
+  }
+  const float base = (1.f - q.m) * avg(q.base);
   Lobes l;
   if (q.anyReflection())
-    l.r = q.m * avg(q.base + (vec3(1.f) - q.base) * w) + (1.f - q.m) * maxComponent(fd);
-  if (q.diffuse) l.d = (1.f - q.t) * baseW;
-  if (q.refracts) l.t = q.t * baseW;
+    l.r = q.m * avg(q.base + (vec3(1.f) - q.base) * w) +
+          (1.f - q.m) * ((1.f - q.t) * maxComponent(fd) + q.t * maxComponent(fdT));
+  if (q.diffuse) l.d = (1.f - q.t) * std::max(0.f, 1.f - maxComponent(fd)) * base;
+  if (q.refracts) l.t = q.t * std::max(0.f, 1.f - maxComponent(fdT)) * base;
   const float sum = l.r + l.d + l.t;
   if (!(sum > 0.f)) return {};
   const float inv = 1.f / sum;
