@@ -132,6 +132,7 @@ def frame_bounds(scene, vfov_deg=40.0):
     Blender, with +Y (glTF) up, a vertical field of view of 40 degrees, at the distance where
     the bounding sphere (half the box's diagonal) fills the field vertically.
     TODO: check against paprsek's glTF loader once it lands (docs/cycles-comparison.md)."""
+    bpy.context.view_layer.update()  # the imported objects' matrix_world
     lo = mathutils.Vector((math.inf,) * 3)
     hi = mathutils.Vector((-math.inf,) * 3)
     for ob in scene.objects:
@@ -246,7 +247,7 @@ def main():
             cam_ob = blender_cams[0]
         if cam_ob is None:
             raise SystemExit(f"camera node {chosen[1]!r} not found among {[o.name for o in blender_cams]}")
-        cam_name = chosen[1]
+        cam_name = chosen[1] if chosen[1] is not None else f"node {chosen[0]}"
     else:
         cam_ob = frame_bounds(scene)
         cam_name = "(bounds)"
@@ -329,7 +330,7 @@ def main():
     # images, light distributions) before it, sampling after it.
     sys.stdout.flush()
     libc = ctypes.CDLL(None)
-    log_path = os.path.splitext(out)[0] + ".log"
+    log_path = out + ".status.tmp"
     saved = os.dup(1)
     with open(log_path, "w+") as log:
         os.dup2(log.fileno(), 1)
