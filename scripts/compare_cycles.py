@@ -17,7 +17,8 @@ For every scene and seed (two seeds by default, the same spp for both renderers)
            (its time: bpy.ops.render.render's wall clock, sync included; sync and sampling
            are reported apart)
 The resolution is the same for both: --width/--height, else the first camera's aspectRatio
-with the larger side --size (paprsek's rule), square without one.
+with the larger side --size (paprsek's rule, rounded half up), square without one; both
+are passed explicitly (paprsek's own default size for glTF files is 800).
 
 Measures (all images linear RGB, every pixel and channel counted; r = the reference):
   mean        the image mean per channel and of the luminance (Rec. 709 weights), averaged
@@ -40,8 +41,10 @@ cycles; seed 0); otherwise the mean of all the renders (both renderers, every se
 Writes DIR/compare.json (every figure) and DIR/compare.md (a Markdown table), or --json/--md.
 --lambert is passed to Cycles only (paprsek has no such switch: use it on scenes whose
 materials are Lambertian already, like cornell-box.glb). --env is passed to Cycles as
---env/--env-strength and to paprsek as PAPRSEK_ENV_FLAGS (default "--env {file}
---env-strength {strength}"; set the variable to paprsek's flags once they exist).
+--env/--env-strength and to paprsek as `--env FILE` (paprsek's flag has no strength: with
+--env-strength other than 1 set PAPRSEK_ENV_FLAGS, a template with {file} and {strength}).
+Note: paprsek lights a glTF file without any light by its embedded studio map, Cycles
+leaves it black: give such files --env (assets/envmaps/studio.exr) so both see the same.
 """
 import argparse
 import json
@@ -96,8 +99,8 @@ def resolution(scene, args):
     if not aspect:
         return args.size, args.size
     if aspect >= 1:
-        return args.size, max(1, round(args.size / aspect))
-    return max(1, round(args.size * aspect)), args.size
+        return args.size, max(1, int(args.size / aspect + 0.5))
+    return max(1, int(args.size * aspect + 0.5)), args.size
 
 
 def blender_env():
@@ -151,7 +154,12 @@ def render_paprsek(scene, out, spp, seed, w, h, args):
                "--max-depth", str(args.bounces), "--quiet", "--exr-compression", "zip",
                "-o", out]
         if args.env:
-            flags = os.environ.get("PAPRSEK_ENV_FLAGS", "--env {file} --env-strength {strength}")
+            flags = os.environ.get("PAPRSEK_ENV_FLAGS")
+            if flags is None:
+                if args.env_strength != 1.0:
+                    raise SystemExit("paprsek's --env has no strength: set PAPRSEK_ENV_FLAGS "
+                                     "or use --env-strength 1")
+                flags = "--env {file}"
             cmd += shlex.split(flags.format(file=shlex.quote(args.env), strength=args.env_strength))
         if args.camera:
             cmd += ["--camera", args.camera]
