@@ -484,5 +484,76 @@ TEST(CliPreset, HelpListsEveryPreset) {
   EXPECT_GE(n, 10) << list;
 }
 
+// glTF files open in every command: a model without light renders under the embedded studio
+// map (said once), --env replaces it, --camera and --gltf-scene are checked, and a broken file
+// is a scene error naming it, exit 1, no output left.
+TEST(CliGltf, RendersAModelUnderTheDefaultEnvironmentOrTheGivenOne) {
+  test::TempDir dir;
+  const std::string glb = std::string(PAPRSEK_SOURCE_DIR) + "/assets/scenes/cornell-box.glb";
+  RunResult r = runPaprsek(dir, {"render", glb, "--spp", "2", "--width", "8", "--height", "8",
+                                 "--quiet", "-o", dir.file("c.exr")});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(readExr(dir.file("c.exr")).width, 8);
+  EXPECT_FALSE(contains(r.err, "default studio")) << "the Cornell box has its own light";
+  // A triangle without any light: the studio map, said once.
+  const std::string tri =
+      R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
+      R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)"
+      R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3",)"
+      R"("min":[0,0,0],"max":[1,1,0]}],"bufferViews":[{"buffer":0,"byteLength":36}],)"
+      R"("buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,)"
+      R"(AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}]})";
+  std::ofstream(dir.file("tri.gltf")) << tri;
+  r = runPaprsek(dir, {"render", dir.file("tri.gltf"), "--spp", "2", "--quiet", "--width", "8",
+                       "--height", "8", "-o", dir.file("t.exr")});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "has no light: lit by the default studio environment")) << r.err;
+  const ExrImage lit = readExr(dir.file("t.exr"));
+  double sum = 0;
+  for (const float v : lit.layer("")->data) sum += v;
+  EXPECT_GT(sum, 0.0) << "the studio map lights the model";
+  // --env replaces it (the courtyard), and the note is gone.
+  const std::string env = std::string(PAPRSEK_SOURCE_DIR) + "/assets/envmaps/courtyard.exr";
+  r = runPaprsek(dir, {"render", dir.file("tri.gltf"), "--env", env, "--spp", "2", "--quiet",
+                       "--width", "8", "--height", "8", "-o", dir.file("e.exr")});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_FALSE(contains(r.err, "default studio")) << r.err;
+  // Options that do not apply, or name what the file lacks.
+  r = runPaprsek(dir, {"render", "--camera", "x", "--spp", "1", "-o", dir.file("x.exr")});
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "--camera applies to a glTF file")) << r.err;
+  r = runPaprsek(dir, {"render", glb, "--camera", "nosuch", "--spp", "1", "-o", dir.file("y.exr")});
+  EXPECT_EQ(r.exitCode, 1) << r.err;
+  EXPECT_TRUE(contains(r.err, "nosuch")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("y.exr")));
+  r = runPaprsek(dir, {"render", glb, "--gltf-scene", "3", "--spp", "1", "-o", dir.file("z.exr")});
+  EXPECT_EQ(r.exitCode, 1) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("z.exr")));
+  r = runPaprsek(dir, {"render", dir.file("tri.gltf"), "--env", dir.file("none.exr"), "--spp",
+                       "1", "-o", dir.file("w.exr")});
+  EXPECT_EQ(r.exitCode, 1) << r.err;
+  EXPECT_TRUE(contains(r.err, "none.exr")) << r.err;
+}
+
+TEST(CliGltf, ABrokenFileIsASceneErrorNamingItAndLeavesNoOutput) {
+  test::TempDir dir;
+  // A buffer shorter than its view, and a .glb cut short.
+  std::ofstream(dir.file("short.gltf"))
+      << R"({"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
+         R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)"
+         R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"}],)"
+         R"("bufferViews":[{"buffer":0,"byteLength":36}],)"
+         R"("buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,AAAAAAAAAAA="}]})";
+  std::ofstream(dir.file("cut.glb"), std::ios::binary) << std::string("glTF\x02\0\0\0\xff\0\0\0", 12);
+  for (const char* f : {"short.gltf", "cut.glb", "missing.glb"}) {
+    const RunResult r =
+        runPaprsek(dir, {"render", dir.file(f), "--spp", "1", "-o", dir.file("o.exr")});
+    EXPECT_EQ(r.exitCode, 1) << f << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, f)) << r.err;
+    EXPECT_TRUE(contains(r.err, "scene error")) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("o.exr"))) << f;
+  }
+}
+
 }  // namespace
 }  // namespace paprsek

@@ -48,7 +48,9 @@ TEST(GltfCornell, RendersTheJsonScenesImage) {
   EXPECT_NEAR(cg.vfovDeg, cj.vfovDeg, 1e-3f);
   EXPECT_NEAR(glm::length((cg.eye + vec3(gltf->origin())) - (cj.eye + vec3(json->origin()))), 0.f,
               1e-2f);
-  const int w = 48, h = 48, spp = 1024;
+  // 16.7 M samples each: the means' standard errors are 0.1 % (independent samples, whose
+  // film variance is the true one), so 0.5 % is over 3.5 combined standard errors.
+  const int w = 64, h = 64, spp = 4096;
   const FilmSnapshot a = test::render(json, settings(w, h, spp, 1), json->camera());
   const FilmSnapshot b = test::render(gltf, settings(w, h, spp, 2), json->camera());
   std::string report;
@@ -56,7 +58,8 @@ TEST(GltfCornell, RendersTheJsonScenesImage) {
   double sa, sb;
   const double ma = wholeMean(a, &sa), mb = wholeMean(b, &sb);
   EXPECT_NEAR(mb / ma, 1.0, 0.005) << ma << " vs " << mb;
-  EXPECT_LT(std::hypot(sa, sb), 0.001 * ma) << "not decisive at 0.5 %";
+  EXPECT_LT(std::hypot(sa, sb), 0.0014 * ma) << "not decisive at 0.5 %";
+  RecordProperty("mean_ratio", std::to_string(mb / ma));
   EXPECT_EQ(a.invalidSamples + b.invalidSamples, 0u);
 }
 
@@ -173,6 +176,145 @@ TEST(GltfAlpha, MaskCutsOutAndBlendIsStochastic) {
   // floor, whose light (the white background) passes the quad with probability 0.7.
   const double expected = 0.3 * 2.0 + 0.7 * 0.7 * f;
   EXPECT_NEAR(b, expected, 5 * std::hypot(seB, 0.49 * seF) + 1e-4) << "blend";
+}
+
+// A textured metallic-roughness scene: a floor with base-colour, metallic-roughness and normal
+// textures (checkers and bumps, 4 x 4 texels, bilinear), a rough metal box, a rough glass panel
+// standing in the light (seen from both sides: light sampling reaches through it), and a quad
+// light whose emission a texture scales. `punctual`: a spot and a directional light too.
+SceneDesc texturedScene(bool punctual) {
+  SceneDesc d = test::emptyScene({0.3, 2.2, 3.2}, {0, 0.3, 0}, 24, 16, 50.f);
+  const auto image = [&](int channels, std::vector<uint8_t> data) {
+    Image im;
+    im.width = im.height = 4;
+    im.channels = channels;
+    im.data = std::move(data);
+    d.images.push_back(std::move(im));
+    TextureDesc t;
+    t.image = uint32_t(d.images.size() - 1);
+    d.textures.push_back(t);
+    return int32_t(d.textures.size() - 1);
+  };
+  std::vector<uint8_t> checker, mr, normal, glow;
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 4; ++x) {
+      const bool on = (x + y) % 2 == 0;
+      for (const uint8_t c : on ? std::vector<uint8_t>{230, 200, 120} : std::vector<uint8_t>{40, 90, 160})
+        checker.push_back(c);
+      for (const uint8_t c : {uint8_t(0), uint8_t(on ? 60 : 255), uint8_t(on ? 255 : 0)}) mr.push_back(c);
+      // A tilted normal per texel (unit length, encoded as glTF's n * 0.5 + 0.5).
+      const vec3 n = glm::normalize(vec3(0.4f * (x - 1.5f) / 1.5f, 0.3f * (y - 1.5f) / 1.5f, 1.f));
+      for (int k = 0; k < 3; ++k) normal.push_back(uint8_t(std::lround((n[k] * 0.5f + 0.5f) * 255.f)));
+      for (const uint8_t c : {uint8_t(on ? 255 : 90), uint8_t(on ? 255 : 90), uint8_t(200)}) glow.push_back(c);
+    }
+  MaterialDesc floor;
+  floor.type = MaterialType::MetallicRoughness;
+  floor.baseColorTexture.texture = image(3, checker);
+  floor.metallicRoughnessTexture.texture = image(3, mr);
+  floor.normalTexture.texture = image(3, normal);
+  floor.normalTexture.scale = vec2(1.f);
+  floor.baseColorTexture.scale = vec2(2.f);  // KHR_texture_transform: the checker twice
+  const uint32_t mFloor = test::addMaterial(d, floor);
+  MaterialDesc metal;
+  metal.type = MaterialType::MetallicRoughness;
+  metal.baseColor = vec3(0.9f, 0.6f, 0.3f);
+  metal.metallic = 1.f;
+  metal.roughness = 0.4f;
+  const uint32_t mMetal = test::addMaterial(d, metal);
+  MaterialDesc glass;
+  glass.type = MaterialType::MetallicRoughness;
+  glass.baseColor = vec3(0.9f, 1.f, 0.95f);
+  glass.metallic = 0.f;
+  glass.roughness = 0.35f;
+  glass.transmission = 1.f;
+  glass.ior = 1.5f;
+  const uint32_t mGlass = test::addMaterial(d, glass);
+  MaterialDesc light;
+  light.type = MaterialType::MetallicRoughness;
+  light.baseColor = vec3(0.f);
+  light.metallic = 0.f;
+  light.specularFactor = 0.f;
+  light.emission = vec3(5.f);
+  light.emissiveTexture.texture = image(3, glow);
+  const uint32_t mLight = test::addMaterial(d, light);
+  const auto quad = [&](uint32_t mat, std::vector<dvec3> p) {
+    MeshDesc m;
+    m.material = mat;
+    m.positions = std::move(p);
+    m.normals.assign(4, glm::normalize(glm::cross(vec3(m.positions[1] - m.positions[0]),
+                                                  vec3(m.positions[2] - m.positions[0]))));
+    m.uv0 = {{0.f, 0.f}, {1.f, 0.f}, {1.f, 1.f}, {0.f, 1.f}};
+    m.triangles = {{0, 1, 2}, {0, 2, 3}};
+    d.meshes.push_back(std::move(m));
+  };
+  quad(mFloor, {{-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}, {2, 0, -2}});
+  quad(mGlass, {{0.2, 0, -0.6}, {0.9, 0, 0.1}, {0.9, 1.1, 0.1}, {0.2, 1.1, -0.6}});
+  quad(mLight, {{-1.2, 2.2, -1.0}, {0.8, 2.2, -1.0}, {0.8, 2.2, 0.4}, {-1.2, 2.2, 0.4}});
+  // (The light's winding faces down: its front emits towards the floor.)
+  MeshDesc box;
+  box.material = mMetal;
+  for (int i = 0; i < 8; ++i)
+    box.positions.push_back({i & 1 ? -0.3 : -0.9, i & 2 ? 0.6 : 0.0, i & 4 ? 0.5 : -0.1});
+  box.triangles = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                   {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  d.meshes.push_back(box);
+  if (punctual) {
+    PointLightDesc spot;
+    spot.position = {1.5, 2.0, 1.2};
+    spot.intensity = vec3(6.f);
+    spot.spot = true;
+    spot.direction = glm::normalize(vec3(-1.5f, -2.f, -1.2f));
+    spot.innerConeAngle = 0.2f;
+    spot.outerConeAngle = 0.5f;
+    d.pointLights.push_back(spot);
+    DirectionalLightDesc sun;
+    sun.direction = glm::normalize(vec3(0.3f, -1.f, -0.4f));
+    sun.irradiance = vec3(0.8f, 0.7f, 0.6f);
+    d.directionalLights.push_back(sun);
+  }
+  return d;
+}
+
+RenderSettings direct(DirectTechnique t, int spp, uint64_t seed,
+                      LightSelection ls = LightSelection::Power, int maxDepth = 1) {
+  RenderSettings s = settings(24, 16, spp, seed);
+  s.direct = t;
+  s.lights = ls;
+  s.maxDepth = maxDepth;
+  return s;
+}
+
+// Direct light (one bounce) by BSDF sampling, light sampling and MIS: the same image, through
+// the textures, the normal map, the metal and both sides of the glass.
+TEST(GltfTechniques, DirectTechniquesAgreeOnATexturedScene) {
+  const auto scene = Scene::build(texturedScene(false));
+  const FilmSnapshot mis = test::render(scene, direct(DirectTechnique::Mis, 4096, 11));
+  const FilmSnapshot bsdf = test::render(scene, direct(DirectTechnique::Bsdf, 16384, 12));
+  const FilmSnapshot light = test::render(scene, direct(DirectTechnique::Light, 8192, 13));
+  std::string r1, r2;
+  EXPECT_LT(test::maxRegionZ(mis, bsdf, 4, 2, &r1), kMaxZ) << r1;
+  EXPECT_LT(test::maxRegionZ(mis, light, 4, 2, &r2), kMaxZ) << r2;
+  EXPECT_EQ(mis.invalidSamples + bsdf.invalidSamples + light.invalidSamples, 0u);
+  double se;
+  EXPECT_GT(wholeMean(mis, &se), 20 * se) << "a lit image";
+}
+
+// Full path tracing with the punctual lights too: light selection by power, the light tree
+// (with its lobe bound at the metal) and a ray to every light estimate the same image.
+TEST(GltfTechniques, LightSelectionsAgreeWithSpotAndDirectionalLights) {
+  const auto scene = Scene::build(texturedScene(true));
+  const FilmSnapshot power =
+      test::render(scene, direct(DirectTechnique::Mis, 4096, 21, LightSelection::Power, 6));
+  const FilmSnapshot tree =
+      test::render(scene, direct(DirectTechnique::Mis, 4096, 22, LightSelection::Tree, 6));
+  const FilmSnapshot all =
+      test::render(scene, direct(DirectTechnique::Mis, 2048, 23, LightSelection::All, 6));
+  std::string r1, r2;
+  EXPECT_LT(test::maxRegionZ(power, tree, 4, 2, &r1), kMaxZ) << r1;
+  EXPECT_LT(test::maxRegionZ(power, all, 4, 2, &r2), kMaxZ) << r2;
+  EXPECT_EQ(power.invalidSamples + tree.invalidSamples + all.invalidSamples, 0u);
+  double se;
+  EXPECT_GT(wholeMean(power, &se), 20 * se) << "a lit image";
 }
 
 }  // namespace
