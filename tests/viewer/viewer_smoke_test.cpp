@@ -164,6 +164,32 @@ TEST(ViewerSmoke, ReferenceMetricsAndOpeningAScene) {
     EXPECT_GT(distinctColours(readPng(dir / name), 0, 0, 500, 560), 20u) << name;
 }
 
+// glTF files in the viewer: a Khronos model without light (Debian's assimp-testmodels, which
+// scripts/install-deps.sh installs) opens under the default studio environment, the panel says
+// so, and opening the interior glTF (what a dropped file does) replaces it.
+TEST(ViewerSmoke, OpensGltfFilesAndSaysHowAModelWithoutLightIsLit) {
+  REQUIRE_XVFB();
+  const std::string box =
+      "/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb";
+  ASSERT_TRUE(fs::exists(box)) << box << " missing: scripts/install-deps.sh installs assimp-testmodels";
+  const fs::path dir = freshDir("smoke-gltf");
+  const std::string script = "timeout 90; wait-spp 4; screenshot " + (dir / "box.png").string() +
+                             "; open " + PAPRSEK_SOURCE_DIR +
+                             "/assets/scenes/interior.glb; wait-spp 2; screenshot " +
+                             (dir / "interior.png").string() + "; quit";
+  std::string cmd = viewerCommand(dir, script);
+  cmd.replace(cmd.find(" view "), 6, " view " + box + " ");
+  const ViewerRun run = underXvfb(dir, cmd);
+  ASSERT_EQ(run.exitCode, 0) << run.log << run.errors;
+  EXPECT_NE(run.log.find("scene name=BoxTextured"), std::string::npos) << run.log;
+  EXPECT_NE(run.log.find("scene name=interior"), std::string::npos) << run.log;
+  EXPECT_NE(run.errors.find("has no light: lit by the default studio environment"),
+            std::string::npos)
+      << run.errors;
+  for (const char* name : {"box.png", "interior.png"})
+    EXPECT_GT(distinctColours(readPng(dir / name), 0, 0, 500, 560), 20u) << name;
+}
+
 // Metrics against a reference run only while the render shows the reference's view: an orbit
 // pauses them (the log and the panel say why), R brings them back. A reference with paprsek
 // metadata shows the camera of its header; one without shows the view it was loaded in.
