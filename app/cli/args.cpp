@@ -142,6 +142,12 @@ LoadedScene loadScene(const std::string& path, const SceneOptions& options) {
                " has no light: lit by the default studio environment "
                "(assets/envmaps/studio.exr; --env FILE.exr replaces it)";
   }
+  if (gltf && desc.meshes.empty() && desc.spheres.empty()) {
+    std::string why;
+    for (const std::string& w : desc.warnings) why += (why.empty() ? " (" : "; ") + w;
+    throw SceneError(path, "", "nothing to render: the scene has no triangles" +
+                                   (why.empty() ? std::string() : why + ")"));
+  }
   out.scene = Scene::build(desc);
   out.name = path.empty() ? "cornell-box" : std::filesystem::path(path).stem().string();
   for (const std::string& w : out.scene->warnings())
