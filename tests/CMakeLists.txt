@@ -41,6 +41,7 @@ paprsek_add_test(compare_test compare_test.cpp)
 paprsek_add_test(convergence_test convergence_test.cpp convergence_part_test.cpp LABELS concurrency)
 paprsek_add_test(env_test env_test.cpp)
 paprsek_add_test(film_test film/film_generation_test.cpp film/film_layers_test.cpp)
+paprsek_add_test(gltf_test gltf_test.cpp)
 paprsek_add_test(io_test io_test.cpp)
 paprsek_add_test(light_test light_test.cpp)
 paprsek_add_test(light_tree_test light_tree_test.cpp)
@@ -65,6 +66,8 @@ target_compile_definitions(cli_test PRIVATE PAPRSEK_BINARY="$<TARGET_FILE:paprse
 add_dependencies(cli_test paprsek)
 # Test-only dependency: nlohmann builds bad scenes.
 target_link_libraries(scene_test PRIVATE nlohmann_json::nlohmann_json)
+# gltf_test builds its files with nlohmann and its images with libpng and libjpeg.
+target_link_libraries(gltf_test PRIVATE nlohmann_json::nlohmann_json PNG::PNG JPEG::JPEG)
 add_subdirectory(fuzz)
 
 if(PAPRSEK_BUILD_VIEWER)

@@ -157,9 +157,15 @@ struct HookContext {
 };
 
 bool fileExists(const std::string& path, void* user) {
-  const auto* ctx = static_cast<HookContext*>(user);
+  auto* ctx = static_cast<HookContext*>(user);
   std::error_code ec;
-  return !ctx->baseDir.empty() && fs::is_regular_file(path, ec);
+  if (ctx->baseDir.empty()) {
+    ctx->unreadable.push_back("'" + path + "': external files are not read (no base folder)");
+    return false;
+  }
+  if (fs::is_regular_file(path, ec)) return true;
+  ctx->unreadable.push_back("'" + path + "': does not exist");
+  return false;
 }
 
 std::string expandPath(const std::string& path, void*) { return path; }
