@@ -15,6 +15,7 @@ set(runs_scene 40000)
 set(runs_obj 20000)
 set(runs_exr 25000)
 set(runs_hdr 25000)
+set(runs_gltf 25000)
 set(PAPRSEK_FUZZ_SECONDS 300 CACHE STRING "Time limit per fuzz target (seconds)")
 
 set(seeds_scene ${PROJECT_SOURCE_DIR}/assets/scenes ${PROJECT_SOURCE_DIR}/tests/data/scenes
@@ -24,8 +25,12 @@ set(seeds_obj ${PROJECT_SOURCE_DIR}/tests/data/meshes ${CMAKE_CURRENT_SOURCE_DIR
 set(seeds_exr ${CMAKE_CURRENT_SOURCE_DIR}/seeds/exr ${CMAKE_CURRENT_SOURCE_DIR}/regressions/exr
               ${PROJECT_SOURCE_DIR}/assets/envmaps)
 set(seeds_hdr ${CMAKE_CURRENT_SOURCE_DIR}/seeds/hdr ${CMAKE_CURRENT_SOURCE_DIR}/regressions/hdr)
+# Our own small files, and where installed (scripts/install-deps.sh: assimp-testmodels) the
+# Khronos sample models Debian ships, read from their folder (libFuzzer descends into it).
+set(seeds_gltf ${CMAKE_CURRENT_SOURCE_DIR}/seeds/gltf ${CMAKE_CURRENT_SOURCE_DIR}/regressions/gltf
+               /usr/share/assimp/models/glTF2)
 
-foreach(target scene obj exr hdr)
+foreach(target scene obj exr hdr gltf)
   add_executable(${target}_fuzz ${target}_fuzz.cpp fuzz_targets.cpp ${PAPRSEK_TEST_SANITIZER_DEFAULTS})
   target_compile_options(${target}_fuzz PRIVATE ${PAPRSEK_WARNINGS})
   target_link_libraries(${target}_fuzz PRIVATE paprsek_renderer PkgConfig::STB)

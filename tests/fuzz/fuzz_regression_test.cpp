@@ -162,6 +162,12 @@ TEST(FuzzRegression, HdrSeeds) {
   EXPECT_GE(replay(fuzz::hdrFile, {kFuzz + "/seeds/hdr"}, ".hdr", Outcome::Accepted), 2);
 }
 
+TEST(FuzzRegression, GltfSeeds) {
+  EXPECT_GE(replay(fuzz::gltfFile, {kFuzz + "/seeds/gltf"}, ".gltf", Outcome::Accepted) +
+                replay(fuzz::gltfFile, {kFuzz + "/seeds/gltf"}, ".glb", Outcome::Accepted),
+            5);
+}
+
 // Empty and truncated inputs are refused with the loaders' own errors, by every target.
 TEST(FuzzRegression, EmptyAndTinyInputsAreRefused) {
   const uint8_t bytes[] = {'{', '}', 0, 0xff, 'v', ' ', '1', '\n'};
@@ -171,6 +177,7 @@ TEST(FuzzRegression, EmptyAndTinyInputsAreRefused) {
     EXPECT_EQ(fuzz::objFile(bytes, n), Outcome::Rejected);
     EXPECT_EQ(fuzz::exrFile(bytes, n), Outcome::Rejected);
     EXPECT_EQ(fuzz::hdrFile(bytes, n), Outcome::Rejected);
+    EXPECT_EQ(fuzz::gltfFile(bytes, n), Outcome::Rejected);
   }
 }
 

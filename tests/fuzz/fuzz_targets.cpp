@@ -16,6 +16,7 @@
 #include "io/exr.h"
 #include "io/io_error.h"
 #include "io/rgb_image.h"
+#include "scene/gltf_loader.h"
 #include "scene/scene.h"
 #include "scene/scene_error.h"
 #include "scene/scene_loader.h"
@@ -172,6 +173,22 @@ Outcome hdrFile(const uint8_t* data, size_t size) {
     if (sum == -1.0) std::puts("");
     return Outcome::Accepted;
   } catch (const IoError&) {
+  }
+  return Outcome::Rejected;
+}
+
+Outcome gltfFile(const uint8_t* data, size_t size) {
+  try {
+    const SceneDesc desc =
+        parseGltf(std::string(reinterpret_cast<const char*>(data), size), "fuzz.gltf", "");
+    // Touch what was read, so that nothing of it is optimized away.
+    double sum = 0;
+    for (const MeshDesc& m : desc.meshes)
+      for (const dvec3& p : m.positions) sum += p.x;
+    for (const Image& i : desc.images) sum += i.data.empty() ? 0 : i.data[0];
+    if (sum == -1.0) std::puts("");
+    return Outcome::Accepted;
+  } catch (const SceneError&) {
   }
   return Outcome::Rejected;
 }

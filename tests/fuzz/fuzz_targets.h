@@ -28,5 +28,8 @@ Outcome objFile(const uint8_t* data, size_t size);
 Outcome exrFile(const uint8_t* data, size_t size);
 /// The bytes as a Radiance HDR environment map: load it as the scene loader does.
 Outcome hdrFile(const uint8_t* data, size_t size);
+/// The bytes as a .gltf or .glb held in memory (no base folder: external files are refused):
+/// parse into a SceneDesc. Only SceneError may come out of it.
+Outcome gltfFile(const uint8_t* data, size_t size);
 
 }  // namespace paprsek::fuzz
