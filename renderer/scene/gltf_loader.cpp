@@ -1153,11 +1153,13 @@ class GltfReader {
   }
 
   // KHR_lights_punctual states candela (lm/sr) for point and spot lights and lux (lm/m^2) for
-  // directional ones. Blender 3.4's importer (io_scene_gltf2/blender/imp/gltf2_blender_light.py,
-  // lighting mode "Standard", its default) makes a point or spot light of
-  // W = cd * 4 pi / 683 watts, and a sun of strength lux / 683 W/m^2; a Blender point light of
-  // P watts radiates P / (4 pi) W/sr, so the two rules meet at I = cd / 683 W/sr. (For spots
-  // Blender's own watts spread over the full sphere as well, so no cone factor enters.)
+  // directional ones. Blender 3.4's importer (add-on 3.4.50, io_scene_gltf2/blender/imp/
+  // gltf2_blender_light.py, read for this: convert_lighting_mode 'SPEC', "Standard", the
+  // default) sets a point or spot light's energy to intensity / PBR_WATTS_TO_LUMENS * 4 pi
+  // watts (PBR_WATTS_TO_LUMENS = 683) and a sun's strength to lux / 683 W/m^2, the colour
+  // separately. A Blender point light of P watts radiates P / (4 pi) W/sr, so the two meet at
+  // I = colour * cd / 683 W/sr. (A Blender spot's watts are also counted over the full sphere,
+  // so no cone factor enters.)
   void readLight(int li, const glm::dmat4& world, const std::string& nodeName,
                  const std::string& usePath) {
     checkIndex(li, g_.lights, usePath, "the KHR_lights_punctual lights");
