@@ -29,8 +29,9 @@ struct MeshDesc {
   std::vector<vec3> normals;  ///< optional per-vertex shading normals (same count as positions)
   std::vector<vec2> uv0, uv1;  ///< optional texture coordinates (glTF TEXCOORD_0, _1)
   /// Optional unit tangents (xyz) with the bitangent's sign in w: bitangent = w cross(n, t)
-  /// (glTF TANGENT). The Scene generates them (MikkTSpace's rules) where a normal map needs
-  /// them and the mesh has none.
+  /// (glTF TANGENT). The glTF loader generates them (MikkTSpace's rules, without its vertex
+  /// splits) where a normal map needs them; a mesh still without them is normal-mapped in
+  /// each triangle's dp/du, dp/dv frame.
   std::vector<glm::vec4> tangents;
   std::vector<glm::vec4> colors;  ///< optional linear RGBA vertex colours (glTF COLOR_0)
   std::vector<glm::uvec3> triangles;
