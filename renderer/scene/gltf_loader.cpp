@@ -1376,6 +1376,11 @@ SceneDesc parseGltf(const std::string& bytes, const std::string& source,
   if (!ok || !err.empty()) {
     std::string problem = trim(err.empty() ? "tinygltf could not read it" : err);
     if (!hooks.unreadable.empty()) problem += " (file " + hooks.unreadable.front() + ")";
+    // Compressed geometry is the usual cause of an unreadable accessor: say so.
+    for (const char* ext : {"KHR_draco_mesh_compression", "EXT_meshopt_compression"})
+      if (bytes.find(std::string("\"") + ext + "\"") != std::string::npos)
+        problem += std::string(" (the file uses ") + ext +
+                   ", compressed geometry that paprsek does not decode)";
     throw SceneError(source, "", problem);
   }
   SceneDesc desc = GltfReader(model, source, options, hooks, bytes.size()).read();
