@@ -5,9 +5,13 @@
 // direct-lighting techniques and light selections agree on a textured metallic-roughness scene.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
+
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "scene/gltf_loader.h"
+#include "scene/scene_error.h"
 #include "stats.h"
 #include "test_util.h"
 
@@ -315,6 +319,46 @@ TEST(GltfTechniques, LightSelectionsAgreeWithSpotAndDirectionalLights) {
   EXPECT_EQ(power.invalidSamples + tree.invalidSamples + all.invalidSamples, 0u);
   double se;
   EXPECT_GT(wholeMean(power, &se), 20 * se) << "a lit image";
+}
+
+// Every Khronos model of Debian's assimp-testmodels that loads also builds and renders (8 x 8,
+// 4 spp, under the studio map as the command line lights it when it has no light of its own)
+// without a NaN or infinite sample: textures, tangents, alpha modes, instances and extensions
+// of files no one here wrote, under the sanitizers in the asan stage.
+TEST(GltfModels, EveryLoadableAssimpModelRenders) {
+  const std::string root = "/usr/share/assimp/models/glTF2";
+  ASSERT_TRUE(std::filesystem::is_directory(root))
+      << root << " is missing: scripts/install-deps.sh installs assimp-testmodels";
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(root))
+    if (e.is_regular_file() && isGltfPath(e.path().string())) files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  const SceneDesc studio = parseScene(
+      R"({"camera": {"eye": [0, 0, 1], "look_at": [0, 0, 0], "vfov": 40, "width": 8, "height": 8}, "environment": {"file": "studio.exr"},
+          "shapes": [], "materials": []})",
+      "studio", std::string(PAPRSEK_SOURCE_DIR) + "/assets/envmaps");
+  int rendered = 0;
+  for (const std::string& f : files) {
+    SceneDesc d;
+    try {
+      d = loadGltfFile(f);
+    } catch (const SceneError&) {
+      continue;  // refused: gltf_test's sweep checks that this is all that happens
+    }
+    if (d.meshes.empty()) continue;
+    d.environment = studio.environment;
+    d.camera.width = d.camera.height = 8;
+    const auto scene = Scene::build(d);
+    const FilmSnapshot film = test::render(scene, settings(8, 8, 4, 1));
+    EXPECT_EQ(film.invalidSamples, 0u) << f;
+    double sum = 0;
+    for (const vec3& v : film.mean) sum += v.x + v.y + v.z;
+    EXPECT_TRUE(std::isfinite(sum)) << f;
+    ++rendered;
+  }
+  // 27 of the 46 files in Debian 12's package (8 are refused, 11 hold points, lines or nothing).
+  EXPECT_GE(rendered, 25) << "of " << files.size() << " files";
+  RecordProperty("rendered", rendered);
 }
 
 }  // namespace
