@@ -298,7 +298,7 @@ void ViewerApp::drawSceneSection() {
   row("triangles", "%zu", scene_.scene->triangleCount());
   row("spheres", "%zu", scene_.scene->spheres().size());
   row("lights", "%zu", scene_.scene->lights().size());
-  ImGui::TextDisabled("or drop a .json on the window");
+  ImGui::TextDisabled("or drop a .json, .gltf or .glb on the window");
 }
 
 }  // namespace paprsek::viewer

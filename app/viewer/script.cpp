@@ -22,7 +22,7 @@ constexpr Signature kCommands[] = {
     {"sleep", 1, 1, "SECONDS"},    {"orbit", 2, 2, "DX DY"},    {"pan", 2, 2, "DX DY"},
     {"dolly", 1, 1, "STEPS"},      {"key", 1, 0, "CHORD"},      {"set", 2, 0, "KEY VALUE"},
     {"view", 1, 0, "NAME"},        {"exposure", 1, 1, "STOPS"}, {"ref", -1, 0, "FILE.exr"},
-    {"open", -1, 0, "SCENE.json"}, {"snapshot", 0, 0, ""},      {"screenshot", -1, 0, "FILE.png"},
+    {"open", -1, 0, "SCENE"}, {"snapshot", 0, 0, ""},      {"screenshot", -1, 0, "FILE.png"},
     {"timeout", 1, 1, "SECONDS"},  {"quit", 0, 0, ""},          {"wait-paused", 0, 0, ""},
     {"ab", 1, 0, "on|off"},        {"ab-set", 2, 0, "KEY VALUE"}, {"ab-split", 1, 1, "X"},
     {"wait-ab-spp", 1, 1, "N"},    {"wait-ab-setting", 2, 0, "KEY VALUE"},
