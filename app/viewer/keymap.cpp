@@ -41,7 +41,7 @@ constexpr std::array kMouse = {
     MouseBinding{"middle / right drag", "pan"},
     MouseBinding{"wheel", "dolly towards / away from the target"},
     MouseBinding{"hover", "pixel inspector (value, standard error, spp)"},
-    MouseBinding{"drop a file", ".json opens the scene, .exr loads a reference"},
+    MouseBinding{"drop a file", ".json, .gltf, .glb open the scene, .exr loads a reference"},
 };
 
 struct Named {
