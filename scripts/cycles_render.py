@@ -22,7 +22,7 @@ What it does (docs/cycles-comparison.md has the reasons):
   output OpenEXR, 32-bit float, ZIP, RGB, linear (the render result, no compositing);
 - world: black, or --env as an equirectangular Environment Texture (linear) x --env-strength;
 - --lambert: every material becomes a Diffuse BSDF (roughness 0: Lambert) with the Principled
-  BSDF's base colour (its link or value) plus its emission (colour x strength), for checks that
+  BSDF's base colour (its link or value) and normal map (its link) plus its emission (colour x strength), for checks that
   do not depend on the two renderers' BSDF models.
 
 Prints one line `CYCLES_JSON {...}` with the import, render (bpy.ops.render.render wall
@@ -165,7 +165,7 @@ def frame_bounds(scene, vfov_deg=40.0):
 
 def lambertise(mat):
     """Replaces the material's surface by Diffuse BSDF (Lambert) + Emission from its
-    Principled BSDF's base colour and emission."""
+    Principled BSDF's base colour, normal (map) and emission."""
     if not mat.use_nodes:
         return False
     nt = mat.node_tree
@@ -185,6 +185,8 @@ def lambertise(mat):
             dst.default_value = src.default_value
 
     copy_input(bsdf.inputs["Base Color"], diffuse.inputs["Color"])
+    if bsdf.inputs["Normal"].is_linked:  # the normal map (unlinked: the shading normal)
+        nt.links.new(bsdf.inputs["Normal"].links[0].from_socket, diffuse.inputs["Normal"])
     copy_input(bsdf.inputs["Emission"], emission.inputs["Color"])
     copy_input(bsdf.inputs["Emission Strength"], emission.inputs["Strength"])
     nt.links.new(diffuse.outputs["BSDF"], add.inputs[0])
