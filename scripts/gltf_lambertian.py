@@ -3,14 +3,15 @@
 paprsek against Cycles `--lambert` on third-party models (textures, geometry, cameras,
 environment and units compared without the two renderers' BSDF models).
 
-usage: gltf_lambertian.py IN.glb|IN.gltf OUT.glb|OUT.gltf
+usage: gltf_lambertian.py IN.glb|IN.gltf OUT.glb|OUT.gltf [--no-normal-maps]
 
 Every material gets KHR_materials_specular {specularFactor 0, specularColorFactor [0, 0, 0]}
 (glTF: no specular lobe, so metallic 0 is exactly Lambert with the base colour; Blender 3.4
 reads only specularColorFactor, hence both), metallicFactor 0 (its texture dropped), no
 KHR_materials_transmission / _volume / _clearcoat / _sheen, and alphaMode OPAQUE, as Cycles'
 `--lambert` (cycles_render.py's lambertise: Diffuse BSDF + Emission, blend method Opaque)
-renders them; KHR_materials_specular is added to extensionsUsed. Everything else is left as it is: a .glb's binary chunk is copied, a .gltf's
+renders them; KHR_materials_specular is added to extensionsUsed. --no-normal-maps also drops
+every normalTexture (to measure what the normal maps change). Everything else is left as it is: a .glb's binary chunk is copied, a .gltf's
 relative buffer and image URIs are rewritten relative to OUT's folder (tinygltf, and so
 paprsek, resolves no absolute paths).
 Standard library only.
@@ -45,7 +46,9 @@ def write(path, doc, rest):
 
 
 def main():
-    src, dst = sys.argv[1], sys.argv[2]
+    args = [a for a in sys.argv[1:] if a != "--no-normal-maps"]
+    no_normal_maps = len(args) != len(sys.argv) - 1
+    src, dst = args
     doc, rest = read(src)
     base = os.path.dirname(os.path.abspath(src))
     out_dir = os.path.dirname(os.path.abspath(dst))
@@ -58,6 +61,8 @@ def main():
                     "KHR_materials_clearcoat", "KHR_materials_sheen"):
             m["extensions"].pop(ext, None)
         m.pop("alphaMode", None)
+        if no_normal_maps:
+            m.pop("normalTexture", None)
         m.pop("alphaCutoff", None)
     used = doc.setdefault("extensionsUsed", [])
     if "KHR_materials_specular" not in used:
