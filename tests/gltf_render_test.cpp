@@ -361,5 +361,46 @@ TEST(GltfModels, EveryLoadableAssimpModelRenders) {
   RecordProperty("rendered", rendered);
 }
 
+// The normal map's frame follows glTF: tangent along +u, bitangent = w cross(n, t) pointing up
+// the image (-v). A texel tilting the normal by (+0.5, +0.5) in that frame gives the same
+// shading normal from vertex tangents as from the per-triangle fallback (dp/du, -dp/dv).
+TEST(GltfNormalMaps, VertexTangentsAndTheFallbackFrameAgreeWithGltfsHandedness) {
+  for (const bool withTangents : {true, false}) {
+    SceneDesc d = test::emptyScene({0.5, 3, 1.5}, {0.5, 0, 0.5}, 4, 4);
+    Image im;
+    im.width = im.height = 1;
+    im.channels = 3;
+    const vec3 c = glm::normalize(vec3(0.5f, 0.5f, 0.7f));
+    for (int k = 0; k < 3; ++k) im.data.push_back(uint8_t(std::lround((c[k] * 0.5f + 0.5f) * 255.f)));
+    d.images.push_back(im);
+    d.textures.push_back(TextureDesc{});
+    MaterialDesc m;
+    m.type = MaterialType::MetallicRoughness;
+    m.normalTexture.texture = 0;
+    d.materials.push_back(m);
+    MeshDesc q;
+    q.material = 0;
+    q.positions = {{0, 0, 0}, {1, 0, 0}, {1, 0, 1}, {0, 0, 1}};
+    q.uv0 = {{0.f, 0.f}, {1.f, 0.f}, {1.f, 1.f}, {0.f, 1.f}};
+    q.normals.assign(4, vec3(0, 1, 0));
+    q.triangles = {{0, 2, 1}, {0, 3, 2}};  // facing +y
+    // dp/du = +x, dp/dv = +z: the bitangent is -z = cross(+y, +x), so w = +1.
+    if (withTangents) q.tangents.assign(4, glm::vec4(1, 0, 0, 1));
+    d.meshes.push_back(q);
+    const auto scene = Scene::build(d);
+    Hit hit;
+    const vec3 o = vec3(dvec3(0.3, 2, 0.6) - scene->origin());
+    ASSERT_TRUE(scene->intersect(Ray{o, vec3(0, -1, 0)}, hit));
+    const vec3 ns = scene->shade(hit, true).ns;
+    const vec3 decoded = vec3(2.f * im.data[0] / 255.f - 1.f, 2.f * im.data[1] / 255.f - 1.f,
+                              2.f * im.data[2] / 255.f - 1.f);
+    const vec3 expected = glm::normalize(decoded.x * vec3(1, 0, 0) + decoded.y * vec3(0, 0, -1) +
+                                         decoded.z * vec3(0, 1, 0));
+    EXPECT_NEAR(glm::dot(ns, expected), 1.f, 1e-4f)
+        << (withTangents ? "vertex tangents" : "fallback") << ": " << ns.x << " " << ns.y << " "
+        << ns.z;
+  }
+}
+
 }  // namespace
 }  // namespace paprsek

@@ -371,6 +371,16 @@ TEST(Gltf, ExternalBinFile) {
   expectError(g.textWithBin("t.bin"), "t.bin", "external files are not read");
 }
 
+// An absolute URI names its file by itself (tinygltf joins it onto the file's folder).
+TEST(Gltf, AbsoluteUriIsReadAsItIs) {
+  test::TempDir dir, other;
+  const Gltf g = triangle();
+  const std::string bin = other.write("abs.bin", g.bin);
+  ASSERT_EQ(bin[0], '/');
+  const std::string path = dir.write("t.gltf", g.textWithBin(bin));
+  EXPECT_EQ(loadGltfFile(path).meshes.size(), 1u);
+}
+
 // ---- materials, textures, images ----
 
 std::string pngBytes(int w, int h, int colorType, int bitDepth, const std::vector<uint8_t>& raw) {

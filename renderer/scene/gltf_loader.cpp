@@ -168,7 +168,18 @@ bool fileExists(const std::string& path, void* user) {
   return false;
 }
 
-std::string expandPath(const std::string& path, void*) { return path; }
+// tinygltf joins every URI onto the base folder, an absolute one too ("dir//abs/file.bin"):
+// such a URI names its file by itself.
+std::string expandPath(const std::string& path, void* user) {
+  const auto* ctx = static_cast<const HookContext*>(user);
+  const std::string& base = ctx->baseDir;
+  if (!base.empty() && path.size() > base.size() + 1 && path.compare(0, base.size(), base) == 0) {
+    std::string rest = path.substr(base.size());
+    if (base.back() != '/' && rest[0] == '/') rest.erase(0, 1);
+    if (!rest.empty() && rest[0] == '/') return rest;
+  }
+  return path;
+}
 
 bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path,
                    void* user) {

@@ -11,8 +11,10 @@ namespace paprsek {
 
 namespace {
 
-// Unit tangent and bitangent of triangle t from its positions and texture coordinates
-// (dp/du and dp/dv), for a mesh without vertex tangents; false when the UVs are degenerate.
+// Tangent and bitangent of triangle t from its positions and texture coordinates, for a mesh
+// without vertex tangents: dp/du and -dp/dv (the bitangent points up the image, where glTF's v
+// grows downwards and a normal map's +Y is up: the glTF loader's generated tangents and
+// Blender's agree). False when the UVs are degenerate.
 bool triangleTangents(const TriangleMesh& m, uint32_t t, int set, vec3& T, vec3& B) {
   const std::vector<vec2>& uv = set == 0 ? m.uv0 : m.uv1;
   if (uv.empty()) return false;
@@ -23,7 +25,7 @@ bool triangleTangents(const TriangleMesh& m, uint32_t t, int set, vec3& T, vec3&
   if (!(std::abs(det) > 1e-20f)) return false;
   const float r = 1.f / det;
   T = (e1 * d2.y - e2 * d1.y) * r;
-  B = (e2 * d1.x - e1 * d2.x) * r;
+  B = (e1 * d2.x - e2 * d1.x) * r;  // -dp/dv
   return std::isfinite(glm::dot(T, T)) && std::isfinite(glm::dot(B, B)) &&
          glm::dot(T, T) > 0.f && glm::dot(B, B) > 0.f;
 }
