@@ -12,6 +12,7 @@
 
 #include "scene/gltf_loader.h"
 #include "scene/scene_error.h"
+#include "scene/scene_fingerprint.h"
 #include "stats.h"
 #include "test_util.h"
 
@@ -400,6 +401,29 @@ TEST(GltfNormalMaps, VertexTangentsAndTheFallbackFrameAgreeWithGltfsHandedness) 
         << (withTangents ? "vertex tangents" : "fallback") << ": " << ns.x << " " << ns.y << " "
         << ns.z;
   }
+}
+
+// Building from a description given away (what the command line and the viewer do, so a large
+// file's geometry and texels are not held twice) makes the same scene as from a copy.
+TEST(GltfInstances, BuildingFromAGivenAwayDescriptionMakesTheSameScene) {
+  SceneDesc d = texturedScene(true);
+  const SceneDesc inst = instancedScene(true);
+  for (const MeshDesc& m : inst.meshes) d.meshes.push_back(m);
+  for (InstanceDesc in : inst.instances) {
+    in.mesh += uint32_t(d.meshes.size() - inst.meshes.size());
+    d.instances.push_back(in);
+  }
+  for (size_t i = d.meshes.size() - inst.meshes.size(); i < d.meshes.size(); ++i)
+    d.meshes[i].material = 0;
+  const auto copied = Scene::build(d);
+  SceneDesc given = d;
+  const auto moved = Scene::build(std::move(given));
+  EXPECT_EQ(sceneFingerprint(*moved), sceneFingerprint(*copied));
+  EXPECT_EQ(moved->triangleCount(), copied->triangleCount());
+  EXPECT_EQ(moved->textureBytes(), copied->textureBytes());
+  const FilmSnapshot a = test::render(copied, settings(24, 16, 8, 5));
+  const FilmSnapshot b = test::render(moved, settings(24, 16, 8, 5));
+  EXPECT_EQ(a.mean, b.mean) << "the same seed renders the same image";
 }
 
 }  // namespace

@@ -148,7 +148,7 @@ LoadedScene loadScene(const std::string& path, const SceneOptions& options) {
     throw SceneError(path, "", "nothing to render: the scene has no triangles" +
                                    (why.empty() ? std::string() : why + ")"));
   }
-  out.scene = Scene::build(desc);
+  out.scene = Scene::build(std::move(desc));
   out.name = path.empty() ? "cornell-box" : std::filesystem::path(path).stem().string();
   for (const std::string& w : out.scene->warnings())
     std::fprintf(stderr, "warning: %s\n", w.c_str());

@@ -82,7 +82,11 @@ vec3 meanEmissionScale(const Light& l, const TriangleMesh& m, uint32_t t) {
 
 }  // namespace
 
-std::shared_ptr<const Scene> Scene::build(const SceneDesc& desc) {
+std::shared_ptr<const Scene> Scene::build(const SceneDesc& desc) { return build(desc, nullptr); }
+
+std::shared_ptr<const Scene> Scene::build(SceneDesc&& desc) { return build(desc, &desc); }
+
+std::shared_ptr<const Scene> Scene::build(const SceneDesc& desc, SceneDesc* consumed) {
   std::shared_ptr<Scene> s(new Scene());
   s->source_ = desc.source;
   s->materials_ = desc.materials;
@@ -91,7 +95,11 @@ std::shared_ptr<const Scene> Scene::build(const SceneDesc& desc) {
   if (s->materials_.empty()) throw SceneError(desc.source, "materials", "no materials");
 
   // Images and textures: every reference checked once here, so lookups need no checks.
-  s->images_ = desc.images;
+  // A description given away hands its texels over (a large glTF's textures exist once).
+  if (consumed)
+    s->images_ = std::move(consumed->images);
+  else
+    s->images_ = desc.images;
   for (size_t i = 0; i < s->images_.size(); ++i)
     if (!s->images_[i].valid())
       throw SceneError(desc.source, "images[" + std::to_string(i) + "]",
@@ -170,7 +178,7 @@ std::shared_ptr<const Scene> Scene::build(const SceneDesc& desc) {
   s->boundsMax_ = vec3(hi - s->origin_);
   const auto local = [&](const dvec3& p) { return vec3(p - s->origin_); };
 
-  s->buildMeshes(desc, placements);
+  s->buildMeshes(desc, placements, consumed);
 
   for (const SphereDesc& sd : desc.spheres) {
     if (sd.material >= s->materials_.size())
@@ -255,9 +263,18 @@ std::shared_ptr<const Scene> Scene::build(const SceneDesc& desc) {
 }
 
 void Scene::buildMeshes(const SceneDesc& desc,
-                        const std::vector<std::vector<const InstanceDesc*>>& placements) {
+                        const std::vector<std::vector<const InstanceDesc*>>& placements,
+                        SceneDesc* consumed) {
   for (size_t mi = 0; mi < desc.meshes.size(); ++mi) {
     const MeshDesc& md = desc.meshes[mi];
+    // A description given away releases each mesh once it is placed: a large file's geometry
+    // then exists about once, not twice, while the BVH is built.
+    struct Release {
+      MeshDesc* m;
+      ~Release() {
+        if (m) *m = MeshDesc{};
+      }
+    } release{consumed ? &consumed->meshes[mi] : nullptr};
     if (md.material >= materials_.size())
       throw SceneError(desc.source, where(md.field, md.name) + ".material", "no such material");
     checkAttribute(desc.source, md, md.normals, "normals");
@@ -317,11 +334,13 @@ uint32_t Scene::placeMesh(const SceneDesc& desc, const MeshDesc& md, const Insta
     for (const dvec3& p : md.positions) world.push_back(transformPoint(toWorld, p));
     pts = &world;
   }
-  m.positions.reserve(pts->size());
+  // One element of slack: Embree reads the vertex and index arrays in place (shared buffers)
+  // with 16-byte loads, so the last 12-byte element must be followed by 4 readable bytes.
+  m.positions.reserve(pts->size() + 1);
   for (const dvec3& p : *pts) m.positions.push_back(asInstanced ? vec3(p) : vec3(p - origin_));
 
   size_t skipped = 0;
-  m.triangles.reserve(md.triangles.size());
+  m.triangles.reserve(md.triangles.size() + 1);
   for (glm::uvec3 t : md.triangles) {
     // Degenerate in double or after rounding to float: either way it cannot be hit or sampled.
     const dvec3 cd = glm::cross((*pts)[t.y] - (*pts)[t.x], (*pts)[t.z] - (*pts)[t.x]);

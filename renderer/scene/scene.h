@@ -107,6 +107,9 @@ class Scene {
  public:
   /// Throws SceneError (scene/scene_error.h) if the description cannot be built.
   static std::shared_ptr<const Scene> build(const SceneDesc& desc);
+  /// The same, releasing the description's meshes and images as they are built (peak memory:
+  /// a large scene's geometry and texels are not held twice). `desc` is left partly empty.
+  static std::shared_ptr<const Scene> build(SceneDesc&& desc);
   ~Scene();
   Scene(const Scene&) = delete;
   Scene& operator=(const Scene&) = delete;
@@ -193,8 +196,10 @@ class Scene {
 
  private:
   Scene();  // defined where FilterData is complete
+  static std::shared_ptr<const Scene> build(const SceneDesc& desc, SceneDesc* consumed);
   void buildMeshes(const SceneDesc& desc,
-                   const std::vector<std::vector<const InstanceDesc*>>& placements);
+                   const std::vector<std::vector<const InstanceDesc*>>& placements,
+                   SceneDesc* consumed);
   /// Adds `md` to meshes_, mapped by `in` (null: as given) into local coordinates, or in its
   /// own coordinates for instances (`asInstanced`). Returns its index (kNoMesh: nothing left).
   uint32_t placeMesh(const SceneDesc& desc, const MeshDesc& md, const InstanceDesc* in,

@@ -175,18 +175,21 @@ void alphaFilter(const RTCFilterFunctionNArguments* args) {
 unsigned attachMesh(RTCDevice device, RTCScene target, const TriangleMesh& m,
                     const Scene::FilterData* filter, const std::string& source) {
   RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
-      g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m.positions.size()));
-  auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-      g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m.triangles.size()));
-  if (!vb || !ib) {
+  // Embree reads the mesh's own arrays (no copy: a large scene's geometry is held once). They
+  // never change after the build, and placeMesh leaves the slack Embree's 16-byte loads of the
+  // last element need.
+  static_assert(sizeof(vec3) == 3 * sizeof(float) && sizeof(glm::uvec3) == 3 * sizeof(unsigned));
+  if (m.positions.capacity() < m.positions.size() + 1 ||
+      m.triangles.capacity() < m.triangles.size() + 1)
+    throw SceneError(source, m.name, "internal: a mesh without Embree's padding");
+  rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, m.positions.data(),
+                             0, sizeof(vec3), m.positions.size());
+  rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, m.triangles.data(), 0,
+                             sizeof(glm::uvec3), m.triangles.size());
+  if (rtcGetDeviceError(device) != RTC_ERROR_NONE) {
     rtcReleaseGeometry(g);
-    throw SceneError(source, m.name, "out of memory building the BVH");
+    throw SceneError(source, m.name, "Embree refused the mesh's buffers");
   }
-  for (size_t i = 0; i < m.positions.size(); ++i)
-    for (int k = 0; k < 3; ++k) vb[3 * i + k] = m.positions[i][k];
-  for (size_t i = 0; i < m.triangles.size(); ++i)
-    for (int k = 0; k < 3; ++k) ib[3 * i + k] = m.triangles[i][k];
   if (filter) {
     rtcSetGeometryUserData(g, const_cast<Scene::FilterData*>(filter));
     rtcSetGeometryIntersectFilterFunction(g, alphaFilter);
