@@ -116,9 +116,14 @@ settings (any command that renders; the scene file's "render" object sets defaul
   --first-sample I        index of the first sample per pixel (default 0): renders of
                           disjoint sample ranges are independent and merge exactly
   --width W --height H    override the camera's resolution
+  --estimator best|lecture                the bundle the settings below start from (default
+                          best: the measured defaults shown here; lecture: independent
+                          samples, roulette from the first hit, balance heuristic, power
+                          pick, area sampling); the flags below refine it
   --direct mis|bsdf|light                 direct-lighting technique (default mis)
-  --heuristic balance|power               MIS heuristic (default balance)
-  --lights all|uniform|power|heuristic|tree   light selection (default power)
+  --heuristic balance|power               MIS heuristic (default power)
+  --lights all|uniform|power|heuristic|tree|auto   light selection (default auto: tree with
+                          more than 8 emitters or a glossy surface, power otherwise)
   --survival max-depth|threshold|rr-albedo|rr-ratio|rr-throughput   (default rr-albedo)
   --max-depth N           bounces; a safety cap for the unbiased strategies (default 64)
   --rr-start N            first vertex where roulette may end a path (default 3;

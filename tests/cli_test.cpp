@@ -555,5 +555,40 @@ TEST(CliGltf, ABrokenFileIsASceneErrorNamingItAndLeavesNoOutput) {
   }
 }
 
+// --estimator lecture is the lecture's estimator: the same image, bit for bit, as the best
+// bundle with each of its settings spelled out (independent samples, roulette from the first
+// hit, balance heuristic, power pick), and the metadata says which bundle it was.
+TEST(CliEstimator, LectureIsTheLecturesSettingsBitForBit) {
+  test::TempDir dir;
+  const std::vector<std::string> common = {"render", "--spp", "4", "--width", "16", "--height",
+                                           "16", "--quiet", "--seed", "3"};
+  std::vector<std::string> a = common, b = common, c = common;
+  a.insert(a.end(), {"--estimator", "lecture", "-o", dir.file("a.exr")});
+  b.insert(b.end(), {"--sampler", "independent", "--rr-start", "1", "--heuristic", "balance",
+                     "--lights", "power", "--light-sampling", "area", "-o", dir.file("b.exr")});
+  c.insert(c.end(), {"-o", dir.file("c.exr")});
+  for (const auto* args : {&a, &b, &c}) {
+    const RunResult r = runPaprsek(dir, *args);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+  }
+  const ExrImage ia = readExr(dir.file("a.exr")), ib = readExr(dir.file("b.exr")),
+                 ic = readExr(dir.file("c.exr"));
+  EXPECT_EQ(ia.layer("")->data, ib.layer("")->data);
+  EXPECT_NE(ia.layer("")->data, ic.layer("")->data) << "the default is not the lecture's";
+  EXPECT_EQ(*ia.attribute("paprsek.setting.estimator"), "lecture");
+  EXPECT_EQ(*ib.attribute("paprsek.setting.estimator"), "best");
+  EXPECT_EQ(*ic.attribute("paprsek.setting.sampler"), "sobol");
+  EXPECT_EQ(*ic.attribute("paprsek.setting.heuristic"), "power");
+  EXPECT_EQ(*ic.attribute("paprsek.setting.lights"), "auto");
+  EXPECT_EQ(*ic.attribute("paprsek.lights_resolved"), "power") << "the Cornell box: one light";
+  // A flag refines the bundle wherever it stands.
+  std::vector<std::string> d = common;
+  d.insert(d.end(), {"--heuristic", "power", "--estimator", "lecture", "-o", dir.file("d.exr")});
+  ASSERT_EQ(runPaprsek(dir, d).exitCode, 0);
+  const ExrImage id = readExr(dir.file("d.exr"));
+  EXPECT_EQ(*id.attribute("paprsek.setting.heuristic"), "power");
+  EXPECT_EQ(*id.attribute("paprsek.setting.sampler"), "independent");
+}
+
 }  // namespace
 }  // namespace paprsek

@@ -54,16 +54,27 @@ TEST(GltfCornell, RendersTheJsonScenesImage) {
   EXPECT_NEAR(glm::length((cg.eye + vec3(gltf->origin())) - (cj.eye + vec3(json->origin()))), 0.f,
               1e-2f);
   // 16.7 M samples each: the means' standard errors are 0.1 % (independent samples, whose
-  // film variance is the true one), so 0.5 % is over 3.5 combined standard errors.
+  // film variance is the true one), so 0.5 % is over 3.5 combined standard errors. Under the
+  // sanitizers (10x slower) a sixteenth of that checks the same code for memory errors, the
+  // means within 5 standard errors; the release stage makes the 0.5 % claim.
+#ifdef PAPRSEK_SANITIZED
+  const int w = 32, h = 32, spp = 1024;
+  constexpr bool kDecisive = false;
+#else
   const int w = 64, h = 64, spp = 4096;
+  constexpr bool kDecisive = true;
+#endif
   const FilmSnapshot a = test::render(json, settings(w, h, spp, 1), json->camera());
   const FilmSnapshot b = test::render(gltf, settings(w, h, spp, 2), json->camera());
   std::string report;
   EXPECT_LT(test::maxRegionZ(a, b, 4, 4, &report), kMaxZ) << report;
   double sa, sb;
   const double ma = wholeMean(a, &sa), mb = wholeMean(b, &sb);
-  EXPECT_NEAR(mb / ma, 1.0, 0.005) << ma << " vs " << mb;
-  EXPECT_LT(std::hypot(sa, sb), 0.0014 * ma) << "not decisive at 0.5 %";
+  EXPECT_NEAR(mb, ma, 5 * std::hypot(sa, sb)) << ma << " vs " << mb;
+  if (kDecisive) {
+    EXPECT_NEAR(mb / ma, 1.0, 0.005) << ma << " vs " << mb;
+    EXPECT_LT(std::hypot(sa, sb), 0.0014 * ma) << "not decisive at 0.5 %";
+  }
   RecordProperty("mean_ratio", std::to_string(mb / ma));
   EXPECT_EQ(a.invalidSamples + b.invalidSamples, 0u);
 }

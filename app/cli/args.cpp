@@ -158,13 +158,19 @@ LoadedScene loadScene(const std::string& path, const SceneOptions& options) {
 
 RenderSettings settingsFor(const Scene& scene, const std::vector<SettingField>& flags) {
   RenderSettings s;
-  s.sampler = kDefaultSampler;
-  s.rrStartDepth = kDefaultRrStart;
-  s.treeImportance = kDefaultTreeImportance;
-  for (const SettingField& f : scene.renderDefaults()) setField(s, f.key, f.value);
+  applyEstimator(s, Estimator::Best);
+  // An estimator named by the scene or the command line first: the other fields refine it,
+  // wherever they stand.
+  for (const auto* list : {&scene.renderDefaults(), &flags})
+    for (const SettingField& f : *list)
+      if (f.key == "estimator")
+        if (const auto e = parseEnum<Estimator>(f.value, kEstimatorNames)) applyEstimator(s, *e);
+  for (const SettingField& f : scene.renderDefaults())
+    if (f.key != "estimator") setField(s, f.key, f.value);
   // --time without --spp means "for this long", not "for this long or the scene's spp".
   bool sppGiven = false, timeGiven = false;
   for (const SettingField& f : flags) {
+    if (f.key == "estimator") continue;
     setField(s, f.key, f.value);
     sppGiven = sppGiven || f.key == "spp";
     timeGiven = timeGiven || f.key == "time";

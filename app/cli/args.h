@@ -64,30 +64,10 @@ LoadedScene loadScene(const std::string& path, const SceneOptions& options = {})
 /// True for a path the scene loaders open: .json, .gltf or .glb (any case).
 bool isScenePath(const std::string& path);
 
-/// The sampler of `render`, `view`, `reference` and `converge` when neither the scene nor the
-/// command line names one: sobol, whose error per sample is 10x lower than independent
-/// samples' with direct light and 1.6-2x with full path tracing on the Cornell box, for a few
-/// per cent more time per sample (docs/measurements/sampling.md). The library's
-/// RenderSettings{} keeps `independent`, the lecture's estimator, for the tests.
-inline constexpr SamplerType kDefaultSampler = SamplerType::Sobol;
-
-/// The first vertex at which Russian roulette may end a path, for the same commands: 3 (the
-/// lecture's pseudocode plays it from the first hit, RenderSettings{}'s 1). With albedo
-/// roulette from the first hit, 25-35 % of the paths on the Cornell box end at their first
-/// bounce, and the indirect light of the survivors carries their share: at equal work
-/// (instructions per sample), rr-start 3 is 1.6x as efficient on the Cornell box, 1.8x on
-/// env-courtyard and many-lights, and 0.9x on Veach's scene, where direct light dominates
-/// (docs/measurements/sampling.md, section 6). Still unbiased: roulette only starts later.
-inline constexpr int kDefaultRrStart = 3;
-
-/// What `--lights tree` weighs nodes by at the receiver, for the same commands: the BSDF's lobe,
-/// which gives 3.5x less error per sample on Veach's scene and 1.57x on many-lights.json than
-/// the cosine alone, at the same speed (docs/measurements/many-lights.md). RenderSettings{}
-/// keeps `cosine`, which snapshots written before the setting existed were rendered with.
-inline constexpr TreeImportance kDefaultTreeImportance = TreeImportance::Bsdf;
-
-/// Settings: defaults (RenderSettings{} with kDefaultSampler, kDefaultRrStart and
-/// kDefaultTreeImportance), then the scene's "render" object, then `flags` (command line wins).
+/// Settings: the `best` estimator's bundle (core/settings.h, applyEstimator: the commands'
+/// defaults; the library's RenderSettings{} keeps the lecture's, for the tests), then an
+/// estimator the scene's "render" object or the command line names, then the scene's other
+/// fields, then `flags` (the command line wins).
 RenderSettings settingsFor(const Scene& scene, const std::vector<SettingField>& flags);
 
 /// A float command-line value; throws UsageError naming `flag`.

@@ -16,6 +16,7 @@ std::vector<const char*> names(const std::array<const char*, N>& table) {
 // One line per choice field of RenderSettings (tests/viewer/setting_choices_test.cpp fails when
 // a field with named values has none).
 std::vector<const char*> settingChoices(const std::string& key) {
+  if (key == "estimator") return names(kEstimatorNames);
   if (key == "direct") return names(kDirectTechniqueNames);
   if (key == "heuristic") return names(kMisHeuristicNames);
   if (key == "lights") return names(kLightSelectionNames);
@@ -31,7 +32,8 @@ bool settingMatters(const RenderSettings& s, const std::string& key) {
   if (key == "heuristic") return s.direct == DirectTechnique::Mis;
   if (key == "threshold") return s.survival == Survival::Threshold;
   if (key == "sampler-spp") return s.sampler == SamplerType::ZSobol;
-  if (key == "tree-importance") return s.lights == LightSelection::Tree;
+  if (key == "tree-importance")
+    return s.lights == LightSelection::Tree || s.lights == LightSelection::Auto;
   if (key == "rr-start")
     return s.survival == Survival::RrAlbedo || s.survival == Survival::RrRatio ||
            s.survival == Survival::RrThroughput;
@@ -52,12 +54,16 @@ std::string settingDisplayValue(const RenderSettings& s, const SettingField& f) 
 }
 
 const char* settingHelp(const std::string& key) {
+  if (key == "estimator")
+    return "the bundle the settings start from: best (measured defaults) or lecture (independent "
+           "samples, roulette from the first hit, balance heuristic, power pick, area sampling)";
   if (key == "direct")
     return "direct light: MIS of both techniques, BSDF sampling or light sampling";
   if (key == "heuristic") return "MIS weights: balance or power (exponent 2) heuristic";
   if (key == "lights")
     return "which lights get a shadow ray at a vertex: all, or one emitter picked uniformly, by "
-           "power, by the lecture's heuristic, or by the light tree (power, distance, orientation)";
+           "power, by the lecture's heuristic, by the light tree (power, distance, orientation), "
+           "or auto: the tree with many emitters or a glossy surface, power otherwise";
   if (key == "survival") return "how paths end (the rr-* strategies are unbiased)";
   if (key == "env-sampling") return "how the environment is sampled";
   if (key == "sampler")

@@ -18,7 +18,14 @@ bool SettingsEditor::draw(RenderSettings& s) {
       for (size_t i = 0; i < choices.size(); ++i)
         if (f.value == choices[i]) current = int(i);
       if (ImGui::Combo(f.key.c_str(), &current, choices.data(), int(choices.size()))) {
-        changed |= setField(s, f.key, choices[size_t(current)]).empty();
+        if (f.key == "estimator") {  // a bundle: every field it sets
+          if (const auto e = parseEnum<Estimator>(choices[size_t(current)], kEstimatorNames)) {
+            applyEstimator(s, *e);
+            changed = true;
+          }
+        } else {
+          changed |= setField(s, f.key, choices[size_t(current)]).empty();
+        }
       }
     } else {
       // Text while editing, applied on Enter or when the field loses focus.

@@ -61,11 +61,33 @@ bool RenderSettings::sameEstimator(const RenderSettings& o) const {
   a.timeLimit = b.timeLimit = 0;
   a.threads = b.threads = 0;
   a.firstSample = b.firstSample = 0;
+  a.estimator = b.estimator;  // a label: the fields are the estimator
   return a == b;
+}
+
+void applyEstimator(RenderSettings& s, Estimator e) {
+  s.estimator = e;
+  s.direct = DirectTechnique::Mis;
+  s.survival = Survival::RrAlbedo;
+  s.envSampling = EnvSampling::Mis;
+  s.lightSampling = LightSampling::Area;
+  s.treeImportance = TreeImportance::Bsdf;
+  if (e == Estimator::Lecture) {
+    s.sampler = SamplerType::Independent;
+    s.rrStartDepth = 1;
+    s.heuristic = MisHeuristic::Balance;
+    s.lights = LightSelection::Power;
+  } else {
+    s.sampler = SamplerType::Sobol;
+    s.rrStartDepth = 3;
+    s.heuristic = MisHeuristic::Power;
+    s.lights = LightSelection::Auto;
+  }
 }
 
 std::vector<SettingField> describe(const RenderSettings& s) {
   return {
+      {"estimator", name(s.estimator)},
       {"direct", name(s.direct)},
       {"heuristic", name(s.heuristic)},
       {"lights", name(s.lights)},
@@ -91,6 +113,9 @@ std::vector<SettingField> describe(const RenderSettings& s) {
 // Limits: resolution up to 16384 per side (a 16k x 16k film already needs ~40 GiB of sums),
 // depth up to 100000.
 std::string setField(RenderSettings& s, std::string_view key, std::string_view value) {
+  // The label only: applyEstimator sets the bundle (the command line's settingsFor and the
+  // viewer's panel call it), so reading fields back in any order restores them exactly.
+  if (key == "estimator") return setEnum(s.estimator, value, kEstimatorNames);
   if (key == "direct") return setEnum(s.direct, value, kDirectTechniqueNames);
   if (key == "heuristic") return setEnum(s.heuristic, value, kMisHeuristicNames);
   if (key == "lights") return setEnum(s.lights, value, kLightSelectionNames);

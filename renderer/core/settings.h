@@ -30,9 +30,14 @@ inline constexpr std::array kMisHeuristicNames = {"balance", "power"};
 ///  heuristic all lights until the path has made a non-glossy bounce, one power-picked after;
 ///  tree      one emitter picked by walking the light tree (lights/light_tree.h) by an
 ///            importance bound of power, distance and orientation from the shading point; the
-///            environment with a probability of its own, its share of the power.
-enum class LightSelection : uint8_t { All, Uniform, Power, Heuristic, Tree };
-inline constexpr std::array kLightSelectionNames = {"all", "uniform", "power", "heuristic", "tree"};
+///            environment with a probability of its own, its share of the power;
+///  auto      `tree` where the scene has more than kAutoTreeMinEmitters emitters at a finite
+///            distance or any glossy surface (where the tree weighs by the BSDF's lobe),
+///            `power` otherwise (integrator/light_selection.h: resolveLightSelection).
+enum class LightSelection : uint8_t { All, Uniform, Power, Heuristic, Tree, Auto };
+inline constexpr std::array kLightSelectionNames = {"all", "uniform", "power", "heuristic", "tree",
+                                                    "auto"};
+inline constexpr uint32_t kAutoTreeMinEmitters = 8;
 
 /// How paths end (lecture §1, §3).
 ///  max-depth     a fixed number of bounces only (biased: longer paths are cut);
@@ -74,7 +79,22 @@ inline constexpr std::array kLightSamplingNames = {"area", "solid-angle", "auto"
 enum class TreeImportance : uint8_t { Bsdf, Cosine };
 inline constexpr std::array kTreeImportanceNames = {"bsdf", "cosine"};
 
+/// The bundle of settings a render starts from (`--estimator`; explicit settings refine it):
+///  best     the commands' defaults, each chosen by measurement at equal time on every
+///           committed scene (docs/measurements/defaults.md): Owen-scrambled Sobol' samples,
+///           roulette from the third vertex, the power heuristic, `--lights auto`, the light
+///           tree weighing by the BSDF's lobe;
+///  lecture  the lecture's estimator: independent samples, roulette by albedo from the first
+///           vertex, the balance heuristic, one light picked by power, triangles sampled by
+///           area (RenderSettings{}'s values, as the tests use).
+/// Both keep MIS direct light, environment MIS and area light sampling (measured: neither
+/// solid angle nor `auto` pays on the committed scenes at equal time).
+enum class Estimator : uint8_t { Best, Lecture };
+inline constexpr std::array kEstimatorNames = {"best", "lecture"};
+
 struct RenderSettings {
+  /// Which bundle the other fields started from (a label: the fields are what renders).
+  Estimator estimator = Estimator::Lecture;
   DirectTechnique direct = DirectTechnique::Mis;
   MisHeuristic heuristic = MisHeuristic::Balance;
   LightSelection lights = LightSelection::Power;
@@ -135,6 +155,12 @@ inline const char* name(EnvSampling v) { return enumName(v, kEnvSamplingNames); 
 inline const char* name(SamplerType v) { return enumName(v, kSamplerNames); }
 inline const char* name(LightSampling v) { return enumName(v, kLightSamplingNames); }
 inline const char* name(TreeImportance v) { return enumName(v, kTreeImportanceNames); }
+inline const char* name(Estimator v) { return enumName(v, kEstimatorNames); }
+
+/// Sets the fields of bundle `e` (and s.estimator); the others are left as they are.
+/// (setField("estimator", ...) sets the label alone, so fields read back in any order restore
+/// a RenderSettings exactly.)
+void applyEstimator(RenderSettings& s, Estimator e);
 inline bool isBiased(Survival s) { return s == Survival::MaxDepth || s == Survival::Threshold; }
 
 /// One settings field as text: its key (the command-line flag without "--", the scene file's

@@ -25,8 +25,28 @@ LightTechnique lightTechnique(const Light& light, const RenderSettings& s) {
   return LightTechnique::Mis;
 }
 
+LightSelection resolveLightSelection(const Scene& scene, LightSelection s) {
+  if (s != LightSelection::Auto) return s;
+  if (scene.firstInfiniteEmitter() > kAutoTreeMinEmitters) return LightSelection::Tree;
+  // A glossy surface: a material on a shape whose BSDF is not Lambertian (or a pure emitter).
+  std::vector<char> used(scene.materials().size(), 0);
+  for (const TriangleMesh& m : scene.meshes()) used[m.material] = 1;
+  for (const Sphere& sp : scene.spheres()) used[sp.material] = 1;
+  for (size_t i = 0; i < used.size(); ++i) {
+    if (!used[i]) continue;
+    const Bsdf b(scene.materialBsdf(uint32_t(i)));
+    if (!b.isBlack() && b.isGlossy()) return LightSelection::Tree;
+  }
+  return LightSelection::Power;
+}
+
+RenderSettings resolved(const Scene& scene, RenderSettings s) {
+  s.lights = resolveLightSelection(scene, s.lights);
+  return s;
+}
+
 LightSelector::LightSelector(const Scene& scene, const RenderSettings& settings)
-    : scene_(&scene), mode_(settings.lights) {
+    : scene_(&scene), mode_(resolveLightSelection(scene, settings.lights)) {
   const auto& lights = scene.lights();
   std::vector<char> sampled(lights.size(), 0);
   for (uint32_t i = 0; i < lights.size(); ++i) {

@@ -20,6 +20,13 @@ enum class LightTechnique : uint8_t { Mis, BsdfOnly, LightOnly };
 
 LightTechnique lightTechnique(const Light& light, const RenderSettings& s);
 
+/// `auto` resolved for `scene` (settings.h): `tree` where it has more than
+/// kAutoTreeMinEmitters emitters at a finite distance or a glossy surface, `power` otherwise;
+/// any other selection as it is.
+LightSelection resolveLightSelection(const Scene& scene, LightSelection s);
+/// `s` with its light selection resolved for `scene`.
+RenderSettings resolved(const Scene& scene, RenderSettings s);
+
 class LightPicker;
 
 class LightSelector {
@@ -98,6 +105,8 @@ inline LightPicker LightSelector::picker(bool afterNonGlossy) const {
                          afterNonGlossy ? LightPicker::Kind::Distribution : LightPicker::Kind::All);
     case LightSelection::Tree:
       return LightPicker(this, LightPicker::Kind::Tree);
+    case LightSelection::Auto:  // resolved in the constructor
+      break;
   }
   return LightPicker(this, LightPicker::Kind::All);
 }

@@ -21,7 +21,10 @@ class PathTracer {
  public:
   /// Cheap to keep, not to build per sample: construct once per render configuration.
   PathTracer(const Scene& scene, const RenderSettings& settings)
-      : scene_(scene), s_(settings), selector_(scene, settings), packets_(scene.packets()) {}
+      : scene_(scene),
+        s_(resolved(scene, settings)),
+        selector_(scene, s_),
+        packets_(scene.packets()) {}
 
   /// One path along `ray` (a camera ray), drawing from `smp`.
   PathSample Li(Ray ray, PathSampler& smp) const;

@@ -1,5 +1,7 @@
 #include "snapshot/snapshot.h"
 
+#include "integrator/light_selection.h"
+
 #include <cstdio>
 #include <filesystem>
 
@@ -55,6 +57,9 @@ Metadata renderMetadata(const Scene& scene, const RenderSettings& settings,
   };
   for (const SettingField& f : describe(settings))
     m.emplace_back("paprsek.setting." + f.key, f.value);
+  // What `--lights auto` chose for this scene.
+  if (settings.lights == LightSelection::Auto)
+    m.emplace_back("paprsek.lights_resolved", name(resolveLightSelection(scene, settings.lights)));
   return m;
 }
 
