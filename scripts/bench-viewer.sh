@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Viewer figures for the README, measured back to back in one run (the machine is shared, so
+# Viewer figures for docs/viewer.md, measured back to back in one run (the machine is shared, so
 # compare the ratios, not absolute numbers from different runs):
 #   1. render throughput with the viewer open against headless (same scene, same settings),
 #   2. UI frame time while rendering and while dragging the camera,

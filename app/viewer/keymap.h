@@ -1,5 +1,5 @@
 // The viewer's keys, as one table: the window translates its key events into Keys, the table
-// maps a key (with Shift / Ctrl) to an Action, and the help overlay (H) and the README list the
+// maps a key (with Shift / Ctrl) to an Action, and the help overlay (H) and docs/viewer.md list the
 // same table, so a binding can never be undocumented. The bindings follow tev where tev has
 // one (E / Shift+E exposure). GL-free.
 #pragma once

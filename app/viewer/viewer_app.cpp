@@ -688,7 +688,7 @@ int ViewerApp::run() {
     pollSnapshots();
     if (pacer_.shouldDraw(nowSeconds())) drawFrame(nowSeconds());
   }
-  // Statistics of this run (for the README's figures and the tests).
+  // Statistics of this run (for the docs' figures and the tests).
   if (session_ && logging_) {
     const SessionStats st = session_->stats();
     std::vector<double> ms = frameMs_;

@@ -26,12 +26,12 @@
 // D's share is capped by the lobe's solid angle, 4 pi alpha^2 cos theta_o, over the node's,
 // 2 pi (1 - cos theta_b) (inside the node, the hemisphere's 2 pi): the lobe sees no more of a
 // node than that. Veach's MIS scene has 3.5x less error per sample by it, many-lights.json
-// 1.57x (docs/measurements/many-lights.md). w = kBoundWeight = 1/2: the bound alone is loose
+// 1.57x (docs/measurements/many-lights/ggx-lobe.md). w = kBoundWeight = 1/2: the bound alone is loose
 // for large nodes near p, which it widens most and then weighs alike; the central cosines tell
 // them apart, and half of the bound keeps every node that can light p at least at half its
 // bound's share. (Cycles' light tree averages the probabilities by an upper and by a lower
 // bound instead, the lower at theta_w + theta_o + theta_b and theta_i + theta_b: here that had
-// 1.2-4.5x the error per sample, docs/measurements/many-lights.md, as the lower bound is 0 for
+// 1.2-4.5x the error per sample, docs/measurements/many-lights/pick-quality.md, as the lower bound is 0 for
 // every node around or near p, the ones that matter most.) Where all children of a node
 // reached have I = 0 (a node's bound is looser than its children's), the walk goes on by
 // power / max(d^2, r^2 / 4) alone: every pick ends at an emitter of positive power, and the
@@ -53,7 +53,7 @@
 // bit for bit; where it has AVX-512, the flat picks' leaf blocks two to a pass
 // (light_tree_avx512.cpp: 6 % less time per sample on both many-lights scenes, the same
 // bits). (A pick and a pmf at 10,000 emitters: 469 ns with 4-wide nodes and SSE, 482 ns with
-// 8-wide nodes and SSE, 362 ns with 8-wide nodes and AVX; docs/measurements/many-lights.md.)
+// 8-wide nodes and SSE, 362 ns with 8-wide nodes and AVX; docs/measurements/many-lights/8-wide-avx.md.)
 #pragma once
 
 #include <algorithm>
@@ -162,7 +162,7 @@ class LightTree {
   /// w above: the share of the bound's cosines in the importance (the rest: the cosines towards
   /// the node's centre). 1: the bound alone (Conty Estevez and Kulla, pbrt-v4). 0.3-0.5 gave the
   /// least error per sample on both many-lights scenes, 0.1 and 0.7 more (see
-  /// docs/measurements/many-lights.md).
+  /// docs/measurements/many-lights/pick-quality.md).
   static constexpr float kBoundWeight = 0.5f;
   /// A node of at most this many emitters is not walked: each of its emitters gets its own
   /// importance (the bound above of the emitter alone, eight per pass of vector arithmetic),
@@ -171,7 +171,7 @@ class LightTree {
   /// looser the larger the node and the nearer p; the emitters' own importances are what those
   /// shares approximate. 256: on many-lights.json (80 emitters, all picked flat) 1.7x less
   /// error per sample than the walk at 1.1x its time, on the rooms (11,200; flat below the
-  /// second level) 1.2x less at 1.2x the time (docs/measurements/many-lights.md, "Flat picks
+  /// second level) 1.2x less at 1.2x the time (docs/measurements/many-lights/flat-picks.md, "Flat picks
   /// below 256 emitters").
   static constexpr uint32_t kFlatCount = 256;
   /// Deeper than this, the build splits at the median (so the depth stays bounded).

@@ -4,7 +4,7 @@
 // The walk's wide nodes are eight lanes, one AVX pass each, so they stay in light_tree_avx2.cpp.
 // On Zen 4, which runs a 512-bit operation as two 256-bit halves, the gain is in the
 // instructions: half as many per emitter, and 32 vector registers instead of 16, so that the
-// bound's temporaries are not spilled (docs/measurements/many-lights.md, "AVX-512").
+// bound's temporaries are not spilled (docs/measurements/many-lights/avx512.md).
 #include "lights/light_tree_simd.h"
 
 namespace paprsek {

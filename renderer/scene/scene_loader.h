@@ -1,4 +1,4 @@
-// Reads the JSON scene format (documented in README.md, "Scene format") into a SceneDesc.
+// Reads the JSON scene format (documented in docs/scene-format.md) into a SceneDesc.
 // Every error is a SceneError naming the file, the field's JSON path and the problem.
 #pragma once
 
