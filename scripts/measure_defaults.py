@@ -2,8 +2,8 @@
 """The defaults table: each candidate setting against today's default, at equal time, on every
 committed scene. Each configuration renders the scene twice (seeds 1 and 2) for the same wall
 time; its error is the relative variance of one render, estimated from the pair as
-mean((a - b)^2 / 2) / mean(ref^2), with `ref` the mean of every render of the scene (so neither a
-reference's own noise nor a bias enters). Equal time: the ratio of two configurations' variances
+mean over pixels of ((a - b)^2 / 2) / (ref^2 + 0.01) (relMSE's weighting), with `ref` the mean
+of every render of the scene (so neither a reference's own noise nor a bias enters). Equal time: the ratio of two configurations' variances
 is the ratio of their efficiencies (1 / (variance x time)). Standard library only.
 
 usage: measure_defaults.py [--time S] [--scale F] [--out FILE.md] [--scenes a.json,b.glb]
@@ -55,7 +55,8 @@ def render(scene, w, h, flags, seed, seconds, out):
     img = read_exr(out)
     r, g, b = img.rgb()
     spp = img.attributes.get("paprsek.spp", "?")
-    return [(r[i] + g[i] + b[i]) / 3.0 for i in range(len(r))], spp
+    cpu = float(img.attributes.get("paprsek.cpu_seconds", "nan"))
+    return [(r[i] + g[i] + b[i]) / 3.0 for i in range(len(r))], spp, cpu
 
 
 def main():
@@ -86,19 +87,22 @@ def main():
         n = w * h
         ref = [sum(renders[c][s][0][i] for c, _ in configs for s in (0, 1)) / (2 * len(configs))
                for i in range(n)]
-        ref2 = sum(v * v for v in ref) / n
+        # Efficiency = 1 / (variance x CPU seconds): the workers' CPU time, not the wall clock,
+        # so that other jobs on a shared machine do not decide the comparison.
         var = {}
         for name, _ in configs:
-            (pa, sa), (pb, sb) = renders[name]
-            var[name] = (sum((pa[i] - pb[i]) ** 2 for i in range(n)) / (2 * n) / ref2, sa, sb)
-        base = var[configs[0][0]][0]
-        rows.append((scene, {k: (v[0], base / v[0] if v[0] > 0 else float("inf"), v[1])
+            (pa, sa, ca), (pb, sb, cb) = renders[name]
+            # relMSE's weighting (metrics/error_metrics.h): d^2 / (ref^2 + 0.01) per pixel.
+            v = sum((pa[i] - pb[i]) ** 2 / (2 * (ref[i] * ref[i] + 0.01)) for i in range(n)) / n
+            var[name] = (v, v * (ca + cb) / 2, sa)
+        base = var[configs[0][0]][1]
+        rows.append((scene, {k: (v[0], base / v[1] if v[1] > 0 else float("inf"), v[2])
                              for k, v in var.items()}))
-        print(f"{scene}: " + ", ".join(f"{k} {base / v[0]:.2f}x" for k, v in var.items()),
+        print(f"{scene}: " + ", ".join(f"{k} {base / v[1]:.2f}x" for k, v in var.items()),
               flush=True)
     lines = [f"Equal time ({a.time:g} s per render, 2 threads, seeds 1 and 2); each cell: the "
-             "efficiency against `today` (its variance over the configuration's), and the "
-             "relative variance of one render. `python3 scripts/measure_defaults.py --time "
+             "efficiency against `today` (1 / (relative variance x CPU seconds), relative to "
+             "today's), the relative variance of one render and its spp. `python3 scripts/measure_defaults.py --time "
              f"{a.time:g}` ({time.time() - start:.0f} s).", "",
              "| scene | " + " | ".join(c for c, _ in configs) + " |",
              "|---|" + "---:|" * len(configs)]

@@ -174,6 +174,11 @@ std::string presetSettings(const Preset& p, const RenderSettings& base, RenderSe
                            RenderSettings& b) {
   const std::string prefix = std::string("preset ") + p.name + ": ";
   RenderSettings both = base;
+  // Every preset was measured with the balance heuristic and the power light pick, the
+  // defaults before the measured ones (core/settings.h, Estimator::Best): it keeps them, so
+  // its claim and figure still describe what it shows. Its own fields come after.
+  both.heuristic = MisHeuristic::Balance;
+  both.lights = LightSelection::Power;
   if (std::string err = applyFields(both, p.both); !err.empty()) return prefix + err;
   RenderSettings sa = both, sb = both;
   if (std::string err = applyFields(sa, p.a); !err.empty()) return prefix + "A: " + err;

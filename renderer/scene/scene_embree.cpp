@@ -344,7 +344,10 @@ inline void setLane(RTCRay16& r, int i, const vec3& o, const vec3& d, float tfar
 void Scene::intersect16(const Ray* rays, int n, Hit* hits, bool* found) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  // Coherent packets only without instances: Embree 3.13.5's coherent traversal of instanced
+  // scenes does not return for some shadow packets (found on interior.glb's clang build; the
+  // incoherent mode traces the same rays).
+  if (instances_.empty()) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   alignas(64) int valid[16];
   alignas(64) RTCRayHit16 rh;
   for (int i = 0; i < 16; ++i) {
@@ -448,7 +451,10 @@ bool Scene::occluded(const ShadowRay& s) const {
 void Scene::occluded16(const ShadowRay* rays, int n, bool* blocked) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  // Coherent packets only without instances: Embree 3.13.5's coherent traversal of instanced
+  // scenes does not return for some shadow packets (found on interior.glb's clang build; the
+  // incoherent mode traces the same rays).
+  if (instances_.empty()) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   alignas(64) int valid[16];
   alignas(64) RTCRay16 r;
   for (int i = 0; i < 16; ++i) {

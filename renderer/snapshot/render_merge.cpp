@@ -16,7 +16,8 @@ namespace {
 const char* const kSummedInt[] = {"paprsek.spp",          "paprsek.samples",
                                   "paprsek.rays",         "paprsek.invalid_samples",
                                   "paprsek.capped_paths", "paprsek.merged_from"};
-const char* const kPerJob[] = {"paprsek.seconds",        "paprsek.sample_ranges",
+const char* const kPerJob[] = {"paprsek.seconds",        "paprsek.cpu_seconds",
+                               "paprsek.sample_ranges",
                                "paprsek.scene",  // a path: the fingerprint says what it is
                                "paprsek.setting.seed",   "paprsek.setting.first-sample",
                                "paprsek.setting.spp",    "paprsek.setting.time",
@@ -223,6 +224,9 @@ MergedRender mergeRenders(const std::vector<RenderFile>& in) {
   double seconds = 0;
   for (const RenderFile& f : in) seconds += attrDouble(f, "paprsek.seconds");
   set("paprsek.seconds", fmt(seconds));
+  double cpu = 0;
+  for (const RenderFile& f : in) cpu += attrDouble(f, "paprsek.cpu_seconds");
+  set("paprsek.cpu_seconds", fmt(cpu));
   set("paprsek.sample_ranges", formatSampleRanges(ranges));
   set("paprsek.setting.seed", std::to_string(ranges.front().seed));
   set("paprsek.setting.first-sample", std::to_string(ranges.front().first));
