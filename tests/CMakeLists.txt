@@ -126,6 +126,11 @@ add_custom_target(concurrency_tests DEPENDS ${concurrency_tests})
 # scripts/check_layers.py states at its top.
 add_test(NAME Layering.FoldersIncludeOnlyFoldersBelow
   COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_layers.py ${PROJECT_SOURCE_DIR}/renderer)
+# Every relative link of the Markdown files (README.md, docs/) names a file and a heading that
+# exist.
+add_test(NAME Docs.RelativeLinksResolve
+  COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_doc_links.py
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # The command-line tools end to end (reference, merge, compare, converge).
 add_test(NAME cli_tools COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_tools_test.sh $<TARGET_FILE:paprsek>)
