@@ -41,6 +41,12 @@ void transformedBounds(const glm::dmat4& m, const dvec3& lo, const dvec3& hi, dv
   }
 }
 
+// A light's colour: finite and non-negative, else a SceneError naming `field`.
+void requireNonNegative(const std::string& source, const std::string& field, const vec3& v) {
+  if (!isFinite(v) || v.x < 0.f || v.y < 0.f || v.z < 0.f)
+    throw SceneError(source, field, "must be finite and non-negative");
+}
+
 vec3 unitOrZero(const vec3& n) {
   const float len = glm::length(n);
   return len > 0.f && std::isfinite(len) ? n / len : vec3(0.f);
@@ -200,9 +206,7 @@ std::shared_ptr<const Scene> Scene::build(const SceneDesc& desc, SceneDesc* cons
   for (size_t i = 0; i < desc.pointLights.size(); ++i) {
     const PointLightDesc& pd = desc.pointLights[i];
     const std::string field = "lights[" + std::to_string(i) + "] ('" + pd.name + "')";
-    if (!isFinite(pd.intensity) || pd.intensity.x < 0.f || pd.intensity.y < 0.f ||
-        pd.intensity.z < 0.f)
-      throw SceneError(desc.source, field + ".intensity", "must be finite and non-negative");
+    requireNonNegative(desc.source, field + ".intensity", pd.intensity);
     Light l;
     l.type = LightType::Point;
     l.position = local(pd.position);
@@ -475,9 +479,7 @@ void Scene::buildLights(const SceneDesc& desc) {
   for (size_t i = 0; i < desc.directionalLights.size(); ++i) {
     const DirectionalLightDesc& dd = desc.directionalLights[i];
     const std::string field = "directional_lights[" + std::to_string(i) + "] ('" + dd.name + "')";
-    if (!isFinite(dd.irradiance) || dd.irradiance.x < 0.f || dd.irradiance.y < 0.f ||
-        dd.irradiance.z < 0.f)
-      throw SceneError(desc.source, field + ".irradiance", "must be finite and non-negative");
+    requireNonNegative(desc.source, field + ".irradiance", dd.irradiance);
     Light l;
     l.type = LightType::Directional;
     l.direction = unitOrZero(dd.direction);

@@ -325,6 +325,16 @@ bool Scene::intersect(const Ray& ray, Hit& hit, float tMax) const {
 
 namespace {
 // Lane i of a 16-wide packet: the ray from o along d up to tfar.
+// The context of a 16-wide packet: coherent only without instances (Embree 3.13.5's coherent
+// traversal of instanced scenes does not return for some shadow packets, found on
+// interior.glb's clang build; the incoherent mode traces the same rays).
+RTCIntersectContext packetContext(bool coherent) {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  if (coherent) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  return ctx;
+}
+
 inline void setLane(RTCRay16& r, int i, const vec3& o, const vec3& d, float tfar) {
   r.org_x[i] = o.x;
   r.org_y[i] = o.y;
@@ -342,12 +352,7 @@ inline void setLane(RTCRay16& r, int i, const vec3& o, const vec3& d, float tfar
 }  // namespace
 
 void Scene::intersect16(const Ray* rays, int n, Hit* hits, bool* found) const {
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  // Coherent packets only without instances: Embree 3.13.5's coherent traversal of instanced
-  // scenes does not return for some shadow packets (found on interior.glb's clang build; the
-  // incoherent mode traces the same rays).
-  if (instances_.empty()) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  RTCIntersectContext ctx = packetContext(instances_.empty());
   alignas(64) int valid[16];
   alignas(64) RTCRayHit16 rh;
   for (int i = 0; i < 16; ++i) {
@@ -449,12 +454,7 @@ bool Scene::occluded(const ShadowRay& s) const {
 }
 
 void Scene::occluded16(const ShadowRay* rays, int n, bool* blocked) const {
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  // Coherent packets only without instances: Embree 3.13.5's coherent traversal of instanced
-  // scenes does not return for some shadow packets (found on interior.glb's clang build; the
-  // incoherent mode traces the same rays).
-  if (instances_.empty()) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  RTCIntersectContext ctx = packetContext(instances_.empty());
   alignas(64) int valid[16];
   alignas(64) RTCRay16 r;
   for (int i = 0; i < 16; ++i) {
