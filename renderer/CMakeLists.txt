@@ -33,6 +33,8 @@ add_library(paprsek_renderer STATIC
   io/png.cpp
   io/radiance_hdr.cpp
   io/rgb_image.cpp
+  learning/rrs_cache.cpp
+  learning/spatial_tree.cpp
   lights/environment.cpp
   lights/light_tree.cpp
   materials/ggx.cpp

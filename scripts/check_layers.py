@@ -11,6 +11,7 @@ The order, lowest first, and what each folder is:
   materials   the material description and the BSDFs
   lights      emitters as data, the environment map, the light tree
   scene       the scene description, its loader and the render-ready Scene (Embree)
+  learning    caches learned from the render: the spatial tree, learned roulette and splitting
   integrator  the path tracer, light selection and light sampling (they read the Scene)
   film        the accumulated image and its merge
   metrics     error metrics, convergence, image regions
@@ -22,8 +23,8 @@ import os
 import re
 import sys
 
-LAYERS = ["core", "io", "sampling", "textures", "materials", "lights", "scene", "integrator", "film",
-          "metrics", "session", "snapshot"]
+LAYERS = ["core", "io", "sampling", "textures", "materials", "lights", "scene", "learning",
+          "integrator", "film", "metrics", "session", "snapshot"]
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"/]+)/[^"]*"')
 

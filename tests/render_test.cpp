@@ -60,7 +60,12 @@ INSTANTIATE_TEST_SUITE_P(
                       FurnaceCase{DirectTechnique::Bsdf, Survival::RrThroughput},
                       FurnaceCase{DirectTechnique::Light, Survival::RrRatio},
                       FurnaceCase{DirectTechnique::Bsdf, Survival::RrRatio},
-                      FurnaceCase{DirectTechnique::Light, Survival::RrThroughput}),
+                      FurnaceCase{DirectTechnique::Light, Survival::RrThroughput},
+                      FurnaceCase{DirectTechnique::Mis, Survival::Ears},
+                      FurnaceCase{DirectTechnique::Bsdf, Survival::Ears},
+                      FurnaceCase{DirectTechnique::Light, Survival::Ears},
+                      FurnaceCase{DirectTechnique::Mis, Survival::Adrrs},
+                      FurnaceCase{DirectTechnique::Light, Survival::Adrrs}),
     [](const auto& info) {
       std::string n = std::string(name(info.param.direct)) + "_" + name(info.param.survival);
       for (char& ch : n)

@@ -46,6 +46,8 @@ class Pcg32 {
     const float a = next1D();
     return vec2(a, next1D());
   }
+  /// The generator's position, as one word (to derive other streams from).
+  uint64_t fingerprint() const { return state_ ^ (inc_ * 0x9e3779b97f4a7c15ull); }
 
  private:
   uint64_t state_ = 0, inc_ = 1;

@@ -45,10 +45,18 @@ inline constexpr uint32_t kAutoTreeMinEmitters = 8;
 ///  rr-albedo     Russian roulette surviving with the surface reflectance rho (unbiased);
 ///  rr-ratio      sample wi first, survive with min(1, f cos / p) (unbiased);
 ///  rr-throughput survive with min(1, max throughput component) from `rrStartDepth` (unbiased).
+///  adrrs         learned roulette and splitting that keeps the expected contribution of a path
+///                near its pixel's value (Vorba and Krivanek 2016) (unbiased);
+///  ears          learned roulette and splitting by the factor that maximises efficiency
+///                (Rath et al. 2022) (unbiased).
+/// The learned two (learning/rrs_cache.h) decide at every vertex from the first, before its
+/// light sample: a factor n below 1 ends the path with probability 1 - n, above 1 the vertex
+/// is estimated floor(n + u) times, each weighted 1 / n; `rrStartDepth` applies only to the
+/// first iteration, which has learned nothing yet and uses rr-albedo.
 /// The unbiased ones still stop at `maxDepth` as a safety cap; capped paths are counted.
-enum class Survival : uint8_t { MaxDepth, Threshold, RrAlbedo, RrRatio, RrThroughput };
-inline constexpr std::array kSurvivalNames = {"max-depth", "threshold", "rr-albedo", "rr-ratio",
-                                              "rr-throughput"};
+enum class Survival : uint8_t { MaxDepth, Threshold, RrAlbedo, RrRatio, RrThroughput, Adrrs, Ears };
+inline constexpr std::array kSurvivalNames = {"max-depth",     "threshold", "rr-albedo", "rr-ratio",
+                                              "rr-throughput", "adrrs",     "ears"};
 
 /// How the environment (constant background or map) is sampled (lecture §10).
 enum class EnvSampling : uint8_t { Mis, Bsdf, Map };
@@ -162,6 +170,8 @@ inline const char* name(Estimator v) { return enumName(v, kEstimatorNames); }
 /// a RenderSettings exactly.)
 void applyEstimator(RenderSettings& s, Estimator e);
 inline bool isBiased(Survival s) { return s == Survival::MaxDepth || s == Survival::Threshold; }
+/// Learns from the render in iterations (learning/rrs_cache.h).
+inline bool isLearned(Survival s) { return s == Survival::Adrrs || s == Survival::Ears; }
 
 /// One settings field as text: its key (the command-line flag without "--", the scene file's
 /// "render" key and the EXR attribute name), its value, and whether it changes the estimate.

@@ -23,6 +23,9 @@ float PathTracer::survival(int depth, const vec3& beta, const vec3& weight,
       return depth < s_.rrStartDepth ? 1.f : std::min(1.f, maxComponent(weight));
     case Survival::RrThroughput:
       return depth < s_.rrStartDepth ? 1.f : std::min(1.f, maxComponent(beta * weight));
+    case Survival::Adrrs:
+    case Survival::Ears:
+      return 1.f;  // decided as the vertex starts (traceLearned): no roulette after the BSDF
   }
   return 1.f;
 }
@@ -71,9 +74,19 @@ void PathTracer::resolve(const PendingShadow& p, bool blocked, PathSample& out) 
   if (!blocked) addPart(out, p.depth, true, p.contribution);
 }
 
-template <typename ShadowSink>
-bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSample& out,
-                        ShadowSink&& shadow) const {
+// What arrive() found out about a vertex, for scatter() (once, or once per continuation).
+struct PathTracer::Vertex {
+  Bsdf bsdf{BsdfParams{}};
+  Frame frame;
+  vec3 p{0.f}, ng{0.f}, wo{0.f}, woWorld{0.f}, albedo{0.f}, origin{0.f}, pickN{0.f};
+  float error = 0.f;
+  bool transmits = false;
+  ReceiverLobe lobe;
+  LightPicker picker;
+};
+
+bool PathTracer::arrive(State& st, const Hit* hitPtr, PathSampler& smp, PathSample& out,
+                        Vertex& v, bool roulette) const {
   const auto& lights = scene_.lights();
   const int depth = st.depth;
   const Ray& ray = st.ray;
@@ -138,11 +151,12 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
     shading = scene_.shade(hit, front);
     ns = shading->ns;
   }
-  const Bsdf bsdf(shading ? shading->bsdf : scene_.materialBsdf(mi));
+  v.bsdf = Bsdf(shading ? shading->bsdf : scene_.materialBsdf(mi));
+  const Bsdf& bsdf = v.bsdf;
   if (bsdf.isBlack()) return false;
   // The vertex's points, computed before the frame and the albedo that do not need them, so
   // that their chains of dependent multiplies overlap that work (sampler.h).
-  smp.prepareVertex(depth, !isBiased(s_.survival) && depth >= s_.rrStartDepth);
+  smp.prepareVertex(depth, roulette);
 
   if (!front) ng = -ng, ns = -ns;
   Frame frame(ns);
@@ -151,27 +165,49 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
     frame = Frame(ng);
     wo = frame.toLocal(woWorld);
   }
-  const vec3 albedo = bsdf.albedo(wo);
+  v.frame = frame;
+  v.wo = wo;
+  v.woWorld = woWorld;
+  v.ng = ng;
+  v.p = hit.p;
+  v.error = hit.error;
+  v.albedo = bsdf.albedo(wo);
   if (depth == 1) {
-    out.albedo = albedo;
+    out.albedo = v.albedo;
     out.normal = frame.n;
   }
-  const vec3 origin = offsetRayOrigin(hit.p, ng, hit.error);
+  v.origin = offsetRayOrigin(hit.p, ng, hit.error);
   // A refracting BSDF takes light from both sides: its rays may leave below the surface, and
   // light selection weighs lights without a side (normal 0).
-  const bool transmits = bsdf.hasTransmission();
-  const vec3 pickN = transmits ? vec3(0.f) : ng;
+  v.transmits = bsdf.hasTransmission();
+  v.pickN = v.transmits ? vec3(0.f) : ng;
+  v.picker = selector_.picker(st.afterNonGlossy);
+  // Only the tree weighs by the lobe.
+  const float lobeAlpha = bsdf.treeLobeAlpha();
+  v.lobe = lobeAlpha > 0.f && s_.lights == LightSelection::Tree &&
+                   s_.treeImportance == TreeImportance::Bsdf
+               ? ReceiverLobe::ggx(woWorld, frame.n, lobeAlpha)
+               : ReceiverLobe{};
+  return true;
+}
+
+template <typename ShadowSink>
+bool PathTracer::scatter(State& st, const Vertex& v, PathSampler& smp, PathSample& out,
+                         ShadowSink&& shadow, Half half, float learnedQ) const {
+  const auto& lights = scene_.lights();
+  const int depth = st.depth;
+  const Bsdf& bsdf = v.bsdf;
+  const Frame& frame = v.frame;
+  const vec3& wo = v.wo;
+  const vec3& ng = v.ng;
+  const vec3& albedo = v.albedo;
+  const vec3& origin = v.origin;
+  const bool transmits = v.transmits;
+  const LightPicker& picker = v.picker;
   const vec3& beta = st.beta;
 
   // Light sampling (next-event estimation).
-  const LightPicker picker = selector_.picker(st.afterNonGlossy);
-  // Only the tree weighs by the lobe.
-  const float lobeAlpha = bsdf.treeLobeAlpha();
-  const ReceiverLobe lobe = lobeAlpha > 0.f && s_.lights == LightSelection::Tree &&
-                                    s_.treeImportance == TreeImportance::Bsdf
-                                ? ReceiverLobe::ggx(woWorld, frame.n, lobeAlpha)
-                                : ReceiverLobe{};
-  if (!bsdf.isDelta() && selector_.anySampled()) {
+  if (half != Half::Bsdf && !bsdf.isDelta() && selector_.anySampled()) {
     // `k`: the how-manieth light of this vertex (dimensions of their own under `all`).
     // `e`: a picked emitter, or a whole light under `all`.
     const auto sampleOne = [&](const Emitter& e, float pick, uint32_t k) {
@@ -179,8 +215,8 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
       const vec2 u =
           smp.get2D(k == 0 ? dims::lightSample(depth) : dims::extraLightSample(depth, k));
       const LightSample ls = e.triangle == kWholeLight
-                                 ? sampleLight(scene_, light, hit.p, u, s_.lightSampling)
-                                 : sampleEmitter(scene_, e, hit.p, u, s_.lightSampling);
+                                 ? sampleLight(scene_, light, v.p, u, s_.lightSampling)
+                                 : sampleEmitter(scene_, e, v.p, u, s_.lightSampling);
       const float side = glm::dot(ls.wi, ng);
       if (!(ls.pdf > 0.f) || isBlack(ls.Li) || side == 0.f || (side < 0.f && !transmits)) return;
       const vec3 wi = frame.toLocal(ls.wi);
@@ -190,12 +226,14 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
       float w = 1.f;
       if (!ls.delta && lightTechnique(light, s_) == LightTechnique::Mis) {
         const float pdfBsdf = bsdf.pdf(wo, wi);
-        const float q = pdfBsdf > 0.f ? survival(depth, beta, f * cosI / pdfBsdf, albedo) : 0.f;
+        const float q = !(pdfBsdf > 0.f) ? 0.f
+                        : learnedQ > 0.f ? learnedQ
+                                         : survival(depth, beta, f * cosI / pdfBsdf, albedo);
         w = misWeight(pick * ls.pdf, q * pdfBsdf, s_.heuristic);
       }
       if (w == 0.f) return;
       ++out.rays;
-      const vec3 o = side > 0.f ? origin : offsetRayOrigin(hit.p, -ng, hit.error);
+      const vec3 o = side > 0.f ? origin : offsetRayOrigin(v.p, -ng, v.error);
       shadow(PendingShadow{light.isInfinite() ? ShadowRay::toInfinity(o, ls.wi)
                                               : ShadowRay::segment(o, ls.point),
                            beta * f * ls.Li * (w * cosI / (pick * ls.pdf)), depth});
@@ -208,11 +246,12 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
       // as it always has: its images stay bit for bit the same).
       const float u = picker.single() && smp.lowDiscrepancy() ? 0.5f
                                                                : smp.get1D(dims::lightPick(depth));
-      const LightPick pk = picker.pick(u, hit.p, pickN, lobe);
+      const LightPick pk = picker.pick(u, v.p, v.pickN, v.lobe);
       if (pk.pmf > 0.f) sampleOne(pk.emitter, pk.pmf, 0);
     }
   }
 
+  if (half == Half::Light) return false;
   // BSDF sampling: the same ray gathers direct light and continues the path.
   const vec2 ub = smp.get2D(dims::bsdf(depth));
   const auto bs = bsdf.needsLobeNumber() ? bsdf.sample(wo, ub, smp.get1D(dims::bsdfLobe(depth)))
@@ -223,20 +262,32 @@ bool PathTracer::vertex(State& st, const Hit* hitPtr, PathSampler& smp, PathSamp
   // The shading normal must not send a reflection under the surface, nor a refraction above.
   const float sideOut = glm::dot(wiWorld, ng);
   if (bs->wi.z >= 0.f ? sideOut <= 0.f : sideOut >= 0.f) return false;
-  const float q = survival(depth, beta, bs->weight, albedo);
-  if (!(q > 0.f) || (q < 1.f && smp.get1D(dims::roulette(depth)) >= q)) return false;
+  // A learned factor was applied by the caller (traceLearned: it decided how many times this
+  // runs); the density of the BSDF technique is then that many times p.
+  const float q = learnedQ > 0.f ? learnedQ : survival(depth, beta, bs->weight, albedo);
+  if (!(q > 0.f) || (learnedQ <= 0.f && q < 1.f && smp.get1D(dims::roulette(depth)) >= q))
+    return false;
   st.beta *= bs->weight / q;
 
-  st.prevP = hit.p;
-  st.prevN = pickN;
-  st.prevLobe = lobe;
+  st.prevP = v.p;
+  st.prevN = v.pickN;
+  st.prevLobe = v.lobe;
   st.prevPdfBsdf = bs->pdf * q;
   st.prevDelta = bs->delta;
   st.prevPicker = picker;
   st.afterNonGlossy = st.afterNonGlossy || !bsdf.isGlossy();
-  st.ray = Ray{sideOut > 0.f ? origin : offsetRayOrigin(hit.p, -ng, hit.error), wiWorld};
+  st.ray = Ray{sideOut > 0.f ? origin : offsetRayOrigin(v.p, -ng, v.error), wiWorld};
   ++st.depth;
   return true;
+}
+
+template <typename ShadowSink>
+bool PathTracer::vertex(State& st, const Hit* hit, PathSampler& smp, PathSample& out,
+                        ShadowSink&& shadow) const {
+  Vertex v;
+  if (!arrive(st, hit, smp, out, v, !isBiased(s_.survival) && st.depth >= s_.rrStartDepth))
+    return false;
+  return scatter(st, v, smp, out, shadow, Half::Both, 0.f);
 }
 
 void PathTracer::trace(State& st, PathSampler& smp, PathSample& out) const {
@@ -250,7 +301,122 @@ void PathTracer::trace(State& st, PathSampler& smp, PathSample& out) const {
   }
 }
 
+void PathTracer::traceLearned(State& st, PathSampler& smp, PathSample& out, const LearnedPath& lp,
+                              int budget, bool firstBranch, const Hit* firstHit) const {
+  const auto traceNow = [&](const PendingShadow& p) { resolve(p, scene_.occluded(p.ray), out); };
+  Hit hit;
+  bool found;
+  if (firstHit) {  // the camera ray, traced in a packet by the caller
+    found = firstHit != &kEscaped;
+    if (found) hit = *firstHit;
+  } else {
+    ++out.rays;
+    found = scene_.intersect(st.ray, hit);
+  }
+  Vertex v;
+  if (!arrive(st, found ? &hit : nullptr, smp, out, v, true)) return;
+  const int depth = st.depth;
+
+  // The factor: learned where the cache knows the cell, else (the first iteration) roulette
+  // by albedo. A delta vertex keeps its path (nothing competes with its one direction).
+  float n = 1.f;
+  uint32_t key = ~0u;
+  const learning::RrsState* state = lp.state;
+  if (!v.bsdf.isDelta()) {
+    if (state && state->trained()) {
+      const learning::RrsCell& cell = state->lookup(hit.p, st.ray.d, key);
+      n = learning::rrsFactor(s_.survival, cell, st.beta / (lp.pixelEstimate + 0.01f),
+                              state->imageFactor);
+    } else {
+      if (state) (void)state->lookup(hit.p, st.ray.d, key);  // learn from it all the same
+      n = depth < s_.rrStartDepth ? 1.f : std::min(1.f, maxComponent(v.albedo));
+    }
+    n = learning::clampFactor(n, budget);
+  }
+  // The light sample once, weighed against n BSDF samples; then floor(n + u) continuations
+  // (E = n), each weighted 1 / n (scatter).
+  scatter(st, v, smp, out, traceNow, Half::Light, n);
+  const int count = std::min(int(n + smp.get1D(dims::roulette(depth))), budget);
+  if (firstBranch && lp.decisions) lp.decisions->push_back({depth, n, count});
+  const int childBudget = std::max(1, budget / std::max(count, 1));
+  for (int c = 0; c < count; ++c) {
+    State branch = st;
+    PathSampler other;
+    if (c > 0) other = smp.branch(depth, uint32_t(c));
+    PathSampler& s = c == 0 ? smp : other;
+    const vec3 L0 = out.L;
+    const uint32_t rays0 = out.rays;
+    if (scatter(branch, v, s, out, traceNow, Half::Bsdf, n))
+      traceLearned(branch, s, out, lp, childBudget, firstBranch && c == 0, nullptr);
+    if (lp.training && key != ~0u) {
+      // Lr: the light this continuation brought back, before the path's throughput and the
+      // 1 / n (so that it estimates the same whatever n was).
+      const vec3 d = (out.L - L0) * n;
+      const vec3& beta = st.beta;
+      const vec3 lr(beta.x > 0.f ? d.x / beta.x : 0.f, beta.y > 0.f ? d.y / beta.y : 0.f,
+                    beta.z > 0.f ? d.z / beta.z : 0.f);
+      lp.training->records.push_back({key, float(out.rays - rays0), lr});
+    }
+  }
+}
+
+namespace {
+
+// The camera sample's cost, and its squared error relative to its pixel estimate.
+void addPixelSums(const LearnedPath& lp, const PathSample& out) {
+  if (!lp.training) return;
+  learning::RrsPixelSums& px = lp.training->pixels;
+  px.cost += out.rays;
+  px.samples += 1;
+  if (lp.state && lp.state->trained()) {
+    const vec3 d = (out.L - lp.pixelEstimate) / (lp.pixelEstimate + 0.01f);
+    const double e = (double(d.x) * d.x + double(d.y) * d.y + double(d.z) * d.z) / 3.0;
+    if (std::isfinite(e)) {
+      px.squareError += e;
+      px.errorSamples += 1;
+    }
+  }
+}
+
+}  // namespace
+
+PathSample PathTracer::LiLearned(Ray ray, PathSampler& smp, const LearnedPath& lp) const {
+  PathSample out;
+  State st;
+  start(st, ray, selector_.picker(false));
+  if (!isLearned(s_.survival)) {
+    trace(st, smp, out);
+    return out;
+  }
+  traceLearned(st, smp, out, lp, learning::kMaxPaths, true, nullptr);
+  addPixelSums(lp, out);
+  return out;
+}
+
+void PathTracer::LiLearnedBlock(const Ray* rays, PathSampler* smp, const LearnedPath* lp, int n,
+                                PathSample* out) const {
+  n = std::min(n, kBlockLanes);
+  if (!packets_ || !isLearned(s_.survival)) {
+    for (int i = 0; i < n; ++i) out[i] = LiLearned(rays[i], smp[i], lp[i]);
+    return;
+  }
+  Hit hits[kBlockLanes];
+  bool found[kBlockLanes];
+  scene_.intersect16(rays, n, hits, found);
+  const LightPicker cameraPicker = selector_.picker(false);
+  for (int i = 0; i < n; ++i) {
+    out[i].clear();
+    out[i].rays = 1;
+    State st;
+    start(st, rays[i], cameraPicker);
+    traceLearned(st, smp[i], out[i], lp[i], learning::kMaxPaths, true,
+                 found[i] ? &hits[i] : &kEscaped);
+    addPixelSums(lp[i], out[i]);
+  }
+}
+
 PathSample PathTracer::Li(Ray ray, PathSampler& smp) const {
+  if (isLearned(s_.survival)) return LiLearned(ray, smp, LearnedPath{});
   PathSample out;
   State st;
   start(st, ray, selector_.picker(false));
@@ -275,7 +441,7 @@ void PathTracer::LiBlock(const Ray* rays, Pcg32* rngs, int n, PathSample* out) c
 
 void PathTracer::LiBlock(const Ray* rays, PathSampler* smp, int n, PathSample* out) const {
   n = std::min(n, kBlockLanes);
-  if (!packets_) {
+  if (!packets_ || isLearned(s_.survival)) {
     for (int i = 0; i < n; ++i) out[i] = Li(rays[i], smp[i]);
     return;
   }

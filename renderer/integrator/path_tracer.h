@@ -12,10 +12,26 @@
 #include "core/rng.h"
 #include "core/settings.h"
 #include "integrator/light_selection.h"
+#include "learning/rrs_cache.h"
 #include "sampling/sampler.h"
 #include "scene/scene.h"
 
 namespace paprsek {
+
+/// A learned survival's context for one camera sample (`--survival adrrs|ears`).
+struct LearnedPath {
+  const learning::RrsState* state = nullptr;  ///< null or untrained: the first iteration's rule
+  vec3 pixelEstimate{0.5f};                   ///< the pixel's (state->pixel(x, y))
+  learning::RrsTraining* training = nullptr;  ///< where the continuations' statistics go
+  /// If set: the factor and the number of continuations at each vertex of the path's first
+  /// branch (the pixel inspector's view of one path).
+  struct Decision {
+    int depth;
+    float factor;
+    int continuations;
+  };
+  std::vector<Decision>* decisions = nullptr;
+};
 
 class PathTracer {
  public:
@@ -40,6 +56,13 @@ class PathTracer {
   static constexpr int kBlockLanes = 16;
   void LiBlock(const Ray* rays, PathSampler* smp, int n, PathSample* out) const;
   void LiBlock(const Ray* rays, Pcg32* rngs, int n, PathSample* out) const;
+  /// One path of a learned survival (`--survival adrrs|ears`; under the others, Li). Li and
+  /// LiBlock call it with an empty context (the first iteration's rule, nothing recorded).
+  PathSample LiLearned(Ray ray, PathSampler& smp, const LearnedPath& lp) const;
+  /// The same for up to kBlockLanes coherent camera rays, traced as one packet (the rest of
+  /// each path alone).
+  void LiLearnedBlock(const Ray* rays, PathSampler* smp, const LearnedPath* lp, int n,
+                      PathSample* out) const;
   /// LiBlock without packets, as on an Embree that lacks them (for tests and comparisons).
   void disablePackets() { packets_ = false; }
 
@@ -54,6 +77,7 @@ class PathTracer {
  private:
   struct State;
   struct PendingShadow;
+  struct Vertex;
   /// Sets up a default-constructed `st` for a path leaving the camera along `ray`, in place
   /// (assigning a State from a temporary costs partial-store forwarding stalls). `cameraPicker`
   /// is selector_.picker(false), fetched once by the caller.
@@ -66,6 +90,26 @@ class PathTracer {
   /// path. Returns false when the path ends.
   template <typename ShadowSink>
   bool vertex(State& st, const Hit* hit, PathSampler& smp, PathSample& out, ShadowSink&& shadow) const;
+  /// vertex() in two halves: arrive() weighs the emission `st.ray` found and sets up the
+  /// shading into `v` (false: the path ends there); scatter() takes the light sample and the
+  /// BSDF sample from it, as often as the vertex is estimated. `roulette`: prepare the
+  /// roulette number with the vertex's points.
+  bool arrive(State& st, const Hit* hit, PathSampler& smp, PathSample& out, Vertex& v,
+              bool roulette) const;
+  /// `half`: both halves, or the light sample or the BSDF sample alone. `learnedQ` > 0: the
+  /// vertex runs its BSDF half that many times in expectation (the caller's roulette and
+  /// splitting): no roulette here, the BSDF technique's density is learnedQ x p.
+  enum class Half { Both, Light, Bsdf };
+  template <typename ShadowSink>
+  bool scatter(State& st, const Vertex& v, PathSampler& smp, PathSample& out, ShadowSink&& shadow,
+               Half half, float learnedQ) const;
+  /// The rest of a path under a learned survival: at each vertex one light sample and
+  /// floor(n + u) BSDF continuations, each a branch of its own (recursively); `budget` the
+  /// paths it may still spawn. `firstHit`: the camera ray's hit, traced by the caller
+  /// (&kEscaped: it escaped); null: trace st.ray.
+  void traceLearned(State& st, PathSampler& smp, PathSample& out, const LearnedPath& lp,
+                    int budget, bool firstBranch, const Hit* firstHit) const;
+  static inline const Hit kEscaped{};
   static void resolve(const PendingShadow& p, bool blocked, PathSample& out);
 
   const Scene& scene_;

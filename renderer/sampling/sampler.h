@@ -254,6 +254,25 @@ class PathSampler {
   }
 
   bool lowDiscrepancy() const { return qmc_; }
+  /// The numbers of the k-th extra continuation (k >= 1) that a path splits into at vertex
+  /// `depth` (learned splitting, learning/rrs_cache.h); the first continuation keeps this
+  /// sampler. Low-discrepancy samplers give it the same sample index under scrambles of its
+  /// own (hashed from this sampler's, depth and k): over a pixel's samples, the k-th
+  /// continuations from depth `depth` are then one more scrambled Sobol' sequence, as well
+  /// spread as the first. The independent samplers give it a stream hashed from this one's
+  /// position. Either way a function of the sampler, so a render stays the same for a seed.
+  PathSampler branch(int depth, uint32_t k) const {
+    const uint64_t tag = mix64((uint64_t(uint32_t(depth)) << 32) | k);
+    if (qmc_) {
+      PathSampler p = *this;
+      p.key_ = mix64(key_ ^ tag);
+      p.preparedBase_ = ~0u - 1u;
+      p.preparedRoulette_ = false;
+      return p;
+    }
+    const uint64_t h = mix64(rng_.fingerprint() ^ tag);
+    return PathSampler(Pcg32(h, mix64(h + 0x632be59bd9b4e019ull)));
+  }
   /// The generator of an independent sampler, as far as it has been drawn.
   const Pcg32& rng() const { return rng_; }
 

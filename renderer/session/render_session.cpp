@@ -70,6 +70,10 @@ struct RenderSession::Epoch {
   int previewNextTile = 0, previewMerged = 0;
   PathTracer tracer;  // built once per epoch (its light-selection distributions)
   Sampler sampler;
+  // Learned survival: the learner, and the iterations rebuilt (guarded by the session mutex).
+  std::unique_ptr<learning::RrsLearner> learner;
+  int learnedIterations = 0;
+  bool rebuilding = false;
 
   // Reuses `reuse` (the previous epoch's film) when it has the right size.
   Epoch(const Scene& scene, const RenderSettings& s, const CameraDesc& c,
@@ -86,6 +90,16 @@ struct RenderSession::Epoch {
     film->enableLayers(layers);
     tileNextPass = std::make_unique<std::atomic<int>[]>(film->tileCount());
     for (int i = 0; i < film->tileCount(); ++i) tileNextPass[i] = 0;
+    if (isLearned(s.survival))
+      learner = std::make_unique<learning::RrsLearner>(s.survival, scene.boundsMin(),
+                                                       scene.boundsMax(), c.width, c.height,
+                                                       film->tileCount());
+  }
+  // The learning iteration that sample `done` (counted from the first) belongs to.
+  static int iterationOf(int done) {
+    int k = 0;
+    while (learning::rrsIterationEnd(done) > (2 << k) - 1) ++k;
+    return k;
   }
   void setPreview(int block, unsigned layers, std::shared_ptr<Film> reuse = nullptr) {
     previewBlock = block > 1 ? block : 0;
@@ -270,6 +284,11 @@ CameraDesc RenderSession::camera() const {
   return epoch_->cameraDesc;
 }
 
+std::shared_ptr<const learning::RrsState> RenderSession::learnedState() const {
+  std::lock_guard lock(mutex_);
+  return epoch_->learner ? epoch_->learner->state() : nullptr;
+}
+
 SessionStats RenderSession::stats() const {
   std::lock_guard lock(mutex_);
   return statsLocked();
@@ -293,6 +312,7 @@ SessionStats RenderSession::statsLocked() const {
   s.paused = paused_;
   s.previewReady = ep.previewReady();
   s.previewBlock = ep.previewBlock;
+  s.learnedIterations = ep.learnedIterations;
   return s;
 }
 
@@ -392,9 +412,13 @@ bool RenderSession::nextItem(std::unique_lock<std::mutex>& lock, Item& item,
         const bool timeDone = s.timeLimit > 0 && ep.seconds(Clock::now()) >= s.timeLimit;
         if (sppDone || timeDone) ep.stopIssuing = true;
       }
-      if (!ep.stopIssuing) {
+      // A learned survival's next iteration waits for the cache of the last.
+      const bool waitForCache = ep.learner && ep.nextTile == 0 &&
+                                Epoch::iterationOf(issued) > ep.learnedIterations;
+      if (!ep.stopIssuing && !waitForCache) {
         int spp = sppOfPass(ep.nextPass);
         if (s.spp > 0) spp = std::min(spp, s.spp - issued);
+        if (ep.learner) spp = std::min(spp, learning::rrsIterationEnd(issued) - issued);
         item = Item{ep.id, ep.nextPass, ep.nextTile, ep.passFirstSample, spp};
         if (ep.nextTile == 0) ep.mergedPerPass.push_back(0);  // a new pass begins
         if (++ep.nextTile == ep.film->tileCount()) {
@@ -406,7 +430,7 @@ bool RenderSession::nextItem(std::unique_lock<std::mutex>& lock, Item& item,
         out = epoch_;
         return true;
       }
-      if (ep.inFlight == 0 && ep.retry.empty() && !ep.finished) {
+      if (ep.stopIssuing && ep.inFlight == 0 && ep.retry.empty() && !ep.finished) {
         ep.finished = true;
         ep.setRunning(false, Clock::now());
         finished_.notify_all();
@@ -455,6 +479,7 @@ void RenderSession::workerLoop(int) {
 #endif
 
   TileBuffer buf;
+  learning::RrsTraining training;
   std::unique_lock lock(mutex_);
   for (;;) {
     Item item;
@@ -480,9 +505,14 @@ void RenderSession::workerLoop(int) {
     const TileRect rect = ep->film->tile(item.tile);
     buf.reset(rect);
     TileCounts counts;
+    // The iteration's cache cannot change while its tiles render (nextItem's barrier).
+    const std::shared_ptr<const learning::RrsState> learned =
+        ep->learner ? ep->learner->state() : nullptr;
+    training.clear();
     const bool stale = !renderTile(
         ep->tracer, ep->camera, item.firstSample, item.spp, ep->sampler, buf, counts,
-        [&] { return epochId_.load(std::memory_order_relaxed) != item.epoch || quit_; });
+        [&] { return epochId_.load(std::memory_order_relaxed) != item.epoch || quit_; },
+        TileLearning{learned.get(), ep->learner ? &training : nullptr});
 
     bool merged = false;
     if (!stale) {
@@ -494,6 +524,8 @@ void RenderSession::workerLoop(int) {
       merged = ep->film->merge(item.tile, buf, item.epoch, [&] {
         return epochId_.load() == item.epoch && ep->tileNextPass[item.tile].load() == item.pass;
       });
+      // Still before the tile's next pass may merge: its training arrives in pass order.
+      if (merged && ep->learner) ep->learner->absorb(item.tile, training);
     }
     ep->cpuNanos += threadCpuNanos() - cpu0;
 
@@ -512,6 +544,20 @@ void RenderSession::workerLoop(int) {
         ep->lastPassSeconds = std::chrono::duration<double>(now - ep->lastPassEnd).count();
         ep->lastPassEnd = now;
         const bool sppDone = ep->settings.spp > 0 && ep->completedSpp >= ep->settings.spp;
+        if (ep->learner && ep->completedSpp == learning::rrsIterationEnd(ep->completedSpp - 1)) {
+          // The last pass of a learning iteration: every tile of it has merged (a tile's
+          // passes merge in order, so passes complete in order). Rebuild the cache outside
+          // the lock; the next iteration's passes wait for it.
+          ep->rebuilding = true;
+          const int spp = ep->completedSpp;
+          lock.unlock();
+          const FilmSnapshot film = ep->film->snapshot(0, ep->id);
+          ep->learner->rebuild(film.mean, spp);
+          lock.lock();
+          ep->rebuilding = false;
+          ++ep->learnedIterations;
+          wake_.notify_all();
+        }
         if (sppDone || (ep->stopIssuing && ep->inFlight == 0 && ep->retry.empty())) {
           ep->finished = true;
           ep->setRunning(false, now);

@@ -8,6 +8,11 @@
 // the thread count. A restart bumps the epoch: in-flight tiles of the old epoch are dropped at
 // merge time, the film is cleared, and the next pass starts at once.
 //
+// Under a learned survival (`--survival adrrs|ears`, learning/rrs_cache.h) the passes also
+// stop at the learning iterations' ends (1, 3, 7, 15, ... samples after the first): the next
+// iteration's passes wait until every tile of the last one has merged and the cache is
+// rebuilt from them, so the film is still the same whatever the thread count.
+//
 // Preview (off by default; the viewer turns it on): every epoch first renders one sample per
 // block x block pixels into a separate low-resolution film, so a new camera shows an image
 // after about 1/block^2 of a pass. The preview film never touches the full-resolution film,
@@ -23,6 +28,7 @@
 #include <vector>
 
 #include "film/film.h"
+#include "learning/rrs_cache.h"
 #include "core/settings.h"
 #include "scene/scene.h"
 
@@ -47,6 +53,8 @@ struct SessionStats {
   bool finished = false;  ///< target spp or time reached
   bool paused = false;
   bool previewReady = false;  ///< the preview film of this epoch is complete
+  /// Learned survival (`adrrs`, `ears`): the learning iterations completed (0: none yet).
+  int learnedIterations = 0;
   int previewBlock = 0;       ///< this epoch's preview block size (0: no preview)
 };
 
@@ -117,6 +125,8 @@ class RenderSession {
   void capture(CaptureSource source, unsigned layers, SessionCapture& out) const;
   RenderSettings settings() const;
   CameraDesc camera() const;
+  /// Under a learned survival, the cache the current iteration renders with; else null.
+  std::shared_ptr<const learning::RrsState> learnedState() const;
   const Scene& scene() const { return *scene_; }
   std::shared_ptr<const Scene> scenePtr() const { return scene_; }
   int threadCount() const;

@@ -4,10 +4,11 @@ namespace paprsek {
 
 bool renderTile(const PathTracer& tracer, const Camera& camera, int firstSample, int spp,
                 const Sampler& sampler, TileBuffer& buf, TileCounts& counts,
-                const std::function<bool()>& stale) {
+                const std::function<bool()>& stale, const TileLearning& learning) {
   constexpr int kBlock = 4;
   static_assert(kBlock * kBlock == PathTracer::kBlockLanes);
   const TileRect& r = buf.rect;
+  const bool learned = isLearned(tracer.settings().survival);
   Ray rays[PathTracer::kBlockLanes];
   PathSampler smp[PathTracer::kBlockLanes];
   PathSample out[PathTracer::kBlockLanes];
@@ -29,7 +30,18 @@ bool renderTile(const PathTracer& tracer, const Camera& camera, int firstSample,
           const vec2 j = smp[i].get2D(dims::kCamera);
           rays[i] = camera.generateRay(corner[i].x + j.x, corner[i].y + j.y);
         }
-        tracer.LiBlock(rays, smp, n, out);
+        if (learned) {
+          LearnedPath lp[PathTracer::kBlockLanes];
+          for (int i = 0; i < n; ++i) {
+            lp[i].state = learning.state;
+            lp[i].training = learning.training;
+            if (learning.state)
+              lp[i].pixelEstimate = learning.state->pixel(int(pixel[i].x), int(pixel[i].y));
+          }
+          tracer.LiLearnedBlock(rays, smp, lp, n, out);
+        } else {
+          tracer.LiBlock(rays, smp, n, out);
+        }
         for (int i = 0; i < n; ++i) {
           counts.rays += out[i].rays;
           counts.capped += out[i].capped;

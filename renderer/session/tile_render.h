@@ -21,11 +21,19 @@ struct TileCounts {
   uint64_t rays = 0, capped = 0, invalid = 0, samples = 0;
 };
 
+/// A learned survival's side of a tile (`--survival adrrs|ears`): the cache of the iteration
+/// and where the tile's training goes.
+struct TileLearning {
+  const learning::RrsState* state = nullptr;
+  learning::RrsTraining* training = nullptr;
+};
+
 /// Adds samples [firstSample, firstSample + spp) of every pixel of `buf.rect` to `buf`.
 /// `stale` is asked after each row of blocks; when it returns true the tile is abandoned and
-/// renderTile returns false.
+/// renderTile returns false. Under a learned survival every path is traced alone (its
+/// continuations branch), in the same pixel and sample order.
 bool renderTile(const PathTracer& tracer, const Camera& camera, int firstSample, int spp,
                 const Sampler& sampler, TileBuffer& buf, TileCounts& counts,
-                const std::function<bool()>& stale);
+                const std::function<bool()>& stale, const TileLearning& learning = {});
 
 }  // namespace paprsek
