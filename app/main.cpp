@@ -124,7 +124,9 @@ settings (any command that renders; the scene file's "render" object sets defaul
   --heuristic balance|power               MIS heuristic (default power)
   --lights all|uniform|power|heuristic|tree|auto   light selection (default auto: tree with
                           more than 8 emitters or a glossy surface, power otherwise)
-  --survival max-depth|threshold|rr-albedo|rr-ratio|rr-throughput   (default rr-albedo)
+  --survival max-depth|threshold|rr-albedo|rr-ratio|rr-throughput|adrrs|ears
+                          how paths end (default rr-albedo); adrrs and ears learn
+                          roulette and splitting from the render (docs/estimator.md)
   --max-depth N           bounces; a safety cap for the unbiased strategies (default 64)
   --rr-start N            first vertex where roulette may end a path (default 3;
                           the lecture plays it from the first hit: 1)

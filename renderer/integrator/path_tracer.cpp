@@ -339,8 +339,12 @@ void PathTracer::traceLearned(State& st, PathSampler& smp, PathSample& out, cons
   const int count = std::min(int(n + smp.get1D(dims::roulette(depth))), budget);
   if (firstBranch && lp.decisions) lp.decisions->push_back({depth, n, count});
   const int childBudget = std::max(1, budget / std::max(count, 1));
+  const vec3 beta = st.beta;  // before this vertex's continuations
   for (int c = 0; c < count; ++c) {
-    State branch = st;
+    // The last continuation takes the path's state itself; the others a copy of it.
+    State copy;
+    if (c + 1 < count) copy = st;
+    State& branch = c + 1 < count ? copy : st;
     PathSampler other;
     if (c > 0) other = smp.branch(depth, uint32_t(c));
     PathSampler& s = c == 0 ? smp : other;
@@ -352,7 +356,6 @@ void PathTracer::traceLearned(State& st, PathSampler& smp, PathSample& out, cons
       // Lr: the light this continuation brought back, before the path's throughput and the
       // 1 / n (so that it estimates the same whatever n was).
       const vec3 d = (out.L - L0) * n;
-      const vec3& beta = st.beta;
       const vec3 lr(beta.x > 0.f ? d.x / beta.x : 0.f, beta.y > 0.f ? d.y / beta.y : 0.f,
                     beta.z > 0.f ? d.z / beta.z : 0.f);
       lp.training->records.push_back({key, float(out.rays - rays0), lr});

@@ -42,17 +42,26 @@ float clampFactor(float factor, int budget) {
 
 const RrsCell& RrsState::lookup(const vec3& p, const vec3& d, uint32_t& key) const {
   const int bin = directionBin(d);
-  const RrsCell* best = &cells[size_t(bin)];
-  const uint32_t leaf = tree.descend(p, [&](uint32_t n) {
-    const RrsCell& c = cells[size_t(n) * kDirectionBins + bin];
-    if (c.samples >= kMinSamples) best = &c;
-  });
+  const uint32_t leaf = tree.leafOf(p);
   key = leaf * kDirectionBins + uint32_t(bin);
-  return *best;
+  return cells[resolved.empty() ? size_t(bin) : resolved[key]];
+}
+
+void RrsState::resolve() {
+  // Parents come before their children: one pass in node order.
+  resolved.assign(cells.size(), 0);
+  for (size_t n = 0; n < tree.nodeCount(); ++n)
+    for (int b = 0; b < kDirectionBins; ++b) {
+      const size_t i = n * kDirectionBins + b;
+      resolved[i] = n == 0 || cells[i].samples >= kMinSamples
+                        ? uint32_t(i)
+                        : resolved[size_t(tree.parent(uint32_t(n))) * kDirectionBins + b];
+    }
 }
 
 size_t RrsState::bytes() const {
   return sizeof(*this) + cells.capacity() * sizeof(RrsCell) +
+         resolved.capacity() * sizeof(uint32_t) +
          pixelEstimate.capacity() * sizeof(vec3) + tree.nodeCount() * 12;
 }
 
@@ -225,6 +234,7 @@ void RrsLearner::rebuild(const std::vector<vec3>& mean, int spp) {
   next->stats.cameraSamples = pixels.samples;
   next->stats.raysPerSample = pixelCost;
   next->stats.relativeSecondMoment = samples > 0 ? squareError / samples : 0;
+  next->resolve();
   std::lock_guard lock(stateMutex_);
   state_ = std::move(next);
 }

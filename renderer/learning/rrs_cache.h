@@ -107,6 +107,10 @@ struct RrsState {
   int iteration = 0;      ///< 0: nothing learned yet (the fallback survival)
   SpatialTree tree;
   std::vector<RrsCell> cells;  ///< nodeCount() x kDirectionBins, internal nodes included
+  /// Per node and bin, the cell lookup() returns there: the deepest node on the way down whose
+  /// bin holds kMinSamples (the root's otherwise). Resolved once per iteration, so a lookup
+  /// walks the tree without reading the cells on the way.
+  std::vector<uint32_t> resolved;
   float imageFactor = 1.f;     ///< sqrt(C_px / V_px)
   int width = 0, height = 0;
   std::vector<vec3> pixelEstimate;  ///< width x height (empty in iteration 0)
@@ -125,6 +129,8 @@ struct RrsState {
     return pixelEstimate.empty() ? vec3(0.5f) : pixelEstimate[size_t(y) * width + x];
   }
   size_t bytes() const;
+  /// Fills `resolved` from `cells` and `tree`.
+  void resolve();
 };
 
 /// First sample index (relative to the render's first) of the iteration after the one that

@@ -313,6 +313,11 @@ SessionStats RenderSession::statsLocked() const {
   s.previewReady = ep.previewReady();
   s.previewBlock = ep.previewBlock;
   s.learnedIterations = ep.learnedIterations;
+  if (ep.learner) {
+    const std::shared_ptr<const learning::RrsState> st = ep.learner->state();
+    s.learnedNodes = st->tree.nodeCount();
+    s.learnedBytes = st->bytes();
+  }
   return s;
 }
 

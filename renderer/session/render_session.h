@@ -53,8 +53,10 @@ struct SessionStats {
   bool finished = false;  ///< target spp or time reached
   bool paused = false;
   bool previewReady = false;  ///< the preview film of this epoch is complete
-  /// Learned survival (`adrrs`, `ears`): the learning iterations completed (0: none yet).
+  /// Learned survival (`adrrs`, `ears`): the learning iterations completed (0: none yet), and
+  /// the size of the cache they built (nodes of its tree, bytes).
   int learnedIterations = 0;
+  uint64_t learnedNodes = 0, learnedBytes = 0;
   int previewBlock = 0;       ///< this epoch's preview block size (0: no preview)
 };
 

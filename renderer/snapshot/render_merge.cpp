@@ -22,7 +22,10 @@ const char* const kPerJob[] = {"paprsek.seconds",        "paprsek.cpu_seconds",
                                "paprsek.setting.seed",   "paprsek.setting.first-sample",
                                "paprsek.setting.spp",    "paprsek.setting.time",
                                "paprsek.setting.threads", "paprsek.partial_layers",
-                               "paprsek.target_relmse",  "paprsek.estimated_relmse"};
+                               "paprsek.target_relmse",  "paprsek.estimated_relmse",
+                               // a learned survival's cache: each job learned its own
+                               "paprsek.learned_iterations", "paprsek.learned_nodes",
+                               "paprsek.learned_bytes"};
 
 uint64_t attrU64(const RenderFile& f, const std::string& key, uint64_t fallback) {
   const std::string* v = f.image.attribute(key);

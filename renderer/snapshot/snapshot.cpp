@@ -61,6 +61,12 @@ Metadata renderMetadata(const Scene& scene, const RenderSettings& settings,
   // What `--lights auto` chose for this scene.
   if (settings.lights == LightSelection::Auto)
     m.emplace_back("paprsek.lights_resolved", name(resolveLightSelection(scene, settings.lights)));
+  // A learned survival's cache, as the render ended (learning/rrs_cache.h).
+  if (isLearned(settings.survival)) {
+    m.emplace_back("paprsek.learned_iterations", std::to_string(stats.learnedIterations));
+    m.emplace_back("paprsek.learned_nodes", std::to_string(stats.learnedNodes));
+    m.emplace_back("paprsek.learned_bytes", std::to_string(stats.learnedBytes));
+  }
   return m;
 }
 
