@@ -50,7 +50,12 @@ add_library(paprsek_renderer STATIC
   sampling/spherical_triangle.cpp
   sampling/warp.cpp
   scene/camera.cpp
+  scene/gltf_accessors.cpp
+  scene/gltf_file.cpp
   scene/gltf_loader.cpp
+  scene/gltf_materials.cpp
+  scene/gltf_meshes.cpp
+  scene/gltf_nodes.cpp
   scene/json_parse.cpp
   scene/scene.cpp
   scene/scene_embree.cpp

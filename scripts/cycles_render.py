@@ -131,8 +131,8 @@ def frame_bounds(scene, vfov_deg=40.0):
     world bounding box from the direction (0, 0.25, 1) (glTF, normalised), i.e. (0, -1, 0.25) in
     Blender, with +Y (glTF) up, a vertical field of view of 40 degrees, at the distance where
     the bounding sphere (half the box's diagonal) fills the field vertically.
-    The same rule as paprsek's GltfLoader::frameBounds (renderer/scene/gltf_loader.cpp on the
-    gltf branch): vfov 40, radius half the diagonal, distance radius / sin(20 degrees)."""
+    The same rule as paprsek's GltfReader::frameBounds (renderer/scene/gltf_nodes.cpp): vfov
+    40, radius half the diagonal, distance radius / sin(20 degrees)."""
     bpy.context.view_layer.update()  # the imported objects' matrix_world
     lo = mathutils.Vector((math.inf,) * 3)
     hi = mathutils.Vector((-math.inf,) * 3)

@@ -5,7 +5,7 @@
 // image-loading hook. Every problem is a SceneError naming the file, the JSON path or
 // accessor index, and the problem; nothing the file states is allocated before it has been
 // checked against what the file holds. What is read, what warns and what is ignored:
-// docs/scene-format.md, "glTF".
+// docs/scene-format.md, "glTF". The loader's files and what each owns: gltf_reader.h.
 #pragma once
 
 #include <glm/mat4x4.hpp>
