@@ -11,16 +11,13 @@ usage: measure_defaults.py [--time S] [--scale F] [--out FILE.md] [--scenes a.js
 """
 import argparse
 import os
-import subprocess
 import sys
 import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from exr_read import read_exr  # noqa: E402
-
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-PAPRSEK = os.path.join(ROOT, "build", "app", "paprsek")
+from measure.common import ROOT, run, two_seed_variance  # noqa: E402
 
 # (scene, width, height): small enough for a few seconds per render to mean something.
 SCENES = [
@@ -48,10 +45,9 @@ CONFIGS = [
 
 
 def render(scene, w, h, flags, seed, seconds, out):
-    cmd = [PAPRSEK, "render", os.path.join(ROOT, scene), "--time", str(seconds), "--seed",
-           str(seed), "--threads", "2", "--width", str(w), "--height", str(h), "--quiet",
-           "-o", out] + flags.split()
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    run(["render", os.path.join(ROOT, scene), "--time", str(seconds), "--seed", str(seed),
+         "--threads", "2", "--width", str(w), "--height", str(h), "--quiet", "-o", out]
+        + flags.split())
     img = read_exr(out)
     r, g, b = img.rgb()
     spp = img.attributes.get("paprsek.spp", "?")
@@ -92,8 +88,7 @@ def main():
         var = {}
         for name, _ in configs:
             (pa, sa, ca), (pb, sb, cb) = renders[name]
-            # relMSE's weighting (metrics/error_metrics.h): d^2 / (ref^2 + 0.01) per pixel.
-            v = sum((pa[i] - pb[i]) ** 2 / (2 * (ref[i] * ref[i] + 0.01)) for i in range(n)) / n
+            v = two_seed_variance(pa, pb, ref)
             var[name] = (v, v * (ca + cb) / 2, sa)
         base = var[configs[0][0]][1]
         rows.append((scene, {k: (v[0], base / v[1] if v[1] > 0 else float("inf"), v[2])

@@ -15,7 +15,8 @@ import os
 import sys
 import time
 
-import measure_samplers as ms
+from measure import common
+from measure import samplers as ms
 
 RES = (64, 64)
 SEEDS = 24 if not ms.QUICK else 4
@@ -119,12 +120,12 @@ def doc(rows, started, load0, load1, binary):
 if __name__ == "__main__":
     os.makedirs(ms.OUT, exist_ok=True)
     started = time.strftime("%Y-%m-%d %H:%M", time.gmtime())
-    load0, binary = ms.loadavg(), ms.binary_info()
+    load0, binary = common.loadavg(), common.binary_info()
     saved = os.path.join(ms.OUT, "depths-quick.json" if ms.QUICK else "depths.json")
     if "--doc-only" in sys.argv:  # the doc again from the saved figures, no rendering
         r = json.load(open(saved))
     else:
         r = {"rows": measure(), "started": started, "load0": load0, "binary": binary}
-        r["load1"] = ms.loadavg()
+        r["load1"] = common.loadavg()
         json.dump(r, open(saved, "w"), indent=1)
     doc(r["rows"], r["started"], r["load0"], r["load1"], r["binary"])

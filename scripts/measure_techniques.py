@@ -24,6 +24,7 @@ import subprocess
 import sys
 import time
 
+from measure.common import progress_figures
 from pinhole import Pinhole
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -50,19 +51,6 @@ def render(scene, out, flags):
     """Returns (seconds, Msamples/s, Mrays/s) from the render's final progress line."""
     _, err, _ = run(["render", scene, "-o", out] + flags)
     return progress_figures(err)
-
-
-def progress_figures(stderr):
-    """(seconds, Msamples/s, Mrays/s) of the last progress line `paprsek render` printed."""
-    line = [l for l in stderr.splitlines() if l.startswith("spp ")][-1]
-    m = re.search(r"\| ([0-9.]+) Msamples/s \| ([0-9.]+) Mrays/s \| (.*?)( \||$)", line)
-    secs = m.group(3).strip()
-    if secs.endswith(" s"):
-        seconds = float(secs[:-2])
-    else:
-        mm = re.match(r"(\d+)m (\d+)s", secs)
-        seconds = 60 * int(mm.group(1)) + int(mm.group(2))
-    return seconds, float(m.group(1)), float(m.group(2))
 
 
 def reference(scene, out, n, flags):
