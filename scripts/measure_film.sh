@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The film's cost at high resolutions (docs/performance.md's "High resolutions" table): for each size,
+# The film's cost at high resolutions (docs/measurements/performance/high-resolutions.md): for each size,
 # `paprsek render` of the default scene at 1 spp on all cores, and per run
 #   render s    rendering time (the samples over the progress line's final rate)
 #   process s   the whole process, wall clock (scene load, film, rendering, EXR and PNG)

@@ -33,7 +33,7 @@ unsigned parseLayers(const std::string& text);
 /// `--exr-compression`; throws UsageError.
 ExrCompression parseCompression(const std::string& text);
 /// The EXR compression when none is given: RLE, lossless and about 4x faster than ZIP for
-/// 10-25 % more bytes on renders (docs/performance.md, "High resolutions").
+/// 10-25 % more bytes on renders (docs/measurements/performance/high-resolutions.md).
 inline constexpr ExrCompression kDefaultCompression = ExrCompression::Rle;
 
 /// A PNG of a film written from the bands of writeFilmExr, tone mapped and compressed on a

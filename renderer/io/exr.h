@@ -27,8 +27,9 @@ struct ExrImage {
 };
 
 /// Lossless compressions for writing. ZIP is the smallest and the slowest; RLE compresses a
-/// render's floats nearly as well at a fraction of the time (docs/performance.md, "High
-/// resolutions"). Chunks compress in parallel on OpenEXR's thread pool (all cores).
+/// render's floats nearly as well at a fraction of the time
+/// (docs/measurements/performance/high-resolutions.md). Chunks compress in parallel on
+/// OpenEXR's thread pool (all cores).
 enum class ExrCompression { Zip, Zips, Piz, Rle, None };
 const char* name(ExrCompression c);
 /// Parses "zip", "zips", "piz", "rle" or "none"; false for anything else.

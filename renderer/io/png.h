@@ -24,7 +24,7 @@ void writePngRgb8(const std::string& path, int width, int height,
 /// A PNG written as its rows arrive: rows go in top to bottom, commit() completes the file
 /// and renames it into place (atomic_file.h); destroyed uncommitted, it leaves nothing.
 /// zlib level 1 and the Sub filter: at 2048 x 2048 about 5x faster than stb_image_write's
-/// best and within 10-20 % of its size (docs/performance.md, "High resolutions").
+/// best and within 10-20 % of its size (docs/measurements/performance/high-resolutions.md).
 /// Throws IoError.
 class PngStream {
  public:

@@ -2,7 +2,7 @@
 // (benchmarks/tracer_vs_embree.cpp). A thread that installs a recorder gets every ray its
 // calls of Scene::intersect and Scene::occluded trace appended to it; other threads are not
 // affected. When no recorder is installed the cost is one thread-local load and a branch per
-// ray (measured in docs/performance.md, "Benchmarks").
+// ray (measured in docs/measurements/performance/tracer-vs-embree.md, "Method").
 #pragma once
 
 #include <cstdint>
