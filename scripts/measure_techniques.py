@@ -24,7 +24,7 @@ import subprocess
 import sys
 import time
 
-from measure.common import progress_figures
+from measure.common import loadavg, progress_figures, provenance
 from pinhole import Pinhole
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -33,6 +33,8 @@ OUT = os.path.join(ROOT, "out", "measure")
 DOCS = os.path.join(ROOT, "docs", "measurements")
 QUICK = "--quick" in sys.argv
 ROUNDS = int(sys.argv[sys.argv.index("--rounds") + 1]) if "--rounds" in sys.argv else 1
+# When this run started and the load then, for the reports' opening line.
+STARTED, LOAD0 = time.strftime("%Y-%m-%d %H:%M", time.gmtime()), loadavg()
 
 
 def spp(n):
@@ -112,15 +114,21 @@ def veach():
         img = os.path.join(OUT, f"veach-{m}-{t:.1f}s.exr")
         render(scene, img, res + ["--time", f"{t:.2f}", "--direct", m, "--seed", str(i + 11)])
         eq_time[m] = compare_regions(img, ref, regions)
-    lines = [
-        "# Veach MIS: direct-lighting techniques per plate x light region",
-        "",
+    # Results first, then how they were measured.
+    method = [
         f"384 x 256, direct light only (`--max-depth 1`, as in the figure), reference {spp(8192)}",
         f"spp (MIS); renders at {n} spp each and at the time",
         f"MIS took for {n} spp ({t:.1f} s); relMSE (tev's definition) inside each of the 16",
         "regions of `assets/regions/veach-mis.json` (plate 1 is the roughest, alpha 0.09; plate 4",
         "the sharpest, alpha 0.0025; light 1 is the smallest, r = 0.033; light 4 the largest,",
         "r = 0.9). Bold: the best of the three. Produced by `scripts/measure_techniques.py veach`.",
+    ]
+    lines = [
+        "# Veach MIS: direct-lighting techniques per plate x light region",
+        "",
+        "## Results",
+        "",
+        provenance("python3 scripts/measure_techniques.py veach", STARTED, LOAD0),
         "",
         "| region | bsdf (equal spp) | light | mis | bsdf (equal time) | light | mis |",
         "|---|---|---|---|---|---|---|",
@@ -136,7 +144,7 @@ def veach():
     for m in modes:
         s = speed[m]
         lines.append(f"| {m} | {s[0]:.2f} | {s[1]:.2f} | {s[2]:.2f} |")
-    write("veach-mis.md", lines)
+    write("veach-mis.md", lines + ["", "## Method", ""] + method)
 
 
 LIGHT_SCENES = [
@@ -165,17 +173,17 @@ LIGHT_STRATEGIES = {
 
 def lights():
     t = 10.0 if not QUICK else 2.0
+    # The results, then the notes kept below the marker: the conclusion, and the method (what
+    # the strategies are, the rounds and seeds, the references).
     lines = [
         "# Many lights: light-selection strategies at equal time",
         "",
-        f"MIS, 2 threads, {t:.0f} s each, against a reference rendered with `--lights tree` (the",
-        "reference's own noise is part of every relMSE). Efficiency = 1 / (relMSE x seconds).",
-        "`uniform`, `power` and `tree` pick among emitters (each triangle of a mesh light is one);",
-        "`all` and `heuristic`'s first vertices shoot one ray per light (a mesh is one light).",
-        "`tree` weighs a GGX receiver's nodes by its lobe, `tree-cosine` by the cosine alone",
-        "(`--tree-importance`).",
-        f"Produced by `scripts/measure_techniques.py{f' --rounds {ROUNDS}' if ROUNDS > 1 else ''} lights`"
-        " (scenes: `scripts/make_many_lights_scene.py`).",
+        "## Results",
+        "",
+        provenance(f"python3 scripts/measure_techniques.py{f' --rounds {ROUNDS}' if ROUNDS > 1 else ''} lights",
+                   STARTED, LOAD0),
+        f"MIS, 2 threads, {t:.0f} s each. Scenes: `scripts/make_many_lights_scene.py`; how they were "
+        "measured: [Method](#method).",
         "",
     ]
     for name, desc, (w, h), nref in LIGHT_SCENES:
@@ -203,7 +211,7 @@ def lights():
         vs = {ls: sorted(a[5] / b[5] for a, b in zip(runs[ls], runs["power"])) for ls in LIGHT_STRATEGIES}
         ratios = vs["tree"]
         lines += [
-            f"## `{name}.json`: {desc}",
+            f"### `{name}.json`: {desc}",
             "",
             f"{w} x {h}; reference {spp(nref)} spp."
             + (f" Medians of {ROUNDS} interleaved rounds (`vs power`: the median of the rounds' ratios);"
@@ -250,14 +258,20 @@ def env():
     regions, names = env_regions()
     res = ["--width", "320", "--height", "160", "--max-depth", "1"]  # direct light, as in the figures
     modes = ["bsdf", "map", "mis"]
-    lines = [
-        "# Environment maps: BSDF vs map importance sampling vs MIS (lecture figures 5-8)",
-        "",
+    # Results first, then how they were measured.
+    method = [
         f"The figure 5-8 scenes (`assets/scenes/env-*.json`: a diffuse sphere, GGX spheres of",
         "alpha 0.3, 0.1 and 0.02, a diffuse ground) at 320 x 160, direct light only (`--max-depth 1`),",
         "300 spp per technique, against a",
         f"reference of {spp(4096)} spp (MIS); relMSE inside each surface's region. Bold: the best.",
         "Produced by `scripts/measure_techniques.py env`.",
+    ]
+    lines = [
+        "# Environment maps: BSDF vs map importance sampling vs MIS (lecture figures 5-8)",
+        "",
+        "## Results",
+        "",
+        provenance("python3 scripts/measure_techniques.py env", STARTED, LOAD0),
         "",
     ]
     for e in ["studio", "courtyard", "city"]:
@@ -269,7 +283,7 @@ def env():
             img = os.path.join(OUT, f"env-{e}-{m}.exr")
             speed[m] = render(scene, img, res + ["--spp", str(spp(300)), "--env-sampling", m, "--seed", str(i + 1)])
             results[m] = compare_regions(img, ref, regions)
-        lines += [f"## {e}", "", "| surface | bsdf | map | mis | mis / best |", "|---|---|---|---|---|"]
+        lines += [f"### {e}", "", "| surface | bsdf | map | mis | mis / best |", "|---|---|---|---|---|"]
         for r in names + ["whole image"]:
             vals = [results[m][0][r] if r in results[m][0] else results[m][1] for m in modes]
             lines.append(f"| {r} | " + " | ".join(best_marks(vals)) + f" | {vals[2] / min(vals):.2f} |")
@@ -278,7 +292,7 @@ def env():
             s = speed[m]
             lines.append(f"| {m} | {s[0]:.2f} | {s[1]:.2f} | {s[2]:.2f} |")
         lines.append("")
-    write("environment.md", lines)
+    write("environment.md", lines + ["## Method", ""] + method)
 
 
 def write(name, lines):

@@ -115,3 +115,11 @@ def binary_info():
                           text=True).stdout.strip()
     return t, head
 
+
+def provenance(command, started, load0):
+    """The line a report opens with: when (UTC), on what machine and load, with which binary
+    and commit, and the command that reruns it."""
+    built, head = binary_info()
+    return (f"Date: {started} (UTC). Machine: {machine()}, load average {load0} at the start. "
+            f"Binary: {binary_name()} built at {built} (UTC; HEAD {head or 'unknown'}). "
+            f"Rerun: `{command}`.")
