@@ -70,14 +70,15 @@ def doc(rows, started, load0, load1, binary):
     # The one-bounce indirect light's error alone: depth 2's less depth 1's (the two parts are
     # independent estimates, so their squared errors add).
     ind1 = {s: d2[s][0] - d1[s][0] for s in d1}
-    lines = ["# Samplers by path depth: where sobol's gain goes", "",
+    # Results (the table and what it says), then how they were measured.
+    method = [f"Cornell box {w} x {h}, {SPP} spp, `--threads 2`. Each row: the mean relMSE over {SEEDS} "
+              f"seeds (100...) with its standard error, against a {REF_SPP}-spp sobol reference of the "
+              "same configuration (the fixed depths each have their own; the roulette rows share one of the "
+              "full paths, which roulette does not change in expectation)."]
+    lines = ["# Samplers by path depth: where sobol's gain goes", "", "## Results", "",
              f"Date: {started} (UTC). Machine: 2-core VM, load average {load0} at the start and {load1} "
              f"at the end. Binary built at {binary[0]} (HEAD {binary[1]}). Produced by "
              "`scripts/measure_depths.py`; see [sampling.md](sampling.md) for the samplers.", "",
-             f"Cornell box {w} x {h}, {SPP} spp, `--threads 2`. Each row: the mean relMSE over {SEEDS} "
-             f"seeds (100...) with its standard error, against a {REF_SPP}-spp sobol reference of the "
-             "same configuration (the fixed depths each have their own; the roulette rows share one of the "
-             "full paths, which roulette does not change in expectation).", "",
              "| paths | independent | sobol | independent / sobol |", "|---|---|---|---|"]
     for name, got, r, se in rows:
         lines.append(f"| {name} | {ms.fmt(got['independent'][0])} +- {ms.fmt(got['independent'][1])} | "
@@ -109,7 +110,8 @@ def doc(rows, started, load0, load1, binary):
               "dimension and discontinuities bound what a scrambled low-discrepancy sequence gains at "
               "64 spp. It is reached at lower resolutions, where the 2D, well-stratified variation "
               "within a pixel is a larger part of the error (3.3x at 32 x 32, section 7 of sampling.md), "
-              "and falls at higher ones (2.2x at 128 x 128, section 1).", ""]
+              "and falls at higher ones (2.2x at 128 x 128, section 1).", "",
+              "## Method", ""] + method + [""]
     path = os.path.join(ms.DOCS, "sampling-depth.md")
     with open(path + ".tmp", "w") as f:
         f.write("\n".join(lines))

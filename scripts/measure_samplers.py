@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Measures the samplers (issue 12 item 5) with paprsek's own commands and writes
-docs/measurements/sampling.md and the images in docs/measurements/sampling/:
+docs/measurements/sampling.md (results first, then each section's method) and, in
+docs/measurements/sampling/, the images and section 1's full table (relmse.md):
 
   1. relMSE of independent / sobol / zsobol / correlated against a long reference at 16, 64, 256
      and 1024 spp on six scene configurations, and the least-squares log-log slope;

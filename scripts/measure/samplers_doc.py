@@ -1,10 +1,29 @@
-"""docs/measurements/sampling.md from the figures of measure/samplers.py (a run's, or the ones
-scripts/measure_samplers.py saved)."""
+"""docs/measurements/sampling.md (and sampling/relmse.md, section 1's full table) from the figures
+of measure/samplers.py (a run's, or the ones scripts/measure_samplers.py saved): the results
+first, the goals and then each section's tables, then each section's method."""
 import math
 import os
 
 from measure.common import TIMES, binary_name, built_after, fmt, machine
-from measure.samplers import DOCS, QUICK, REF_SEED, SAMPLERS, SPPS, ratio_se, ref_path, spp
+from measure.samplers import DOCS, IMAGES, QUICK, REF_SEED, SAMPLERS, SPPS, ratio_se, ref_path, spp
+
+
+SECTIONS = range(1, 8)
+TITLES = {1: "1. relMSE against spp", 2: "2. Samples per second", 3: "3. Time to independent's error",
+          4: "4. Light sampling (`--light-sampling area|solid-angle|auto`)", 5: "5. Images",
+          6: "6. Where Russian roulette starts (`--rr-start`)", 7: "7. Expected relMSE: the mean over seeds"}
+METHOD_TITLES = {1: "Section 1: relMSE against spp", 2: "Section 2: samples per second",
+                 3: "Section 3: time to independent's error", 4: "Section 4: light sampling",
+                 5: "Section 5: the images' error structure", 6: "Section 6: where roulette starts",
+                 7: "Section 7: the mean over seeds"}
+HEAD_RESULTS = ("Each section's method (what its tables hold and how they were measured) is under "
+                "[Method](#method), by the same number; the full relMSE table of section 1 is in "
+                "[sampling/relmse.md](sampling/relmse.md).")
+# docs/measurements/sampling/relmse.md: section 1's table of every configuration and sampler.
+TABLE1_HEAD = ["# Samplers: relMSE against spp, every configuration and sampler", "",
+               "The full table of section 1 of [sampling.md](../sampling.md) (its date, machine, binary "
+               "and method are there): relMSE of the whole image against the reference, and the "
+               "least-squares slope of log relMSE against log spp.", ""]
 
 
 # Written after looking at the images (they do not depend on --quick: 1, 2 and 4 spp, seed 5).
@@ -31,7 +50,11 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rstart=None
     own (`--speed-only`), its time, load and binary; `saved_binary_name`: the binary as the saved
     run named it (partial reruns may use another)."""
     got, med, nspd, cpu = spd
-    lines = [
+    # The report's blocks: the head (when, where, which binary, the command), then the results
+    # of each section and the goals, then each section's method; assembled at the end.
+    res = {k: [] for k in SECTIONS}
+    met = {k: [] for k in SECTIONS}
+    lines = head = [
         "# Samplers: independent, sobol, zsobol, correlated (issue 12 item 5)",
         "",
     ]
@@ -57,9 +80,9 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rstart=None
         f"{TIMES['references'] / 60:.1f} min; other renders {TIMES['renders'] / 60:.1f} min; merges and compares",
         f"{(TIMES.get('merges', 0) + TIMES.get('compares', 0)) / 60:.1f} min). The references were rendered once",
         "before (wall seconds, each on the 2 busy cores): " + ref_seconds(conv) + ".",
-        "",
-        "## 1. relMSE against spp",
-        "",
+    ]
+    lines = met[1]
+    lines += [
         "relMSE (tev's definition, `paprsek compare`) of the whole image against a reference rendered",
         f"with `paprsek reference SCENE --spp N --sampler sobol --seed {REF_SEED}`; the measured renders use",
         "other seeds (one per scene and sampler). The 16-, 64-, 256- and 1024-spp images of independent,",
@@ -70,15 +93,16 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rstart=None
         "Resolutions are a quarter of the pixels of the issue's suggestion (so that the references",
         "fit the time budget on this machine): Cornell 128 x 128, Veach 192 x 128, env-courtyard",
         "160 x 80, many-lights 160 x 100.",
-        "",
     ]
     counts = [spp(n) for n in SPPS]
+    lines = table1 = list(TABLE1_HEAD)
     lines += ["| scene | sampler | " + " | ".join(f"{n} spp" for n in counts) + " | slope |",
               "|---|---|" + "---|" * len(counts) + "---|"]
     for key, r in conv.items():
         for s in SAMPLERS:
             p = r["per"][s]
             lines.append(f"| {key} | {s} | " + " | ".join(fmt(v) for v in p["rel"]) + f" | {p['fit'][1]:.2f} |")
+    lines = met[1]
     lines += ["", "Reference noise: `paprsek compare` estimates the relMSE the reference's own noise adds from",
               "its per-pixel sample variance, as if its samples were independent. For a sobol reference",
               "this overstates its noise (sobol's error falls faster than 1/N). Share of the measured",
@@ -98,9 +122,8 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rstart=None
               "slopes at the high counts."]
     nonmono = [f"{key} {s} ({', '.join(fmt(v) for v in r['per'][s]['rel'])})" for key, r in conv.items()
                for s in SAMPLERS if any(b >= a for a, b in zip(r["per"][s]["rel"], r["per"][s]["rel"][1:]))]
-    lines += ["", "relMSE not falling at every step: " + ("; ".join(nonmono) if nonmono else "none") + "."]
-
-    lines += ["", f"Ratios of relMSE at {counts[1]} and {counts[-1]} spp:", "",
+    lines = res[1]
+    lines += [f"Ratios of relMSE at {counts[1]} and {counts[-1]} spp:", "",
               f"| scene | sobol / independent ({counts[1]}) | ({counts[-1]}) | zsobol / sobol ({counts[1]}) | ({counts[-1]}) "
               f"| correlated / independent ({counts[1]}) | ({counts[-1]}) |",
               "|---|---|---|---|---|---|---|"]
@@ -114,15 +137,17 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rstart=None
         rr = ratios[key]
         lines.append(f"| {key} | {rr['si'][1]:.3f} | {rr['si'][3]:.3f} | {rr['zs'][1]:.3f} | {rr['zs'][3]:.3f} "
                      f"| {rr['ci'][1]:.3f} | {rr['ci'][3]:.3f} |")
+    lines += ["", "relMSE not falling at every step: " + ("; ".join(nonmono) if nonmono else "none") + "."]
 
     nr = len(got["independent"])
     runs = " / ".join(str(i + 1) for i in range(nr))
-    lines += ["", "## 2. Samples per second", "",
-              f"Cornell box at its own 512 x 512, {nspd} spp, `--threads 2`; the four samplers run in turn, {nr}",
+    lines = met[2]
+    lines += [f"Cornell box at its own 512 x 512, {nspd} spp, `--threads 2`; the four samplers run in turn, {nr}",
               "rounds. Wall clock: Msamples/s from each render's final progress line. CPU: samples over",
               "the process's user + system CPU seconds (scene load included), which the other jobs on",
               f"the machine change less than the wall-clock figure. Medians of the {nr}; the last column is the",
               "median of the rounds' own ratios (a round's renders ran minutes apart at most)."]
+    lines = res[2]
     if speed_info:
         lines += ["", f"Measured again on its own (`--speed-only`) at {speed_info['started']} (UTC), load average "
                   f"{speed_info['load0']} before and {speed_info['load1']} after, with the binary built at "
@@ -141,14 +166,15 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rstart=None
                      f"| {' / '.join(f'{x:.3f}' for x in c)} | {cpu[s]:.3f} | {cpu[s] / cpu['independent']:.3f} "
                      f"| {per[len(per) // 2]:.3f} |")
 
-    lines += ["", "## 3. Time to independent's error", "",
-              f"From each sampler's fit in section 1: the spp at which it reaches the relMSE of independent's fit",
+    lines = met[3]
+    lines += [f"From each sampler's fit in section 1: the spp at which it reaches the relMSE of independent's fit",
               f"at {counts[-1]} spp, and that spp divided by its samples/s, relative to independent. Samples/s:",
               "for the Cornell box rows, the medians of section 2 (512 x 512, per CPU second and wall clock) and the",
               "speed of the convergence renders themselves (all their samples over all their seconds, one run",
               "each, on the busy machine); for the other scenes the latter only. spp outside",
-              f"[{counts[0]}, {counts[-1]}] are extrapolated along the fit (marked *).", "",
-              "| scene | speeds from | " + " | ".join(f"{s}: spp, time ratio" for s in SAMPLERS) + " |",
+              f"[{counts[0]}, {counts[-1]}] are extrapolated along the fit (marked *)."]
+    lines = res[3]
+    lines += ["| scene | speeds from | " + " | ".join(f"{s}: spp, time ratio" for s in SAMPLERS) + " |",
               "|---|---|" + "---|" * len(SAMPLERS)]
     tte = {}
     for key, r in conv.items():
@@ -168,7 +194,7 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rstart=None
                 cells.append(f"{need[s]:.0f}{mark}, {tr[s]:.3f}")
             lines.append(f"| {key} | {name} | " + " | ".join(cells) + " |")
 
-    lines += ["", "## 4. Light sampling (`--light-sampling area|solid-angle|auto`)", ""]
+    lines = res[4]
     if "skip" in light:
         lines += ["Skipped: " + light["skip"]]
     else:
@@ -176,15 +202,15 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rstart=None
         px = light["pix"]
         if "binary" in light:
             lines += [f"Measured with the binary built at {light['binary'][0]} (HEAD {light['binary'][1]}), "
-                      "after the rest of this page.", ""]
-        lines += [f"Cornell box {w} x {h}, {light['n']} spp, against the section-1 references (area sampling;",
+                      "after the rest of this page."]
+        met[4] += [f"Cornell box {w} x {h}, {light['n']} spp, against the section-1 references (area sampling;",
                   "the three modes are unbiased, so they share the reference). Ceiling region: the image box",
                   f"{light['box']} (fractions; pixels x {px[0]}..{px[2]}, y {px[1]}..{px[3]}): the ceiling from 100 units",
                   "in front of the light to the back wall and 100 units either side of it, and the top 100",
                   "units of the back wall. It is where points are nearest the light, where area and",
                   "solid-angle sampling differ most. The ceiling is in the light's plane, so it gets no direct",
-                  "light; in the direct-only rows the box's error comes from the back wall and the light.", "",
-                  "| paths | sampler | light sampling | relMSE whole image | relMSE ceiling | Msamples/s |",
+                  "light; in the direct-only rows the box's error comes from the back wall and the light."]
+        lines += ["", "| paths | sampler | light sampling | relMSE whole image | relMSE ceiling | Msamples/s |",
                   "|---|---|---|---|---|---|"]
         for row in light["rows"]:
             if row[0] == "large-emitter":
@@ -201,8 +227,8 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rstart=None
             for row in large:
                 lines.append(f"| {row[1]} | {row[2]} | {fmt(row[3])} | {row[5]:.2f} |")
 
-    lines += ["", "## 5. Images", "",
-              "Cornell box 256 x 256 at 1, 2 and 4 spp (rows, top to bottom); columns left to right:",
+    lines = res[5]
+    lines += ["Cornell box 256 x 256 at 1, 2 and 4 spp (rows, top to bottom); columns left to right:",
               "independent, sobol, zsobol (`--sampler-spp` = the spp), correlated. Seed 5.", "",
               "![1, 2, 4 spp per sampler](sampling/cornell-1-2-4spp.png)", ""]
     if imgs["error_png"]:
@@ -211,13 +237,13 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rstart=None
                   "the 4-spp images: " + ", ".join(f"{s} {fmt(imgs['err4'][s])}" for s in SAMPLERS) + ".", "",
                   "![relative squared error at 4 spp](sampling/cornell-error-4spp.png)", ""]
     st = imgs["structure"]
-    lines += ["Error structure, from the 8-bit PNGs: for each sampler and spp a second render with seed 6;",
+    met[5] += ["Error structure, from the 8-bit PNGs: for each sampler and spp a second render with seed 6;",
               "of the luminance difference of the two (which has the error's spatial structure, without",
               "the reference and without the tone curve's bias): the correlation of horizontal and",
               "vertical neighbours, and the variance of its 4 x 4-pixel block means times 16 over its",
               "variance. Independent pixels give 0 and 1; blue noise gives below 0 and below 1; clumped",
-              "error above. (8-bit values clip at 255, which caps bright outliers equally for all.)", "",
-              "| sampler | neighbour correlation 1 spp | 2 spp | 4 spp | 4 x 4 block variance ratio 1 spp | 2 spp | 4 spp |",
+              "error above. (8-bit values clip at 255, which caps bright outliers equally for all.)"]
+    lines += ["| sampler | neighbour correlation 1 spp | 2 spp | 4 spp | 4 x 4 block variance ratio 1 spp | 2 spp | 4 spp |",
               "|---|---|---|---|---|---|---|"]
     for s in SAMPLERS:
         v = [st[f"{s} {n}"] for n in [1, 2, 4]]
@@ -226,14 +252,14 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rstart=None
     lines += [""] + OBSERVED
 
     if rstart:
-        lines += ["", "## 6. Where Russian roulette starts (`--rr-start`)", "",
-                  f"The default sampler (sobol), albedo roulette, {rstart['n']} spp, mean relMSE of two seeds against the",
+        met[6] += [f"The default sampler (sobol), albedo roulette, {rstart['n']} spp, mean relMSE of two seeds against the",
                   "section-1 references (roulette is unbiased wherever it starts: one reference serves",
                   "all), and the work per sample in instructions of the render workers (callgrind, 1",
                   "thread, 4 spp: the machine's other jobs do not change it). Efficiency 1 / (relMSE x",
                   "instructions per sample), relative to `--rr-start 1`, the lecture's (roulette from the",
-                  "first hit).", "",
-                  "| scene | rr-start | relMSE | instructions per sample | efficiency / rr-start 1 |",
+                  "first hit)."]
+        lines = res[6]
+        lines += ["| scene | rr-start | relMSE | instructions per sample | efficiency / rr-start 1 |",
                   "|---|---|---|---|---|"]
         base = {}
         for key, st, rel, ins in rstart["rows"]:
@@ -251,13 +277,13 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rstart=None
     seeds = (rstart or {}).get("seeds")
     if seeds:
         g = {k: tuple(v) for k, v in seeds["got"].items()}
-        lines += ["", "## 7. Expected relMSE: the mean over seeds", "",
-                  f"One image's relMSE is one draw; with `correlated` (one error shared by all pixels) and",
+        met[7] += [f"One image's relMSE is one draw; with `correlated` (one error shared by all pixels) and",
                   f"`zsobol` (neighbours' errors anti-correlated) it scatters widely between seeds. The mean",
                   f"over {seeds['n']} seeds of the Cornell box at {seeds['res'][0]} x {seeds['res'][1]}, "
                   f"path tracing, {seeds['spp']} spp, the defaults otherwise",
-                  "(`--seed 1000...`), against a 16384-spp sobol reference, with the standard error of the mean:", "",
-                  "| sampler | mean relMSE | standard error |", "|---|---|---|"]
+                  "(`--seed 1000...`), against a 16384-spp sobol reference, with the standard error of the mean:"]
+        lines = res[7]
+        lines += ["| sampler | mean relMSE | standard error |", "|---|---|---|"]
         for smp in SAMPLERS:
             lines.append(f"| {smp} | {fmt(g[smp][0])} | {fmt(g[smp][1])} |")
         zs, zse = ratio_se(g["zsobol"], g["sobol"])
@@ -266,7 +292,7 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rstart=None
         lines += ["", f"zsobol / sobol {zs:.3f} +- {zse:.3f}; correlated / independent {ci:.3f} +- {cse:.3f}; "
                       f"sobol / independent {si:.3f} +- {sse:.3f}."]
 
-    lines += ["", "## Goals", ""]
+    lines = goals = []
     cd, cf = ratios["cornell-direct"], ratios["cornell"]
     p = conv["cornell-direct"]["per"]["sobol"]
     end_slope = math.log(p["rel"][3] / p["rel"][0]) / math.log(counts[3] / counts[0])
@@ -335,10 +361,31 @@ def doc(conv, spd, light, imgs, started, wall, load0, load1, binary, rstart=None
               "  [sampling-depth.md](sampling-depth.md) (`scripts/measure_depths.py`) splits the gain by",
               "  path depth and roulette start: 14x with direct light only, 2.2x on the one-bounce",
               "  indirect light (a discontinuous 4D integrand), 2.6x on full paths at 64 x 64."]
-    os.makedirs(DOCS, exist_ok=True)
+    # Results first (the goals, then each section's tables), then each section's method.
+    out = head + ["", HEAD_RESULTS, "", "## Results", "", "### Goals", ""] + goals + [""]
+    for k in SECTIONS:
+        if strip(res[k]):
+            out += ["### " + TITLES[k], ""] + strip(res[k]) + [""]
+    out += ["## Method", ""]
+    for k in SECTIONS:
+        if strip(met[k]):
+            out += ["### " + METHOD_TITLES[k], ""] + strip(met[k]) + [""]
+    os.makedirs(IMAGES, exist_ok=True)
     with open(os.path.join(DOCS, "sampling.md"), "w") as f:
-        f.write("\n".join(lines) + "\n")
-    print("wrote docs/measurements/sampling.md")
+        f.write("\n".join(out[:-1]) + "\n")
+    with open(os.path.join(IMAGES, "relmse.md"), "w") as f:
+        f.write("\n".join(table1) + "\n")
+    print("wrote docs/measurements/sampling.md and sampling/relmse.md")
+
+
+def strip(block):
+    """A block without its leading and trailing empty lines."""
+    a, b = 0, len(block)
+    while a < b and block[a] == "":
+        a += 1
+    while b > a and block[b - 1] == "":
+        b -= 1
+    return block[a:b]
 
 
 def ref_seconds(conv):
