@@ -68,7 +68,8 @@ def pair_variance(a, b, ref):
     return sum((a[i] - b[i]) ** 2 / (2 * (ref[i] * ref[i] + 0.01)) for i in range(n)) / n
 
 
-def efficiency_table(scenes, seconds, tmp):
+def efficiency_table(scenes, seconds, tmp, configs=None):
+    configs = configs or CONFIGS
     lines = ["| scene | configuration | efficiency | relative variance | spp | rays / sample "
              "| ns / ray | learned: iterations, nodes, KiB |", "|---|---|---:|---:|---:|---:|---:|---|"]
     for scene, w, h in scenes:
@@ -76,14 +77,14 @@ def efficiency_table(scenes, seconds, tmp):
         # Seed by seed through the configurations, so that a change in the machine's load
         # spreads over all of them.
         for seed in (1, 2):
-            for name, flags in CONFIGS:
+            for name, flags in configs:
                 out = os.path.join(tmp, f"eff-{os.path.basename(scene)}-{len(runs)}-{seed}.exr")
                 runs.setdefault(name, []).append(render(scene, w, h, flags, seed, out, seconds))
         n = w * h
-        ref = [sum(runs[c][s]["lum"][i] for c, _ in CONFIGS for s in (0, 1)) / (2 * len(CONFIGS))
+        ref = [sum(runs[c][s]["lum"][i] for c, _ in configs for s in (0, 1)) / (2 * len(configs))
                for i in range(n)]
         base = None
-        for name, _ in CONFIGS:
+        for name, _ in configs:
             a, b = runs[name]
             v = pair_variance(a["lum"], b["lum"], ref)
             cost = v * (a["cpu"] + b["cpu"]) / 2
@@ -128,7 +129,17 @@ def main():
     ap.add_argument("--curve", default="assets/scenes/cornell-box.json",
                     help="scene of the learning curve ('' for none)")
     ap.add_argument("--out", default="", help="also write the tables here (Markdown)")
+    ap.add_argument("--goal", action="store_true",
+                    help="the issue's goal form instead: today and ears, 10 s, the Cornell box "
+                         "at 512 x 512 and the rooms at their own resolution")
     a = ap.parse_args()
+    if a.goal:
+        tmp = tempfile.mkdtemp(prefix="survival-goal-")
+        lines = efficiency_table([("assets/scenes/cornell-box.json", 512, 512),
+                                  ("assets/scenes/many-lights-rooms.json", 480, 300)], 10.0, tmp,
+                                 [CONFIGS[0], CONFIGS[3]])
+        print("\n".join(lines))
+        return
     scenes = SCENES
     if a.scenes:
         keep = a.scenes.split(",")

@@ -216,6 +216,9 @@ void RrsLearner::rebuild(const std::vector<vec3>& mean, int spp) {
 
   // sqrt(C_px / V_px).
   double squareError = pixels.squareError, samples = pixels.errorSamples;
+  for (const double e : pixels.largest)
+    if (e > 0 && samples > 1) squareError -= e, samples -= 1;
+  squareError = std::max(squareError, 0.0);
   if (!(samples > 0) && spp == 1 && !next->pixelEstimate.empty()) {
     squareError = 0;
     for (size_t i = 0; i < mean.size(); ++i) {

@@ -79,15 +79,32 @@ struct RrsRecord {
   vec3 lr;
 };
 /// The camera samples': their cost, and (where there was a pixel estimate) their squared
-/// error relative to it (mean over the channels).
+/// error relative to it (mean over the channels), with the kOutliers largest errors apart:
+/// V_px leaves them out (as the EARS code does), or a few fireflies would set the factor of
+/// the whole image and end every path, which makes more of them.
+inline constexpr int kOutliers = 10;
 struct RrsPixelSums {
   double cost = 0, samples = 0;
-  double squareError = 0, errorSamples = 0;
+  double squareError = 0, errorSamples = 0;  ///< outliers included
+  std::array<double, kOutliers> largest{};   ///< descending; 0 where unfilled
+  void addError(double e) {
+    squareError += e;
+    errorSamples += 1;
+    if (!(e > largest.back())) return;
+    int i = kOutliers - 1;
+    for (; i > 0 && largest[i - 1] < e; --i) largest[i] = largest[i - 1];
+    largest[i] = e;
+  }
   void operator+=(const RrsPixelSums& o) {
     cost += o.cost;
     samples += o.samples;
     squareError += o.squareError;
     errorSamples += o.errorSamples;
+    // The largest of both lists (a set: the same whatever order the tiles come in).
+    std::array<double, kOutliers> merged{};
+    for (int i = 0, a = 0, b = 0; i < kOutliers; ++i)
+      merged[i] = largest[a] >= o.largest[b] ? largest[a++] : o.largest[b++];
+    largest = merged;
   }
 };
 
