@@ -1,6 +1,6 @@
 // The cost of the viewer's A/B split in render throughput, without a window: one session
 // rendering the Cornell box (512 x 512, every core) for a fixed time, against two sessions of
-// the same settings under the viewer's AbTimeSlicer (app/viewer/ab_split.h) for the same time.
+// the same settings under the viewer's AbTimeSlicer (app/viewer/ab/ab_split.h) for the same time.
 // Each iteration is one such render; counters: samples per wall-clock second (the two sides'
 // samples over their running time) and per worker CPU second, and for the split the two sides'
 // rendering times' ratio. Repetitions interleave the two (bench_main.h), medians reported, and
@@ -15,7 +15,7 @@
 #include "bench_main.h"
 #include "bench_scenes.h"
 #include "scene/scene_loader.h"
-#include "viewer/ab_split.h"
+#include "viewer/ab/ab_split.h"
 
 namespace paprsek::bench {
 namespace {

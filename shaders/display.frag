@@ -1,4 +1,4 @@
-// The viewer's display shader: maps a view image (app/viewer/views.h) to display colours.
+// The viewer's display shader: maps a view image (app/viewer/ui/views.h) to display colours.
 //   uEncoding 0  radiance: x 2^exposure, optional filmic curve, sRGB transfer curve
 //             1  direct values in [0, 1] (normals, albedo): sRGB transfer curve only
 //             2  one value per pixel (.r) as false colour on a log10 scale over uLogRange;

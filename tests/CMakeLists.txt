@@ -111,7 +111,7 @@ if(PAPRSEK_BUILD_VIEWER)
   add_dependencies(viewer_ab_test paprsek)
   target_compile_definitions(viewer_ab_test PRIVATE PAPRSEK_EXE="$<TARGET_FILE:paprsek>"
     PAPRSEK_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/viewer-out")
-  # The lecture presets (app/viewer/presets.h), each opened and rendered, under Xvfb.
+  # The lecture presets (app/viewer/presets/presets.h), each opened and rendered, under Xvfb.
   paprsek_add_test(viewer_presets_test viewer/viewer_presets_test.cpp ${smoke_env} LABELS viewer)
   add_dependencies(viewer_presets_test paprsek)
   target_link_libraries(viewer_presets_test PRIVATE paprsek_viewer_core)

@@ -4,20 +4,20 @@
 #                       unit-tested in tests/viewer without a display;
 #  paprsek_viewer       GLFW window, OpenGL 3.3 display, ImGui panels and the `view` command.
 add_library(paprsek_viewer_core STATIC
-  ab_split.cpp
-  colormap.cpp
-  display_policy.cpp
-  keymap.cpp
-  orbit_camera.cpp
-  pixel_inspector.cpp
-  presets.cpp
-  reference.cpp
-  reference_cache.cpp
+  ab/ab_split.cpp
+  display/display_policy.cpp
+  input/keymap.cpp
+  input/orbit_camera.cpp
+  presets/presets.cpp
+  presets/reference.cpp
+  presets/reference_cache.cpp
   restart_logic.cpp
-  setting_choices.cpp
   script.cpp
   snapshot_writer.cpp
-  views.cpp
+  ui/colormap.cpp
+  ui/pixel_inspector.cpp
+  ui/setting_choices.cpp
+  ui/views.cpp
 )
 target_include_directories(paprsek_viewer_core PUBLIC ${PROJECT_SOURCE_DIR}/app)
 target_compile_options(paprsek_viewer_core PRIVATE ${PAPRSEK_WARNINGS})
@@ -52,17 +52,17 @@ add_custom_command(
   COMMENT "Embedding the display shaders")
 
 add_library(paprsek_viewer STATIC
-  convergence_plot.cpp
-  display.cpp
-  overlays.cpp
-  panels.cpp
-  settings_panel.cpp
+  ab/viewer_ab.cpp
+  display/display.cpp
+  display/window.cpp
+  input/viewer_input.cpp
+  presets/viewer_refcache.cpp
+  ui/convergence_plot.cpp
+  ui/overlays.cpp
+  ui/panels.cpp
+  ui/settings_panel.cpp
   view_command.cpp
-  viewer_ab.cpp
   viewer_app.cpp
-  viewer_input.cpp
-  viewer_refcache.cpp
-  window.cpp
   ${SHADERS_CPP}
 )
 target_compile_options(paprsek_viewer PRIVATE ${PAPRSEK_WARNINGS})

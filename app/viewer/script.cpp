@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <sstream>
 
-#include "viewer/presets.h"
+#include "viewer/presets/presets.h"
 
 namespace paprsek::viewer {
 namespace {

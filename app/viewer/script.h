@@ -11,7 +11,7 @@
 //   wait-ab-spp N       until both A/B sides have N spp on screen (or reached their target)
 //   wait-ab-setting K V until B's session renders with setting K = V
 //   wait-reference      until a reference is loaded (e.g. a preset's, from the cache or
-//                       rendered in the background: viewer/reference_cache.h)
+//                       rendered in the background: viewer/presets/reference_cache.h)
 //   sleep S             seconds
 //   orbit DX DY         a left drag of (DX, DY) pixels      pan DX DY   a middle drag
 //   dolly STEPS         wheel steps (positive: towards the target)
@@ -25,9 +25,9 @@
 //                       at A's resolution: width and height are set for both with `set`);
 //                       allowed while A/B is off (B keeps its settings for the next `ab on`)
 //   ab-split X          the divider at X (0..1) of the image width
-//   preset NAME         a lecture preset (viewer/presets.h), as the panel's Presets tab: opens
-//                       its scene, then sets A, B, A/B on and the view (wait-setting and
-//                       wait-ab-setting wait for them)
+//   preset NAME         a lecture preset (viewer/presets/presets.h), as the panel's Presets
+//                       tab: opens its scene, then sets A, B, A/B on and the view
+//                       (wait-setting and wait-ab-setting wait for them)
 //   snapshot            as the S key (with A/B on: an EXR of each side and the split PNG)
 //   screenshot FILE.png the whole window, UI included (waits until it is written)
 //   timeout S           the longest any later wait may take (default 120 s; then exit 3)
@@ -41,8 +41,8 @@
 #include <vector>
 
 #include "session/render_session.h"
-#include "viewer/ab_split.h"
-#include "viewer/keymap.h"
+#include "viewer/ab/ab_split.h"
+#include "viewer/input/keymap.h"
 
 namespace paprsek::viewer {
 
@@ -92,7 +92,7 @@ class ScriptHost {
   virtual bool referenceLoaded() { return false; }
   virtual std::string open(const std::string& path) = 0;
   virtual void snapshot() = 0;
-  // A/B (viewer/ab_split.h). Each returns the problem, or "".
+  // A/B (viewer/ab/ab_split.h). Each returns the problem, or "".
   virtual std::string ab(bool on) = 0;
   virtual std::string abSet(const std::string& key, const std::string& value) = 0;
   virtual std::string abSplit(double fraction) = 0;
@@ -103,7 +103,7 @@ class ScriptHost {
   virtual int abShownSpp(AbSide side) = 0;
   /// The value of a field B's session renders with ("" with A/B off).
   virtual std::string abRenderedSetting(const std::string& key) = 0;
-  /// Loads a lecture preset (viewer/presets.h); the problem, or "".
+  /// Loads a lecture preset (viewer/presets/presets.h); the problem, or "".
   virtual std::string preset(const std::string& name) {
     return "presets are not available here ('" + name + "')";
   }

@@ -9,7 +9,7 @@
 #include "cli/output.h"
 #include "io/atomic_file.h"
 #include "io/io_error.h"
-#include "viewer/presets.h"
+#include "viewer/presets/presets.h"
 #include "viewer/script.h"
 #include "viewer/viewer_app.h"
 

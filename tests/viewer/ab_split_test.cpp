@@ -8,7 +8,7 @@
 #include <thread>
 
 #include "test_util.h"
-#include "viewer/ab_split.h"
+#include "viewer/ab/ab_split.h"
 
 namespace paprsek::viewer {
 namespace {

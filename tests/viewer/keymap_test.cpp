@@ -1,7 +1,7 @@
 // The key table: the keys are bound, no chord is bound twice, labels round-trip.
 #include <gtest/gtest.h>
 
-#include "viewer/keymap.h"
+#include "viewer/input/keymap.h"
 
 namespace paprsek::viewer {
 namespace {

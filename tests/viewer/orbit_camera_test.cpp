@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "snapshot/render_view.h"
-#include "viewer/orbit_camera.h"
+#include "viewer/input/orbit_camera.h"
 
 namespace paprsek::viewer {
 namespace {

@@ -9,10 +9,10 @@
 #include <set>
 
 #include "temp_dir.h"
-#include "viewer/ab_split.h"
-#include "viewer/presets.h"
+#include "viewer/ab/ab_split.h"
+#include "viewer/presets/presets.h"
 #include "viewer/script.h"
-#include "viewer/views.h"
+#include "viewer/ui/views.h"
 
 namespace paprsek::viewer {
 namespace {

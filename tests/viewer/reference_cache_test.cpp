@@ -1,6 +1,6 @@
 // The presets' reference cache without a display: its folder, the reference's settings and the
 // file name that says what the image depends on (viewer/reference_cache.h).
-#include "viewer/reference_cache.h"
+#include "viewer/presets/reference_cache.h"
 
 #include <gtest/gtest.h>
 

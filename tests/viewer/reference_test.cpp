@@ -8,7 +8,7 @@
 
 #include "io/exr.h"
 #include "io/io_error.h"
-#include "viewer/reference.h"
+#include "viewer/presets/reference.h"
 
 namespace paprsek::viewer {
 namespace {

@@ -3,8 +3,8 @@
 // the preview, and it keeps the old image until the new epoch has one.
 #include <gtest/gtest.h>
 
-#include "viewer/display_policy.h"
-#include "viewer/frame_pacer.h"
+#include "viewer/display/display_policy.h"
+#include "viewer/display/frame_pacer.h"
 #include "viewer/restart_logic.h"
 
 namespace paprsek::viewer {

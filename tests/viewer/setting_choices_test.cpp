@@ -2,7 +2,7 @@
 // choice list (so it gets a combo box), and every listed name must be accepted by setField.
 #include <gtest/gtest.h>
 
-#include "viewer/setting_choices.h"
+#include "viewer/ui/setting_choices.h"
 
 namespace paprsek::viewer {
 namespace {

@@ -7,7 +7,7 @@
 
 #include <fstream>
 
-#include "viewer/presets.h"
+#include "viewer/presets/presets.h"
 #include "xvfb_run.h"
 
 namespace paprsek {

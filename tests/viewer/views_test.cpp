@@ -5,9 +5,9 @@
 
 #include <cmath>
 
-#include "viewer/colormap.h"
-#include "viewer/pixel_inspector.h"
-#include "viewer/views.h"
+#include "viewer/ui/colormap.h"
+#include "viewer/ui/pixel_inspector.h"
+#include "viewer/ui/views.h"
 
 namespace paprsek::viewer {
 namespace {

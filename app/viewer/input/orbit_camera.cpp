@@ -1,4 +1,4 @@
-#include "viewer/orbit_camera.h"
+#include "viewer/input/orbit_camera.h"
 
 namespace paprsek::viewer {
 

@@ -1,4 +1,4 @@
-#include "viewer/colormap.h"
+#include "viewer/ui/colormap.h"
 
 #include <array>
 

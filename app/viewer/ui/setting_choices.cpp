@@ -1,4 +1,4 @@
-#include "viewer/setting_choices.h"
+#include "viewer/ui/setting_choices.h"
 
 #include <cstdio>
 #include <cstdlib>

@@ -6,7 +6,7 @@
 
 #include "imgui.h"
 #include "metrics/error_metrics.h"
-#include "viewer/convergence_plot.h"
+#include "viewer/ui/convergence_plot.h"
 #include "viewer/viewer_app.h"
 
 namespace paprsek::viewer {

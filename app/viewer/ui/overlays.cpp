@@ -3,8 +3,8 @@
 #include <cstdio>
 
 #include "imgui.h"
-#include "viewer/colormap.h"
-#include "viewer/pixel_inspector.h"
+#include "viewer/ui/colormap.h"
+#include "viewer/ui/pixel_inspector.h"
 #include "viewer/viewer_app.h"
 
 namespace paprsek::viewer {

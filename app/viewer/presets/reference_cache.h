@@ -17,7 +17,7 @@
 
 #include "core/settings.h"
 #include "scene/camera.h"
-#include "viewer/presets.h"
+#include "viewer/presets/presets.h"
 
 namespace paprsek::viewer {
 

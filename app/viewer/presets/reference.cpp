@@ -1,4 +1,4 @@
-#include "viewer/reference.h"
+#include "viewer/presets/reference.h"
 
 #include <cmath>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "viewer/views.h"
+#include "viewer/ui/views.h"
 
 #include <cmath>
 #include <limits>

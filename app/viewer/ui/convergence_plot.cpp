@@ -1,4 +1,4 @@
-#include "viewer/convergence_plot.h"
+#include "viewer/ui/convergence_plot.h"
 
 #include <algorithm>
 #include <cmath>

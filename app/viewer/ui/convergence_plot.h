@@ -5,7 +5,7 @@
 
 #include <span>
 
-#include "viewer/reference.h"
+#include "viewer/presets/reference.h"
 
 namespace paprsek::viewer {
 

@@ -1,6 +1,6 @@
-#include "viewer/pixel_inspector.h"
+#include "viewer/ui/pixel_inspector.h"
 
-#include "viewer/views.h"
+#include "viewer/ui/views.h"
 
 namespace paprsek::viewer {
 

@@ -1,4 +1,4 @@
-#include "viewer/display.h"
+#include "viewer/display/display.h"
 
 #include <glad/gl.h>
 
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "viewer/colormap.h"
+#include "viewer/ui/colormap.h"
 
 namespace paprsek::viewer {
 

@@ -3,7 +3,7 @@
 #include <cstdio>
 
 #include "imgui.h"
-#include "viewer/convergence_plot.h"
+#include "viewer/ui/convergence_plot.h"
 #include "viewer/viewer_app.h"
 
 namespace paprsek::viewer {

@@ -9,7 +9,7 @@
 
 #include <vector>
 
-#include "viewer/views.h"
+#include "viewer/ui/views.h"
 
 namespace paprsek::viewer {
 

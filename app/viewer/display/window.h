@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "core/math.h"
-#include "viewer/keymap.h"
+#include "viewer/input/keymap.h"
 
 struct GLFWwindow;
 

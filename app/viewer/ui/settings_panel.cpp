@@ -1,4 +1,4 @@
-#include "viewer/settings_panel.h"
+#include "viewer/ui/settings_panel.h"
 
 #include <cstring>
 

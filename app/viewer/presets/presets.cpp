@@ -1,4 +1,4 @@
-#include "viewer/presets.h"
+#include "viewer/presets/presets.h"
 
 #include <filesystem>
 #include <system_error>

@@ -1,4 +1,4 @@
-#include "viewer/keymap.h"
+#include "viewer/input/keymap.h"
 
 #include <array>
 #include <cctype>

@@ -1,4 +1,4 @@
-#include "viewer/display_policy.h"
+#include "viewer/display/display_policy.h"
 
 namespace paprsek::viewer {
 

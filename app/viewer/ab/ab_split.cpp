@@ -1,4 +1,4 @@
-#include "viewer/ab_split.h"
+#include "viewer/ab/ab_split.h"
 
 #include <algorithm>
 #include <chrono>

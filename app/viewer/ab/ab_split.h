@@ -21,7 +21,7 @@
 
 #include "core/settings.h"
 #include "session/render_session.h"
-#include "viewer/views.h"
+#include "viewer/ui/views.h"
 
 namespace paprsek::viewer {
 

@@ -1,4 +1,4 @@
-#include "viewer/window.h"
+#include "viewer/display/window.h"
 
 // clang-format off
 #include <glad/gl.h>  // before GLFW, which must not include a GL header itself

@@ -1,4 +1,4 @@
-#include "viewer/reference_cache.h"
+#include "viewer/presets/reference_cache.h"
 
 #include <unistd.h>
 

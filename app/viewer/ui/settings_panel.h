@@ -8,7 +8,7 @@
 #include <string>
 
 #include "core/settings.h"
-#include "viewer/setting_choices.h"
+#include "viewer/ui/setting_choices.h"
 
 namespace paprsek::viewer {
 
