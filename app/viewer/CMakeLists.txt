@@ -6,6 +6,7 @@
 add_library(paprsek_viewer_core STATIC
   ab/ab_split.cpp
   display/display_policy.cpp
+  display/shown_image.cpp
   input/keymap.cpp
   input/orbit_camera.cpp
   presets/presets.cpp
@@ -54,6 +55,7 @@ add_custom_command(
 add_library(paprsek_viewer STATIC
   ab/viewer_ab.cpp
   display/display.cpp
+  display/screen.cpp
   display/window.cpp
   input/viewer_input.cpp
   presets/viewer_refcache.cpp
@@ -61,6 +63,7 @@ add_library(paprsek_viewer STATIC
   ui/overlays.cpp
   ui/panels.cpp
   ui/settings_panel.cpp
+  feedback.cpp
   view_command.cpp
   viewer_app.cpp
   ${SHADERS_CPP}

@@ -1,6 +1,5 @@
 #include "viewer/viewer_app.h"
 
-#include <glad/gl.h>
 #include <sys/resource.h>
 #include <time.h>
 
@@ -8,25 +7,15 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
-#include <filesystem>
 
-#include "imgui.h"
 #include "io/io_error.h"
-#include "io/png.h"
 #include "metrics/error_metrics.h"
 #include "scene/scene_error.h"
 #include "scene/scene_fingerprint.h"
 
 namespace paprsek::viewer {
 
-double nowSeconds() {
-  using namespace std::chrono;
-  return duration<double>(steady_clock::now().time_since_epoch()).count();
-}
-
 namespace {
-
-constexpr float kPanelWidth = 360.f;
 
 // Preview blocks so the preview has about 128 x 128 pixels: 1/16 of a 512 x 512 pass.
 int autoPreviewBlock(int width, int height) {
@@ -38,12 +27,6 @@ CameraDesc resolved(CameraDesc c, const RenderSettings& s) {
   if (s.width > 0) c.width = s.width;
   if (s.height > 0) c.height = s.height;
   return c;
-}
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
 }
 
 // CPU time of the whole process (workers, UI, the software rasteriser's threads) and of the UI
@@ -63,12 +46,11 @@ double threadCpuSeconds() {
 }  // namespace
 
 ViewerApp::ViewerApp(const ViewerOptions& options)
-    : options_(options), pacer_(options.maxFps), snapshotFolder_(options.snapshotFolder) {
+    : options_(options),
+      feedback_(options.maxFps, options.log || !options.script.empty()),
+      snapshotFolder_(options.snapshotFolder) {
   if (!options_.script.empty())
     script_ = std::make_unique<ScriptRunner>(parseScript(options_.script));
-  logging_ = options_.log || script_ != nullptr;
-  params_.exposure = options_.exposure;
-  startTime_ = nowSeconds();
 
   cli::LoadedScene loaded = cli::loadScene(options_.scenePath, options_.sceneOptions);
   const RenderSettings s = cli::settingsFor(*loaded.scene, options_.flags);
@@ -77,11 +59,11 @@ ViewerApp::ViewerApp(const ViewerOptions& options)
   if (w <= 0 || h <= 0) {
     // Fit the image at 1:1 where it fits a common screen, beside the panel.
     const float scale = std::min({1.f, 1400.f / float(cam.width), 900.f / float(cam.height)});
-    w = int(float(cam.width) * scale + kPanelWidth);
+    w = int(float(cam.width) * scale + Screen::kPanelWidth);
     h = std::max(int(float(cam.height) * scale), 600);
   }
-  window_ = std::make_unique<Window>("paprsek", w, h);
-  display_ = std::make_unique<Display>();
+  screen_ = std::make_unique<Screen>("paprsek", w, h, feedback_);
+  screen_->params().exposure = options_.exposure;
   writer_.setNotify([] { Window::wake(); });
   installScene(std::move(loaded), options_.scenePath);
   b_.wanted = restart_.settings();  // B starts as a copy of A
@@ -95,7 +77,7 @@ ViewerApp::ViewerApp(const ViewerOptions& options)
     if (!p) throw cli::UsageError("--preset: unknown preset '" + options_.preset + "'");
     if (const std::string err = applyPreset(*p); !err.empty()) throw cli::UsageError(err);
   }
-  log("start renderer=\"" + window_->glRenderer() + "\" window=" + std::to_string(w) + "x" +
+  log("start renderer=\"" + screen_->window().glRenderer() + "\" window=" + std::to_string(w) + "x" +
       std::to_string(h));
 }
 
@@ -124,12 +106,7 @@ void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
   const CameraDesc cam = resolved(scene_.scene->camera(), s);
   orbit_ = OrbitCamera(cam, orbitTarget(cam, scene_.scene->boundsMin(), scene_.scene->boundsMax()));
   restart_ = RestartLogic(s, orbit_.desc());
-  policy_ = DisplayPolicy();
-  shownSource_ = Fetch::None;  // epochs count from 1 again: the old image is of no epoch
-  shownStats_ = {};
-  drawnEpoch_ = 0;
-  drawnSpp_ = -1;
-  drawnSource_ = Fetch::None;
+  a_.restart();
   previewBlock_ =
       options_.previewBlock >= 0 ? options_.previewBlock : autoPreviewBlock(cam.width, cam.height);
   session_ = std::make_unique<RenderSession>(scene_.scene, s, orbit_.desc());
@@ -153,11 +130,11 @@ void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
     log("reference cleared=1");
   }
   if (needsReference(view_) && reference_.empty()) view_ = View::Colour;
-  window_->setTitle("paprsek - " + scene_.name);
+  screen_->window().setTitle("paprsek - " + scene_.name);
   log("scene name=" + scene_.name + " resolution=" + std::to_string(cam.width) + "x" +
       std::to_string(cam.height) + " threads=" + std::to_string(session_->threadCount()) +
       " preview_block=" + std::to_string(previewBlock_));
-  pacer_.request(2);
+  feedback_.redraw(2);
 }
 
 std::string ViewerApp::open(const std::string& path) {
@@ -209,8 +186,8 @@ void ViewerApp::applyRestart(double now) {
   if (!restart_.pending() && !bMissing && !bChanged) return;
   // At most one restart per frame interval: mouse motion arrives faster than frames are drawn,
   // and the preview of an epoch nobody sees is wasted work.
-  if (now - restartTime_ < pacer_.interval()) {
-    pacer_.request(1);
+  if (now - restartTime_ < feedback_.pacer().interval()) {
+    feedback_.redraw(1);
     return;
   }
   const RestartLogic before = restart_;
@@ -276,38 +253,26 @@ void ViewerApp::updateImage(double now) {
   if (!session_) return;
   if (abActive()) return updateImagesAb(now);
   const SessionStats st = session_->stats();
-  const Fetch what = policy_.decide(st, now);
+  const Fetch what = a_.decide(st, now, st.seconds);
   if (what == Fetch::None) return keepStatsFresh(!st.finished, now);
-  fetch(*session_, what, spareCapture_);
-  acceptCapture(what, spareCapture_, now);
-}
-
-void ViewerApp::fetch(RenderSession& session, Fetch what, SessionCapture& cap) const {
-  session.capture(what == Fetch::Film ? CaptureSource::Film : CaptureSource::Preview,
-                  kLayerVariance | layersFor(view_), cap);
+  acceptCapture(what, a_.fetch(*session_, what, view_), now);
 }
 
 void ViewerApp::keepStatsFresh(bool rendering, double now) {
   if (rendering && !userPaused_ && now - statsTime_ > 0.5) {
     statsTime_ = now;
-    pacer_.request(1);
+    feedback_.redraw(1);
   }
 }
 
 bool ViewerApp::acceptCapture(Fetch what, SessionCapture& cap, double now, bool upload) {
-  if (!policy_.accept(what, cap.stats, cap.image.empty(), now)) return false;
-  if (what == Fetch::Preview)
-    shown_ = expandPreview(cap.image, cap.stats.previewBlock, cap.camera.width, cap.camera.height);
-  else
-    std::swap(shown_, cap.image);  // cap keeps the old image's memory for the next capture
-  shownStats_ = cap.stats;
+  if (!a_.accept(what, cap, now)) return false;
   statsTime_ = now;
-  shownSource_ = what;
   updateComparability(cap);
   if (what == Fetch::Film) checkTarget(cap);
   if (what == Fetch::Film && !reference_.empty() && metricsPaused_.empty() &&
-      referenceMismatch(reference_, shown_.width, shown_.height).empty()) {
-    metrics_ = computeErrorMetrics(shown_.mean, reference_.mean);
+      referenceMismatch(reference_, a_.film().width, a_.film().height).empty()) {
+    metrics_ = computeErrorMetrics(a_.film().mean, reference_.mean);
     haveMetrics_ = true;
     // With A/B on, over A's share of the time (ab_split.h), as B's curve.
     convergence_.add(cap.stats.epoch, abActive() ? abSeconds(cap.stats) : cap.stats.seconds,
@@ -323,7 +288,7 @@ bool ViewerApp::acceptCapture(Fetch what, SessionCapture& cap, double now, bool 
   if (what == Fetch::Film && abActive()) measureAb(AbSide::A, cap);
   if (!upload) return true;
   uploadView(true, false);
-  pacer_.request(1);
+  feedback_.redraw(1);
   return true;
 }
 
@@ -352,14 +317,14 @@ void ViewerApp::updateComparability(const SessionCapture& cap) {
     log("metrics-paused epoch=" + std::to_string(cap.stats.epoch) + " why=\"" + why + "\"");
   }
   metricsPaused_ = why;
-  pacer_.request(1);
+  feedback_.redraw(1);
 }
 
 // --target-relmse: the estimate of the film just fetched; the epoch pauses once it reaches the
 // target (Space resumes it; a restart resumes too, towards the target again).
 void ViewerApp::checkTarget(const SessionCapture& cap) {
-  if (!(options_.targetRelMse > 0) || shown_.variance.empty()) return;
-  estimate_ = estimateRelMse(shown_);
+  if (!(options_.targetRelMse > 0) || a_.film().variance.empty()) return;
+  estimate_ = estimateRelMse(a_.film());
   estimateSeconds_ = cap.stats.seconds;
   estimateEpoch_ = cap.stats.epoch;
   if (!estimate_.valid() || estimate_.relMse() > options_.targetRelMse ||
@@ -386,15 +351,13 @@ void ViewerApp::checkTarget(const SessionCapture& cap) {
 
 void ViewerApp::uploadView(bool sideA, bool sideB) {
   const std::vector<vec3>* ref = reference_.empty() ? nullptr : &reference_.mean;
-  if (sideA && !makeViewImage(view_, shown_, ref, viewImage_))
-    makeViewImage(View::Colour, shown_, nullptr, viewImage_);  // e.g. a preview
+  if (sideA) a_.makeView(view_, ref);
   if (abActive()) {
-    if (sideB && !makeViewImage(view_, b_.shown, ref, b_.view))
-      makeViewImage(View::Colour, b_.shown, nullptr, b_.view);
+    if (sideB) b_.image.makeView(view_, ref);
     composeAndUpload();
     return;
   }
-  display_->upload(viewImage_);
+  screen_->display().upload(a_.view());
 }
 
 void ViewerApp::changeView(View v) {
@@ -419,9 +382,9 @@ void ViewerApp::changeView(View v) {
     }
   }
   view_ = v;
-  policy_.invalidate();  // refetch with the layers this view needs
-  b_.policy.invalidate();
-  pacer_.request(2);
+  a_.invalidate();  // refetch with the layers this view needs
+  b_.image.invalidate();
+  feedback_.redraw(2);
 }
 
 std::string ViewerApp::loadReference(const std::string& path) {
@@ -458,8 +421,8 @@ std::string ViewerApp::installReference(ReferenceImage r, const std::string& pat
   haveMetrics_ = false;
   metricsPaused_.clear();
   metricsLoggedEpoch_ = 0;
-  policy_.invalidate();
-  b_.policy.invalidate();
+  a_.invalidate();
+  b_.image.invalidate();
   b_.convergence.clear();
   setStatus("reference " + path, false);
   log("reference path=" + path +
@@ -475,8 +438,8 @@ Metadata ViewerApp::snapshotMetadata(const SessionCapture& cap, const FilmSnapsh
   meta.emplace_back("paprsek.viewer.view", kViewNames[int(view_)]);
   if (const std::string partial = partialLayerNames(film.partialLayers); !partial.empty())
     meta.emplace_back("paprsek.partial_layers", partial);
-  meta.emplace_back("paprsek.viewer.exposure", fmt("%.9g", params_.exposure));
-  meta.emplace_back("paprsek.viewer.filmic", params_.filmic ? "1" : "0");
+  meta.emplace_back("paprsek.viewer.exposure", fmt("%.9g", screen_->params().exposure));
+  meta.emplace_back("paprsek.viewer.filmic", screen_->params().filmic ? "1" : "0");
   if (!reference_.empty()) {
     meta.emplace_back("paprsek.reference", reference_.path);
     if (metrics) {
@@ -507,12 +470,12 @@ void ViewerApp::snapshot() {
   job.film = cap.image;  // a copy: the screen shows it too
   // Show exactly what is saved, so the PNG is the screen's image of this film.
   if (!acceptCapture(Fetch::Film, cap, nowSeconds())) {
-    shown_ = job.film;
+    a_.show(job.film);
     uploadView();
   }
-  job.pngRgb = display_->renderRgb8(params_);
-  job.pngWidth = display_->width();
-  job.pngHeight = display_->height();
+  job.pngRgb = screen_->display().renderRgb8(screen_->params());
+  job.pngWidth = screen_->display().width();
+  job.pngHeight = screen_->display().height();
   SessionCapture meta;
   meta.stats = st;
   meta.settings = settings;
@@ -544,49 +507,13 @@ void ViewerApp::pollSnapshots() {
   }
 }
 
-void ViewerApp::screenshot(const std::string& path) {
-  screenshots_.push_back({path});
-  pacer_.request(3);
-}
-
-void ViewerApp::takeScreenshots() {
-  std::vector<std::string> due;
-  for (PendingScreenshot& s : screenshots_)
-    if (--s.frames <= 0) due.push_back(s.path);
-  if (due.empty()) {
-    if (!screenshots_.empty()) pacer_.request(1);
-    return;
-  }
-  std::erase_if(screenshots_, [](const PendingScreenshot& s) { return s.frames <= 0; });
-  const glm::ivec2 fb = window_->framebufferSize();
-  const std::vector<unsigned char> px = Display::readFramebuffer(fb.x, fb.y);
-  for (const std::string& path : due) {
-    try {
-      const auto parent = std::filesystem::path(path).parent_path();
-      if (!parent.empty()) std::filesystem::create_directories(parent);
-      writePngRgb8(path, fb.x, fb.y, px);
-      log("screenshot path=" + path + " size=" + std::to_string(fb.x) + "x" + std::to_string(fb.y));
-    } catch (const std::exception& e) {
-      setStatus(e.what(), true);
-      log("screenshot-error what=\"" + std::string(e.what()) + "\"");
-    }
-  }
-}
+void ViewerApp::screenshot(const std::string& path) { screen_->screenshot(path); }
 
 // --- Small things -----------------------------------------------------------------------------
 
-void ViewerApp::setStatus(const std::string& text, bool error) {
-  status_ = text;
-  statusError_ = error;
-  if (error) std::fprintf(stderr, "paprsek: %s\n", text.c_str());
-  pacer_.request(1);
-}
+void ViewerApp::setStatus(const std::string& text, bool error) { feedback_.status(text, error); }
 
-void ViewerApp::log(const std::string& line) {
-  if (!logging_) return;
-  std::printf("[viewer] t=%.3f %s\n", nowSeconds() - startTime_, line.c_str());
-  std::fflush(stdout);
-}
+void ViewerApp::log(const std::string& line) { feedback_.log(line); }
 
 void ViewerApp::quit(int exitCode) {
   quit_ = true;
@@ -606,14 +533,13 @@ SessionStats ViewerApp::stats() {
 // once it has been drawn (fetched is not enough: the frame cap may delay its drawing past the
 // next script command).
 int ViewerApp::shownSpp() {
-  if (!session_ || drawnSource_ != Fetch::Film || restart_.pending() || abPending()) return -1;
-  if (drawnEpoch_ != session_->stats().epoch) return -1;
-  return drawnSpp_;
+  if (!session_ || restart_.pending() || abPending()) return -1;
+  return a_.drawnSpp(session_->stats().epoch);
 }
 
 bool ViewerApp::showsCurrentEpoch() {
-  return session_ && drawnSource_ != Fetch::None && !restart_.pending() && !abPending() &&
-         drawnEpoch_ == session_->stats().epoch;
+  return session_ && !restart_.pending() && !abPending() &&
+         a_.drawsEpoch(session_->stats().epoch);
 }
 
 std::string ViewerApp::renderedSetting(const std::string& key) {
@@ -639,23 +565,12 @@ std::string ViewerApp::view(const std::string& name) {
 }
 
 void ViewerApp::exposure(float stops) {
-  params_.exposure = stops;
-  pacer_.request(1);
+  screen_->params().exposure = stops;
+  feedback_.redraw(1);
 }
 
-ViewerApp::Rect ViewerApp::imageRect() const {
-  const glm::ivec2 ws = window_->size();
-  const float areaW = float(ws.x) - (showPanel_ ? kPanelWidth : 0.f), areaH = float(ws.y);
-  const int iw = display_->hasImage() ? display_->width() : restart_.camera().width;
-  const int ih = display_->hasImage() ? display_->height() : restart_.camera().height;
-  if (areaW <= 1 || areaH <= 1 || iw <= 0 || ih <= 0) return {};
-  const float scale = std::min(areaW / float(iw), areaH / float(ih));
-  Rect r;
-  r.w = float(iw) * scale;
-  r.h = float(ih) * scale;
-  r.x = 0.5f * (areaW - r.w);
-  r.y = 0.5f * (areaH - r.h);
-  return r;
+Rect ViewerApp::imageRect() const {
+  return screen_->imageRect(restart_.camera().width, restart_.camera().height);
 }
 
 double ViewerApp::idleWait() const {
@@ -666,8 +581,8 @@ double ViewerApp::idleWait() const {
   const SessionStats bst = abActive() ? b_.session->stats() : SessionStats{};
   const bool done = abActive() ? abDone(st, bst) && abDone(bst, st) : st.finished;
   if (done || userPaused_) return writer_.pending() ? 0.1 : -1.0;
-  const bool current = policy_.shownEpoch() == st.epoch &&
-                       (!abActive() || b_.policy.shownEpoch() == bst.epoch);
+  const bool current =
+      a_.fetchedEpoch() == st.epoch && (!abActive() || b_.image.fetchedEpoch() == bst.epoch);
   return current ? 0.1 : 0.02;
 }
 
@@ -675,8 +590,8 @@ double ViewerApp::idleWait() const {
 
 int ViewerApp::run() {
   while (!quit_) {
-    window_->waitEvents(pacer_.waitSeconds(nowSeconds(), idleWait()));
-    if (window_->shouldClose()) break;
+    screen_->window().waitEvents(feedback_.pacer().waitSeconds(nowSeconds(), idleWait()));
+    if (screen_->window().shouldClose()) break;
     const double now = nowSeconds();
     handleEvents();
     pollSceneLoad();
@@ -686,25 +601,16 @@ int ViewerApp::run() {
     applyRestart(now);
     updateImage(now);
     pollSnapshots();
-    if (pacer_.shouldDraw(nowSeconds())) drawFrame(nowSeconds());
+    if (feedback_.pacer().shouldDraw(nowSeconds())) drawFrame(nowSeconds());
   }
   // Statistics of this run (for the docs' figures and the tests).
-  if (session_ && logging_) {
+  if (session_ && feedback_.logging()) {
     const SessionStats st = session_->stats();
-    std::vector<double> ms = frameMs_;
-    std::sort(ms.begin(), ms.end());
-    double mean = 0;
-    for (double m : ms) mean += m;
-    mean = ms.empty() ? 0 : mean / double(ms.size());
-    const double p95 = ms.empty() ? 0 : ms[size_t(0.95 * double(ms.size() - 1))];
     log("stats epoch=" + std::to_string(st.epoch) + " spp=" + std::to_string(st.spp) +
         " seconds=" + fmt("%.3f", st.seconds) +
         " samples_per_s=" + fmt("%.0f", st.seconds > 0 ? double(st.samples) / st.seconds : 0) +
         " mrays_per_s=" + fmt("%.3f", st.seconds > 0 ? double(st.rays) / st.seconds * 1e-6 : 0) +
-        " frames=" + std::to_string(frames_) + " frame_ms_mean=" + fmt("%.2f", mean) +
-        " frame_ms_median=" + fmt("%.2f", ms.empty() ? 0.0 : ms[ms.size() / 2]) + " frame_ms_p95=" +
-        fmt("%.2f", p95) + " frame_ms_max=" + fmt("%.2f", ms.empty() ? 0.0 : ms.back()) +
-        " cpu_s=" + fmt("%.3f", processCpuSeconds()) +
+        screen_->frameFields() + " cpu_s=" + fmt("%.3f", processCpuSeconds()) +
         " ui_thread_cpu_s=" + fmt("%.3f", threadCpuSeconds()) +
         (haveMetrics_ ? " mse=" + fmt("%.6g", metrics_.mse) + " relmse=" +
                             fmt("%.6g", metrics_.relMse) + " relae=" + fmt("%.6g", metrics_.relAe) +
@@ -717,53 +623,31 @@ int ViewerApp::run() {
 }
 
 void ViewerApp::drawFrame(double now) {
-  const double t0 = nowSeconds();
-  window_->beginFrame();
-  if (showPanel_) drawPanel();
+  screen_->beginFrame();
+  if (screen_->panelShown()) drawPanel();
   drawBadges();
   drawAbOverlay();
   drawLegend();
   drawInspector();
   if (showHelp_) drawHelp();
-
-  const glm::ivec2 fb = window_->framebufferSize();
-  const glm::ivec2 ws = window_->size();
-  glViewport(0, 0, fb.x, fb.y);
-  glClearColor(0.08f, 0.08f, 0.09f, 1.f);
-  glClear(GL_COLOR_BUFFER_BIT);
-  const Rect r = imageRect();
-  const float sx = float(fb.x) / float(std::max(ws.x, 1)),
-              sy = float(fb.y) / float(std::max(ws.y, 1));
-  display_->draw(int(std::lround(r.x * sx)), int(std::lround(float(fb.y) - (r.y + r.h) * sy)),
-                 int(std::lround(r.w * sx)), int(std::lround(r.h * sy)), params_);
-  glViewport(0, 0, fb.x, fb.y);
-  window_->endFrame();
-  takeScreenshots();
-  window_->swap();
-  drawnEpoch_ = shownStats_.epoch;
-  drawnSpp_ = shownStats_.spp;
-  drawnSource_ = shownSource_;
-  b_.drawnEpoch = b_.shownStats.epoch;
-  b_.drawnSpp = b_.shownStats.spp;
-  b_.drawnSource = b_.shownSource;
-  ++frames_;
-  pacer_.drew(now);
-  lastFrameMs_ = (nowSeconds() - t0) * 1e3;
-  frameMs_.push_back(lastFrameMs_);
+  screen_->endFrame(imageRect(), now);
+  a_.drew();
+  b_.image.drew();
 
   // The first frames that show an image (any, then the film) of the latest epoch: how long
   // after the restart.
+  const SessionStats& shown = a_.stats();
   const auto latency = [&](const char* what) {
-    log(std::string(what) + " epoch=" + std::to_string(shownStats_.epoch) +
-        " source=" + (shownSource_ == Fetch::Film ? "film" : "preview") +
+    log(std::string(what) + " epoch=" + std::to_string(shown.epoch) +
+        " source=" + (a_.source() == Fetch::Film ? "film" : "preview") +
         " latency_ms=" + fmt("%.1f", (nowSeconds() - restartTime_) * 1e3) +
-        " frame_ms=" + fmt("%.2f", lastFrameMs_));
+        " frame_ms=" + fmt("%.2f", screen_->lastFrameMs()));
   };
-  if (firstImageEpoch_ && shownStats_.epoch == firstImageEpoch_) {
+  if (firstImageEpoch_ && shown.epoch == firstImageEpoch_) {
     latency("first-image");
     firstImageEpoch_ = 0;
   }
-  if (firstFilmEpoch_ && shownStats_.epoch == firstFilmEpoch_ && shownSource_ == Fetch::Film) {
+  if (firstFilmEpoch_ && shown.epoch == firstFilmEpoch_ && a_.source() == Fetch::Film) {
     latency("first-film");
     firstFilmEpoch_ = 0;
   }

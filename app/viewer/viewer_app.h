@@ -17,10 +17,9 @@
 #include "metrics/estimated_error.h"
 #include "session/render_session.h"
 #include "viewer/ab/ab_split.h"
-#include "viewer/display/display.h"
-#include "viewer/display/display_policy.h"
-#include "viewer/display/frame_pacer.h"
-#include "viewer/display/window.h"
+#include "viewer/display/screen.h"
+#include "viewer/display/shown_image.h"
+#include "viewer/feedback.h"
 #include "viewer/input/orbit_camera.h"
 #include "viewer/presets/presets.h"
 #include "viewer/presets/reference.h"
@@ -71,10 +70,10 @@ class ViewerApp final : public ScriptHost {
   bool showsCurrentEpoch() override;
   bool busy() override { return loading_.valid(); }
   std::string renderedSetting(const std::string& key) override;
-  uint64_t framesDrawn() override { return frames_; }
-  void requestFrame() override { pacer_.request(1); }
+  uint64_t framesDrawn() override { return screen_->frames(); }
+  void requestFrame() override { feedback_.redraw(1); }
   int pendingSnapshots() override { return writer_.pending(); }
-  int pendingScreenshots() override { return int(screenshots_.size()); }
+  int pendingScreenshots() override { return screen_->pendingScreenshots(); }
   void orbit(float dx, float dy) override;
   void pan(float dx, float dy) override;
   void dolly(float steps) override;
@@ -99,17 +98,11 @@ class ViewerApp final : public ScriptHost {
   void quit(int exitCode) override;
 
  private:
-  struct Rect {
-    float x = 0, y = 0, w = 0, h = 0;
-  };
-
   // viewer_app.cpp: scene, session, images, snapshots, the loop.
   void installScene(cli::LoadedScene loaded, const std::string& path);
   void pollSceneLoad();
   void applyRestart(double now);
   void updateImage(double now);
-  /// `what` of `session` into `cap`, with the layers the view needs (and the variance).
-  void fetch(RenderSession& session, Fetch what, SessionCapture& cap) const;
   /// Redraws now and then while rendering: the statistics panel shows time and rate.
   void keepStatsFresh(bool rendering, double now);
   /// Shows A's fetched image (and measures it); `upload` false leaves the upload to the caller.
@@ -118,7 +111,6 @@ class ViewerApp final : public ScriptHost {
   void uploadView(bool sideA = true, bool sideB = true);
   void pollSnapshots();
   void drawFrame(double now);
-  void takeScreenshots();
   void setStatus(const std::string& text, bool error);
   double idleWait() const;
   Rect imageRect() const;
@@ -194,8 +186,8 @@ class ViewerApp final : public ScriptHost {
   void drawBadges();
 
   ViewerOptions options_;
-  std::unique_ptr<Window> window_;
-  std::unique_ptr<Display> display_;
+  Feedback feedback_;
+  std::unique_ptr<Screen> screen_;
   SnapshotWriter writer_;
 
   cli::LoadedScene scene_;
@@ -203,24 +195,13 @@ class ViewerApp final : public ScriptHost {
   std::unique_ptr<RenderSession> session_;
   OrbitCamera orbit_;
   RestartLogic restart_;
-  DisplayPolicy policy_;
-  FramePacer pacer_;
   SettingsEditor settingsEditor_;
   int previewBlock_ = 0;
 
   // What the screen shows.
-  SessionCapture spareCapture_;  ///< refetches reuse its memory (see Film::snapshotInto)
-  ViewImage viewImage_;          ///< the uploaded view, its memory reused
-  FilmSnapshot shown_;       ///< film (or expanded preview) of the shown image
-  SessionStats shownStats_;  // of the image fetched for display (maybe not yet drawn)
-  Fetch shownSource_ = Fetch::None;
-  // Of the image last drawn on screen: what the script's waits see.
-  uint64_t drawnEpoch_ = 0;
-  int drawnSpp_ = -1;
-  Fetch drawnSource_ = Fetch::None;
+  ShownImage a_;
   View view_ = View::Colour;
-  DisplayParams params_;
-  bool showHelp_ = false, showInspector_ = true, showPanel_ = true;
+  bool showHelp_ = false, showInspector_ = true;
   bool selectReferenceTab_ = false;  ///< once, when a reference was loaded
   bool selectAbTab_ = false;         ///< once, when A/B was turned on
   bool selectPresetTab_ = false;     ///< once, when a preset was applied
@@ -270,29 +251,14 @@ class ViewerApp final : public ScriptHost {
   std::string loadingPath_;
   const Preset* loadingPreset_ = nullptr;  ///< applied once loading_'s scene is installed
   const Preset* preset_ = nullptr;         ///< the preset shown (null after another scene)
-  std::string status_;
-  bool statusError_ = false;
   std::string lastExr_, lastPng_;
-  struct PendingScreenshot {
-    std::string path;
-    int frames = 3;  ///< taken on the 3rd frame from now: ImGui windows appear after one
-  };
-  std::vector<PendingScreenshot> screenshots_;
 
   // A/B: B's session and what the screen shows of it (A's are the members above).
   struct SideB {
     std::unique_ptr<RenderSession> session;
     RenderSettings wanted;  ///< as edited (width and height follow A's: abSettingsFor)
     RenderSettings active;  ///< what the session renders
-    DisplayPolicy policy;
-    SessionCapture spare;
-    FilmSnapshot shown;
-    SessionStats shownStats;
-    Fetch shownSource = Fetch::None;
-    uint64_t drawnEpoch = 0;
-    int drawnSpp = -1;
-    Fetch drawnSource = Fetch::None;
-    ViewImage view;
+    ShownImage image;
     ErrorMetrics metrics;
     bool haveMetrics = false;
     ConvergenceLog convergence;  ///< against the reference, over B's rendering time
@@ -315,21 +281,13 @@ class ViewerApp final : public ScriptHost {
 
   // Script and exit.
   std::unique_ptr<ScriptRunner> script_;
-  bool logging_ = false;
   bool quit_ = false;
   int exitCode_ = 0;
 
-  // Measurements: frames, restarts, latency from a restart to its first image on screen.
-  uint64_t frames_ = 0;
-  std::vector<double> frameMs_;
-  double lastFrameMs_ = 0;
+  // Measurements: restarts, latency from a restart to its first image on screen.
   double restartTime_ = 0, restartMs_ = 0;
   uint64_t firstImageEpoch_ = 0, firstFilmEpoch_ = 0;  ///< awaited on screen (0: none)
-  double startTime_ = 0;
   double statsTime_ = 0;  ///< when the panel's statistics were last redrawn
 };
-
-/// Seconds on a steady clock.
-double nowSeconds();
 
 }  // namespace paprsek::viewer

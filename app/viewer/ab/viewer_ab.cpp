@@ -12,12 +12,6 @@
 namespace paprsek::viewer {
 namespace {
 
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
 constexpr ImU32 kColourA = IM_COL32(90, 190, 255, 255);
 constexpr ImU32 kColourB = IM_COL32(255, 140, 70, 255);
 
@@ -45,13 +39,7 @@ void ViewerApp::startB() {
   b_.session->setProgressCallback([](const SessionStats&) { Window::wake(); });
   b_.session->setWorkerNice(options_.workerNice);  // as A's (installScene)
   b_.session->start();
-  b_.policy = DisplayPolicy();
-  b_.shown = {};
-  b_.shownStats = {};
-  b_.shownSource = b_.drawnSource = Fetch::None;
-  b_.drawnEpoch = 0;
-  b_.drawnSpp = -1;
-  b_.view = {};
+  b_.image.clear();
   // Equal time from here on: the slicer keeps one of the two unpaused (ab_split.h).
   slicer_ = std::make_unique<AbTimeSlicer>(*session_, *b_.session);
   slicer_->setPaused(userPaused_);
@@ -62,9 +50,7 @@ void ViewerApp::stopB() {
   slicer_.reset();  // leaves both paused: applyPause() resumes A
   b_.session->stop();
   b_.session.reset();
-  b_.shown = {};
-  b_.view = {};
-  b_.shownSource = b_.drawnSource = Fetch::None;
+  b_.image.clear();
 }
 
 // --- Script and keys ----------------------------------------------------------------------------
@@ -93,10 +79,10 @@ std::string ViewerApp::ab(bool on) {
     stopB();
     convergence_.clear();  // its time axis was A's share
     applyPause();
-    policy_.invalidate();  // A alone fills the image again
+    a_.invalidate();  // A alone fills the image again
     setStatus("A/B off", false);
   }
-  pacer_.request(2);
+  feedback_.redraw(2);
   return "";
 }
 
@@ -107,7 +93,7 @@ std::string ViewerApp::abSet(const std::string& key, const std::string& value) {
   if (const std::string err = validate(abSettingsFor(s, restart_.settings())); !err.empty())
     return "B: " + err;
   b_.wanted = s;
-  pacer_.request(1);
+  feedback_.redraw(1);
   return "";
 }
 
@@ -116,7 +102,7 @@ std::string ViewerApp::abSplit(double fraction) {
     return "the divider position " + fmt("%g", fraction) + " is not in [0, 1]";
   abSplit_ = fraction;
   if (abActive()) composeAndUpload();
-  pacer_.request(1);
+  feedback_.redraw(1);
   return "";
 }
 
@@ -133,7 +119,7 @@ void ViewerApp::swapAb() {
   }
   restart_.setSettings(b);
   b_.wanted = a;
-  pacer_.request(1);
+  feedback_.redraw(1);
 }
 
 SessionStats ViewerApp::abStats(AbSide side) {
@@ -148,8 +134,7 @@ SessionStats ViewerApp::abStats(AbSide side) {
 int ViewerApp::abShownSpp(AbSide side) {
   if (!abActive() || abPending()) return -1;
   if (side == AbSide::A) return shownSpp();
-  if (b_.drawnSource != Fetch::Film || b_.drawnEpoch != b_.session->stats().epoch) return -1;
-  return b_.drawnSpp;
+  return b_.image.drawnSpp(b_.session->stats().epoch);
 }
 
 std::string ViewerApp::abRenderedSetting(const std::string& key) {
@@ -168,38 +153,26 @@ std::string ViewerApp::abRenderedSetting(const std::string& key) {
 void ViewerApp::updateImagesAb(double now) {
   const SessionStats sa = session_->stats(), sb = b_.session->stats();
   const double seconds = sa.seconds + sb.seconds;
-  Fetch wa = policy_.decide(sa, now, seconds), wb = b_.policy.decide(sb, now, seconds);
+  Fetch wa = a_.decide(sa, now, seconds), wb = b_.image.decide(sb, now, seconds);
   if (wa == Fetch::None && wb == Fetch::None)
     return keepStatsFresh(!(sa.finished && sb.finished), now);
   // One side's turn (or first image): the other comes along if it has new samples.
-  if (wa == Fetch::None && policy_.hasNewSamples(sa)) wa = Fetch::Film;
-  if (wb == Fetch::None && b_.policy.hasNewSamples(sb)) wb = Fetch::Film;
+  if (wa == Fetch::None && a_.hasNewSamples(sa)) wa = Fetch::Film;
+  if (wb == Fetch::None && b_.image.hasNewSamples(sb)) wb = Fetch::Film;
   bool a = false, b = false;
-  if (wa != Fetch::None) {
-    fetch(*session_, wa, spareCapture_);
-    a = acceptCapture(wa, spareCapture_, now, false);
-  }
-  if (wb != Fetch::None) {
-    fetch(*b_.session, wb, b_.spare);
-    b = acceptCaptureB(wb, b_.spare, now, false);
-  }
+  if (wa != Fetch::None) a = acceptCapture(wa, a_.fetch(*session_, wa, view_), now, false);
+  if (wb != Fetch::None) b = acceptCaptureB(wb, b_.image.fetch(*b_.session, wb, view_), now, false);
   if (!a && !b) return;
   uploadView(a, b);
-  pacer_.request(1);
+  feedback_.redraw(1);
 }
 
 bool ViewerApp::acceptCaptureB(Fetch what, SessionCapture& cap, double now, bool upload) {
-  if (!b_.policy.accept(what, cap.stats, cap.image.empty(), now)) return false;
-  if (what == Fetch::Preview)
-    b_.shown = expandPreview(cap.image, cap.stats.previewBlock, cap.camera.width, cap.camera.height);
-  else
-    std::swap(b_.shown, cap.image);
-  b_.shownStats = cap.stats;
-  b_.shownSource = what;
+  if (!b_.image.accept(what, cap, now)) return false;
   if (what == Fetch::Film) measureAb(AbSide::B, cap);
   if (!upload) return true;
   uploadView(false, true);
-  pacer_.request(1);
+  feedback_.redraw(1);
   return true;
 }
 
@@ -208,7 +181,7 @@ bool ViewerApp::acceptCaptureB(Fetch what, SessionCapture& cap, double now, bool
 // Reference tab's, computed in acceptCapture).
 void ViewerApp::measureAb(AbSide side, const SessionCapture& cap) {
   const int i = int(side);
-  const FilmSnapshot& film = side == AbSide::A ? shown_ : b_.shown;
+  const FilmSnapshot& film = side == AbSide::A ? a_.film() : b_.image.film();
   const double t = abSeconds(cap.stats);
   if (!film.variance.empty()) {
     abEstimate_[i] = estimateRelMse(film);
@@ -230,8 +203,9 @@ void ViewerApp::measureAb(AbSide side, const SessionCapture& cap) {
 }
 
 void ViewerApp::composeAndUpload() {
-  if (composeSplit(viewImage_, b_.view, dividerColumn(abSplit_, viewImage_.width), splitImage_))
-    display_->upload(splitImage_);
+  if (composeSplit(a_.view(), b_.image.view(), dividerColumn(abSplit_, a_.view().width),
+                   splitImage_))
+    screen_->display().upload(splitImage_);
 }
 
 // --- Snapshot -----------------------------------------------------------------------------------
@@ -253,13 +227,13 @@ void ViewerApp::snapshotAb() {
   const SessionCapture metaB{cb.stats, cb.settings, cb.camera, {}};
   const double now = nowSeconds();
   // Show exactly what is saved.
-  if (!acceptCapture(Fetch::Film, ca, now, false)) shown_ = job.film;
-  if (!acceptCaptureB(Fetch::Film, cb, now, false)) b_.shown = job.filmB;
+  if (!acceptCapture(Fetch::Film, ca, now, false)) a_.show(job.film);
+  if (!acceptCaptureB(Fetch::Film, cb, now, false)) b_.image.show(job.filmB);
   uploadView();
-  pacer_.request(1);
-  job.pngRgb = display_->renderRgb8(params_);
-  job.pngWidth = display_->width();
-  job.pngHeight = display_->height();
+  feedback_.redraw(1);
+  job.pngRgb = screen_->display().renderRgb8(screen_->params());
+  job.pngWidth = screen_->display().width();
+  job.pngHeight = screen_->display().height();
   const int column = dividerColumn(abSplit_, job.pngWidth);
   if (column > 0 && column < job.pngWidth)
     for (int y = 0; y < job.pngHeight; ++y)
@@ -355,7 +329,7 @@ std::string ViewerApp::applyPreset(const Preset& p) {
   setStatus(std::string("preset ") + p.name + ": " + p.title, false);
   log(std::string("preset name=") + p.name + " scene=" + scene_.name + " view=" + p.view +
       " a=\"" + differences(a, b, false) + "\" b=\"" + differences(a, b, true) + "\"");
-  pacer_.request(2);
+  feedback_.redraw(2);
   return "";
 }
 
@@ -451,12 +425,12 @@ void ViewerApp::drawAbTable() {
 }
 
 void ViewerApp::drawAbOverlay() {
-  if (!abActive() || !display_->hasImage()) return;
+  if (!abActive() || !screen_->display().hasImage()) return;
   const Rect r = imageRect();
   if (r.w <= 0) return;
   ImDrawList* dl = ImGui::GetBackgroundDrawList();
-  const float x = r.x + float(dividerColumn(abSplit_, display_->width())) /
-                            float(std::max(display_->width(), 1)) * r.w;
+  const float x = r.x + float(dividerColumn(abSplit_, screen_->display().width())) /
+                            float(std::max(screen_->display().width(), 1)) * r.w;
   dl->AddLine(ImVec2(x, r.y), ImVec2(x, r.y + r.h), IM_COL32(255, 255, 255, 220), 1.5f);
   const auto label = [&](const std::string& text, bool right, ImU32 colour) {
     const ImVec2 size = ImGui::CalcTextSize(text.c_str());
@@ -466,9 +440,9 @@ void ViewerApp::drawAbOverlay() {
     dl->AddText(ImVec2(lx, ly), colour, text.c_str());
   };
   const std::string a = "A  " + differences(restart_.activeSettings(), b_.active, false) + "  " +
-                        std::to_string(shownStats_.spp) + " spp";
+                        std::to_string(a_.stats().spp) + " spp";
   const std::string b = "B  " + differences(restart_.activeSettings(), b_.active, true) + "  " +
-                        std::to_string(b_.shownStats.spp) + " spp";
+                        std::to_string(b_.image.stats().spp) + " spp";
   label(a, false, kColourA);
   label(b, true, kColourB);
 }

@@ -7,8 +7,8 @@
 namespace paprsek::viewer {
 
 void ViewerApp::handleEvents() {
-  for (const InputEvent& e : window_->takeEvents()) {
-    pacer_.request(3);  // ImGui settles hover and focus over a few frames
+  for (const InputEvent& e : screen_->window().takeEvents()) {
+    feedback_.redraw(3);  // ImGui settles hover and focus over a few frames
     switch (e.type) {
       case InputEvent::Type::Key:
         if (!e.captured) press(e.chord);
@@ -60,38 +60,38 @@ void ViewerApp::handleEvents() {
 void ViewerApp::orbit(float dx, float dy) {
   orbit_.orbit(dx, dy);
   restart_.setCamera(orbit_.desc());
-  pacer_.request(1);
+  feedback_.redraw(1);
 }
 
 void ViewerApp::pan(float dx, float dy) {
   const Rect r = imageRect();
   orbit_.pan(dx, dy, r.h > 0 ? r.h : float(restart_.camera().height));
   restart_.setCamera(orbit_.desc());
-  pacer_.request(1);
+  feedback_.redraw(1);
 }
 
 void ViewerApp::dolly(float steps) {
   orbit_.dolly(steps);
   restart_.setCamera(orbit_.desc());
-  pacer_.request(1);
+  feedback_.redraw(1);
 }
 
 void ViewerApp::press(const KeyChord& chord) {
   if (const auto a = actionFor(chord)) apply(*a);
-  pacer_.request(2);
+  feedback_.redraw(2);
 }
 
 void ViewerApp::apply(Action a) {
   RenderSettings s = restart_.settings();
   switch (a) {
     case Action::ExposureUp:
-      params_.exposure += 0.5f;
+      screen_->params().exposure += 0.5f;
       break;
     case Action::ExposureDown:
-      params_.exposure -= 0.5f;
+      screen_->params().exposure -= 0.5f;
       break;
     case Action::ResetExposure:
-      params_.exposure = 0.f;
+      screen_->params().exposure = 0.f;
       break;
     case Action::TogglePause:
       userPaused_ = !userPaused_;
@@ -120,7 +120,7 @@ void ViewerApp::apply(Action a) {
       changeView(cycleView(view_, -1, !reference_.empty()));
       break;
     case Action::ToggleFilmic:
-      params_.filmic = !params_.filmic;
+      screen_->params().filmic = !screen_->params().filmic;
       break;
     case Action::ResetCamera:
       orbit_.reset();
@@ -140,7 +140,7 @@ void ViewerApp::apply(Action a) {
       showInspector_ = !showInspector_;
       break;
     case Action::TogglePanel:
-      showPanel_ = !showPanel_;
+      screen_->togglePanel();
       break;
     case Action::CloseOverlay:
       showHelp_ = false;

@@ -24,12 +24,6 @@ namespace paprsek::viewer {
 namespace fs = std::filesystem;
 namespace {
 
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
 bool readBytes(const std::string& path, std::string& out) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return false;
@@ -136,7 +130,7 @@ void ViewerApp::pollReferenceRead() {
     refCacheError_ = false;
     log("reference-cache hit path=" + read.path +
         " read_ms=" + fmt("%.1f", 1e3 * (nowSeconds() - read.started)));
-    pacer_.request(1);
+    feedback_.redraw(1);
     return;
   }
   log("reference-cache unreadable path=" + read.path + " what=\"" + problem +
@@ -165,7 +159,7 @@ void ViewerApp::pollPresetReference() {
   const SessionStats st = refJob_.session->stats();
   if (st.spp != refJob_.shownSpp) {  // the progress bar moved
     refJob_.shownSpp = st.spp;
-    pacer_.request(1);
+    feedback_.redraw(1);
   }
   if (!st.finished) return;
   RenderSession& session = *refJob_.session;

@@ -21,7 +21,7 @@ ImU32 colour(const vec3& c) {
 }  // namespace
 
 void ViewerApp::drawHelp() {
-  const glm::ivec2 ws = window_->size();
+  const glm::ivec2 ws = screen_->window().size();
   ImGui::SetNextWindowPos(ImVec2(0.5f * float(ws.x), 0.5f * float(ws.y)), ImGuiCond_Always,
                           ImVec2(0.5f, 0.5f));
   ImGui::SetNextWindowBgAlpha(0.92f);
@@ -51,22 +51,23 @@ void ViewerApp::drawHelp() {
 }
 
 void ViewerApp::drawInspector() {
-  if (!showInspector_ || dragButton_ >= 0 || shown_.empty() || ImGui::GetIO().WantCaptureMouse)
+  const FilmSnapshot& shown = a_.film();
+  if (!showInspector_ || dragButton_ >= 0 || shown.empty() || ImGui::GetIO().WantCaptureMouse)
     return;
   const Rect r = imageRect();
-  const vec2 c = window_->cursor();
-  const auto px = pixelAt(c.x, c.y, r.x, r.y, r.w, r.h, shown_.width, shown_.height);
+  const vec2 c = screen_->window().cursor();
+  const auto px = pixelAt(c.x, c.y, r.x, r.y, r.w, r.h, shown.width, shown.height);
   if (!px) return;
   // With A/B on, the side under the cursor.
-  const bool sideB = abActive() && px->x >= dividerColumn(abSplit_, shown_.width);
-  const FilmSnapshot& film = sideB ? b_.shown : shown_;
-  if (film.width != shown_.width || film.height != shown_.height) return;
+  const bool sideB = abActive() && px->x >= dividerColumn(abSplit_, shown.width);
+  const FilmSnapshot& film = sideB ? b_.image.film() : shown;
+  if (film.width != shown.width || film.height != shown.height) return;
   const auto info =
       inspectPixel(film, reference_.empty() ? nullptr : &reference_.mean, px->x, px->y);
   if (!info) return;
   ImGui::BeginTooltip();
   ImGui::Text("%spixel %d, %d%s", abActive() ? (sideB ? "B  " : "A  ") : "", info->x, info->y,
-              (sideB ? b_.shownSource : shownSource_) == Fetch::Preview ? "  (preview)" : "");
+              (sideB ? b_.image.source() : a_.source()) == Fetch::Preview ? "  (preview)" : "");
   ImGui::Text("value     %.5g  %.5g  %.5g", info->mean.x, info->mean.y, info->mean.z);
   if (info->spp >= 2) {
     ImGui::Text("std error %.3g  %.3g  %.3g", info->standardError.x, info->standardError.y,
@@ -86,8 +87,8 @@ void ViewerApp::drawInspector() {
 }
 
 void ViewerApp::drawLegend() {
-  const Encoding e = display_->encoding();
-  if (!display_->hasImage() || (e != Encoding::LogScalar && e != Encoding::Signed)) return;
+  const Encoding e = screen_->display().encoding();
+  if (!screen_->display().hasImage() || (e != Encoding::LogScalar && e != Encoding::Signed)) return;
   const Rect r = imageRect();
   ImGui::SetNextWindowPos(ImVec2(r.x + 10.f, r.y + r.h - 10.f), ImGuiCond_Always, ImVec2(0.f, 1.f));
   ImGui::SetNextWindowBgAlpha(0.75f);
@@ -106,8 +107,9 @@ void ViewerApp::drawLegend() {
     }
     ImGui::Dummy(ImVec2(w, h + 16.f));
     char label[32];
-    for (float tick : decadeTicks(params_.logLo, params_.logHi)) {
-      const float x = p.x + logScalePosition(tick, params_.logLo, params_.logHi) * w;
+    for (float tick : decadeTicks(screen_->params().logLo, screen_->params().logHi)) {
+      const float x =
+          p.x + logScalePosition(tick, screen_->params().logLo, screen_->params().logHi) * w;
       dl->AddLine(ImVec2(x, p.y + h), ImVec2(x, p.y + h + 4.f), IM_COL32(230, 230, 230, 255));
       std::snprintf(label, sizeof label, "%g", tick);
       dl->AddText(ImVec2(x - 8.f, p.y + h + 3.f), IM_COL32(230, 230, 230, 255), label);
@@ -127,7 +129,7 @@ void ViewerApp::drawLegend() {
 }
 
 void ViewerApp::drawBadges() {
-  const bool preview = shownSource_ == Fetch::Preview;
+  const bool preview = a_.source() == Fetch::Preview;
   const bool paused = session_ && userPaused_;
   if (!preview && !paused && !loading_.valid()) return;
   const Rect r = imageRect();

@@ -9,7 +9,7 @@
 namespace paprsek::viewer {
 namespace {
 
-constexpr float kPanelWidth = 360.f;
+constexpr float kPanelWidth = Screen::kPanelWidth;
 
 bool inputPath(const char* label, std::string& value) {
   char buf[1024];
@@ -38,7 +38,7 @@ void row(const char* label, const char* fmt, ...) {
 }  // namespace
 
 void ViewerApp::drawPanel() {
-  const glm::ivec2 ws = window_->size();
+  const glm::ivec2 ws = screen_->window().size();
   ImGui::SetNextWindowPos(ImVec2(float(ws.x) - kPanelWidth, 0.f));
   ImGui::SetNextWindowSize(ImVec2(kPanelWidth, float(ws.y)));
   ImGui::Begin("paprsek", nullptr,
@@ -52,10 +52,10 @@ void ViewerApp::drawPanel() {
     ImGui::TextWrapped("%s", scene_.note.c_str());
     ImGui::PopStyleColor();
   }
-  if (!status_.empty()) {
-    ImGui::PushStyleColor(ImGuiCol_Text, statusError_ ? ImVec4(1.f, 0.45f, 0.35f, 1.f)
-                                                      : ImVec4(0.6f, 0.9f, 0.6f, 1.f));
-    ImGui::TextWrapped("%s", status_.c_str());
+  if (!feedback_.statusText().empty()) {
+    ImGui::PushStyleColor(ImGuiCol_Text, feedback_.statusError() ? ImVec4(1.f, 0.45f, 0.35f, 1.f)
+                                                                 : ImVec4(0.6f, 0.9f, 0.6f, 1.f));
+    ImGui::TextWrapped("%s", feedback_.statusText().c_str());
     ImGui::PopStyleColor();
   }
   drawStatsSection();
@@ -147,11 +147,11 @@ void ViewerApp::drawStatsSection() {
   cell("epoch", "%llu", static_cast<unsigned long long>(st.epoch));
   cell("threads", "%d", session_->threadCount());
   cell("showing", "%s",
-       shownSource_ == Fetch::Preview ? "preview"
-       : shownSource_ == Fetch::Film  ? "film"
-                                      : "-");
+       a_.source() == Fetch::Preview ? "preview"
+       : a_.source() == Fetch::Film  ? "film"
+                                     : "-");
   cell("capped", "%llu", static_cast<unsigned long long>(st.cappedPaths));
-  cell("UI frame", "%.1f ms", lastFrameMs_);
+  cell("UI frame", "%.1f ms", screen_->lastFrameMs());
   cell("restart", "%.2f ms", restartMs_);
   ImGui::EndTable();
 }
@@ -167,13 +167,13 @@ void ViewerApp::drawViewSection() {
     }
     ImGui::EndCombo();
   }
-  ImGui::SliderFloat("exposure (E)", &params_.exposure, -10.f, 10.f, "%.1f stops");
-  ImGui::Checkbox("filmic curve (T)", &params_.filmic);
-  if (display_->encoding() == Encoding::LogScalar) {
-    float lo = std::log10(params_.logLo), hi = std::log10(params_.logHi);
+  ImGui::SliderFloat("exposure (E)", &screen_->params().exposure, -10.f, 10.f, "%.1f stops");
+  ImGui::Checkbox("filmic curve (T)", &screen_->params().filmic);
+  if (screen_->display().encoding() == Encoding::LogScalar) {
+    float lo = std::log10(screen_->params().logLo), hi = std::log10(screen_->params().logHi);
     if (ImGui::DragFloatRange2("log10 range", &lo, &hi, 0.05f, -8.f, 4.f, "%.1f", "%.1f")) {
-      params_.logLo = std::pow(10.f, lo);
-      params_.logHi = std::pow(10.f, std::max(hi, lo + 0.1f));
+      screen_->params().logLo = std::pow(10.f, lo);
+      screen_->params().logHi = std::pow(10.f, std::max(hi, lo + 0.1f));
     }
   }
   ImGui::Checkbox("pixel inspector (I)", &showInspector_);
