@@ -58,7 +58,8 @@ add_library(paprsek_viewer STATIC
   display/screen.cpp
   display/window.cpp
   input/viewer_input.cpp
-  presets/viewer_refcache.cpp
+  presets/preset_state.cpp
+  presets/reference_state.cpp
   ui/convergence_plot.cpp
   ui/overlays.cpp
   ui/panels.cpp

@@ -42,4 +42,11 @@ class RestartLogic {
   State active_, wanted_;
 };
 
+/// `c` at the resolution of `s` (its width and height where set): the camera a session renders.
+inline CameraDesc atResolution(CameraDesc c, const RenderSettings& s) {
+  if (s.width > 0) c.width = s.width;
+  if (s.height > 0) c.height = s.height;
+  return c;
+}
+
 }  // namespace paprsek::viewer

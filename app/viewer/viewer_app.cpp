@@ -11,7 +11,6 @@
 #include "io/io_error.h"
 #include "metrics/error_metrics.h"
 #include "scene/scene_error.h"
-#include "scene/scene_fingerprint.h"
 
 namespace paprsek::viewer {
 
@@ -21,12 +20,6 @@ namespace {
 int autoPreviewBlock(int width, int height) {
   const double k = std::sqrt(double(width) * height / (128.0 * 128.0));
   return std::clamp(int(std::lround(k)), 2, 32);
-}
-
-CameraDesc resolved(CameraDesc c, const RenderSettings& s) {
-  if (s.width > 0) c.width = s.width;
-  if (s.height > 0) c.height = s.height;
-  return c;
 }
 
 // CPU time of the whole process (workers, UI, the software rasteriser's threads) and of the UI
@@ -48,13 +41,15 @@ double threadCpuSeconds() {
 ViewerApp::ViewerApp(const ViewerOptions& options)
     : options_(options),
       feedback_(options.maxFps, options.log || !options.script.empty()),
+      reference_(feedback_),
+      presets_(feedback_, options.workerNice),
       snapshotFolder_(options.snapshotFolder) {
   if (!options_.script.empty())
     script_ = std::make_unique<ScriptRunner>(parseScript(options_.script));
 
   cli::LoadedScene loaded = cli::loadScene(options_.scenePath, options_.sceneOptions);
   const RenderSettings s = cli::settingsFor(*loaded.scene, options_.flags);
-  const CameraDesc cam = resolved(loaded.scene->camera(), s);
+  const CameraDesc cam = atResolution(loaded.scene->camera(), s);
   int w = options_.windowWidth, h = options_.windowHeight;
   if (w <= 0 || h <= 0) {
     // Fit the image at 1:1 where it fits a common screen, beside the panel.
@@ -83,7 +78,7 @@ ViewerApp::ViewerApp(const ViewerOptions& options)
 
 ViewerApp::~ViewerApp() {
   // Order matters: the workers and the writer may wake the window, so they stop first.
-  cancelPresetReference("quit");
+  presets_.cancelReference("quit");
   stopB();
   if (session_) session_->stop();
   session_.reset();
@@ -101,9 +96,8 @@ void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
   scene_ = std::move(loaded);
   scenePath_ = path;
   sceneField_ = path;
-  sceneFingerprint_.clear();
   const RenderSettings s = cli::settingsFor(*scene_.scene, options_.flags);
-  const CameraDesc cam = resolved(scene_.scene->camera(), s);
+  const CameraDesc cam = atResolution(scene_.scene->camera(), s);
   orbit_ = OrbitCamera(cam, orbitTarget(cam, scene_.scene->boundsMin(), scene_.scene->boundsMax()));
   restart_ = RestartLogic(s, orbit_.desc());
   a_.restart();
@@ -120,15 +114,9 @@ void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
   session_->start();
   restartTime_ = nowSeconds();
   firstImageEpoch_ = firstFilmEpoch_ = session_->stats().epoch;
-  convergence_.clear();
-  haveMetrics_ = false;
-  metricsPaused_.clear();
-  metricsLoggedEpoch_ = 0;
-  if (!reference_.empty() && !path.empty() && path != options_.scenePath) {
-    reference_ = {};  // a reference belongs to the scene it was rendered from
-    autoReference_.clear();
-    log("reference cleared=1");
-  }
+  reference_.setScene(scene_.scene);
+  // A reference belongs to the scene it was rendered from.
+  if (!reference_.empty() && !path.empty() && path != options_.scenePath) reference_.clear();
   if (needsReference(view_) && reference_.empty()) view_ = View::Colour;
   screen_->window().setTitle("paprsek - " + scene_.name);
   log("scene name=" + scene_.name + " resolution=" + std::to_string(cam.width) + "x" +
@@ -140,7 +128,7 @@ void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
 std::string ViewerApp::open(const std::string& path) {
   if (loading_.valid()) return "a scene is already loading";
   loadingPath_ = path;
-  loadingPreset_ = nullptr;
+  presets_.setLoading(nullptr);
   // A scene opened later keeps --env; its glTF scene and camera are its own defaults.
   cli::SceneOptions o;
   o.env = options_.sceneOptions.env;
@@ -152,13 +140,13 @@ std::string ViewerApp::open(const std::string& path) {
 void ViewerApp::pollSceneLoad() {
   if (!loading_.valid() || loading_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
     return;
-  const Preset* preset = loadingPreset_;
-  loadingPreset_ = nullptr;
+  const Preset* preset = presets_.loading();
+  presets_.setLoading(nullptr);
   try {
     installScene(loading_.get(), loadingPath_);
     setStatus("opened " + loadingPath_, false);
-    preset_ = nullptr;  // another scene: no preset, unless one asked for it
-    if (!preset) cancelPresetReference("another scene");
+    presets_.setShown(nullptr);  // another scene: no preset, unless one asked for it
+    if (!preset) presets_.cancelReference("another scene");
     if (preset)
       if (const std::string err = applyPreset(*preset); !err.empty()) setStatus(err, true);
   } catch (const SceneError& e) {
@@ -200,7 +188,7 @@ void ViewerApp::applyRestart(double now) {
     session_->restart(restart_.settings(), restart_.camera());
   } catch (const std::bad_alloc&) {
     // E.g. a resolution too large for memory: keep rendering what was rendered.
-    const CameraDesc wanted = resolved(restart_.camera(), restart_.settings());
+    const CameraDesc wanted = atResolution(restart_.camera(), restart_.settings());
     restart_ = RestartLogic(before.activeSettings(), before.activeCamera());
     session_->start();  // in case the restart stopped the workers to change their number
     setStatus("not enough memory for a " + std::to_string(wanted.width) + "x" +
@@ -221,7 +209,7 @@ void ViewerApp::applyRestart(double now) {
       setStatus("A/B off: not enough memory for B's film", true);
     }
     if (slicer_) slicer_->restarted();
-    b_.haveMetrics = false;
+    b_.error.valid = false;
     for (RelMseEstimate& e : abEstimate_) e = {};
   }
   restartMs_ = (nowSeconds() - t0) * 1e3;
@@ -268,56 +256,18 @@ void ViewerApp::keepStatsFresh(bool rendering, double now) {
 bool ViewerApp::acceptCapture(Fetch what, SessionCapture& cap, double now, bool upload) {
   if (!a_.accept(what, cap, now)) return false;
   statsTime_ = now;
-  updateComparability(cap);
-  if (what == Fetch::Film) checkTarget(cap);
-  if (what == Fetch::Film && !reference_.empty() && metricsPaused_.empty() &&
-      referenceMismatch(reference_, a_.film().width, a_.film().height).empty()) {
-    metrics_ = computeErrorMetrics(a_.film().mean, reference_.mean);
-    haveMetrics_ = true;
+  reference_.updateComparability(cap);
+  if (what == Fetch::Film) {
+    checkTarget(cap);
     // With A/B on, over A's share of the time (ab_split.h), as B's curve.
-    convergence_.add(cap.stats.epoch, abActive() ? abSeconds(cap.stats) : cap.stats.seconds,
-                     cap.stats.spp, metrics_);
-    if (metricsLoggedEpoch_ != cap.stats.epoch) {
-      metricsLoggedEpoch_ = cap.stats.epoch;
-      log("metrics epoch=" + std::to_string(cap.stats.epoch) +
-          " spp=" + std::to_string(cap.stats.spp) + " relmse=" + fmt("%.6g", metrics_.relMse));
-    }
-  } else if (what == Fetch::Film) {
-    haveMetrics_ = false;
+    reference_.measureA(a_.film(), cap.stats,
+                        abActive() ? abSeconds(cap.stats) : cap.stats.seconds);
   }
   if (what == Fetch::Film && abActive()) measureAb(AbSide::A, cap);
   if (!upload) return true;
   uploadView(true, false);
   feedback_.redraw(1);
   return true;
-}
-
-RenderView ViewerApp::renderViewOf(const CameraDesc& camera) {
-  if (sceneFingerprint_.empty())
-    sceneFingerprint_ = fingerprintHex(sceneFingerprint(*scene_.scene));
-  return paprsek::renderViewOf(sceneFingerprint_, scene_.scene->origin(), camera);
-}
-
-RenderView ViewerApp::currentView() {
-  return renderViewOf(resolved(restart_.camera(), restart_.settings()));
-}
-
-// The metrics of a reference mean something only for the view it shows: they pause (with the
-// reason in the panel and the log) while the render's camera or scene differs, and resume on
-// the first image of a comparable view (e.g. after R).
-void ViewerApp::updateComparability(const SessionCapture& cap) {
-  const std::string why = reference_.empty()
-                              ? std::string()
-                              : referenceDifference(reference_, renderViewOf(cap.camera));
-  if (why == metricsPaused_) return;
-  if (why.empty()) {
-    log("metrics-resumed epoch=" + std::to_string(cap.stats.epoch));
-  } else {
-    haveMetrics_ = false;
-    log("metrics-paused epoch=" + std::to_string(cap.stats.epoch) + " why=\"" + why + "\"");
-  }
-  metricsPaused_ = why;
-  feedback_.redraw(1);
 }
 
 // --target-relmse: the estimate of the film just fetched; the epoch pauses once it reaches the
@@ -350,7 +300,7 @@ void ViewerApp::checkTarget(const SessionCapture& cap) {
 }
 
 void ViewerApp::uploadView(bool sideA, bool sideB) {
-  const std::vector<vec3>* ref = reference_.empty() ? nullptr : &reference_.mean;
+  const std::vector<vec3>* ref = reference_.mean();
   if (sideA) a_.makeView(view_, ref);
   if (abActive()) {
     if (sideB) b_.image.makeView(view_, ref);
@@ -388,46 +338,32 @@ void ViewerApp::changeView(View v) {
 }
 
 std::string ViewerApp::loadReference(const std::string& path) {
-  return loadReferenceFile(path, false);
-}
-
-std::string ViewerApp::loadReferenceFile(const std::string& path, bool automatic) {
-  if (!automatic) cancelPresetReference("reference loaded");  // the user's wins
-  try {
-    return installReference(viewer::loadReference(path, currentView()), path, automatic);
-  } catch (const IoError& e) {
-    setStatus(e.what(), true);
-    log("reference-error what=\"" + std::string(e.what()) + "\"");
-    return e.what();
-  }
+  presets_.cancelReference("reference loaded");  // the user's wins
+  ReferenceImage r;
+  const RenderView view = reference_.viewOf(atResolution(restart_.camera(), restart_.settings()));
+  if (const std::string err = reference_.read(path, view, r); !err.empty()) return err;
+  return installReference(std::move(r), path, false);
 }
 
 std::string ViewerApp::installReference(ReferenceImage r, const std::string& path,
                                         bool automatic) {
   const CameraDesc c = restart_.camera();
   const RenderSettings& s = restart_.settings();
-  const std::string mismatch =
-      referenceMismatch(r, s.width ? s.width : c.width, s.height ? s.height : c.height);
-  if (!mismatch.empty()) {
-    setStatus(mismatch, true);
-    log("reference-error what=\"" + mismatch + "\"");
-    return mismatch;
-  }
-  reference_ = std::move(r);
-  autoReference_ = automatic ? path : "";
+  if (const std::string err = reference_.install(std::move(r), path, automatic,
+                                                 s.width ? s.width : c.width,
+                                                 s.height ? s.height : c.height);
+      !err.empty())
+    return err;
   referenceField_ = path;
   selectReferenceTab_ = true;
-  convergence_.clear();
-  haveMetrics_ = false;
-  metricsPaused_.clear();
-  metricsLoggedEpoch_ = 0;
   a_.invalidate();
   b_.image.invalidate();
-  b_.convergence.clear();
-  setStatus("reference " + path, false);
-  log("reference path=" + path +
-      " view=" + (reference_.viewFromHeader ? "header" : "camera-at-loading"));
+  b_.error.curve.clear();
   return "";
+}
+
+ReferenceTarget ViewerApp::referenceTarget() const {
+  return {scene_, scenePath_, restart_.camera(), restart_.settings()};
 }
 
 // --- Snapshots and screenshots ----------------------------------------------------------------
@@ -441,7 +377,7 @@ Metadata ViewerApp::snapshotMetadata(const SessionCapture& cap, const FilmSnapsh
   meta.emplace_back("paprsek.viewer.exposure", fmt("%.9g", screen_->params().exposure));
   meta.emplace_back("paprsek.viewer.filmic", screen_->params().filmic ? "1" : "0");
   if (!reference_.empty()) {
-    meta.emplace_back("paprsek.reference", reference_.path);
+    meta.emplace_back("paprsek.reference", reference_.image().path);
     if (metrics) {
       meta.emplace_back("paprsek.error.mse", fmt("%.9g", metrics->mse));
       meta.emplace_back("paprsek.error.relmse", fmt("%.9g", metrics->relMse));
@@ -480,7 +416,7 @@ void ViewerApp::snapshot() {
   meta.stats = st;
   meta.settings = settings;
   meta.camera = camera;
-  job.metadata = snapshotMetadata(meta, job.film, haveMetrics_ ? &metrics_ : nullptr);
+  job.metadata = snapshotMetadata(meta, job.film, reference_.errorA().valid ? &reference_.errorA().metrics : nullptr);
   const std::string stem = writer_.reserveStem(
       snapshotFolder_, snapshotStem(scene_.name, settings, st.spp, std::time(nullptr)),
       {".exr", ".png"});
@@ -595,8 +531,10 @@ int ViewerApp::run() {
     const double now = nowSeconds();
     handleEvents();
     pollSceneLoad();
-    pollPresetReference();
-    pollReferenceRead();
+    presets_.poll(referenceTarget(), reference_,
+                  [this](ReferenceImage r, const std::string& path) {
+                    return installReference(std::move(r), path, true);
+                  });
     if (script_) script_->step(*this, now);
     applyRestart(now);
     updateImage(now);
@@ -612,9 +550,9 @@ int ViewerApp::run() {
         " mrays_per_s=" + fmt("%.3f", st.seconds > 0 ? double(st.rays) / st.seconds * 1e-6 : 0) +
         screen_->frameFields() + " cpu_s=" + fmt("%.3f", processCpuSeconds()) +
         " ui_thread_cpu_s=" + fmt("%.3f", threadCpuSeconds()) +
-        (haveMetrics_ ? " mse=" + fmt("%.6g", metrics_.mse) + " relmse=" +
-                            fmt("%.6g", metrics_.relMse) + " relae=" + fmt("%.6g", metrics_.relAe) +
-                            " efficiency=" + fmt("%.6g", convergence_.efficiency())
+        (reference_.errorA().valid ? " mse=" + fmt("%.6g", reference_.errorA().metrics.mse) + " relmse=" +
+                            fmt("%.6g", reference_.errorA().metrics.relMse) + " relae=" + fmt("%.6g", reference_.errorA().metrics.relAe) +
+                            " efficiency=" + fmt("%.6g", reference_.errorA().curve.efficiency())
                       : std::string()) +
         abStatsFields());
   }

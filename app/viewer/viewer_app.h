@@ -21,9 +21,8 @@
 #include "viewer/display/shown_image.h"
 #include "viewer/feedback.h"
 #include "viewer/input/orbit_camera.h"
-#include "viewer/presets/presets.h"
-#include "viewer/presets/reference.h"
-#include "viewer/presets/reference_cache.h"
+#include "viewer/presets/preset_state.h"
+#include "viewer/presets/reference_state.h"
 #include "viewer/restart_logic.h"
 #include "viewer/script.h"
 #include "viewer/snapshot_writer.h"
@@ -116,10 +115,6 @@ class ViewerApp final : public ScriptHost {
   Rect imageRect() const;
   void changeSettings(const RenderSettings& s);
   void changeView(View v);
-  RenderView renderViewOf(const CameraDesc& camera);
-  /// The view of the render as now set (camera at the settings' resolution).
-  RenderView currentView();
-  void updateComparability(const SessionCapture& cap);
   Metadata snapshotMetadata(const SessionCapture& cap, const FilmSnapshot& film,
                             const ErrorMetrics* metrics);
   void applyPause();  ///< the user's (or the target's) pause, or A/B's time slicing
@@ -147,22 +142,10 @@ class ViewerApp final : public ScriptHost {
   std::string applyPreset(const Preset& p);
   void drawPresetSection();
 
-  // viewer_refcache.cpp: the presets' references, from the cache or rendered in the
-  // background (reference_cache.h).
-  /// Loads `p`'s cached reference, or starts rendering it; nothing while the user's reference
-  /// (--ref, `ref`, the panel) is loaded.
-  /// `useCache` false renders it even when the cache has a file (found unreadable).
-  void presetReference(const Preset& p, bool useCache = true);
-  /// Installs a cached reference once its read is done; renders it again if unreadable.
-  void pollReferenceRead();
-  /// Stops a reference render in progress (its partial film is dropped), logging `why`.
-  void cancelPresetReference(const char* why);
-  /// Writes and loads a finished reference render.
-  void pollPresetReference();
-  void drawPresetReference();
-  std::string loadReferenceFile(const std::string& path, bool automatic);
   /// Checks `r` against the render (resolution) and makes it the reference: "" or the problem.
   std::string installReference(ReferenceImage r, const std::string& path, bool automatic);
+  /// What a preset's reference is rendered for: the scene, camera and resolution as now set.
+  ReferenceTarget referenceTarget() const;
 
   // viewer_input.cpp: events, keys, drags, drops.
   void handleEvents();
@@ -206,37 +189,9 @@ class ViewerApp final : public ScriptHost {
   bool selectAbTab_ = false;         ///< once, when A/B was turned on
   bool selectPresetTab_ = false;     ///< once, when a preset was applied
 
-  // Reference.
-  ReferenceImage reference_;
-  ConvergenceLog convergence_;
-  ErrorMetrics metrics_;
-  bool haveMetrics_ = false;
-  /// Why the shown image is not comparable with the reference ("" when it is): the metrics
-  /// and the plot pause meanwhile.
-  std::string metricsPaused_;
-  uint64_t metricsLoggedEpoch_ = 0;  ///< the epoch whose first metrics were logged
-  std::string sceneFingerprint_;     ///< of scene_, computed when first needed
-
-  // A preset's reference: the cache file loaded (autoReference_, "" for the user's or none)
-  // and the background render of a missing one.
-  std::string autoReference_;
-  struct ReferenceJob {
-    std::unique_ptr<RenderSession> session;
-    std::string path;  ///< the cache file it becomes
-    std::string scene;
-    int shownSpp = -1;  ///< of the progress bar drawn
-  };
-  ReferenceJob refJob_;
-  /// A cached reference being read off the UI thread (the first image does not wait for it).
-  struct ReferenceRead {
-    std::future<ReferenceImage> image;  ///< holds the read's IoError, if any
-    std::string path;
-    const Preset* preset = nullptr;  ///< rendered again if the file turns out unreadable
-    double started = 0;
-  };
-  ReferenceRead refRead_;
-  std::string refCacheStatus_;  ///< the last word of the cache, for the Presets tab
-  bool refCacheError_ = false;
+  // The reference and A's error against it; the presets and their references.
+  ReferenceState reference_;
+  PresetState presets_;
 
   // --target-relmse: the film's own estimate (metrics/estimated_error.h) and the pause at it.
   RelMseEstimate estimate_;
@@ -249,8 +204,6 @@ class ViewerApp final : public ScriptHost {
   // Background work and messages.
   std::future<cli::LoadedScene> loading_;
   std::string loadingPath_;
-  const Preset* loadingPreset_ = nullptr;  ///< applied once loading_'s scene is installed
-  const Preset* preset_ = nullptr;         ///< the preset shown (null after another scene)
   std::string lastExr_, lastPng_;
 
   // A/B: B's session and what the screen shows of it (A's are the members above).
@@ -259,9 +212,7 @@ class ViewerApp final : public ScriptHost {
     RenderSettings wanted;  ///< as edited (width and height follow A's: abSettingsFor)
     RenderSettings active;  ///< what the session renders
     ShownImage image;
-    ErrorMetrics metrics;
-    bool haveMetrics = false;
-    ConvergenceLog convergence;  ///< against the reference, over B's rendering time
+    SideError error;  ///< against the reference, over B's rendering time
     SettingsEditor editor;
   };
   SideB b_;

@@ -67,9 +67,9 @@ std::string ViewerApp::ab(bool on) {
         fmt("%.0f", a.seconds > 0 ? double(a.samples) / a.seconds : 0.0));
     abOn_ = true;  // applyRestart starts B and restarts A, so that both start together
     selectAbTab_ = true;
-    convergence_.clear();
+    reference_.clearCurve();
     for (ConvergenceLog& l : abEstimated_) l.clear();
-    b_.convergence.clear();
+    b_.error.curve.clear();
     setStatus("A/B on: B = " + differences(restart_.settings(),
                                            abSettingsFor(b_.wanted, restart_.settings()), true),
               false);
@@ -77,7 +77,7 @@ std::string ViewerApp::ab(bool on) {
     log("ab off" + abStatsFields());
     abOn_ = false;
     stopB();
-    convergence_.clear();  // its time axis was A's share
+    reference_.clearCurve();  // its time axis was A's share
     applyPause();
     a_.invalidate();  // A alone fills the image again
     setStatus("A/B off", false);
@@ -191,15 +191,7 @@ void ViewerApp::measureAb(AbSide side, const SessionCapture& cap) {
       abEstimated_[i].add(cap.stats.epoch, t, cap.stats.spp, m);
     }
   }
-  if (side != AbSide::B) return;
-  if (!reference_.empty() && referenceDifference(reference_, renderViewOf(cap.camera)).empty() &&
-      referenceMismatch(reference_, film.width, film.height).empty()) {
-    b_.metrics = computeErrorMetrics(film.mean, reference_.mean);
-    b_.haveMetrics = true;
-    b_.convergence.add(cap.stats.epoch, t, cap.stats.spp, b_.metrics);
-  } else {
-    b_.haveMetrics = false;
-  }
+  if (side == AbSide::B) reference_.measure(b_.error, film, cap, t);
 }
 
 void ViewerApp::composeAndUpload() {
@@ -244,8 +236,8 @@ void ViewerApp::snapshotAb() {
   job.exrPath = writer_.reserveStem(snapshotFolder_, stems.a, {".exr"}) + ".exr";
   job.exrPathB = writer_.reserveStem(snapshotFolder_, stems.b, {".exr"}) + ".exr";
   job.pngPath = writer_.reserveStem(snapshotFolder_, stems.split, {".png"}) + ".png";
-  job.metadata = snapshotMetadata(metaA, job.film, haveMetrics_ ? &metrics_ : nullptr);
-  job.metadataB = snapshotMetadata(metaB, job.filmB, b_.haveMetrics ? &b_.metrics : nullptr);
+  job.metadata = snapshotMetadata(metaA, job.film, reference_.errorA().valid ? &reference_.errorA().metrics : nullptr);
+  job.metadataB = snapshotMetadata(metaB, job.filmB, b_.error.valid ? &b_.error.metrics : nullptr);
   const auto abFields = [&](Metadata& m, AbSide side, const SessionStats& st,
                             const std::string& other) {
     m.emplace_back("paprsek.ab.side", side == AbSide::A ? "A" : "B");
@@ -288,8 +280,8 @@ std::string ViewerApp::abStatsFields() {
     if (abEstimate_[i].valid())
       out += std::string(i ? " ab_b" : " ab_a") +
              "_estimated_relmse=" + fmt("%.6g", abEstimate_[i].relMse());
-  if (haveMetrics_) out += " ab_a_relmse=" + fmt("%.6g", metrics_.relMse);
-  if (b_.haveMetrics) out += " ab_b_relmse=" + fmt("%.6g", b_.metrics.relMse);
+  if (reference_.errorA().valid) out += " ab_a_relmse=" + fmt("%.6g", reference_.errorA().metrics.relMse);
+  if (b_.error.valid) out += " ab_b_relmse=" + fmt("%.6g", b_.error.metrics.relMse);
   return out;
 }
 
@@ -306,7 +298,7 @@ std::string ViewerApp::preset(const std::string& name) {
     return "preset " + name + ": its scene " + p->scene + " is in none of " + folders;
   }
   if (const std::string err = open(path); !err.empty()) return err;
-  loadingPreset_ = p;  // applied by pollSceneLoad once the scene is installed
+  presets_.setLoading(p);  // applied by pollSceneLoad once the scene is installed
   return "";
 }
 
@@ -322,8 +314,8 @@ std::string ViewerApp::applyPreset(const Preset& p) {
   abSplit_ = 0.5;
   ab(true);  // already on: the changed settings restart both sides
   changeView(*v);
-  preset_ = &p;
-  presetReference(p);
+  presets_.setShown(&p);
+  presets_.requestReference(p, referenceTarget(), reference_);
   selectAbTab_ = false;
   selectPresetTab_ = true;
   setStatus(std::string("preset ") + p.name + ": " + p.title, false);
@@ -395,9 +387,9 @@ void ViewerApp::drawAbTable() {
     const double t = abSeconds(*st[i]);
     return fmt("%.3f M", t > 0 ? double(st[i]->samples) / t * 1e-6 : 0.0);
   });
-  const bool ref = haveMetrics_ && b_.haveMetrics;
+  const bool ref = reference_.errorA().valid && b_.error.valid;
   const auto relMse = [&](int i) {
-    if (ref) return i ? b_.metrics.relMse : metrics_.relMse;
+    if (ref) return i ? b_.error.metrics.relMse : reference_.errorA().metrics.relMse;
     return abEstimate_[i].valid() ? abEstimate_[i].relMse() : 0.0;
   };
   line(ref ? "relMSE" : "est. relMSE", [&](int i) {
@@ -417,8 +409,8 @@ void ViewerApp::drawAbTable() {
                       tb > 0 ? abSeconds(a) / tb : 0.0,
                       static_cast<unsigned long long>(slicer_->switches()),
                       slicer_->maxSlice() * 1e3);
-  const PlotCurve refCurves[] = {{&convergence_, "A relMSE", kColourA},
-                                 {&b_.convergence, "B relMSE", kColourB}};
+  const PlotCurve refCurves[] = {{&reference_.errorA().curve, "A relMSE", kColourA},
+                                 {&b_.error.curve, "B relMSE", kColourB}};
   const PlotCurve estCurves[] = {{&abEstimated_[0], "A est. relMSE", kColourA},
                                  {&abEstimated_[1], "B est. relMSE", kColourB}};
   drawConvergencePlot(ref ? refCurves : estCurves, ImGui::GetContentRegionAvail().x, 150.f);

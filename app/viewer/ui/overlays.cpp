@@ -63,7 +63,7 @@ void ViewerApp::drawInspector() {
   const FilmSnapshot& film = sideB ? b_.image.film() : shown;
   if (film.width != shown.width || film.height != shown.height) return;
   const auto info =
-      inspectPixel(film, reference_.empty() ? nullptr : &reference_.mean, px->x, px->y);
+      inspectPixel(film, reference_.mean(), px->x, px->y);
   if (!info) return;
   ImGui::BeginTooltip();
   ImGui::Text("%spixel %d, %d%s", abActive() ? (sideB ? "B  " : "A  ") : "", info->x, info->y,

@@ -205,34 +205,34 @@ void ViewerApp::drawReferenceSection() {
     ImGui::TextDisabled("an EXR path, a dropped .exr, or --ref");
     return;
   }
-  if (!metricsPaused_.empty()) {
+  if (!reference_.pausedWhy().empty()) {
     ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.f, 0.75f, 0.3f, 1.f));
-    ImGui::TextWrapped("Metrics and plot paused: %s.", metricsPaused_.c_str());
+    ImGui::TextWrapped("Metrics and plot paused: %s.", reference_.pausedWhy().c_str());
     ImGui::PopStyleColor();
-    ImGui::TextWrapped("%s", reference_.viewFromHeader
+    ImGui::TextWrapped("%s", reference_.image().viewFromHeader
                                  ? "R (camera reset) brings back the scene's camera."
                                  : "The reference has no paprsek metadata: it counts as showing "
                                    "the view it was loaded in (R: the scene's camera).");
     return;
   }
-  if (!haveMetrics_) {
+  if (!reference_.errorA().valid) {
     ImGui::TextDisabled("waiting for the first full-resolution pass");
     return;
   }
-  row("MSE", "%.4g", metrics_.mse);
-  row("relMSE", "%.4g", metrics_.relMse);
-  row("relative AE", "%.4g", metrics_.relAe);
-  row("efficiency", "%.4g  1/(relMSE s)", convergence_.efficiency());
-  const double slope = convergence_.slope();
+  row("MSE", "%.4g", reference_.errorA().metrics.mse);
+  row("relMSE", "%.4g", reference_.errorA().metrics.relMse);
+  row("relative AE", "%.4g", reference_.errorA().metrics.relAe);
+  row("efficiency", "%.4g  1/(relMSE s)", reference_.errorA().curve.efficiency());
+  const double slope = reference_.errorA().curve.slope();
   if (std::isfinite(slope)) row("slope", "%.2f  (unbiased: -1)", slope);
-  if (metrics_.nonFinite) row("non-finite px", "%llu", (unsigned long long)metrics_.nonFinite);
+  if (reference_.errorA().metrics.nonFinite) row("non-finite px", "%llu", (unsigned long long)reference_.errorA().metrics.nonFinite);
   if (abActive()) {
     ImGui::TextDisabled("A/B: A's metrics above; both sides' curves over their own time");
-    const PlotCurve curves[] = {{&convergence_, "A relMSE vs seconds", IM_COL32(90, 190, 255, 255)},
-                                {&b_.convergence, "B relMSE vs seconds", IM_COL32(255, 140, 70, 255)}};
+    const PlotCurve curves[] = {{&reference_.errorA().curve, "A relMSE vs seconds", IM_COL32(90, 190, 255, 255)},
+                                {&b_.error.curve, "B relMSE vs seconds", IM_COL32(255, 140, 70, 255)}};
     drawConvergencePlot(curves, ImGui::GetContentRegionAvail().x, 150.f);
   } else {
-    drawConvergencePlot(convergence_, ImGui::GetContentRegionAvail().x, 150.f);
+    drawConvergencePlot(reference_.errorA().curve, ImGui::GetContentRegionAvail().x, 150.f);
   }
 }
 
@@ -254,29 +254,29 @@ void ViewerApp::drawSnapshotSection() {
 
 void ViewerApp::drawPresetSection() {
   ImGui::PushItemWidth(-1.f);
-  if (ImGui::BeginCombo("##preset", preset_ ? preset_->title : "a comparison of the lecture")) {
+  if (ImGui::BeginCombo("##preset", presets_.shown() ? presets_.shown()->title : "a comparison of the lecture")) {
     for (const Preset& p : presets())
-      if (ImGui::Selectable(p.title, preset_ == &p))
+      if (ImGui::Selectable(p.title, presets_.shown() == &p))
         if (const std::string err = preset(p.name); !err.empty()) setStatus(err, true);
     ImGui::EndCombo();
   }
   ImGui::PopItemWidth();
-  if (loadingPreset_) ImGui::Text("loading %s ...", loadingPreset_->scene);
-  if (!preset_) {
+  if (presets_.loading()) ImGui::Text("loading %s ...", presets_.loading()->scene);
+  if (!presets_.shown()) {
     ImGui::TextWrapped(
         "A preset opens its scene with two settings side by side (the A/B split at equal "
         "time), the view, the lecture's claim and the figure measured. Also: paprsek view "
         "--preset NAME (--preset list).");
     return;
   }
-  ImGui::TextDisabled("--preset %s", preset_->name);
-  ImGui::TextDisabled("scene %s, view %s", preset_->scene, preset_->view);
-  drawPresetReference();
+  ImGui::TextDisabled("--preset %s", presets_.shown()->name);
+  ImGui::TextDisabled("scene %s, view %s", presets_.shown()->scene, presets_.shown()->view);
+  presets_.drawReferenceStatus();
   heading("The lecture");
-  ImGui::TextWrapped("%s", preset_->claim);
+  ImGui::TextWrapped("%s", presets_.shown()->claim);
   heading("Measured");
-  ImGui::TextWrapped("%s", preset_->measured);
-  ImGui::TextDisabled("%s", preset_->source);
+  ImGui::TextWrapped("%s", presets_.shown()->measured);
+  ImGui::TextDisabled("%s", presets_.shown()->source);
   heading("Live (A left, B right)");
   if (!abActive()) {
     ImGui::TextDisabled(abOn_ ? "B is starting" : "A/B is off (B key, or load the preset again)");
