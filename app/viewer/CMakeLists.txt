@@ -53,7 +53,8 @@ add_custom_command(
   COMMENT "Embedding the display shaders")
 
 add_library(paprsek_viewer STATIC
-  ab/viewer_ab.cpp
+  ab/ab_compare.cpp
+  ab/ab_panel.cpp
   display/display.cpp
   display/screen.cpp
   display/window.cpp

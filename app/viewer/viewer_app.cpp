@@ -22,6 +22,13 @@ int autoPreviewBlock(int width, int height) {
   return std::clamp(int(std::lround(k)), 2, 32);
 }
 
+// The value of field `key` of `s` (describe()'s text), "" when there is none.
+std::string fieldValue(const RenderSettings& s, const std::string& key) {
+  for (const SettingField& f : describe(s))
+    if (f.key == key) return f.value;
+  return "";
+}
+
 // CPU time of the whole process (workers, UI, the software rasteriser's threads) and of the UI
 // thread alone: the viewer's cost measured independently of what else the machine runs.
 double processCpuSeconds() {
@@ -43,7 +50,8 @@ ViewerApp::ViewerApp(const ViewerOptions& options)
       feedback_(options.maxFps, options.log || !options.script.empty()),
       reference_(feedback_),
       presets_(feedback_, options.workerNice),
-      snapshotFolder_(options.snapshotFolder) {
+      snapshotFolder_(options.snapshotFolder),
+      ab_(feedback_, reference_) {
   if (!options_.script.empty())
     script_ = std::make_unique<ScriptRunner>(parseScript(options_.script));
 
@@ -61,7 +69,7 @@ ViewerApp::ViewerApp(const ViewerOptions& options)
   screen_->params().exposure = options_.exposure;
   writer_.setNotify([] { Window::wake(); });
   installScene(std::move(loaded), options_.scenePath);
-  b_.wanted = restart_.settings();  // B starts as a copy of A
+  ab_.copyA(restart_.settings());  // B starts as a copy of A
   // --ref first: a preset then keeps the user's reference instead of its cached one.
   if (!options_.referencePath.empty()) {
     const std::string err = loadReference(options_.referencePath);
@@ -79,7 +87,7 @@ ViewerApp::ViewerApp(const ViewerOptions& options)
 ViewerApp::~ViewerApp() {
   // Order matters: the workers and the writer may wake the window, so they stop first.
   presets_.cancelReference("quit");
-  stopB();
+  ab_.stop();
   if (session_) session_->stop();
   session_.reset();
   writer_.waitIdle();
@@ -90,7 +98,7 @@ ViewerApp::~ViewerApp() {
 // --- Scene and session ------------------------------------------------------------------------
 
 void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
-  stopB();  // with A/B on, applyRestart starts B again on the new scene
+  ab_.stop();  // with A/B on, applyRestart starts B again on the new scene
   if (session_) session_->stop();
   session_.reset();
   scene_ = std::move(loaded);
@@ -169,8 +177,8 @@ void ViewerApp::changeSettings(const RenderSettings& s) {
 void ViewerApp::applyRestart(double now) {
   if (!session_) return;
   // With A/B on, any change restarts both sides, so that they start together.
-  const bool bMissing = abOn_ && !b_.session;
-  const bool bChanged = abPending() && !bMissing;
+  const bool bMissing = ab_.on() && !ab_.active();
+  const bool bChanged = ab_.pending(restart_.settings()) && !bMissing;
   if (!restart_.pending() && !bMissing && !bChanged) return;
   // At most one restart per frame interval: mouse motion arrives faster than frames are drawn,
   // and the preview of an epoch nobody sees is wasted work.
@@ -196,22 +204,8 @@ void ViewerApp::applyRestart(double now) {
               true);
     return;
   }
-  if (abOn_) {
-    b_.active = abSettingsFor(b_.wanted, restart_.settings());
-    try {
-      if (b_.session)
-        b_.session->restart(b_.active, restart_.camera());
-      else
-        startB();
-    } catch (const std::bad_alloc&) {
-      stopB();
-      abOn_ = false;
-      setStatus("A/B off: not enough memory for B's film", true);
-    }
-    if (slicer_) slicer_->restarted();
-    b_.error.valid = false;
-    for (RelMseEstimate& e : abEstimate_) e = {};
-  }
+  if (ab_.on())
+    ab_.restart(sideA(), {scene_.scene, previewBlock_, options_.workerNice, userPaused_});
   restartMs_ = (nowSeconds() - t0) * 1e3;
   restartTime_ = now;
   if (pausedByTarget_) {  // the new view renders towards the target again
@@ -223,24 +217,31 @@ void ViewerApp::applyRestart(double now) {
   firstImageEpoch_ = firstFilmEpoch_ = st.epoch;
   log("restart epoch=" + std::to_string(st.epoch) + " cause=" + cause +
       " restart_ms=" + fmt("%.2f", restartMs_) + " direct=" + name(restart_.settings().direct) +
-      (abActive() ? " b_epoch=" + std::to_string(b_.session->stats().epoch) +
-                        " b_direct=" + name(b_.active.direct)
-                  : std::string()));
+      ab_.restartFields());
 }
 
 void ViewerApp::applyPause() {
-  if (slicer_)
-    slicer_->setPaused(userPaused_);
-  else if (session_)
-    session_->setPaused(userPaused_);
+  if (!ab_.setPaused(userPaused_) && session_) session_->setPaused(userPaused_);
 }
+
+SideA ViewerApp::sideA() const { return {session_.get(), restart_, a_, reference_.errorA()}; }
 
 // --- Images -----------------------------------------------------------------------------------
 
 void ViewerApp::updateImage(double now) {
   if (!session_) return;
-  if (abActive()) return updateImagesAb(now);
   const SessionStats st = session_->stats();
+  if (ab_.active()) {
+    const AbFetch f = ab_.decide(a_, st, now);
+    if (f.a == Fetch::None && f.b == Fetch::None) return keepStatsFresh(f.rendering, now);
+    const bool a =
+        f.a != Fetch::None && acceptCapture(f.a, a_.fetch(*session_, f.a, view_), now, false);
+    const bool b = f.b != Fetch::None && ab_.fetch(f.b, view_, now);
+    if (!a && !b) return;
+    uploadView(a, b);
+    feedback_.redraw(1);
+    return;
+  }
   const Fetch what = a_.decide(st, now, st.seconds);
   if (what == Fetch::None) return keepStatsFresh(!st.finished, now);
   acceptCapture(what, a_.fetch(*session_, what, view_), now);
@@ -261,9 +262,9 @@ bool ViewerApp::acceptCapture(Fetch what, SessionCapture& cap, double now, bool 
     checkTarget(cap);
     // With A/B on, over A's share of the time (ab_split.h), as B's curve.
     reference_.measureA(a_.film(), cap.stats,
-                        abActive() ? abSeconds(cap.stats) : cap.stats.seconds);
+                        ab_.active() ? abSeconds(cap.stats) : cap.stats.seconds);
   }
-  if (what == Fetch::Film && abActive()) measureAb(AbSide::A, cap);
+  if (what == Fetch::Film && ab_.active()) ab_.measureA(a_.film(), cap);
   if (!upload) return true;
   uploadView(true, false);
   feedback_.redraw(1);
@@ -302,12 +303,13 @@ void ViewerApp::checkTarget(const SessionCapture& cap) {
 void ViewerApp::uploadView(bool sideA, bool sideB) {
   const std::vector<vec3>* ref = reference_.mean();
   if (sideA) a_.makeView(view_, ref);
-  if (abActive()) {
-    if (sideB) b_.image.makeView(view_, ref);
-    composeAndUpload();
-    return;
-  }
-  screen_->display().upload(a_.view());
+  if (!ab_.active()) return screen_->display().upload(a_.view());
+  if (sideB) ab_.makeView(view_, ref);
+  uploadSplit();
+}
+
+void ViewerApp::uploadSplit() {
+  if (const ViewImage* split = ab_.compose(a_.view())) screen_->display().upload(*split);
 }
 
 void ViewerApp::changeView(View v) {
@@ -323,7 +325,7 @@ void ViewerApp::changeView(View v) {
   if (add) {
     try {
       session_->enableLayers(add);
-      if (b_.session) b_.session->enableLayers(add);
+      ab_.enableLayers(add);
       log("layers-enabled layers=" + std::to_string(session_->filmLayers()) +
           " spp=" + std::to_string(session_->stats().spp));
     } catch (const std::bad_alloc&) {
@@ -333,7 +335,7 @@ void ViewerApp::changeView(View v) {
   }
   view_ = v;
   a_.invalidate();  // refetch with the layers this view needs
-  b_.image.invalidate();
+  ab_.invalidate();
   feedback_.redraw(2);
 }
 
@@ -357,8 +359,7 @@ std::string ViewerApp::installReference(ReferenceImage r, const std::string& pat
   referenceField_ = path;
   selectReferenceTab_ = true;
   a_.invalidate();
-  b_.image.invalidate();
-  b_.error.curve.clear();
+  ab_.referenceChanged();
   return "";
 }
 
@@ -389,10 +390,7 @@ Metadata ViewerApp::snapshotMetadata(const SessionCapture& cap, const FilmSnapsh
 
 void ViewerApp::snapshot() {
   if (!session_) return;
-  if (abActive()) {
-    snapshotAb();
-    return;
-  }
+  if (ab_.active()) return snapshotAb();
   SessionCapture cap = session_->capture(CaptureSource::Film, kLayerAll);
   if (cap.stats.spp == 0) {
     setStatus("nothing to save yet: the first full-resolution pass is not complete", true);
@@ -426,6 +424,44 @@ void ViewerApp::snapshot() {
   writer_.enqueue(std::move(job));
 }
 
+// Both films (an EXR each, named after their side and settings) and one PNG of the split as
+// the screen shows it.
+void ViewerApp::snapshotAb() {
+  SessionCapture ca = session_->capture(CaptureSource::Film, kLayerAll);
+  SessionCapture cb = ab_.captureFilm();
+  if (ca.stats.spp == 0 || cb.stats.spp == 0) {
+    setStatus("nothing to save yet: A and B each need a complete full-resolution pass", true);
+    log("snapshot-error what=\"no full-resolution pass of both A/B sides yet\"");
+    return;
+  }
+  SnapshotJob job;
+  job.film = ca.image;
+  job.filmB = cb.image;
+  const SessionCapture metaA{ca.stats, ca.settings, ca.camera, {}};
+  const SessionCapture metaB{cb.stats, cb.settings, cb.camera, {}};
+  const double now = nowSeconds();
+  // Show exactly what is saved.
+  if (!acceptCapture(Fetch::Film, ca, now, false)) a_.show(job.film);
+  ab_.showSnapshot(cb, job.filmB, now);
+  uploadView();
+  feedback_.redraw(1);
+  job.pngRgb = screen_->display().renderRgb8(screen_->params());
+  job.pngWidth = screen_->display().width();
+  job.pngHeight = screen_->display().height();
+  const AbStems stems = abSnapshotStems(scene_.name, ca.settings, ca.stats.spp, cb.settings,
+                                        cb.stats.spp, std::time(nullptr));
+  job.exrPath = writer_.reserveStem(snapshotFolder_, stems.a, {".exr"}) + ".exr";
+  job.exrPathB = writer_.reserveStem(snapshotFolder_, stems.b, {".exr"}) + ".exr";
+  job.pngPath = writer_.reserveStem(snapshotFolder_, stems.split, {".png"}) + ".png";
+  const SideError& ea = reference_.errorA();
+  const SideError& eb = ab_.error();
+  job.metadata = snapshotMetadata(metaA, job.film, ea.valid ? &ea.metrics : nullptr);
+  job.metadataB = snapshotMetadata(metaB, job.filmB, eb.valid ? &eb.metrics : nullptr);
+  ab_.finishSnapshot(job, ca.stats, cb.stats);
+  setStatus("saving " + job.exrPath + " ...", false);
+  writer_.enqueue(std::move(job));
+}
+
 void ViewerApp::pollSnapshots() {
   for (const SnapshotResult& r : writer_.takeResults()) {
     if (r.ok) {
@@ -445,6 +481,98 @@ void ViewerApp::pollSnapshots() {
 
 void ViewerApp::screenshot(const std::string& path) { screen_->screenshot(path); }
 
+// --- A/B (ab/ab_compare.h) and the lecture presets (presets/presets.h) -----------------------
+
+std::string ViewerApp::ab(bool on) {
+  if (on == ab_.on()) return "";
+  if (!session_) return "no scene is loaded";
+  if (on) {
+    ab_.turnOn(session_->stats(), restart_.settings());  // applyRestart starts B, restarts A
+    selectAbTab_ = true;
+    reference_.clearCurve();
+  } else {
+    ab_.turnOff(sideA());
+    reference_.clearCurve();  // its time axis was A's share
+    applyPause();
+    a_.invalidate();  // A alone fills the image again
+  }
+  feedback_.redraw(2);
+  return "";
+}
+
+std::string ViewerApp::abSet(const std::string& key, const std::string& value) {
+  return ab_.set(key, value, restart_.settings());
+}
+
+std::string ViewerApp::abSplit(double fraction) {
+  if (const std::string err = ab_.setSplit(fraction); !err.empty()) return err;
+  if (ab_.active()) uploadSplit();
+  feedback_.redraw(1);
+  return "";
+}
+
+void ViewerApp::swapAb() {
+  RenderSettings a = restart_.settings();
+  if (ab_.swap(a)) restart_.setSettings(a);
+}
+
+SessionStats ViewerApp::abStats(AbSide side) {
+  if (side == AbSide::A) return stats();
+  if (!ab_.active()) return SessionStats{};
+  SessionStats st = ab_.session().stats();
+  st.paused = userPaused_;
+  st.finished = abDone(st, session_->stats());
+  return st;
+}
+
+int ViewerApp::abShownSpp(AbSide side) {
+  if (!ab_.active() || ab_.pending(restart_.settings())) return -1;
+  if (side == AbSide::A) return shownSpp();
+  return ab_.image().drawnSpp(ab_.session().stats().epoch);
+}
+
+std::string ViewerApp::abRenderedSetting(const std::string& key) {
+  return ab_.active() ? fieldValue(ab_.session().settings(), key) : "";
+}
+
+std::string ViewerApp::preset(const std::string& name) {
+  const Preset* p = findPreset(name);
+  if (!p) return "unknown preset '" + name + "' (presets: " + presetNames() + ")";
+  const std::string exeDir = executableDir();
+  const std::string path = findScene(p->scene, exeDir);
+  if (path.empty()) {
+    std::string folders;
+    for (const std::string& f : sceneFolders(exeDir)) (folders += folders.empty() ? "" : ", ") += f;
+    return "preset " + name + ": its scene " + p->scene + " is in none of " + folders;
+  }
+  if (const std::string err = open(path); !err.empty()) return err;
+  presets_.setLoading(p);  // applied by pollSceneLoad once the scene is installed
+  return "";
+}
+
+std::string ViewerApp::applyPreset(const Preset& p) {
+  if (!scene_.scene) return "no scene is loaded";
+  RenderSettings a, b;
+  const RenderSettings base = cli::settingsFor(*scene_.scene, options_.flags);
+  if (const std::string err = presetSettings(p, base, a, b); !err.empty()) return err;
+  const auto v = parseView(p.view);
+  if (!v) return std::string("preset ") + p.name + ": unknown view '" + p.view + "'";
+  restart_.setSettings(a);
+  ab_.presetB(b);
+  ab(true);  // already on: the changed settings restart both sides
+  changeView(*v);
+  presets_.setShown(&p);
+  presets_.requestReference(p, referenceTarget(), reference_);
+  selectAbTab_ = false;
+  selectPresetTab_ = true;
+  setStatus(std::string("preset ") + p.name + ": " + p.title, false);
+  log(std::string("preset name=") + p.name + " scene=" + scene_.name + " view=" + p.view +
+      " a=\"" + settingsDifferences(a, b, false) + "\" b=\"" + settingsDifferences(a, b, true) +
+      "\"");
+  feedback_.redraw(2);
+  return "";
+}
+
 // --- Small things -----------------------------------------------------------------------------
 
 void ViewerApp::setStatus(const std::string& text, bool error) { feedback_.status(text, error); }
@@ -461,7 +589,7 @@ void ViewerApp::quit(int exitCode) {
 SessionStats ViewerApp::stats() {
   SessionStats st = session_ ? session_->stats() : SessionStats{};
   st.paused = userPaused_;
-  if (abActive()) st.finished = abDone(st, b_.session->stats());  // or at B's time
+  if (ab_.active()) st.finished = abDone(st, ab_.session().stats());  // or at B's time
   return st;
 }
 
@@ -469,20 +597,17 @@ SessionStats ViewerApp::stats() {
 // once it has been drawn (fetched is not enough: the frame cap may delay its drawing past the
 // next script command).
 int ViewerApp::shownSpp() {
-  if (!session_ || restart_.pending() || abPending()) return -1;
+  if (!session_ || restart_.pending() || ab_.pending(restart_.settings())) return -1;
   return a_.drawnSpp(session_->stats().epoch);
 }
 
 bool ViewerApp::showsCurrentEpoch() {
-  return session_ && !restart_.pending() && !abPending() &&
+  return session_ && !restart_.pending() && !ab_.pending(restart_.settings()) &&
          a_.drawsEpoch(session_->stats().epoch);
 }
 
 std::string ViewerApp::renderedSetting(const std::string& key) {
-  if (!session_) return "";
-  for (const SettingField& f : describe(session_->settings()))
-    if (f.key == key) return f.value;
-  return "";
+  return session_ ? fieldValue(session_->settings(), key) : "";
 }
 
 std::string ViewerApp::set(const std::string& key, const std::string& value) {
@@ -514,11 +639,11 @@ double ViewerApp::idleWait() const {
   if (loading_.valid()) return 0.05;
   if (!session_) return -1;
   const SessionStats st = session_->stats();
-  const SessionStats bst = abActive() ? b_.session->stats() : SessionStats{};
-  const bool done = abActive() ? abDone(st, bst) && abDone(bst, st) : st.finished;
+  const SessionStats bst = ab_.active() ? ab_.session().stats() : SessionStats{};
+  const bool done = ab_.active() ? abDone(st, bst) && abDone(bst, st) : st.finished;
   if (done || userPaused_) return writer_.pending() ? 0.1 : -1.0;
   const bool current =
-      a_.fetchedEpoch() == st.epoch && (!abActive() || b_.image.fetchedEpoch() == bst.epoch);
+      a_.fetchedEpoch() == st.epoch && (!ab_.active() || ab_.image().fetchedEpoch() == bst.epoch);
   return current ? 0.1 : 0.02;
 }
 
@@ -554,7 +679,7 @@ int ViewerApp::run() {
                             fmt("%.6g", reference_.errorA().metrics.relMse) + " relae=" + fmt("%.6g", reference_.errorA().metrics.relAe) +
                             " efficiency=" + fmt("%.6g", reference_.errorA().curve.efficiency())
                       : std::string()) +
-        abStatsFields());
+        ab_.statsFields(sideA()));
   }
   log("quit code=" + std::to_string(exitCode_));
   return exitCode_;
@@ -564,13 +689,13 @@ void ViewerApp::drawFrame(double now) {
   screen_->beginFrame();
   if (screen_->panelShown()) drawPanel();
   drawBadges();
-  drawAbOverlay();
+  ab_.drawOverlay(sideA(), imageRect(), screen_->display());
   drawLegend();
   drawInspector();
   if (showHelp_) drawHelp();
   screen_->endFrame(imageRect(), now);
   a_.drew();
-  b_.image.drew();
+  ab_.drew();
 
   // The first frames that show an image (any, then the film) of the latest epoch: how long
   // after the restart.

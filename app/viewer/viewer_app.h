@@ -16,7 +16,8 @@
 #include "cli/args.h"
 #include "metrics/estimated_error.h"
 #include "session/render_session.h"
-#include "viewer/ab/ab_split.h"
+#include "viewer/ab/ab_compare.h"
+#include "viewer/controls.h"
 #include "viewer/display/screen.h"
 #include "viewer/display/shown_image.h"
 #include "viewer/feedback.h"
@@ -55,7 +56,7 @@ struct ViewerOptions {
   std::string preset;
 };
 
-class ViewerApp final : public ScriptHost {
+class ViewerApp final : public ViewerControls {
  public:
   /// Opens the window and loads the scene; throws NoDisplayError, SceneError, UsageError.
   explicit ViewerApp(const ViewerOptions& options);
@@ -87,7 +88,7 @@ class ViewerApp final : public ScriptHost {
   std::string ab(bool on) override;
   std::string abSet(const std::string& key, const std::string& value) override;
   std::string abSplit(double fraction) override;
-  bool abOn() override { return abOn_; }
+  bool abOn() override { return ab_.on(); }
   SessionStats abStats(AbSide side) override;
   int abShownSpp(AbSide side) override;
   std::string abRenderedSetting(const std::string& key) override;
@@ -95,6 +96,11 @@ class ViewerApp final : public ScriptHost {
   void screenshot(const std::string& path) override;
   void log(const std::string& line) override;
   void quit(int exitCode) override;
+
+  // ViewerControls: the panel's widgets, the same paths again.
+  void apply(Action a) override;
+  void changeSettings(const RenderSettings& s) override;
+  void changeView(View v) override;
 
  private:
   // viewer_app.cpp: scene, session, images, snapshots, the loop.
@@ -113,31 +119,16 @@ class ViewerApp final : public ScriptHost {
   void setStatus(const std::string& text, bool error);
   double idleWait() const;
   Rect imageRect() const;
-  void changeSettings(const RenderSettings& s);
-  void changeView(View v);
   Metadata snapshotMetadata(const SessionCapture& cap, const FilmSnapshot& film,
                             const ErrorMetrics* metrics);
   void applyPause();  ///< the user's (or the target's) pause, or A/B's time slicing
 
-  // viewer_ab.cpp: the A/B split at equal time (ab_split.h).
-  bool abActive() const { return abOn_ && b_.session != nullptr; }
-  /// A/B is wanted but B's session is missing or renders other settings than wanted.
-  bool abPending() const;
-  void startB();  ///< B's session for the current scene and camera (A has just restarted)
-  void stopB();
-  /// Both sides' images, fetched together (one compose, upload and frame for the pair).
-  void updateImagesAb(double now);
-  bool acceptCaptureB(Fetch what, SessionCapture& cap, double now, bool upload = true);
-  void measureAb(AbSide side, const SessionCapture& cap);
-  void composeAndUpload();
+  // A/B (ab/ab_compare.h) and the presets.
+  SideA sideA() const;
+  /// The split of A's and B's view images at the divider.
+  void uploadSplit();
   void snapshotAb();
   void swapAb();
-  std::string abStatsFields();
-  void drawAbSection();
-  void drawAbOverlay();
-  void drawAbTable();
-
-  // viewer_ab.cpp (and the Presets tab in panels.cpp): the lecture presets (presets.h).
   /// A's and B's settings, A/B on and the view of `p`, on the scene just installed.
   std::string applyPreset(const Preset& p);
   void drawPresetSection();
@@ -149,7 +140,6 @@ class ViewerApp final : public ScriptHost {
 
   // viewer_input.cpp: events, keys, drags, drops.
   void handleEvents();
-  void apply(Action a);
   void drop(const std::vector<std::string>& paths);
 
   // panels.cpp and overlays.cpp: ImGui.
@@ -206,22 +196,8 @@ class ViewerApp final : public ScriptHost {
   std::string loadingPath_;
   std::string lastExr_, lastPng_;
 
-  // A/B: B's session and what the screen shows of it (A's are the members above).
-  struct SideB {
-    std::unique_ptr<RenderSession> session;
-    RenderSettings wanted;  ///< as edited (width and height follow A's: abSettingsFor)
-    RenderSettings active;  ///< what the session renders
-    ShownImage image;
-    SideError error;  ///< against the reference, over B's rendering time
-    SettingsEditor editor;
-  };
-  SideB b_;
-  bool abOn_ = false;
-  double abSplit_ = 0.5;
-  std::unique_ptr<AbTimeSlicer> slicer_;  ///< while B's session exists
-  RelMseEstimate abEstimate_[2];     ///< each side's own error estimate (no reference needed)
-  ConvergenceLog abEstimated_[2];    ///< ... over its rendering time
-  ViewImage splitImage_;
+  // A/B: B's session and what the screen shows of it, beside A's.
+  AbCompare ab_;
   bool draggingDivider_ = false;
   /// Paused by Space or by --target-relmse (the sessions' own pause flags are A/B's slicing).
   bool userPaused_ = false;

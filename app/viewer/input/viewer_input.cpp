@@ -21,8 +21,7 @@ void ViewerApp::handleEvents() {
           dragButton_ = e.button;
           lastCursor_ = e.position;
           // A left press on the A/B divider drags the divider, not the camera.
-          draggingDivider_ = e.button == 0 && abActive() &&
-                             nearDivider(e.position.x, r.x, r.w, abSplit_, 6.0);
+          draggingDivider_ = e.button == 0 && ab_.onDivider(e.position.x, r);
         }
         break;
       }
@@ -108,7 +107,7 @@ void ViewerApp::apply(Action a) {
       s.direct = DirectTechnique::Light;
       break;
     case Action::ToggleAb:
-      ab(!abOn_);
+      ab(!ab_.on());
       break;
     case Action::SwapAb:
       swapAb();

@@ -59,15 +59,15 @@ void ViewerApp::drawInspector() {
   const auto px = pixelAt(c.x, c.y, r.x, r.y, r.w, r.h, shown.width, shown.height);
   if (!px) return;
   // With A/B on, the side under the cursor.
-  const bool sideB = abActive() && px->x >= dividerColumn(abSplit_, shown.width);
-  const FilmSnapshot& film = sideB ? b_.image.film() : shown;
+  const bool sideB = ab_.active() && px->x >= dividerColumn(ab_.split(), shown.width);
+  const FilmSnapshot& film = sideB ? ab_.image().film() : shown;
   if (film.width != shown.width || film.height != shown.height) return;
   const auto info =
       inspectPixel(film, reference_.mean(), px->x, px->y);
   if (!info) return;
   ImGui::BeginTooltip();
-  ImGui::Text("%spixel %d, %d%s", abActive() ? (sideB ? "B  " : "A  ") : "", info->x, info->y,
-              (sideB ? b_.image.source() : a_.source()) == Fetch::Preview ? "  (preview)" : "");
+  ImGui::Text("%spixel %d, %d%s", ab_.active() ? (sideB ? "B  " : "A  ") : "", info->x, info->y,
+              (sideB ? ab_.image().source() : a_.source()) == Fetch::Preview ? "  (preview)" : "");
   ImGui::Text("value     %.5g  %.5g  %.5g", info->mean.x, info->mean.y, info->mean.z);
   if (info->spp >= 2) {
     ImGui::Text("std error %.3g  %.3g  %.3g", info->standardError.x, info->standardError.y,

@@ -75,7 +75,7 @@ void ViewerApp::drawPanel() {
       drawCameraSection();
     });
     tab("Reference", showReference, [&] { drawReferenceSection(); });
-    tab("A/B", showAb, [&] { drawAbSection(); });
+    tab("A/B", showAb, [&] { ab_.drawTab(*this, sideA()); });
     tab("Presets", showPreset, [&] { drawPresetSection(); });
     tab("Files", false, [&] {
       drawSnapshotSection();
@@ -226,10 +226,11 @@ void ViewerApp::drawReferenceSection() {
   const double slope = reference_.errorA().curve.slope();
   if (std::isfinite(slope)) row("slope", "%.2f  (unbiased: -1)", slope);
   if (reference_.errorA().metrics.nonFinite) row("non-finite px", "%llu", (unsigned long long)reference_.errorA().metrics.nonFinite);
-  if (abActive()) {
+  if (ab_.active()) {
     ImGui::TextDisabled("A/B: A's metrics above; both sides' curves over their own time");
-    const PlotCurve curves[] = {{&reference_.errorA().curve, "A relMSE vs seconds", IM_COL32(90, 190, 255, 255)},
-                                {&b_.error.curve, "B relMSE vs seconds", IM_COL32(255, 140, 70, 255)}};
+    const PlotCurve curves[] = {
+        {&reference_.errorA().curve, "A relMSE vs seconds", AbCompare::kColourA},
+        {&ab_.error().curve, "B relMSE vs seconds", AbCompare::kColourB}};
     drawConvergencePlot(curves, ImGui::GetContentRegionAvail().x, 150.f);
   } else {
     drawConvergencePlot(reference_.errorA().curve, ImGui::GetContentRegionAvail().x, 150.f);
@@ -278,11 +279,11 @@ void ViewerApp::drawPresetSection() {
   ImGui::TextWrapped("%s", presets_.shown()->measured);
   ImGui::TextDisabled("%s", presets_.shown()->source);
   heading("Live (A left, B right)");
-  if (!abActive()) {
-    ImGui::TextDisabled(abOn_ ? "B is starting" : "A/B is off (B key, or load the preset again)");
+  if (!ab_.active()) {
+    ImGui::TextDisabled(ab_.on() ? "B is starting" : "A/B is off (B key, or load the preset again)");
     return;
   }
-  drawAbTable();
+  ab_.drawTable(sideA());
 }
 
 void ViewerApp::drawSceneSection() {
