@@ -58,7 +58,7 @@ add_library(paprsek_viewer STATIC
   display/display.cpp
   display/screen.cpp
   display/window.cpp
-  input/viewer_input.cpp
+  input/input.cpp
   presets/preset_state.cpp
   presets/reference_state.cpp
   ui/convergence_plot.cpp

@@ -481,6 +481,109 @@ void ViewerApp::pollSnapshots() {
 
 void ViewerApp::screenshot(const std::string& path) { screen_->screenshot(path); }
 
+// --- Camera and keys ------------------------------------------------------------------------
+
+void ViewerApp::handleEvents() {
+  input_.handle(screen_->window().takeEvents(),
+                {*this, *screen_, {restart_.camera().width, restart_.camera().height}, ab_,
+                 feedback_});
+}
+
+void ViewerApp::orbit(float dx, float dy) {
+  orbit_.orbit(dx, dy);
+  restart_.setCamera(orbit_.desc());
+  feedback_.redraw(1);
+}
+
+void ViewerApp::pan(float dx, float dy) {
+  const Rect r = imageRect();
+  orbit_.pan(dx, dy, r.h > 0 ? r.h : float(restart_.camera().height));
+  restart_.setCamera(orbit_.desc());
+  feedback_.redraw(1);
+}
+
+void ViewerApp::dolly(float steps) {
+  orbit_.dolly(steps);
+  restart_.setCamera(orbit_.desc());
+  feedback_.redraw(1);
+}
+
+void ViewerApp::press(const KeyChord& chord) {
+  if (const auto a = actionFor(chord)) apply(*a);
+  feedback_.redraw(2);
+}
+
+void ViewerApp::apply(Action a) {
+  RenderSettings s = restart_.settings();
+  switch (a) {
+    case Action::ExposureUp:
+      screen_->params().exposure += 0.5f;
+      break;
+    case Action::ExposureDown:
+      screen_->params().exposure -= 0.5f;
+      break;
+    case Action::ResetExposure:
+      screen_->params().exposure = 0.f;
+      break;
+    case Action::TogglePause:
+      userPaused_ = !userPaused_;
+      pausedByTarget_ = false;
+      applyPause();
+      break;
+    case Action::DirectMis:
+      s.direct = DirectTechnique::Mis;
+      break;
+    case Action::DirectBsdf:
+      s.direct = DirectTechnique::Bsdf;
+      break;
+    case Action::DirectLight:
+      s.direct = DirectTechnique::Light;
+      break;
+    case Action::ToggleAb:
+      ab(!ab_.on());
+      break;
+    case Action::SwapAb:
+      swapAb();
+      return;  // swapAb changes both sides' settings itself
+    case Action::NextView:
+      changeView(cycleView(view_, 1, !reference_.empty()));
+      break;
+    case Action::PreviousView:
+      changeView(cycleView(view_, -1, !reference_.empty()));
+      break;
+    case Action::ToggleFilmic:
+      screen_->params().filmic = !screen_->params().filmic;
+      break;
+    case Action::ResetCamera:
+      orbit_.reset();
+      restart_.setCamera(orbit_.desc());
+      break;
+    case Action::FrameScene:
+      if (scene_.scene) orbit_.frame(scene_.scene->boundsMin(), scene_.scene->boundsMax());
+      restart_.setCamera(orbit_.desc());
+      break;
+    case Action::Snapshot:
+      snapshot();
+      break;
+    case Action::ToggleHelp:
+      showHelp_ = !showHelp_;
+      break;
+    case Action::ToggleInspector:
+      showInspector_ = !showInspector_;
+      break;
+    case Action::TogglePanel:
+      screen_->togglePanel();
+      break;
+    case Action::CloseOverlay:
+      showHelp_ = false;
+      break;
+    case Action::Quit:
+      quit(0);
+      break;
+  }
+  if (!(s == restart_.settings())) changeSettings(s);
+}
+
 // --- A/B (ab/ab_compare.h) and the lecture presets (presets/presets.h) -----------------------
 
 std::string ViewerApp::ab(bool on) {

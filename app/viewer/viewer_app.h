@@ -21,6 +21,7 @@
 #include "viewer/display/screen.h"
 #include "viewer/display/shown_image.h"
 #include "viewer/feedback.h"
+#include "viewer/input/input.h"
 #include "viewer/input/orbit_camera.h"
 #include "viewer/presets/preset_state.h"
 #include "viewer/presets/reference_state.h"
@@ -138,9 +139,7 @@ class ViewerApp final : public ViewerControls {
   /// What a preset's reference is rendered for: the scene, camera and resolution as now set.
   ReferenceTarget referenceTarget() const;
 
-  // viewer_input.cpp: events, keys, drags, drops.
   void handleEvents();
-  void drop(const std::vector<std::string>& paths);
 
   // panels.cpp and overlays.cpp: ImGui.
   void drawPanel();
@@ -198,13 +197,10 @@ class ViewerApp final : public ViewerControls {
 
   // A/B: B's session and what the screen shows of it, beside A's.
   AbCompare ab_;
-  bool draggingDivider_ = false;
   /// Paused by Space or by --target-relmse (the sessions' own pause flags are A/B's slicing).
   bool userPaused_ = false;
 
-  // Input.
-  int dragButton_ = -1;
-  vec2 lastCursor_{0.f};
+  Input input_;
 
   // Script and exit.
   std::unique_ptr<ScriptRunner> script_;

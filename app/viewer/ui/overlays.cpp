@@ -52,7 +52,7 @@ void ViewerApp::drawHelp() {
 
 void ViewerApp::drawInspector() {
   const FilmSnapshot& shown = a_.film();
-  if (!showInspector_ || dragButton_ >= 0 || shown.empty() || ImGui::GetIO().WantCaptureMouse)
+  if (!showInspector_ || input_.dragging() || shown.empty() || ImGui::GetIO().WantCaptureMouse)
     return;
   const Rect r = imageRect();
   const vec2 c = screen_->window().cursor();
