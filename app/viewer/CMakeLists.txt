@@ -66,8 +66,11 @@ add_library(paprsek_viewer STATIC
   ui/panels.cpp
   ui/settings_panel.cpp
   feedback.cpp
+  snapshots.cpp
+  target.cpp
   view_command.cpp
   viewer_app.cpp
+  viewer_commands.cpp
   ${SHADERS_CPP}
 )
 target_compile_options(paprsek_viewer PRIVATE ${PAPRSEK_WARNINGS})

@@ -5,28 +5,19 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 
-#include "io/io_error.h"
-#include "metrics/error_metrics.h"
 #include "scene/scene_error.h"
 
 namespace paprsek::viewer {
-
 namespace {
 
 // Preview blocks so the preview has about 128 x 128 pixels: 1/16 of a 512 x 512 pass.
 int autoPreviewBlock(int width, int height) {
   const double k = std::sqrt(double(width) * height / (128.0 * 128.0));
   return std::clamp(int(std::lround(k)), 2, 32);
-}
-
-// The value of field `key` of `s` (describe()'s text), "" when there is none.
-std::string fieldValue(const RenderSettings& s, const std::string& key) {
-  for (const SettingField& f : describe(s))
-    if (f.key == key) return f.value;
-  return "";
 }
 
 // CPU time of the whole process (workers, UI, the software rasteriser's threads) and of the UI
@@ -50,7 +41,8 @@ ViewerApp::ViewerApp(const ViewerOptions& options)
       feedback_(options.maxFps, options.log || !options.script.empty()),
       reference_(feedback_),
       presets_(feedback_, options.workerNice),
-      snapshotFolder_(options.snapshotFolder),
+      target_(options.targetRelMse, feedback_),
+      snapshots_(options.snapshotFolder, feedback_),
       ab_(feedback_, reference_) {
   if (!options_.script.empty())
     script_ = std::make_unique<ScriptRunner>(parseScript(options_.script));
@@ -67,7 +59,6 @@ ViewerApp::ViewerApp(const ViewerOptions& options)
   }
   screen_ = std::make_unique<Screen>("paprsek", w, h, feedback_);
   screen_->params().exposure = options_.exposure;
-  writer_.setNotify([] { Window::wake(); });
   installScene(std::move(loaded), options_.scenePath);
   ab_.copyA(restart_.settings());  // B starts as a copy of A
   // --ref first: a preset then keeps the user's reference instead of its cached one.
@@ -80,8 +71,8 @@ ViewerApp::ViewerApp(const ViewerOptions& options)
     if (!p) throw cli::UsageError("--preset: unknown preset '" + options_.preset + "'");
     if (const std::string err = applyPreset(*p); !err.empty()) throw cli::UsageError(err);
   }
-  log("start renderer=\"" + screen_->window().glRenderer() + "\" window=" + std::to_string(w) + "x" +
-      std::to_string(h));
+  log("start renderer=\"" + screen_->window().glRenderer() + "\" window=" + std::to_string(w) +
+      "x" + std::to_string(h));
 }
 
 ViewerApp::~ViewerApp() {
@@ -90,12 +81,10 @@ ViewerApp::~ViewerApp() {
   ab_.stop();
   if (session_) session_->stop();
   session_.reset();
-  writer_.waitIdle();
-  for (const SnapshotResult& r : writer_.takeResults())
-    if (!r.ok) std::fprintf(stderr, "paprsek: snapshot failed: %s\n", r.error.c_str());
+  snapshots_.finish();
 }
 
-// --- Scene and session ------------------------------------------------------------------------
+// --- Scene and session -------------------------------------------------------------------------
 
 void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
   ab_.stop();  // with A/B on, applyRestart starts B again on the new scene
@@ -103,7 +92,7 @@ void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
   session_.reset();
   scene_ = std::move(loaded);
   scenePath_ = path;
-  sceneField_ = path;
+  panel_.setSceneField(path);
   const RenderSettings s = cli::settingsFor(*scene_.scene, options_.flags);
   const CameraDesc cam = atResolution(scene_.scene->camera(), s);
   orbit_ = OrbitCamera(cam, orbitTarget(cam, scene_.scene->boundsMin(), scene_.scene->boundsMax()));
@@ -133,18 +122,6 @@ void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
   feedback_.redraw(2);
 }
 
-std::string ViewerApp::open(const std::string& path) {
-  if (loading_.valid()) return "a scene is already loading";
-  loadingPath_ = path;
-  presets_.setLoading(nullptr);
-  // A scene opened later keeps --env; its glTF scene and camera are its own defaults.
-  cli::SceneOptions o;
-  o.env = options_.sceneOptions.env;
-  loading_ = std::async(std::launch::async, [path, o] { return cli::loadScene(path, o); });
-  setStatus("loading " + path + " ...", false);
-  return "";
-}
-
 void ViewerApp::pollSceneLoad() {
   if (!loading_.valid() || loading_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
     return;
@@ -164,14 +141,6 @@ void ViewerApp::pollSceneLoad() {
     setStatus(loadingPath_ + ": " + e.what(), true);
   }
   loading_ = {};
-}
-
-void ViewerApp::changeSettings(const RenderSettings& s) {
-  if (const std::string err = validate(s); !err.empty()) {
-    setStatus(err, true);
-    return;
-  }
-  restart_.setSettings(s);
 }
 
 void ViewerApp::applyRestart(double now) {
@@ -224,9 +193,7 @@ void ViewerApp::applyPause() {
   if (!ab_.setPaused(userPaused_) && session_) session_->setPaused(userPaused_);
 }
 
-SideA ViewerApp::sideA() const { return {session_.get(), restart_, a_, reference_.errorA()}; }
-
-// --- Images -----------------------------------------------------------------------------------
+// --- Images ------------------------------------------------------------------------------------
 
 void ViewerApp::updateImage(double now) {
   if (!session_) return;
@@ -259,7 +226,11 @@ bool ViewerApp::acceptCapture(Fetch what, SessionCapture& cap, double now, bool 
   statsTime_ = now;
   reference_.updateComparability(cap);
   if (what == Fetch::Film) {
-    checkTarget(cap);
+    if (target_.check(a_.film(), cap.stats) && !userPaused_) {
+      userPaused_ = true;
+      pausedByTarget_ = true;
+      applyPause();
+    }
     // With A/B on, over A's share of the time (ab_split.h), as B's curve.
     reference_.measureA(a_.film(), cap.stats,
                         ab_.active() ? abSeconds(cap.stats) : cap.stats.seconds);
@@ -269,35 +240,6 @@ bool ViewerApp::acceptCapture(Fetch what, SessionCapture& cap, double now, bool 
   uploadView(true, false);
   feedback_.redraw(1);
   return true;
-}
-
-// --target-relmse: the estimate of the film just fetched; the epoch pauses once it reaches the
-// target (Space resumes it; a restart resumes too, towards the target again).
-void ViewerApp::checkTarget(const SessionCapture& cap) {
-  if (!(options_.targetRelMse > 0) || a_.film().variance.empty()) return;
-  estimate_ = estimateRelMse(a_.film());
-  estimateSeconds_ = cap.stats.seconds;
-  estimateEpoch_ = cap.stats.epoch;
-  if (!estimate_.valid() || estimate_.relMse() > options_.targetRelMse ||
-      targetReachedEpoch_ == cap.stats.epoch)
-    return;
-  targetReachedEpoch_ = cap.stats.epoch;
-  if (!userPaused_) {
-    userPaused_ = true;
-    pausedByTarget_ = true;
-    applyPause();
-  }
-  // The samples of the film estimated (its fewest per pixel): the session's stats are read
-  // before its film is copied, while the workers go on, so cap.stats.spp can be a pass or two
-  // behind the film.
-  const uint32_t spp = estimate_.minSpp();
-  log("target-reached epoch=" + std::to_string(cap.stats.epoch) +
-      " spp=" + std::to_string(spp) + " seconds=" + fmt("%.3f", cap.stats.seconds) +
-      " estimated_relmse=" + fmt("%.6g", estimate_.relMse()) +
-      " target=" + fmt("%.6g", options_.targetRelMse));
-  setStatus("estimated relMSE " + fmt("%.3g", estimate_.relMse()) + " reached the target at " +
-                std::to_string(spp) + " spp: paused (Space resumes)",
-            false);
 }
 
 void ViewerApp::uploadView(bool sideA, bool sideB) {
@@ -312,52 +254,18 @@ void ViewerApp::uploadSplit() {
   if (const ViewImage* split = ab_.compose(a_.view())) screen_->display().upload(*split);
 }
 
-void ViewerApp::changeView(View v) {
-  if (needsReference(v) && reference_.empty()) {
-    setStatus(
-        std::string(kViewLabels[int(v)]) + " needs a reference (load one in the Reference tab)",
-        true);
-    return;
-  }
-  // The film gets the layers this view needs on first use (they start empty; the image keeps
-  // its samples).
-  const unsigned add = layersFor(v) & kOptionalLayers & ~session_->filmLayers();
-  if (add) {
-    try {
-      session_->enableLayers(add);
-      ab_.enableLayers(add);
-      log("layers-enabled layers=" + std::to_string(session_->filmLayers()) +
-          " spp=" + std::to_string(session_->stats().spp));
-    } catch (const std::bad_alloc&) {
-      setStatus(std::string(kViewLabels[int(v)]) + ": not enough memory for its film layer", true);
-      return;
-    }
-  }
-  view_ = v;
-  a_.invalidate();  // refetch with the layers this view needs
-  ab_.invalidate();
-  feedback_.redraw(2);
-}
+// --- References and snapshots ------------------------------------------------------------------
 
-std::string ViewerApp::loadReference(const std::string& path) {
-  presets_.cancelReference("reference loaded");  // the user's wins
-  ReferenceImage r;
-  const RenderView view = reference_.viewOf(atResolution(restart_.camera(), restart_.settings()));
-  if (const std::string err = reference_.read(path, view, r); !err.empty()) return err;
-  return installReference(std::move(r), path, false);
-}
-
-std::string ViewerApp::installReference(ReferenceImage r, const std::string& path,
-                                        bool automatic) {
+std::string ViewerApp::installReference(ReferenceImage r, const std::string& path, bool automatic) {
   const CameraDesc c = restart_.camera();
   const RenderSettings& s = restart_.settings();
-  if (const std::string err = reference_.install(std::move(r), path, automatic,
-                                                 s.width ? s.width : c.width,
-                                                 s.height ? s.height : c.height);
+  if (const std::string err =
+          reference_.install(std::move(r), path, automatic, s.width ? s.width : c.width,
+                             s.height ? s.height : c.height);
       !err.empty())
     return err;
-  referenceField_ = path;
-  selectReferenceTab_ = true;
+  panel_.setReferenceField(path);
+  panel_.select(Tab::Reference);
   a_.invalidate();
   ab_.referenceChanged();
   return "";
@@ -367,25 +275,11 @@ ReferenceTarget ViewerApp::referenceTarget() const {
   return {scene_, scenePath_, restart_.camera(), restart_.settings()};
 }
 
-// --- Snapshots and screenshots ----------------------------------------------------------------
-
 Metadata ViewerApp::snapshotMetadata(const SessionCapture& cap, const FilmSnapshot& film,
-                                     const ErrorMetrics* metrics) {
-  Metadata meta = renderMetadata(*scene_.scene, cap.settings, cap.camera, cap.stats);
-  meta.emplace_back("paprsek.viewer.view", kViewNames[int(view_)]);
-  if (const std::string partial = partialLayerNames(film.partialLayers); !partial.empty())
-    meta.emplace_back("paprsek.partial_layers", partial);
-  meta.emplace_back("paprsek.viewer.exposure", fmt("%.9g", screen_->params().exposure));
-  meta.emplace_back("paprsek.viewer.filmic", screen_->params().filmic ? "1" : "0");
-  if (!reference_.empty()) {
-    meta.emplace_back("paprsek.reference", reference_.image().path);
-    if (metrics) {
-      meta.emplace_back("paprsek.error.mse", fmt("%.9g", metrics->mse));
-      meta.emplace_back("paprsek.error.relmse", fmt("%.9g", metrics->relMse));
-      meta.emplace_back("paprsek.error.relae", fmt("%.9g", metrics->relAe));
-    }
-  }
-  return meta;
+                                     const SideError& error) const {
+  return Snapshots::metadata(*scene_.scene, cap, film, view_, screen_->params(),
+                             reference_.empty() ? nullptr : &reference_.image(),
+                             error.valid ? &error.metrics : nullptr);
 }
 
 void ViewerApp::snapshot() {
@@ -397,9 +291,7 @@ void ViewerApp::snapshot() {
     log("snapshot-error what=\"no full-resolution pass yet\"");
     return;
   }
-  const SessionStats st = cap.stats;
-  const RenderSettings settings = cap.settings;
-  const CameraDesc camera = cap.camera;
+  const SessionCapture meta{cap.stats, cap.settings, cap.camera, {}};
   SnapshotJob job;
   job.film = cap.image;  // a copy: the screen shows it too
   // Show exactly what is saved, so the PNG is the screen's image of this film.
@@ -410,18 +302,13 @@ void ViewerApp::snapshot() {
   job.pngRgb = screen_->display().renderRgb8(screen_->params());
   job.pngWidth = screen_->display().width();
   job.pngHeight = screen_->display().height();
-  SessionCapture meta;
-  meta.stats = st;
-  meta.settings = settings;
-  meta.camera = camera;
-  job.metadata = snapshotMetadata(meta, job.film, reference_.errorA().valid ? &reference_.errorA().metrics : nullptr);
-  const std::string stem = writer_.reserveStem(
-      snapshotFolder_, snapshotStem(scene_.name, settings, st.spp, std::time(nullptr)),
+  job.metadata = snapshotMetadata(meta, job.film, reference_.errorA());
+  const std::string stem = snapshots_.reserve(
+      snapshotStem(scene_.name, meta.settings, meta.stats.spp, std::time(nullptr)),
       {".exr", ".png"});
   job.exrPath = stem + ".exr";
   job.pngPath = stem + ".png";
-  setStatus("saving " + job.exrPath + " ...", false);
-  writer_.enqueue(std::move(job));
+  snapshots_.save(std::move(job));
 }
 
 // Both films (an EXR each, named after their side and settings) and one PNG of the split as
@@ -450,292 +337,16 @@ void ViewerApp::snapshotAb() {
   job.pngHeight = screen_->display().height();
   const AbStems stems = abSnapshotStems(scene_.name, ca.settings, ca.stats.spp, cb.settings,
                                         cb.stats.spp, std::time(nullptr));
-  job.exrPath = writer_.reserveStem(snapshotFolder_, stems.a, {".exr"}) + ".exr";
-  job.exrPathB = writer_.reserveStem(snapshotFolder_, stems.b, {".exr"}) + ".exr";
-  job.pngPath = writer_.reserveStem(snapshotFolder_, stems.split, {".png"}) + ".png";
-  const SideError& ea = reference_.errorA();
-  const SideError& eb = ab_.error();
-  job.metadata = snapshotMetadata(metaA, job.film, ea.valid ? &ea.metrics : nullptr);
-  job.metadataB = snapshotMetadata(metaB, job.filmB, eb.valid ? &eb.metrics : nullptr);
+  job.exrPath = snapshots_.reserve(stems.a, {".exr"}) + ".exr";
+  job.exrPathB = snapshots_.reserve(stems.b, {".exr"}) + ".exr";
+  job.pngPath = snapshots_.reserve(stems.split, {".png"}) + ".png";
+  job.metadata = snapshotMetadata(metaA, job.film, reference_.errorA());
+  job.metadataB = snapshotMetadata(metaB, job.filmB, ab_.error());
   ab_.finishSnapshot(job, ca.stats, cb.stats);
-  setStatus("saving " + job.exrPath + " ...", false);
-  writer_.enqueue(std::move(job));
+  snapshots_.save(std::move(job));
 }
 
-void ViewerApp::pollSnapshots() {
-  for (const SnapshotResult& r : writer_.takeResults()) {
-    if (r.ok) {
-      lastExr_ = r.exrPath;
-      lastPng_ = r.pngPath;
-      setStatus("saved " + r.exrPath + (r.exrPathB.empty() ? "" : ", " + r.exrPathB) + " and " +
-                    r.pngPath,
-                false);
-      log("snapshot exr=" + r.exrPath + " png=" + r.pngPath +
-          (r.exrPathB.empty() ? std::string() : " exr_b=" + r.exrPathB));
-    } else {
-      setStatus("snapshot failed: " + r.error, true);
-      log("snapshot-error what=\"" + r.error + "\"");
-    }
-  }
-}
-
-void ViewerApp::screenshot(const std::string& path) { screen_->screenshot(path); }
-
-// --- Camera and keys ------------------------------------------------------------------------
-
-void ViewerApp::handleEvents() {
-  input_.handle(screen_->window().takeEvents(),
-                {*this, *screen_, {restart_.camera().width, restart_.camera().height}, ab_,
-                 feedback_});
-}
-
-void ViewerApp::orbit(float dx, float dy) {
-  orbit_.orbit(dx, dy);
-  restart_.setCamera(orbit_.desc());
-  feedback_.redraw(1);
-}
-
-void ViewerApp::pan(float dx, float dy) {
-  const Rect r = imageRect();
-  orbit_.pan(dx, dy, r.h > 0 ? r.h : float(restart_.camera().height));
-  restart_.setCamera(orbit_.desc());
-  feedback_.redraw(1);
-}
-
-void ViewerApp::dolly(float steps) {
-  orbit_.dolly(steps);
-  restart_.setCamera(orbit_.desc());
-  feedback_.redraw(1);
-}
-
-void ViewerApp::press(const KeyChord& chord) {
-  if (const auto a = actionFor(chord)) apply(*a);
-  feedback_.redraw(2);
-}
-
-void ViewerApp::apply(Action a) {
-  RenderSettings s = restart_.settings();
-  switch (a) {
-    case Action::ExposureUp:
-      screen_->params().exposure += 0.5f;
-      break;
-    case Action::ExposureDown:
-      screen_->params().exposure -= 0.5f;
-      break;
-    case Action::ResetExposure:
-      screen_->params().exposure = 0.f;
-      break;
-    case Action::TogglePause:
-      userPaused_ = !userPaused_;
-      pausedByTarget_ = false;
-      applyPause();
-      break;
-    case Action::DirectMis:
-      s.direct = DirectTechnique::Mis;
-      break;
-    case Action::DirectBsdf:
-      s.direct = DirectTechnique::Bsdf;
-      break;
-    case Action::DirectLight:
-      s.direct = DirectTechnique::Light;
-      break;
-    case Action::ToggleAb:
-      ab(!ab_.on());
-      break;
-    case Action::SwapAb:
-      swapAb();
-      return;  // swapAb changes both sides' settings itself
-    case Action::NextView:
-      changeView(cycleView(view_, 1, !reference_.empty()));
-      break;
-    case Action::PreviousView:
-      changeView(cycleView(view_, -1, !reference_.empty()));
-      break;
-    case Action::ToggleFilmic:
-      screen_->params().filmic = !screen_->params().filmic;
-      break;
-    case Action::ResetCamera:
-      orbit_.reset();
-      restart_.setCamera(orbit_.desc());
-      break;
-    case Action::FrameScene:
-      if (scene_.scene) orbit_.frame(scene_.scene->boundsMin(), scene_.scene->boundsMax());
-      restart_.setCamera(orbit_.desc());
-      break;
-    case Action::Snapshot:
-      snapshot();
-      break;
-    case Action::ToggleHelp:
-      showHelp_ = !showHelp_;
-      break;
-    case Action::ToggleInspector:
-      showInspector_ = !showInspector_;
-      break;
-    case Action::TogglePanel:
-      screen_->togglePanel();
-      break;
-    case Action::CloseOverlay:
-      showHelp_ = false;
-      break;
-    case Action::Quit:
-      quit(0);
-      break;
-  }
-  if (!(s == restart_.settings())) changeSettings(s);
-}
-
-// --- A/B (ab/ab_compare.h) and the lecture presets (presets/presets.h) -----------------------
-
-std::string ViewerApp::ab(bool on) {
-  if (on == ab_.on()) return "";
-  if (!session_) return "no scene is loaded";
-  if (on) {
-    ab_.turnOn(session_->stats(), restart_.settings());  // applyRestart starts B, restarts A
-    selectAbTab_ = true;
-    reference_.clearCurve();
-  } else {
-    ab_.turnOff(sideA());
-    reference_.clearCurve();  // its time axis was A's share
-    applyPause();
-    a_.invalidate();  // A alone fills the image again
-  }
-  feedback_.redraw(2);
-  return "";
-}
-
-std::string ViewerApp::abSet(const std::string& key, const std::string& value) {
-  return ab_.set(key, value, restart_.settings());
-}
-
-std::string ViewerApp::abSplit(double fraction) {
-  if (const std::string err = ab_.setSplit(fraction); !err.empty()) return err;
-  if (ab_.active()) uploadSplit();
-  feedback_.redraw(1);
-  return "";
-}
-
-void ViewerApp::swapAb() {
-  RenderSettings a = restart_.settings();
-  if (ab_.swap(a)) restart_.setSettings(a);
-}
-
-SessionStats ViewerApp::abStats(AbSide side) {
-  if (side == AbSide::A) return stats();
-  if (!ab_.active()) return SessionStats{};
-  SessionStats st = ab_.session().stats();
-  st.paused = userPaused_;
-  st.finished = abDone(st, session_->stats());
-  return st;
-}
-
-int ViewerApp::abShownSpp(AbSide side) {
-  if (!ab_.active() || ab_.pending(restart_.settings())) return -1;
-  if (side == AbSide::A) return shownSpp();
-  return ab_.image().drawnSpp(ab_.session().stats().epoch);
-}
-
-std::string ViewerApp::abRenderedSetting(const std::string& key) {
-  return ab_.active() ? fieldValue(ab_.session().settings(), key) : "";
-}
-
-std::string ViewerApp::preset(const std::string& name) {
-  const Preset* p = findPreset(name);
-  if (!p) return "unknown preset '" + name + "' (presets: " + presetNames() + ")";
-  const std::string exeDir = executableDir();
-  const std::string path = findScene(p->scene, exeDir);
-  if (path.empty()) {
-    std::string folders;
-    for (const std::string& f : sceneFolders(exeDir)) (folders += folders.empty() ? "" : ", ") += f;
-    return "preset " + name + ": its scene " + p->scene + " is in none of " + folders;
-  }
-  if (const std::string err = open(path); !err.empty()) return err;
-  presets_.setLoading(p);  // applied by pollSceneLoad once the scene is installed
-  return "";
-}
-
-std::string ViewerApp::applyPreset(const Preset& p) {
-  if (!scene_.scene) return "no scene is loaded";
-  RenderSettings a, b;
-  const RenderSettings base = cli::settingsFor(*scene_.scene, options_.flags);
-  if (const std::string err = presetSettings(p, base, a, b); !err.empty()) return err;
-  const auto v = parseView(p.view);
-  if (!v) return std::string("preset ") + p.name + ": unknown view '" + p.view + "'";
-  restart_.setSettings(a);
-  ab_.presetB(b);
-  ab(true);  // already on: the changed settings restart both sides
-  changeView(*v);
-  presets_.setShown(&p);
-  presets_.requestReference(p, referenceTarget(), reference_);
-  selectAbTab_ = false;
-  selectPresetTab_ = true;
-  setStatus(std::string("preset ") + p.name + ": " + p.title, false);
-  log(std::string("preset name=") + p.name + " scene=" + scene_.name + " view=" + p.view +
-      " a=\"" + settingsDifferences(a, b, false) + "\" b=\"" + settingsDifferences(a, b, true) +
-      "\"");
-  feedback_.redraw(2);
-  return "";
-}
-
-// --- Small things -----------------------------------------------------------------------------
-
-void ViewerApp::setStatus(const std::string& text, bool error) { feedback_.status(text, error); }
-
-void ViewerApp::log(const std::string& line) { feedback_.log(line); }
-
-void ViewerApp::quit(int exitCode) {
-  quit_ = true;
-  exitCode_ = exitCode;
-}
-
-// A's statistics, paused as the user (or the target) paused it: with A/B on, the session's
-// own flag is the time slicing's.
-SessionStats ViewerApp::stats() {
-  SessionStats st = session_ ? session_->stats() : SessionStats{};
-  st.paused = userPaused_;
-  if (ab_.active()) st.finished = abDone(st, ab_.session().stats());  // or at B's time
-  return st;
-}
-
-// While a change waits for its restart, nothing on screen counts as current; an image counts
-// once it has been drawn (fetched is not enough: the frame cap may delay its drawing past the
-// next script command).
-int ViewerApp::shownSpp() {
-  if (!session_ || restart_.pending() || ab_.pending(restart_.settings())) return -1;
-  return a_.drawnSpp(session_->stats().epoch);
-}
-
-bool ViewerApp::showsCurrentEpoch() {
-  return session_ && !restart_.pending() && !ab_.pending(restart_.settings()) &&
-         a_.drawsEpoch(session_->stats().epoch);
-}
-
-std::string ViewerApp::renderedSetting(const std::string& key) {
-  return session_ ? fieldValue(session_->settings(), key) : "";
-}
-
-std::string ViewerApp::set(const std::string& key, const std::string& value) {
-  RenderSettings s = restart_.settings();
-  const std::string err = setField(s, key, value);
-  if (err.empty()) changeSettings(s);
-  return err;
-}
-
-std::string ViewerApp::view(const std::string& name) {
-  const auto v = parseView(name);
-  if (!v) return "unknown view '" + name + "'";
-  if (needsReference(*v) && reference_.empty()) return "view " + name + " needs a reference";
-  changeView(*v);
-  return "";
-}
-
-void ViewerApp::exposure(float stops) {
-  screen_->params().exposure = stops;
-  feedback_.redraw(1);
-}
-
-Rect ViewerApp::imageRect() const {
-  return screen_->imageRect(restart_.camera().width, restart_.camera().height);
-}
+// --- The loop ----------------------------------------------------------------------------------
 
 double ViewerApp::idleWait() const {
   if (script_ && !script_->done()) return 0.01;
@@ -744,44 +355,44 @@ double ViewerApp::idleWait() const {
   const SessionStats st = session_->stats();
   const SessionStats bst = ab_.active() ? ab_.session().stats() : SessionStats{};
   const bool done = ab_.active() ? abDone(st, bst) && abDone(bst, st) : st.finished;
-  if (done || userPaused_) return writer_.pending() ? 0.1 : -1.0;
+  if (done || userPaused_) return snapshots_.pending() ? 0.1 : -1.0;
   const bool current =
       a_.fetchedEpoch() == st.epoch && (!ab_.active() || ab_.image().fetchedEpoch() == bst.epoch);
   return current ? 0.1 : 0.02;
 }
-
-// --- The loop ---------------------------------------------------------------------------------
 
 int ViewerApp::run() {
   while (!quit_) {
     screen_->window().waitEvents(feedback_.pacer().waitSeconds(nowSeconds(), idleWait()));
     if (screen_->window().shouldClose()) break;
     const double now = nowSeconds();
-    handleEvents();
+    input_.handle(
+        screen_->window().takeEvents(),
+        {*this, *screen_, {restart_.camera().width, restart_.camera().height}, ab_, feedback_});
     pollSceneLoad();
-    presets_.poll(referenceTarget(), reference_,
-                  [this](ReferenceImage r, const std::string& path) {
-                    return installReference(std::move(r), path, true);
-                  });
+    presets_.poll(referenceTarget(), reference_, [this](ReferenceImage r, const std::string& path) {
+      return installReference(std::move(r), path, true);
+    });
     if (script_) script_->step(*this, now);
     applyRestart(now);
     updateImage(now);
-    pollSnapshots();
+    snapshots_.poll();
     if (feedback_.pacer().shouldDraw(nowSeconds())) drawFrame(nowSeconds());
   }
   // Statistics of this run (for the docs' figures and the tests).
   if (session_ && feedback_.logging()) {
     const SessionStats st = session_->stats();
+    const SideError& e = reference_.errorA();
     log("stats epoch=" + std::to_string(st.epoch) + " spp=" + std::to_string(st.spp) +
         " seconds=" + fmt("%.3f", st.seconds) +
         " samples_per_s=" + fmt("%.0f", st.seconds > 0 ? double(st.samples) / st.seconds : 0) +
         " mrays_per_s=" + fmt("%.3f", st.seconds > 0 ? double(st.rays) / st.seconds * 1e-6 : 0) +
         screen_->frameFields() + " cpu_s=" + fmt("%.3f", processCpuSeconds()) +
         " ui_thread_cpu_s=" + fmt("%.3f", threadCpuSeconds()) +
-        (reference_.errorA().valid ? " mse=" + fmt("%.6g", reference_.errorA().metrics.mse) + " relmse=" +
-                            fmt("%.6g", reference_.errorA().metrics.relMse) + " relae=" + fmt("%.6g", reference_.errorA().metrics.relAe) +
-                            " efficiency=" + fmt("%.6g", reference_.errorA().curve.efficiency())
-                      : std::string()) +
+        (e.valid ? " mse=" + fmt("%.6g", e.metrics.mse) + " relmse=" +
+                       fmt("%.6g", e.metrics.relMse) + " relae=" + fmt("%.6g", e.metrics.relAe) +
+                       " efficiency=" + fmt("%.6g", e.curve.efficiency())
+                 : std::string()) +
         ab_.statsFields(sideA()));
   }
   log("quit code=" + std::to_string(exitCode_));
@@ -790,12 +401,27 @@ int ViewerApp::run() {
 
 void ViewerApp::drawFrame(double now) {
   screen_->beginFrame();
-  if (screen_->panelShown()) drawPanel();
-  drawBadges();
-  ab_.drawOverlay(sideA(), imageRect(), screen_->display());
-  drawLegend();
-  drawInspector();
-  if (showHelp_) drawHelp();
+  panel_.draw({.controls = *this,
+               .feedback = feedback_,
+               .screen = *screen_,
+               .scene = scene_,
+               .session = session_.get(),
+               .restart = restart_,
+               .orbit = orbit_,
+               .image = a_,
+               .view = view_,
+               .paused = userPaused_,
+               .restartMs = restartMs_,
+               .previewBlock = previewBlock_,
+               .loading = loading_,
+               .loadingPath = loadingPath_,
+               .reference = reference_,
+               .target = target_,
+               .ab = ab_,
+               .a = sideA(),
+               .presets = presets_,
+               .snapshots = snapshots_,
+               .dragging = input_.dragging()});
   screen_->endFrame(imageRect(), now);
   a_.drew();
   ab_.drew();

@@ -6,6 +6,12 @@
 // One loop iteration: wait for input (or the next poll), apply input and the script, restart
 // the session if the wanted camera or settings changed, fetch a new image if the display
 // policy says so, and draw a frame if something changed and the frame-rate cap allows.
+//
+// ViewerApp owns A's render (scene, session, orbit camera, wanted settings, pause) and the
+// loop, and composes the parts that own the rest (docs/viewer.md, "Code map"): the display
+// and its pacing (display/), the A/B split (ab/), the reference and the presets (presets/),
+// input (input/), the panel and overlays (ui/), snapshots and the error target. The script,
+// the keys and the panel act through the same commands (ScriptHost, ViewerControls).
 #pragma once
 
 #include <future>
@@ -14,7 +20,6 @@
 #include <vector>
 
 #include "cli/args.h"
-#include "metrics/estimated_error.h"
 #include "session/render_session.h"
 #include "viewer/ab/ab_compare.h"
 #include "viewer/controls.h"
@@ -27,8 +32,9 @@
 #include "viewer/presets/reference_state.h"
 #include "viewer/restart_logic.h"
 #include "viewer/script.h"
-#include "viewer/snapshot_writer.h"
-#include "viewer/ui/settings_panel.h"
+#include "viewer/snapshots.h"
+#include "viewer/target.h"
+#include "viewer/ui/panel.h"
 
 namespace paprsek::viewer {
 
@@ -65,7 +71,7 @@ class ViewerApp final : public ViewerControls {
   /// The loop; returns the exit code.
   int run();
 
-  // ScriptHost: the script drives the same paths as the mouse and the keys.
+  // ScriptHost (viewer_commands.cpp): the script drives the same paths as the mouse and keys.
   SessionStats stats() override;
   int shownSpp() override;
   bool showsCurrentEpoch() override;
@@ -73,7 +79,7 @@ class ViewerApp final : public ViewerControls {
   std::string renderedSetting(const std::string& key) override;
   uint64_t framesDrawn() override { return screen_->frames(); }
   void requestFrame() override { feedback_.redraw(1); }
-  int pendingSnapshots() override { return writer_.pending(); }
+  int pendingSnapshots() override { return snapshots_.pending(); }
   int pendingScreenshots() override { return screen_->pendingScreenshots(); }
   void orbit(float dx, float dy) override;
   void pan(float dx, float dy) override;
@@ -94,8 +100,8 @@ class ViewerApp final : public ViewerControls {
   int abShownSpp(AbSide side) override;
   std::string abRenderedSetting(const std::string& key) override;
   std::string preset(const std::string& name) override;
-  void screenshot(const std::string& path) override;
-  void log(const std::string& line) override;
+  void screenshot(const std::string& path) override { screen_->screenshot(path); }
+  void log(const std::string& line) override { feedback_.log(line); }
   void quit(int exitCode) override;
 
   // ViewerControls: the panel's widgets, the same paths again.
@@ -104,10 +110,11 @@ class ViewerApp final : public ViewerControls {
   void changeView(View v) override;
 
  private:
-  // viewer_app.cpp: scene, session, images, snapshots, the loop.
+  // viewer_app.cpp: the scene and A's session, images, references, snapshots, the loop.
   void installScene(cli::LoadedScene loaded, const std::string& path);
   void pollSceneLoad();
   void applyRestart(double now);
+  void applyPause();  ///< the user's (or the target's) pause, or A/B's time slicing
   void updateImage(double now);
   /// Redraws now and then while rendering: the statistics panel shows time and rate.
   void keepStatsFresh(bool rendering, double now);
@@ -115,92 +122,52 @@ class ViewerApp final : public ViewerControls {
   bool acceptCapture(Fetch what, SessionCapture& cap, double now, bool upload = true);
   /// Makes the view images of the sides asked for (A only, without A/B) and uploads the image.
   void uploadView(bool sideA = true, bool sideB = true);
-  void pollSnapshots();
-  void drawFrame(double now);
-  void setStatus(const std::string& text, bool error);
-  double idleWait() const;
-  Rect imageRect() const;
-  Metadata snapshotMetadata(const SessionCapture& cap, const FilmSnapshot& film,
-                            const ErrorMetrics* metrics);
-  void applyPause();  ///< the user's (or the target's) pause, or A/B's time slicing
-
-  // A/B (ab/ab_compare.h) and the presets.
-  SideA sideA() const;
   /// The split of A's and B's view images at the divider.
   void uploadSplit();
-  void snapshotAb();
-  void swapAb();
-  /// A's and B's settings, A/B on and the view of `p`, on the scene just installed.
-  std::string applyPreset(const Preset& p);
-  void drawPresetSection();
-
   /// Checks `r` against the render (resolution) and makes it the reference: "" or the problem.
   std::string installReference(ReferenceImage r, const std::string& path, bool automatic);
   /// What a preset's reference is rendered for: the scene, camera and resolution as now set.
   ReferenceTarget referenceTarget() const;
+  void snapshotAb();
+  Metadata snapshotMetadata(const SessionCapture& cap, const FilmSnapshot& film,
+                            const SideError& error) const;
+  double idleWait() const;
+  void drawFrame(double now);
 
-  void handleEvents();
-
-  // panels.cpp and overlays.cpp: ImGui.
-  void drawPanel();
-  void drawRenderSection();
-  void drawStatsSection();
-  void drawViewSection();
-  void drawCameraSection();
-  void drawReferenceSection();
-  void drawTargetSection();
-  void checkTarget(const SessionCapture& cap);
-  void drawSnapshotSection();
-  void drawSceneSection();
-  void drawHelp();
-  void drawInspector();
-  void drawLegend();
-  void drawBadges();
+  // viewer_commands.cpp
+  void swapAb();
+  /// A's and B's settings, A/B on and the view of `p`, on the scene just installed.
+  std::string applyPreset(const Preset& p);
+  void setStatus(const std::string& text, bool error) { feedback_.status(text, error); }
+  Rect imageRect() const;
+  SideA sideA() const { return {session_.get(), restart_, a_, reference_.errorA()}; }
 
   ViewerOptions options_;
   Feedback feedback_;
   std::unique_ptr<Screen> screen_;
-  SnapshotWriter writer_;
 
+  // A's render: the scene, its session, the camera and settings wanted, the pause.
   cli::LoadedScene scene_;
   std::string scenePath_;
   std::unique_ptr<RenderSession> session_;
   OrbitCamera orbit_;
   RestartLogic restart_;
-  SettingsEditor settingsEditor_;
   int previewBlock_ = 0;
-
-  // What the screen shows.
-  ShownImage a_;
-  View view_ = View::Colour;
-  bool showHelp_ = false, showInspector_ = true;
-  bool selectReferenceTab_ = false;  ///< once, when a reference was loaded
-  bool selectAbTab_ = false;         ///< once, when A/B was turned on
-  bool selectPresetTab_ = false;     ///< once, when a preset was applied
-
-  // The reference and A's error against it; the presets and their references.
-  ReferenceState reference_;
-  PresetState presets_;
-
-  // --target-relmse: the film's own estimate (metrics/estimated_error.h) and the pause at it.
-  RelMseEstimate estimate_;
-  double estimateSeconds_ = 0;
-  uint64_t estimateEpoch_ = 0;
-  uint64_t targetReachedEpoch_ = 0;
-  bool pausedByTarget_ = false;  ///< a restart resumes rendering then
-  std::string referenceField_, sceneField_, snapshotFolder_;
-
-  // Background work and messages.
-  std::future<cli::LoadedScene> loading_;
-  std::string loadingPath_;
-  std::string lastExr_, lastPng_;
-
-  // A/B: B's session and what the screen shows of it, beside A's.
-  AbCompare ab_;
   /// Paused by Space or by --target-relmse (the sessions' own pause flags are A/B's slicing).
   bool userPaused_ = false;
+  bool pausedByTarget_ = false;  ///< a restart resumes rendering then
+  ShownImage a_;                 ///< what the screen shows of it
+  View view_ = View::Colour;
+  std::future<cli::LoadedScene> loading_;
+  std::string loadingPath_;
 
+  ReferenceState reference_;
+  PresetState presets_;
+  ErrorTarget target_;
+  Snapshots snapshots_;
+  AbCompare ab_;
   Input input_;
+  Panel panel_;
 
   // Script and exit.
   std::unique_ptr<ScriptRunner> script_;

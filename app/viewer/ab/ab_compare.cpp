@@ -19,7 +19,7 @@ bool AbCompare::pending(const RenderSettings& a) const {
   return on_ && (!session_ || !(abSettingsFor(wanted_, a) == active_));
 }
 
-// --- On, off and the settings ---------------------------------------------------------------
+// --- On, off and the settings ------------------------------------------------------------------
 
 void AbCompare::turnOn(const SessionStats& a, const RenderSettings& aSettings) {
   // The rate of the single render before: what A/B's total rate is compared with.
@@ -81,7 +81,7 @@ void AbCompare::presetB(const RenderSettings& b) {
   split_ = 0.5;
 }
 
-// --- B's session ----------------------------------------------------------------------------
+// --- B's session -------------------------------------------------------------------------------
 
 void AbCompare::restart(const SideA& a, const AbStart& s) {
   active_ = abSettingsFor(wanted_, a.restart.settings());
@@ -132,7 +132,7 @@ void AbCompare::enableLayers(unsigned layers) {
   if (session_) session_->enableLayers(layers);
 }
 
-// --- Images ---------------------------------------------------------------------------------
+// --- Images ------------------------------------------------------------------------------------
 
 // Both sides at once, at the refresh cadence of one render of their summed time: each side
 // refetching on its own clock composed, uploaded and drew up to twice the frames of a single
@@ -195,7 +195,7 @@ void AbCompare::referenceChanged() {
   error_.curve.clear();
 }
 
-// --- Snapshot and statistics ----------------------------------------------------------------
+// --- Snapshot and statistics -------------------------------------------------------------------
 
 // The PNG is the split as the screen shows it, the divider a white column.
 void AbCompare::finishSnapshot(SnapshotJob& job, const SessionStats& a,

@@ -4,8 +4,8 @@
 
 #include "imgui.h"
 #include "viewer/ui/colormap.h"
+#include "viewer/ui/panel.h"
 #include "viewer/ui/pixel_inspector.h"
-#include "viewer/viewer_app.h"
 
 namespace paprsek::viewer {
 namespace {
@@ -20,8 +20,8 @@ ImU32 colour(const vec3& c) {
 
 }  // namespace
 
-void ViewerApp::drawHelp() {
-  const glm::ivec2 ws = screen_->window().size();
+void Panel::drawHelp(const PanelView& v) {
+  const glm::ivec2 ws = v.screen.window().size();
   ImGui::SetNextWindowPos(ImVec2(0.5f * float(ws.x), 0.5f * float(ws.y)), ImGuiCond_Always,
                           ImVec2(0.5f, 0.5f));
   ImGui::SetNextWindowBgAlpha(0.92f);
@@ -50,31 +50,30 @@ void ViewerApp::drawHelp() {
   ImGui::End();
 }
 
-void ViewerApp::drawInspector() {
-  const FilmSnapshot& shown = a_.film();
-  if (!showInspector_ || input_.dragging() || shown.empty() || ImGui::GetIO().WantCaptureMouse)
-    return;
-  const Rect r = imageRect();
-  const vec2 c = screen_->window().cursor();
+void Panel::drawInspector(const PanelView& v) {
+  const FilmSnapshot& shown = v.image.film();
+  if (!showInspector_ || v.dragging || shown.empty() || ImGui::GetIO().WantCaptureMouse) return;
+  const Rect r = imageRect(v);
+  const vec2 c = v.screen.window().cursor();
   const auto px = pixelAt(c.x, c.y, r.x, r.y, r.w, r.h, shown.width, shown.height);
   if (!px) return;
   // With A/B on, the side under the cursor.
-  const bool sideB = ab_.active() && px->x >= dividerColumn(ab_.split(), shown.width);
-  const FilmSnapshot& film = sideB ? ab_.image().film() : shown;
+  const bool sideB = v.ab.active() && px->x >= dividerColumn(v.ab.split(), shown.width);
+  const FilmSnapshot& film = sideB ? v.ab.image().film() : shown;
   if (film.width != shown.width || film.height != shown.height) return;
-  const auto info =
-      inspectPixel(film, reference_.mean(), px->x, px->y);
+  const auto info = inspectPixel(film, v.reference.mean(), px->x, px->y);
   if (!info) return;
   ImGui::BeginTooltip();
-  ImGui::Text("%spixel %d, %d%s", ab_.active() ? (sideB ? "B  " : "A  ") : "", info->x, info->y,
-              (sideB ? ab_.image().source() : a_.source()) == Fetch::Preview ? "  (preview)" : "");
+  ImGui::Text(
+      "%spixel %d, %d%s", v.ab.active() ? (sideB ? "B  " : "A  ") : "", info->x, info->y,
+      (sideB ? v.ab.image().source() : v.image.source()) == Fetch::Preview ? "  (preview)" : "");
   ImGui::Text("value     %.5g  %.5g  %.5g", info->mean.x, info->mean.y, info->mean.z);
   if (info->spp >= 2) {
     ImGui::Text("std error %.3g  %.3g  %.3g", info->standardError.x, info->standardError.y,
                 info->standardError.z);
     ImGui::Text("rel. std error %.3g", info->relStdError);
-    if (session_)
-      if (const char* caveat = standardErrorCaveat(session_->settings().sampler))
+    if (v.session)
+      if (const char* caveat = standardErrorCaveat(v.session->settings().sampler))
         ImGui::TextDisabled("(%s)", caveat);
   }
   ImGui::Text("spp       %u", info->spp);
@@ -86,14 +85,14 @@ void ViewerApp::drawInspector() {
   ImGui::EndTooltip();
 }
 
-void ViewerApp::drawLegend() {
-  const Encoding e = screen_->display().encoding();
-  if (!screen_->display().hasImage() || (e != Encoding::LogScalar && e != Encoding::Signed)) return;
-  const Rect r = imageRect();
+void Panel::drawLegend(const PanelView& v) {
+  const Encoding e = v.screen.display().encoding();
+  if (!v.screen.display().hasImage() || (e != Encoding::LogScalar && e != Encoding::Signed)) return;
+  const Rect r = imageRect(v);
   ImGui::SetNextWindowPos(ImVec2(r.x + 10.f, r.y + r.h - 10.f), ImGuiCond_Always, ImVec2(0.f, 1.f));
   ImGui::SetNextWindowBgAlpha(0.75f);
   ImGui::Begin("legend", nullptr, kOverlay);
-  ImGui::TextUnformatted(kViewLabels[int(view_)]);
+  ImGui::TextUnformatted(kViewLabels[int(v.view)]);
   const float w = 260.f, h = 14.f;
   const ImVec2 p = ImGui::GetCursorScreenPos();
   ImDrawList* dl = ImGui::GetWindowDrawList();
@@ -106,18 +105,18 @@ void ViewerApp::drawLegend() {
                                   colour(falseColour(t1)), colour(falseColour(t0)));
     }
     ImGui::Dummy(ImVec2(w, h + 16.f));
+    const DisplayParams& params = v.screen.params();
     char label[32];
-    for (float tick : decadeTicks(screen_->params().logLo, screen_->params().logHi)) {
-      const float x =
-          p.x + logScalePosition(tick, screen_->params().logLo, screen_->params().logHi) * w;
+    for (float tick : decadeTicks(params.logLo, params.logHi)) {
+      const float x = p.x + logScalePosition(tick, params.logLo, params.logHi) * w;
       dl->AddLine(ImVec2(x, p.y + h), ImVec2(x, p.y + h + 4.f), IM_COL32(230, 230, 230, 255));
       std::snprintf(label, sizeof label, "%g", tick);
       dl->AddText(ImVec2(x - 8.f, p.y + h + 3.f), IM_COL32(230, 230, 230, 255), label);
     }
-    if (view_ == View::RelStdError) {
+    if (v.view == View::RelStdError) {
       ImGui::TextDisabled("grey: no estimate (fewer than 2 samples)");
-      if (session_)
-        if (const char* caveat = standardErrorCaveat(session_->settings().sampler))
+      if (v.session)
+        if (const char* caveat = standardErrorCaveat(v.session->settings().sampler))
           ImGui::TextDisabled("%s", caveat);
     }
   } else {
@@ -128,17 +127,17 @@ void ViewerApp::drawLegend() {
   ImGui::End();
 }
 
-void ViewerApp::drawBadges() {
-  const bool preview = a_.source() == Fetch::Preview;
-  const bool paused = session_ && userPaused_;
-  if (!preview && !paused && !loading_.valid()) return;
-  const Rect r = imageRect();
+void Panel::drawBadges(const PanelView& v) {
+  const bool preview = v.image.source() == Fetch::Preview;
+  const bool paused = v.session && v.paused;
+  if (!preview && !paused && !v.loading.valid()) return;
+  const Rect r = imageRect(v);
   ImGui::SetNextWindowPos(ImVec2(r.x + 10.f, r.y + 10.f));
   ImGui::SetNextWindowBgAlpha(0.6f);
   ImGui::Begin("badges", nullptr, kOverlay);
-  if (preview) ImGui::Text("preview (1 sample per %dx%d block)", previewBlock_, previewBlock_);
+  if (preview) ImGui::Text("preview (1 sample per %dx%d block)", v.previewBlock, v.previewBlock);
   if (paused) ImGui::TextColored(ImVec4(1.f, 0.8f, 0.3f, 1.f), "paused");
-  if (loading_.valid()) ImGui::Text("loading %s ...", loadingPath_.c_str());
+  if (v.loading.valid()) ImGui::Text("loading %s ...", v.loadingPath.c_str());
   ImGui::End();
 }
 
