@@ -234,8 +234,8 @@ bool ViewerApp::acceptCapture(Fetch what, SessionCapture& cap, double now, bool 
     // With A/B on, over A's share of the time (ab_split.h), as B's curve.
     reference_.measureA(a_.film(), cap.stats,
                         ab_.active() ? abSeconds(cap.stats) : cap.stats.seconds);
+    if (ab_.active()) ab_.measureA(a_.film(), cap);
   }
-  if (what == Fetch::Film && ab_.active()) ab_.measureA(a_.film(), cap);
   if (!upload) return true;
   uploadView(true, false);
   feedback_.redraw(1);

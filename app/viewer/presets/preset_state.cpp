@@ -40,6 +40,12 @@ void PresetState::cacheStatus(const std::string& text, bool error) {
   cacheError_ = error;
 }
 
+void PresetState::cacheFailed(const std::string& why) {
+  cacheStatus(why, true);
+  feedback_.status(why, true);
+  feedback_.log("reference-cache error what=\"" + why + "\"");
+}
+
 void PresetState::requestReference(const Preset& p, const ReferenceTarget& t,
                                    ReferenceState& reference, bool useCache) {
   if (!reference.empty() && reference.cacheFile().empty()) {
@@ -57,9 +63,7 @@ void PresetState::requestReference(const Preset& p, const ReferenceTarget& t,
   }
   auto fail = [&](const std::string& why) {
     cancelReference("error");
-    cacheStatus(why, true);
-    feedback_.status(why, true);
-    feedback_.log("reference-cache error what=\"" + why + "\"");
+    cacheFailed(why);
   };
   const std::string folder = referenceCacheFolder();
   if (const std::string err = prepareCacheFolder(folder); !err.empty()) return fail(err);
@@ -158,10 +162,7 @@ void PresetState::pollRender(const ReferenceTarget& t, ReferenceState& reference
   if (!problem.empty()) {
     std::error_code ec;
     fs::remove(tmp, ec);
-    cacheStatus(problem, true);
-    feedback_.status(problem, true);
-    feedback_.log("reference-cache error what=\"" + problem + "\"");
-    return;
+    return cacheFailed(problem);
   }
   feedback_.log("reference-cache rendered path=" + path + " spp=" + std::to_string(st.spp) +
                 " seconds=" + fmt("%.3f", st.seconds));

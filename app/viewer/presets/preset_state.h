@@ -63,6 +63,8 @@ class PresetState {
   void pollRender(const ReferenceTarget& t, ReferenceState& reference, const Install& install);
   void pollRead(const ReferenceTarget& t, ReferenceState& reference, const Install& install);
   void cacheStatus(const std::string& text, bool error);
+  /// The cache's problem `why` in the Presets tab, the status line and the log.
+  void cacheFailed(const std::string& why);
 
   Feedback& feedback_;
   const int workerNice_;
