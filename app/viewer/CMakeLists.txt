@@ -1,8 +1,9 @@
-# The interactive viewer, in two libraries:
+# The interactive viewer (a folder per concern: docs/viewer.md, "Code map"), in two libraries:
 #  paprsek_viewer_core  the viewer's logic without a window (orbit camera, restart and display
 #                       policy, keys, views, colour maps, reference metrics, snapshots, scripts):
 #                       unit-tested in tests/viewer without a display;
-#  paprsek_viewer       GLFW window, OpenGL 3.3 display, ImGui panels and the `view` command.
+#  paprsek_viewer       GLFW window, OpenGL 3.3 display, ImGui panels, the parts ViewerApp
+#                       composes and the `view` command.
 add_library(paprsek_viewer_core STATIC
   ab/ab_split.cpp
   display/display_policy.cpp
