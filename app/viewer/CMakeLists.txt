@@ -1,23 +1,25 @@
-# The interactive viewer, in two libraries:
+# The interactive viewer (a folder per concern: docs/viewer.md, "Code map"), in two libraries:
 #  paprsek_viewer_core  the viewer's logic without a window (orbit camera, restart and display
 #                       policy, keys, views, colour maps, reference metrics, snapshots, scripts):
 #                       unit-tested in tests/viewer without a display;
-#  paprsek_viewer       GLFW window, OpenGL 3.3 display, ImGui panels and the `view` command.
+#  paprsek_viewer       GLFW window, OpenGL 3.3 display, ImGui panels, the parts ViewerApp
+#                       composes and the `view` command.
 add_library(paprsek_viewer_core STATIC
-  ab_split.cpp
-  colormap.cpp
-  display_policy.cpp
-  keymap.cpp
-  orbit_camera.cpp
-  pixel_inspector.cpp
-  presets.cpp
-  reference.cpp
-  reference_cache.cpp
+  ab/ab_split.cpp
+  display/display_policy.cpp
+  display/shown_image.cpp
+  input/keymap.cpp
+  input/orbit_camera.cpp
+  presets/presets.cpp
+  presets/reference.cpp
+  presets/reference_cache.cpp
   restart_logic.cpp
-  setting_choices.cpp
   script.cpp
   snapshot_writer.cpp
-  views.cpp
+  ui/colormap.cpp
+  ui/pixel_inspector.cpp
+  ui/setting_choices.cpp
+  ui/views.cpp
 )
 target_include_directories(paprsek_viewer_core PUBLIC ${PROJECT_SOURCE_DIR}/app)
 target_compile_options(paprsek_viewer_core PRIVATE ${PAPRSEK_WARNINGS})
@@ -52,17 +54,24 @@ add_custom_command(
   COMMENT "Embedding the display shaders")
 
 add_library(paprsek_viewer STATIC
-  convergence_plot.cpp
-  display.cpp
-  overlays.cpp
-  panels.cpp
-  settings_panel.cpp
+  ab/ab_compare.cpp
+  ab/ab_panel.cpp
+  display/display.cpp
+  display/screen.cpp
+  display/window.cpp
+  input/input.cpp
+  presets/preset_state.cpp
+  presets/reference_state.cpp
+  ui/convergence_plot.cpp
+  ui/overlays.cpp
+  ui/panels.cpp
+  ui/settings_panel.cpp
+  feedback.cpp
+  snapshots.cpp
+  target.cpp
   view_command.cpp
-  viewer_ab.cpp
   viewer_app.cpp
-  viewer_input.cpp
-  viewer_refcache.cpp
-  window.cpp
+  viewer_commands.cpp
   ${SHADERS_CPP}
 )
 target_compile_options(paprsek_viewer PRIVATE ${PAPRSEK_WARNINGS})

@@ -1,49 +1,23 @@
 #include "viewer/viewer_app.h"
 
-#include <glad/gl.h>
 #include <sys/resource.h>
 #include <time.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
-#include <filesystem>
 
-#include "imgui.h"
-#include "io/io_error.h"
-#include "io/png.h"
-#include "metrics/error_metrics.h"
 #include "scene/scene_error.h"
-#include "scene/scene_fingerprint.h"
 
 namespace paprsek::viewer {
-
-double nowSeconds() {
-  using namespace std::chrono;
-  return duration<double>(steady_clock::now().time_since_epoch()).count();
-}
-
 namespace {
-
-constexpr float kPanelWidth = 360.f;
 
 // Preview blocks so the preview has about 128 x 128 pixels: 1/16 of a 512 x 512 pass.
 int autoPreviewBlock(int width, int height) {
   const double k = std::sqrt(double(width) * height / (128.0 * 128.0));
   return std::clamp(int(std::lround(k)), 2, 32);
-}
-
-CameraDesc resolved(CameraDesc c, const RenderSettings& s) {
-  if (s.width > 0) c.width = s.width;
-  if (s.height > 0) c.height = s.height;
-  return c;
-}
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
 }
 
 // CPU time of the whole process (workers, UI, the software rasteriser's threads) and of the UI
@@ -63,28 +37,30 @@ double threadCpuSeconds() {
 }  // namespace
 
 ViewerApp::ViewerApp(const ViewerOptions& options)
-    : options_(options), pacer_(options.maxFps), snapshotFolder_(options.snapshotFolder) {
+    : options_(options),
+      feedback_(options.maxFps, options.log || !options.script.empty()),
+      reference_(feedback_),
+      presets_(feedback_, options.workerNice),
+      target_(options.targetRelMse, feedback_),
+      snapshots_(options.snapshotFolder, feedback_),
+      ab_(feedback_, reference_) {
   if (!options_.script.empty())
     script_ = std::make_unique<ScriptRunner>(parseScript(options_.script));
-  logging_ = options_.log || script_ != nullptr;
-  params_.exposure = options_.exposure;
-  startTime_ = nowSeconds();
 
   cli::LoadedScene loaded = cli::loadScene(options_.scenePath, options_.sceneOptions);
   const RenderSettings s = cli::settingsFor(*loaded.scene, options_.flags);
-  const CameraDesc cam = resolved(loaded.scene->camera(), s);
+  const CameraDesc cam = atResolution(loaded.scene->camera(), s);
   int w = options_.windowWidth, h = options_.windowHeight;
   if (w <= 0 || h <= 0) {
     // Fit the image at 1:1 where it fits a common screen, beside the panel.
     const float scale = std::min({1.f, 1400.f / float(cam.width), 900.f / float(cam.height)});
-    w = int(float(cam.width) * scale + kPanelWidth);
+    w = int(float(cam.width) * scale + Screen::kPanelWidth);
     h = std::max(int(float(cam.height) * scale), 600);
   }
-  window_ = std::make_unique<Window>("paprsek", w, h);
-  display_ = std::make_unique<Display>();
-  writer_.setNotify([] { Window::wake(); });
+  screen_ = std::make_unique<Screen>("paprsek", w, h, feedback_);
+  screen_->params().exposure = options_.exposure;
   installScene(std::move(loaded), options_.scenePath);
-  b_.wanted = restart_.settings();  // B starts as a copy of A
+  ab_.copyA(restart_.settings());  // B starts as a copy of A
   // --ref first: a preset then keeps the user's reference instead of its cached one.
   if (!options_.referencePath.empty()) {
     const std::string err = loadReference(options_.referencePath);
@@ -95,41 +71,33 @@ ViewerApp::ViewerApp(const ViewerOptions& options)
     if (!p) throw cli::UsageError("--preset: unknown preset '" + options_.preset + "'");
     if (const std::string err = applyPreset(*p); !err.empty()) throw cli::UsageError(err);
   }
-  log("start renderer=\"" + window_->glRenderer() + "\" window=" + std::to_string(w) + "x" +
-      std::to_string(h));
+  log("start renderer=\"" + screen_->window().glRenderer() + "\" window=" + std::to_string(w) +
+      "x" + std::to_string(h));
 }
 
 ViewerApp::~ViewerApp() {
   // Order matters: the workers and the writer may wake the window, so they stop first.
-  cancelPresetReference("quit");
-  stopB();
+  presets_.cancelReference("quit");
+  ab_.stop();
   if (session_) session_->stop();
   session_.reset();
-  writer_.waitIdle();
-  for (const SnapshotResult& r : writer_.takeResults())
-    if (!r.ok) std::fprintf(stderr, "paprsek: snapshot failed: %s\n", r.error.c_str());
+  snapshots_.finish();
 }
 
-// --- Scene and session ------------------------------------------------------------------------
+// --- Scene and session -------------------------------------------------------------------------
 
 void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
-  stopB();  // with A/B on, applyRestart starts B again on the new scene
+  ab_.stop();  // with A/B on, applyRestart starts B again on the new scene
   if (session_) session_->stop();
   session_.reset();
   scene_ = std::move(loaded);
   scenePath_ = path;
-  sceneField_ = path;
-  sceneFingerprint_.clear();
+  panel_.setSceneField(path);
   const RenderSettings s = cli::settingsFor(*scene_.scene, options_.flags);
-  const CameraDesc cam = resolved(scene_.scene->camera(), s);
+  const CameraDesc cam = atResolution(scene_.scene->camera(), s);
   orbit_ = OrbitCamera(cam, orbitTarget(cam, scene_.scene->boundsMin(), scene_.scene->boundsMax()));
   restart_ = RestartLogic(s, orbit_.desc());
-  policy_ = DisplayPolicy();
-  shownSource_ = Fetch::None;  // epochs count from 1 again: the old image is of no epoch
-  shownStats_ = {};
-  drawnEpoch_ = 0;
-  drawnSpp_ = -1;
-  drawnSource_ = Fetch::None;
+  a_.restart();
   previewBlock_ =
       options_.previewBlock >= 0 ? options_.previewBlock : autoPreviewBlock(cam.width, cam.height);
   session_ = std::make_unique<RenderSession>(scene_.scene, s, orbit_.desc());
@@ -143,45 +111,27 @@ void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
   session_->start();
   restartTime_ = nowSeconds();
   firstImageEpoch_ = firstFilmEpoch_ = session_->stats().epoch;
-  convergence_.clear();
-  haveMetrics_ = false;
-  metricsPaused_.clear();
-  metricsLoggedEpoch_ = 0;
-  if (!reference_.empty() && !path.empty() && path != options_.scenePath) {
-    reference_ = {};  // a reference belongs to the scene it was rendered from
-    autoReference_.clear();
-    log("reference cleared=1");
-  }
+  reference_.setScene(scene_.scene);
+  // A reference belongs to the scene it was rendered from.
+  if (!reference_.empty() && !path.empty() && path != options_.scenePath) reference_.clear();
   if (needsReference(view_) && reference_.empty()) view_ = View::Colour;
-  window_->setTitle("paprsek - " + scene_.name);
+  screen_->window().setTitle("paprsek - " + scene_.name);
   log("scene name=" + scene_.name + " resolution=" + std::to_string(cam.width) + "x" +
       std::to_string(cam.height) + " threads=" + std::to_string(session_->threadCount()) +
       " preview_block=" + std::to_string(previewBlock_));
-  pacer_.request(2);
-}
-
-std::string ViewerApp::open(const std::string& path) {
-  if (loading_.valid()) return "a scene is already loading";
-  loadingPath_ = path;
-  loadingPreset_ = nullptr;
-  // A scene opened later keeps --env; its glTF scene and camera are its own defaults.
-  cli::SceneOptions o;
-  o.env = options_.sceneOptions.env;
-  loading_ = std::async(std::launch::async, [path, o] { return cli::loadScene(path, o); });
-  setStatus("loading " + path + " ...", false);
-  return "";
+  feedback_.redraw(2);
 }
 
 void ViewerApp::pollSceneLoad() {
   if (!loading_.valid() || loading_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
     return;
-  const Preset* preset = loadingPreset_;
-  loadingPreset_ = nullptr;
+  const Preset* preset = presets_.loading();
+  presets_.setLoading(nullptr);
   try {
     installScene(loading_.get(), loadingPath_);
     setStatus("opened " + loadingPath_, false);
-    preset_ = nullptr;  // another scene: no preset, unless one asked for it
-    if (!preset) cancelPresetReference("another scene");
+    presets_.setShown(nullptr);  // another scene: no preset, unless one asked for it
+    if (!preset) presets_.cancelReference("another scene");
     if (preset)
       if (const std::string err = applyPreset(*preset); !err.empty()) setStatus(err, true);
   } catch (const SceneError& e) {
@@ -193,24 +143,16 @@ void ViewerApp::pollSceneLoad() {
   loading_ = {};
 }
 
-void ViewerApp::changeSettings(const RenderSettings& s) {
-  if (const std::string err = validate(s); !err.empty()) {
-    setStatus(err, true);
-    return;
-  }
-  restart_.setSettings(s);
-}
-
 void ViewerApp::applyRestart(double now) {
   if (!session_) return;
   // With A/B on, any change restarts both sides, so that they start together.
-  const bool bMissing = abOn_ && !b_.session;
-  const bool bChanged = abPending() && !bMissing;
+  const bool bMissing = ab_.on() && !ab_.active();
+  const bool bChanged = ab_.pending(restart_.settings()) && !bMissing;
   if (!restart_.pending() && !bMissing && !bChanged) return;
   // At most one restart per frame interval: mouse motion arrives faster than frames are drawn,
   // and the preview of an epoch nobody sees is wasted work.
-  if (now - restartTime_ < pacer_.interval()) {
-    pacer_.request(1);
+  if (now - restartTime_ < feedback_.pacer().interval()) {
+    feedback_.redraw(1);
     return;
   }
   const RestartLogic before = restart_;
@@ -223,7 +165,7 @@ void ViewerApp::applyRestart(double now) {
     session_->restart(restart_.settings(), restart_.camera());
   } catch (const std::bad_alloc&) {
     // E.g. a resolution too large for memory: keep rendering what was rendered.
-    const CameraDesc wanted = resolved(restart_.camera(), restart_.settings());
+    const CameraDesc wanted = atResolution(restart_.camera(), restart_.settings());
     restart_ = RestartLogic(before.activeSettings(), before.activeCamera());
     session_->start();  // in case the restart stopped the workers to change their number
     setStatus("not enough memory for a " + std::to_string(wanted.width) + "x" +
@@ -231,22 +173,8 @@ void ViewerApp::applyRestart(double now) {
               true);
     return;
   }
-  if (abOn_) {
-    b_.active = abSettingsFor(b_.wanted, restart_.settings());
-    try {
-      if (b_.session)
-        b_.session->restart(b_.active, restart_.camera());
-      else
-        startB();
-    } catch (const std::bad_alloc&) {
-      stopB();
-      abOn_ = false;
-      setStatus("A/B off: not enough memory for B's film", true);
-    }
-    if (slicer_) slicer_->restarted();
-    b_.haveMetrics = false;
-    for (RelMseEstimate& e : abEstimate_) e = {};
-  }
+  if (ab_.on())
+    ab_.restart(sideA(), {scene_.scene, previewBlock_, options_.workerNice, userPaused_});
   restartMs_ = (nowSeconds() - t0) * 1e3;
   restartTime_ = now;
   if (pausedByTarget_) {  // the new view renders towards the target again
@@ -258,512 +186,260 @@ void ViewerApp::applyRestart(double now) {
   firstImageEpoch_ = firstFilmEpoch_ = st.epoch;
   log("restart epoch=" + std::to_string(st.epoch) + " cause=" + cause +
       " restart_ms=" + fmt("%.2f", restartMs_) + " direct=" + name(restart_.settings().direct) +
-      (abActive() ? " b_epoch=" + std::to_string(b_.session->stats().epoch) +
-                        " b_direct=" + name(b_.active.direct)
-                  : std::string()));
+      ab_.restartFields());
 }
 
 void ViewerApp::applyPause() {
-  if (slicer_)
-    slicer_->setPaused(userPaused_);
-  else if (session_)
-    session_->setPaused(userPaused_);
+  if (!ab_.setPaused(userPaused_) && session_) session_->setPaused(userPaused_);
 }
 
-// --- Images -----------------------------------------------------------------------------------
+// --- Images ------------------------------------------------------------------------------------
 
 void ViewerApp::updateImage(double now) {
   if (!session_) return;
-  if (abActive()) return updateImagesAb(now);
   const SessionStats st = session_->stats();
-  const Fetch what = policy_.decide(st, now);
+  if (ab_.active()) {
+    const AbFetch f = ab_.decide(a_, st, now);
+    if (f.a == Fetch::None && f.b == Fetch::None) return keepStatsFresh(f.rendering, now);
+    const bool a =
+        f.a != Fetch::None && acceptCapture(f.a, a_.fetch(*session_, f.a, view_), now, false);
+    const bool b = f.b != Fetch::None && ab_.fetch(f.b, view_, now);
+    if (!a && !b) return;
+    uploadView(a, b);
+    feedback_.redraw(1);
+    return;
+  }
+  const Fetch what = a_.decide(st, now, st.seconds);
   if (what == Fetch::None) return keepStatsFresh(!st.finished, now);
-  fetch(*session_, what, spareCapture_);
-  acceptCapture(what, spareCapture_, now);
-}
-
-void ViewerApp::fetch(RenderSession& session, Fetch what, SessionCapture& cap) const {
-  session.capture(what == Fetch::Film ? CaptureSource::Film : CaptureSource::Preview,
-                  kLayerVariance | layersFor(view_), cap);
+  acceptCapture(what, a_.fetch(*session_, what, view_), now);
 }
 
 void ViewerApp::keepStatsFresh(bool rendering, double now) {
   if (rendering && !userPaused_ && now - statsTime_ > 0.5) {
     statsTime_ = now;
-    pacer_.request(1);
+    feedback_.redraw(1);
   }
 }
 
 bool ViewerApp::acceptCapture(Fetch what, SessionCapture& cap, double now, bool upload) {
-  if (!policy_.accept(what, cap.stats, cap.image.empty(), now)) return false;
-  if (what == Fetch::Preview)
-    shown_ = expandPreview(cap.image, cap.stats.previewBlock, cap.camera.width, cap.camera.height);
-  else
-    std::swap(shown_, cap.image);  // cap keeps the old image's memory for the next capture
-  shownStats_ = cap.stats;
+  if (!a_.accept(what, cap, now)) return false;
   statsTime_ = now;
-  shownSource_ = what;
-  updateComparability(cap);
-  if (what == Fetch::Film) checkTarget(cap);
-  if (what == Fetch::Film && !reference_.empty() && metricsPaused_.empty() &&
-      referenceMismatch(reference_, shown_.width, shown_.height).empty()) {
-    metrics_ = computeErrorMetrics(shown_.mean, reference_.mean);
-    haveMetrics_ = true;
-    // With A/B on, over A's share of the time (ab_split.h), as B's curve.
-    convergence_.add(cap.stats.epoch, abActive() ? abSeconds(cap.stats) : cap.stats.seconds,
-                     cap.stats.spp, metrics_);
-    if (metricsLoggedEpoch_ != cap.stats.epoch) {
-      metricsLoggedEpoch_ = cap.stats.epoch;
-      log("metrics epoch=" + std::to_string(cap.stats.epoch) +
-          " spp=" + std::to_string(cap.stats.spp) + " relmse=" + fmt("%.6g", metrics_.relMse));
+  reference_.updateComparability(cap);
+  if (what == Fetch::Film) {
+    if (target_.check(a_.film(), cap.stats) && !userPaused_) {
+      userPaused_ = true;
+      pausedByTarget_ = true;
+      applyPause();
     }
-  } else if (what == Fetch::Film) {
-    haveMetrics_ = false;
+    // With A/B on, over A's share of the time (ab_split.h), as B's curve.
+    reference_.measureA(a_.film(), cap.stats,
+                        ab_.active() ? abSeconds(cap.stats) : cap.stats.seconds);
+    if (ab_.active()) ab_.measureA(a_.film(), cap);
   }
-  if (what == Fetch::Film && abActive()) measureAb(AbSide::A, cap);
   if (!upload) return true;
   uploadView(true, false);
-  pacer_.request(1);
+  feedback_.redraw(1);
   return true;
 }
 
-RenderView ViewerApp::renderViewOf(const CameraDesc& camera) {
-  if (sceneFingerprint_.empty())
-    sceneFingerprint_ = fingerprintHex(sceneFingerprint(*scene_.scene));
-  return paprsek::renderViewOf(sceneFingerprint_, scene_.scene->origin(), camera);
-}
-
-RenderView ViewerApp::currentView() {
-  return renderViewOf(resolved(restart_.camera(), restart_.settings()));
-}
-
-// The metrics of a reference mean something only for the view it shows: they pause (with the
-// reason in the panel and the log) while the render's camera or scene differs, and resume on
-// the first image of a comparable view (e.g. after R).
-void ViewerApp::updateComparability(const SessionCapture& cap) {
-  const std::string why = reference_.empty()
-                              ? std::string()
-                              : referenceDifference(reference_, renderViewOf(cap.camera));
-  if (why == metricsPaused_) return;
-  if (why.empty()) {
-    log("metrics-resumed epoch=" + std::to_string(cap.stats.epoch));
-  } else {
-    haveMetrics_ = false;
-    log("metrics-paused epoch=" + std::to_string(cap.stats.epoch) + " why=\"" + why + "\"");
-  }
-  metricsPaused_ = why;
-  pacer_.request(1);
-}
-
-// --target-relmse: the estimate of the film just fetched; the epoch pauses once it reaches the
-// target (Space resumes it; a restart resumes too, towards the target again).
-void ViewerApp::checkTarget(const SessionCapture& cap) {
-  if (!(options_.targetRelMse > 0) || shown_.variance.empty()) return;
-  estimate_ = estimateRelMse(shown_);
-  estimateSeconds_ = cap.stats.seconds;
-  estimateEpoch_ = cap.stats.epoch;
-  if (!estimate_.valid() || estimate_.relMse() > options_.targetRelMse ||
-      targetReachedEpoch_ == cap.stats.epoch)
-    return;
-  targetReachedEpoch_ = cap.stats.epoch;
-  if (!userPaused_) {
-    userPaused_ = true;
-    pausedByTarget_ = true;
-    applyPause();
-  }
-  // The samples of the film estimated (its fewest per pixel): the session's stats are read
-  // before its film is copied, while the workers go on, so cap.stats.spp can be a pass or two
-  // behind the film.
-  const uint32_t spp = estimate_.minSpp();
-  log("target-reached epoch=" + std::to_string(cap.stats.epoch) +
-      " spp=" + std::to_string(spp) + " seconds=" + fmt("%.3f", cap.stats.seconds) +
-      " estimated_relmse=" + fmt("%.6g", estimate_.relMse()) +
-      " target=" + fmt("%.6g", options_.targetRelMse));
-  setStatus("estimated relMSE " + fmt("%.3g", estimate_.relMse()) + " reached the target at " +
-                std::to_string(spp) + " spp: paused (Space resumes)",
-            false);
-}
-
 void ViewerApp::uploadView(bool sideA, bool sideB) {
-  const std::vector<vec3>* ref = reference_.empty() ? nullptr : &reference_.mean;
-  if (sideA && !makeViewImage(view_, shown_, ref, viewImage_))
-    makeViewImage(View::Colour, shown_, nullptr, viewImage_);  // e.g. a preview
-  if (abActive()) {
-    if (sideB && !makeViewImage(view_, b_.shown, ref, b_.view))
-      makeViewImage(View::Colour, b_.shown, nullptr, b_.view);
-    composeAndUpload();
-    return;
-  }
-  display_->upload(viewImage_);
+  const std::vector<vec3>* ref = reference_.mean();
+  if (sideA) a_.makeView(view_, ref);
+  if (!ab_.active()) return screen_->display().upload(a_.view());
+  if (sideB) ab_.makeView(view_, ref);
+  uploadSplit();
 }
 
-void ViewerApp::changeView(View v) {
-  if (needsReference(v) && reference_.empty()) {
-    setStatus(
-        std::string(kViewLabels[int(v)]) + " needs a reference (load one in the Reference tab)",
-        true);
-    return;
-  }
-  // The film gets the layers this view needs on first use (they start empty; the image keeps
-  // its samples).
-  const unsigned add = layersFor(v) & kOptionalLayers & ~session_->filmLayers();
-  if (add) {
-    try {
-      session_->enableLayers(add);
-      if (b_.session) b_.session->enableLayers(add);
-      log("layers-enabled layers=" + std::to_string(session_->filmLayers()) +
-          " spp=" + std::to_string(session_->stats().spp));
-    } catch (const std::bad_alloc&) {
-      setStatus(std::string(kViewLabels[int(v)]) + ": not enough memory for its film layer", true);
-      return;
-    }
-  }
-  view_ = v;
-  policy_.invalidate();  // refetch with the layers this view needs
-  b_.policy.invalidate();
-  pacer_.request(2);
+void ViewerApp::uploadSplit() {
+  if (const ViewImage* split = ab_.compose(a_.view())) screen_->display().upload(*split);
 }
 
-std::string ViewerApp::loadReference(const std::string& path) {
-  return loadReferenceFile(path, false);
-}
+// --- References and snapshots ------------------------------------------------------------------
 
-std::string ViewerApp::loadReferenceFile(const std::string& path, bool automatic) {
-  if (!automatic) cancelPresetReference("reference loaded");  // the user's wins
-  try {
-    return installReference(viewer::loadReference(path, currentView()), path, automatic);
-  } catch (const IoError& e) {
-    setStatus(e.what(), true);
-    log("reference-error what=\"" + std::string(e.what()) + "\"");
-    return e.what();
-  }
-}
-
-std::string ViewerApp::installReference(ReferenceImage r, const std::string& path,
-                                        bool automatic) {
+std::string ViewerApp::installReference(ReferenceImage r, const std::string& path, bool automatic) {
   const CameraDesc c = restart_.camera();
   const RenderSettings& s = restart_.settings();
-  const std::string mismatch =
-      referenceMismatch(r, s.width ? s.width : c.width, s.height ? s.height : c.height);
-  if (!mismatch.empty()) {
-    setStatus(mismatch, true);
-    log("reference-error what=\"" + mismatch + "\"");
-    return mismatch;
-  }
-  reference_ = std::move(r);
-  autoReference_ = automatic ? path : "";
-  referenceField_ = path;
-  selectReferenceTab_ = true;
-  convergence_.clear();
-  haveMetrics_ = false;
-  metricsPaused_.clear();
-  metricsLoggedEpoch_ = 0;
-  policy_.invalidate();
-  b_.policy.invalidate();
-  b_.convergence.clear();
-  setStatus("reference " + path, false);
-  log("reference path=" + path +
-      " view=" + (reference_.viewFromHeader ? "header" : "camera-at-loading"));
+  if (const std::string err =
+          reference_.install(std::move(r), path, automatic, s.width ? s.width : c.width,
+                             s.height ? s.height : c.height);
+      !err.empty())
+    return err;
+  panel_.setReferenceField(path);
+  panel_.select(Tab::Reference);
+  a_.invalidate();
+  ab_.referenceChanged();
   return "";
 }
 
-// --- Snapshots and screenshots ----------------------------------------------------------------
+ReferenceTarget ViewerApp::referenceTarget() const {
+  return {scene_, scenePath_, restart_.camera(), restart_.settings()};
+}
 
 Metadata ViewerApp::snapshotMetadata(const SessionCapture& cap, const FilmSnapshot& film,
-                                     const ErrorMetrics* metrics) {
-  Metadata meta = renderMetadata(*scene_.scene, cap.settings, cap.camera, cap.stats);
-  meta.emplace_back("paprsek.viewer.view", kViewNames[int(view_)]);
-  if (const std::string partial = partialLayerNames(film.partialLayers); !partial.empty())
-    meta.emplace_back("paprsek.partial_layers", partial);
-  meta.emplace_back("paprsek.viewer.exposure", fmt("%.9g", params_.exposure));
-  meta.emplace_back("paprsek.viewer.filmic", params_.filmic ? "1" : "0");
-  if (!reference_.empty()) {
-    meta.emplace_back("paprsek.reference", reference_.path);
-    if (metrics) {
-      meta.emplace_back("paprsek.error.mse", fmt("%.9g", metrics->mse));
-      meta.emplace_back("paprsek.error.relmse", fmt("%.9g", metrics->relMse));
-      meta.emplace_back("paprsek.error.relae", fmt("%.9g", metrics->relAe));
-    }
-  }
-  return meta;
+                                     const SideError& error) const {
+  return Snapshots::metadata(*scene_.scene, cap, film, view_, screen_->params(),
+                             reference_.empty() ? nullptr : &reference_.image(),
+                             error.valid ? &error.metrics : nullptr);
 }
 
 void ViewerApp::snapshot() {
   if (!session_) return;
-  if (abActive()) {
-    snapshotAb();
-    return;
-  }
+  if (ab_.active()) return snapshotAb();
   SessionCapture cap = session_->capture(CaptureSource::Film, kLayerAll);
   if (cap.stats.spp == 0) {
     setStatus("nothing to save yet: the first full-resolution pass is not complete", true);
     log("snapshot-error what=\"no full-resolution pass yet\"");
     return;
   }
-  const SessionStats st = cap.stats;
-  const RenderSettings settings = cap.settings;
-  const CameraDesc camera = cap.camera;
+  const SessionCapture meta{cap.stats, cap.settings, cap.camera, {}};
   SnapshotJob job;
   job.film = cap.image;  // a copy: the screen shows it too
   // Show exactly what is saved, so the PNG is the screen's image of this film.
   if (!acceptCapture(Fetch::Film, cap, nowSeconds())) {
-    shown_ = job.film;
+    a_.show(job.film);
     uploadView();
   }
-  job.pngRgb = display_->renderRgb8(params_);
-  job.pngWidth = display_->width();
-  job.pngHeight = display_->height();
-  SessionCapture meta;
-  meta.stats = st;
-  meta.settings = settings;
-  meta.camera = camera;
-  job.metadata = snapshotMetadata(meta, job.film, haveMetrics_ ? &metrics_ : nullptr);
-  const std::string stem = writer_.reserveStem(
-      snapshotFolder_, snapshotStem(scene_.name, settings, st.spp, std::time(nullptr)),
+  job.pngRgb = screen_->display().renderRgb8(screen_->params());
+  job.pngWidth = screen_->display().width();
+  job.pngHeight = screen_->display().height();
+  job.metadata = snapshotMetadata(meta, job.film, reference_.errorA());
+  const std::string stem = snapshots_.reserve(
+      snapshotStem(scene_.name, meta.settings, meta.stats.spp, std::time(nullptr)),
       {".exr", ".png"});
   job.exrPath = stem + ".exr";
   job.pngPath = stem + ".png";
-  setStatus("saving " + job.exrPath + " ...", false);
-  writer_.enqueue(std::move(job));
+  snapshots_.save(std::move(job));
 }
 
-void ViewerApp::pollSnapshots() {
-  for (const SnapshotResult& r : writer_.takeResults()) {
-    if (r.ok) {
-      lastExr_ = r.exrPath;
-      lastPng_ = r.pngPath;
-      setStatus("saved " + r.exrPath + (r.exrPathB.empty() ? "" : ", " + r.exrPathB) + " and " +
-                    r.pngPath,
-                false);
-      log("snapshot exr=" + r.exrPath + " png=" + r.pngPath +
-          (r.exrPathB.empty() ? std::string() : " exr_b=" + r.exrPathB));
-    } else {
-      setStatus("snapshot failed: " + r.error, true);
-      log("snapshot-error what=\"" + r.error + "\"");
-    }
-  }
-}
-
-void ViewerApp::screenshot(const std::string& path) {
-  screenshots_.push_back({path});
-  pacer_.request(3);
-}
-
-void ViewerApp::takeScreenshots() {
-  std::vector<std::string> due;
-  for (PendingScreenshot& s : screenshots_)
-    if (--s.frames <= 0) due.push_back(s.path);
-  if (due.empty()) {
-    if (!screenshots_.empty()) pacer_.request(1);
+// Both films (an EXR each, named after their side and settings) and one PNG of the split as
+// the screen shows it.
+void ViewerApp::snapshotAb() {
+  SessionCapture ca = session_->capture(CaptureSource::Film, kLayerAll);
+  SessionCapture cb = ab_.captureFilm();
+  if (ca.stats.spp == 0 || cb.stats.spp == 0) {
+    setStatus("nothing to save yet: A and B each need a complete full-resolution pass", true);
+    log("snapshot-error what=\"no full-resolution pass of both A/B sides yet\"");
     return;
   }
-  std::erase_if(screenshots_, [](const PendingScreenshot& s) { return s.frames <= 0; });
-  const glm::ivec2 fb = window_->framebufferSize();
-  const std::vector<unsigned char> px = Display::readFramebuffer(fb.x, fb.y);
-  for (const std::string& path : due) {
-    try {
-      const auto parent = std::filesystem::path(path).parent_path();
-      if (!parent.empty()) std::filesystem::create_directories(parent);
-      writePngRgb8(path, fb.x, fb.y, px);
-      log("screenshot path=" + path + " size=" + std::to_string(fb.x) + "x" + std::to_string(fb.y));
-    } catch (const std::exception& e) {
-      setStatus(e.what(), true);
-      log("screenshot-error what=\"" + std::string(e.what()) + "\"");
-    }
-  }
+  SnapshotJob job;
+  job.film = ca.image;
+  job.filmB = cb.image;
+  const SessionCapture metaA{ca.stats, ca.settings, ca.camera, {}};
+  const SessionCapture metaB{cb.stats, cb.settings, cb.camera, {}};
+  const double now = nowSeconds();
+  // Show exactly what is saved.
+  if (!acceptCapture(Fetch::Film, ca, now, false)) a_.show(job.film);
+  ab_.showSnapshot(cb, job.filmB, now);
+  uploadView();
+  feedback_.redraw(1);
+  job.pngRgb = screen_->display().renderRgb8(screen_->params());
+  job.pngWidth = screen_->display().width();
+  job.pngHeight = screen_->display().height();
+  const AbStems stems = abSnapshotStems(scene_.name, ca.settings, ca.stats.spp, cb.settings,
+                                        cb.stats.spp, std::time(nullptr));
+  job.exrPath = snapshots_.reserve(stems.a, {".exr"}) + ".exr";
+  job.exrPathB = snapshots_.reserve(stems.b, {".exr"}) + ".exr";
+  job.pngPath = snapshots_.reserve(stems.split, {".png"}) + ".png";
+  job.metadata = snapshotMetadata(metaA, job.film, reference_.errorA());
+  job.metadataB = snapshotMetadata(metaB, job.filmB, ab_.error());
+  ab_.finishSnapshot(job, ca.stats, cb.stats);
+  snapshots_.save(std::move(job));
 }
 
-// --- Small things -----------------------------------------------------------------------------
-
-void ViewerApp::setStatus(const std::string& text, bool error) {
-  status_ = text;
-  statusError_ = error;
-  if (error) std::fprintf(stderr, "paprsek: %s\n", text.c_str());
-  pacer_.request(1);
-}
-
-void ViewerApp::log(const std::string& line) {
-  if (!logging_) return;
-  std::printf("[viewer] t=%.3f %s\n", nowSeconds() - startTime_, line.c_str());
-  std::fflush(stdout);
-}
-
-void ViewerApp::quit(int exitCode) {
-  quit_ = true;
-  exitCode_ = exitCode;
-}
-
-// A's statistics, paused as the user (or the target) paused it: with A/B on, the session's
-// own flag is the time slicing's.
-SessionStats ViewerApp::stats() {
-  SessionStats st = session_ ? session_->stats() : SessionStats{};
-  st.paused = userPaused_;
-  if (abActive()) st.finished = abDone(st, b_.session->stats());  // or at B's time
-  return st;
-}
-
-// While a change waits for its restart, nothing on screen counts as current; an image counts
-// once it has been drawn (fetched is not enough: the frame cap may delay its drawing past the
-// next script command).
-int ViewerApp::shownSpp() {
-  if (!session_ || drawnSource_ != Fetch::Film || restart_.pending() || abPending()) return -1;
-  if (drawnEpoch_ != session_->stats().epoch) return -1;
-  return drawnSpp_;
-}
-
-bool ViewerApp::showsCurrentEpoch() {
-  return session_ && drawnSource_ != Fetch::None && !restart_.pending() && !abPending() &&
-         drawnEpoch_ == session_->stats().epoch;
-}
-
-std::string ViewerApp::renderedSetting(const std::string& key) {
-  if (!session_) return "";
-  for (const SettingField& f : describe(session_->settings()))
-    if (f.key == key) return f.value;
-  return "";
-}
-
-std::string ViewerApp::set(const std::string& key, const std::string& value) {
-  RenderSettings s = restart_.settings();
-  const std::string err = setField(s, key, value);
-  if (err.empty()) changeSettings(s);
-  return err;
-}
-
-std::string ViewerApp::view(const std::string& name) {
-  const auto v = parseView(name);
-  if (!v) return "unknown view '" + name + "'";
-  if (needsReference(*v) && reference_.empty()) return "view " + name + " needs a reference";
-  changeView(*v);
-  return "";
-}
-
-void ViewerApp::exposure(float stops) {
-  params_.exposure = stops;
-  pacer_.request(1);
-}
-
-ViewerApp::Rect ViewerApp::imageRect() const {
-  const glm::ivec2 ws = window_->size();
-  const float areaW = float(ws.x) - (showPanel_ ? kPanelWidth : 0.f), areaH = float(ws.y);
-  const int iw = display_->hasImage() ? display_->width() : restart_.camera().width;
-  const int ih = display_->hasImage() ? display_->height() : restart_.camera().height;
-  if (areaW <= 1 || areaH <= 1 || iw <= 0 || ih <= 0) return {};
-  const float scale = std::min(areaW / float(iw), areaH / float(ih));
-  Rect r;
-  r.w = float(iw) * scale;
-  r.h = float(ih) * scale;
-  r.x = 0.5f * (areaW - r.w);
-  r.y = 0.5f * (areaH - r.h);
-  return r;
-}
+// --- The loop ----------------------------------------------------------------------------------
 
 double ViewerApp::idleWait() const {
   if (script_ && !script_->done()) return 0.01;
   if (loading_.valid()) return 0.05;
   if (!session_) return -1;
   const SessionStats st = session_->stats();
-  const SessionStats bst = abActive() ? b_.session->stats() : SessionStats{};
-  const bool done = abActive() ? abDone(st, bst) && abDone(bst, st) : st.finished;
-  if (done || userPaused_) return writer_.pending() ? 0.1 : -1.0;
-  const bool current = policy_.shownEpoch() == st.epoch &&
-                       (!abActive() || b_.policy.shownEpoch() == bst.epoch);
+  const SessionStats bst = ab_.active() ? ab_.session().stats() : SessionStats{};
+  const bool done = ab_.active() ? abDone(st, bst) && abDone(bst, st) : st.finished;
+  if (done || userPaused_) return snapshots_.pending() ? 0.1 : -1.0;
+  const bool current =
+      a_.fetchedEpoch() == st.epoch && (!ab_.active() || ab_.image().fetchedEpoch() == bst.epoch);
   return current ? 0.1 : 0.02;
 }
 
-// --- The loop ---------------------------------------------------------------------------------
-
 int ViewerApp::run() {
   while (!quit_) {
-    window_->waitEvents(pacer_.waitSeconds(nowSeconds(), idleWait()));
-    if (window_->shouldClose()) break;
+    screen_->window().waitEvents(feedback_.pacer().waitSeconds(nowSeconds(), idleWait()));
+    if (screen_->window().shouldClose()) break;
     const double now = nowSeconds();
-    handleEvents();
+    input_.handle(
+        screen_->window().takeEvents(),
+        {*this, *screen_, {restart_.camera().width, restart_.camera().height}, ab_, feedback_});
     pollSceneLoad();
-    pollPresetReference();
-    pollReferenceRead();
+    presets_.poll(referenceTarget(), reference_, [this](ReferenceImage r, const std::string& path) {
+      return installReference(std::move(r), path, true);
+    });
     if (script_) script_->step(*this, now);
     applyRestart(now);
     updateImage(now);
-    pollSnapshots();
-    if (pacer_.shouldDraw(nowSeconds())) drawFrame(nowSeconds());
+    snapshots_.poll();
+    if (feedback_.pacer().shouldDraw(nowSeconds())) drawFrame(nowSeconds());
   }
   // Statistics of this run (for the docs' figures and the tests).
-  if (session_ && logging_) {
+  if (session_ && feedback_.logging()) {
     const SessionStats st = session_->stats();
-    std::vector<double> ms = frameMs_;
-    std::sort(ms.begin(), ms.end());
-    double mean = 0;
-    for (double m : ms) mean += m;
-    mean = ms.empty() ? 0 : mean / double(ms.size());
-    const double p95 = ms.empty() ? 0 : ms[size_t(0.95 * double(ms.size() - 1))];
+    const SideError& e = reference_.errorA();
     log("stats epoch=" + std::to_string(st.epoch) + " spp=" + std::to_string(st.spp) +
         " seconds=" + fmt("%.3f", st.seconds) +
         " samples_per_s=" + fmt("%.0f", st.seconds > 0 ? double(st.samples) / st.seconds : 0) +
         " mrays_per_s=" + fmt("%.3f", st.seconds > 0 ? double(st.rays) / st.seconds * 1e-6 : 0) +
-        " frames=" + std::to_string(frames_) + " frame_ms_mean=" + fmt("%.2f", mean) +
-        " frame_ms_median=" + fmt("%.2f", ms.empty() ? 0.0 : ms[ms.size() / 2]) + " frame_ms_p95=" +
-        fmt("%.2f", p95) + " frame_ms_max=" + fmt("%.2f", ms.empty() ? 0.0 : ms.back()) +
-        " cpu_s=" + fmt("%.3f", processCpuSeconds()) +
+        screen_->frameFields() + " cpu_s=" + fmt("%.3f", processCpuSeconds()) +
         " ui_thread_cpu_s=" + fmt("%.3f", threadCpuSeconds()) +
-        (haveMetrics_ ? " mse=" + fmt("%.6g", metrics_.mse) + " relmse=" +
-                            fmt("%.6g", metrics_.relMse) + " relae=" + fmt("%.6g", metrics_.relAe) +
-                            " efficiency=" + fmt("%.6g", convergence_.efficiency())
-                      : std::string()) +
-        abStatsFields());
+        (e.valid ? " mse=" + fmt("%.6g", e.metrics.mse) + " relmse=" +
+                       fmt("%.6g", e.metrics.relMse) + " relae=" + fmt("%.6g", e.metrics.relAe) +
+                       " efficiency=" + fmt("%.6g", e.curve.efficiency())
+                 : std::string()) +
+        ab_.statsFields(sideA()));
   }
   log("quit code=" + std::to_string(exitCode_));
   return exitCode_;
 }
 
 void ViewerApp::drawFrame(double now) {
-  const double t0 = nowSeconds();
-  window_->beginFrame();
-  if (showPanel_) drawPanel();
-  drawBadges();
-  drawAbOverlay();
-  drawLegend();
-  drawInspector();
-  if (showHelp_) drawHelp();
-
-  const glm::ivec2 fb = window_->framebufferSize();
-  const glm::ivec2 ws = window_->size();
-  glViewport(0, 0, fb.x, fb.y);
-  glClearColor(0.08f, 0.08f, 0.09f, 1.f);
-  glClear(GL_COLOR_BUFFER_BIT);
-  const Rect r = imageRect();
-  const float sx = float(fb.x) / float(std::max(ws.x, 1)),
-              sy = float(fb.y) / float(std::max(ws.y, 1));
-  display_->draw(int(std::lround(r.x * sx)), int(std::lround(float(fb.y) - (r.y + r.h) * sy)),
-                 int(std::lround(r.w * sx)), int(std::lround(r.h * sy)), params_);
-  glViewport(0, 0, fb.x, fb.y);
-  window_->endFrame();
-  takeScreenshots();
-  window_->swap();
-  drawnEpoch_ = shownStats_.epoch;
-  drawnSpp_ = shownStats_.spp;
-  drawnSource_ = shownSource_;
-  b_.drawnEpoch = b_.shownStats.epoch;
-  b_.drawnSpp = b_.shownStats.spp;
-  b_.drawnSource = b_.shownSource;
-  ++frames_;
-  pacer_.drew(now);
-  lastFrameMs_ = (nowSeconds() - t0) * 1e3;
-  frameMs_.push_back(lastFrameMs_);
+  screen_->beginFrame();
+  panel_.draw({.controls = *this,
+               .feedback = feedback_,
+               .screen = *screen_,
+               .scene = scene_,
+               .session = session_.get(),
+               .restart = restart_,
+               .orbit = orbit_,
+               .image = a_,
+               .view = view_,
+               .paused = userPaused_,
+               .restartMs = restartMs_,
+               .previewBlock = previewBlock_,
+               .loading = loading_,
+               .loadingPath = loadingPath_,
+               .reference = reference_,
+               .target = target_,
+               .ab = ab_,
+               .a = sideA(),
+               .presets = presets_,
+               .snapshots = snapshots_,
+               .dragging = input_.dragging()});
+  screen_->endFrame(imageRect(), now);
+  a_.drew();
+  ab_.drew();
 
   // The first frames that show an image (any, then the film) of the latest epoch: how long
   // after the restart.
+  const SessionStats& shown = a_.stats();
   const auto latency = [&](const char* what) {
-    log(std::string(what) + " epoch=" + std::to_string(shownStats_.epoch) +
-        " source=" + (shownSource_ == Fetch::Film ? "film" : "preview") +
+    log(std::string(what) + " epoch=" + std::to_string(shown.epoch) +
+        " source=" + (a_.source() == Fetch::Film ? "film" : "preview") +
         " latency_ms=" + fmt("%.1f", (nowSeconds() - restartTime_) * 1e3) +
-        " frame_ms=" + fmt("%.2f", lastFrameMs_));
+        " frame_ms=" + fmt("%.2f", screen_->lastFrameMs()));
   };
-  if (firstImageEpoch_ && shownStats_.epoch == firstImageEpoch_) {
+  if (firstImageEpoch_ && shown.epoch == firstImageEpoch_) {
     latency("first-image");
     firstImageEpoch_ = 0;
   }
-  if (firstFilmEpoch_ && shownStats_.epoch == firstFilmEpoch_ && shownSource_ == Fetch::Film) {
+  if (firstFilmEpoch_ && shown.epoch == firstFilmEpoch_ && a_.source() == Fetch::Film) {
     latency("first-film");
     firstFilmEpoch_ = 0;
   }

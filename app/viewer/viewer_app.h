@@ -6,6 +6,12 @@
 // One loop iteration: wait for input (or the next poll), apply input and the script, restart
 // the session if the wanted camera or settings changed, fetch a new image if the display
 // policy says so, and draw a frame if something changed and the frame-rate cap allows.
+//
+// ViewerApp owns A's render (scene, session, orbit camera, wanted settings, pause) and the
+// loop, and composes the parts that own the rest (docs/viewer.md, "Code map"): the display
+// and its pacing (display/), the A/B split (ab/), the reference and the presets (presets/),
+// input (input/), the panel and overlays (ui/), snapshots and the error target. The script,
+// the keys and the panel act through the same commands (ScriptHost, ViewerControls).
 #pragma once
 
 #include <future>
@@ -14,21 +20,21 @@
 #include <vector>
 
 #include "cli/args.h"
-#include "metrics/estimated_error.h"
 #include "session/render_session.h"
-#include "viewer/ab_split.h"
-#include "viewer/display.h"
-#include "viewer/display_policy.h"
-#include "viewer/frame_pacer.h"
-#include "viewer/orbit_camera.h"
-#include "viewer/presets.h"
-#include "viewer/reference.h"
-#include "viewer/reference_cache.h"
+#include "viewer/ab/ab_compare.h"
+#include "viewer/controls.h"
+#include "viewer/display/screen.h"
+#include "viewer/display/shown_image.h"
+#include "viewer/feedback.h"
+#include "viewer/input/input.h"
+#include "viewer/input/orbit_camera.h"
+#include "viewer/presets/preset_state.h"
+#include "viewer/presets/reference_state.h"
 #include "viewer/restart_logic.h"
 #include "viewer/script.h"
-#include "viewer/settings_panel.h"
-#include "viewer/snapshot_writer.h"
-#include "viewer/window.h"
+#include "viewer/snapshots.h"
+#include "viewer/target.h"
+#include "viewer/ui/panel.h"
 
 namespace paprsek::viewer {
 
@@ -57,7 +63,7 @@ struct ViewerOptions {
   std::string preset;
 };
 
-class ViewerApp final : public ScriptHost {
+class ViewerApp final : public ViewerControls {
  public:
   /// Opens the window and loads the scene; throws NoDisplayError, SceneError, UsageError.
   explicit ViewerApp(const ViewerOptions& options);
@@ -65,16 +71,16 @@ class ViewerApp final : public ScriptHost {
   /// The loop; returns the exit code.
   int run();
 
-  // ScriptHost: the script drives the same paths as the mouse and the keys.
+  // ScriptHost (viewer_commands.cpp): the script drives the same paths as the mouse and keys.
   SessionStats stats() override;
   int shownSpp() override;
   bool showsCurrentEpoch() override;
   bool busy() override { return loading_.valid(); }
   std::string renderedSetting(const std::string& key) override;
-  uint64_t framesDrawn() override { return frames_; }
-  void requestFrame() override { pacer_.request(1); }
-  int pendingSnapshots() override { return writer_.pending(); }
-  int pendingScreenshots() override { return int(screenshots_.size()); }
+  uint64_t framesDrawn() override { return screen_->frames(); }
+  void requestFrame() override { feedback_.redraw(1); }
+  int pendingSnapshots() override { return snapshots_.pending(); }
+  int pendingScreenshots() override { return screen_->pendingScreenshots(); }
   void orbit(float dx, float dy) override;
   void pan(float dx, float dy) override;
   void dolly(float steps) override;
@@ -89,247 +95,89 @@ class ViewerApp final : public ScriptHost {
   std::string ab(bool on) override;
   std::string abSet(const std::string& key, const std::string& value) override;
   std::string abSplit(double fraction) override;
-  bool abOn() override { return abOn_; }
+  bool abOn() override { return ab_.on(); }
   SessionStats abStats(AbSide side) override;
   int abShownSpp(AbSide side) override;
   std::string abRenderedSetting(const std::string& key) override;
   std::string preset(const std::string& name) override;
-  void screenshot(const std::string& path) override;
-  void log(const std::string& line) override;
+  void screenshot(const std::string& path) override { screen_->screenshot(path); }
+  void log(const std::string& line) override { feedback_.log(line); }
   void quit(int exitCode) override;
 
- private:
-  struct Rect {
-    float x = 0, y = 0, w = 0, h = 0;
-  };
+  // ViewerControls: the panel's widgets, the same paths again.
+  void apply(Action a) override;
+  void changeSettings(const RenderSettings& s) override;
+  void changeView(View v) override;
 
-  // viewer_app.cpp: scene, session, images, snapshots, the loop.
+ private:
+  // viewer_app.cpp: the scene and A's session, images, references, snapshots, the loop.
   void installScene(cli::LoadedScene loaded, const std::string& path);
   void pollSceneLoad();
   void applyRestart(double now);
+  void applyPause();  ///< the user's (or the target's) pause, or A/B's time slicing
   void updateImage(double now);
-  /// `what` of `session` into `cap`, with the layers the view needs (and the variance).
-  void fetch(RenderSession& session, Fetch what, SessionCapture& cap) const;
   /// Redraws now and then while rendering: the statistics panel shows time and rate.
   void keepStatsFresh(bool rendering, double now);
   /// Shows A's fetched image (and measures it); `upload` false leaves the upload to the caller.
   bool acceptCapture(Fetch what, SessionCapture& cap, double now, bool upload = true);
   /// Makes the view images of the sides asked for (A only, without A/B) and uploads the image.
   void uploadView(bool sideA = true, bool sideB = true);
-  void pollSnapshots();
-  void drawFrame(double now);
-  void takeScreenshots();
-  void setStatus(const std::string& text, bool error);
-  double idleWait() const;
-  Rect imageRect() const;
-  void changeSettings(const RenderSettings& s);
-  void changeView(View v);
-  RenderView renderViewOf(const CameraDesc& camera);
-  /// The view of the render as now set (camera at the settings' resolution).
-  RenderView currentView();
-  void updateComparability(const SessionCapture& cap);
-  Metadata snapshotMetadata(const SessionCapture& cap, const FilmSnapshot& film,
-                            const ErrorMetrics* metrics);
-  void applyPause();  ///< the user's (or the target's) pause, or A/B's time slicing
-
-  // viewer_ab.cpp: the A/B split at equal time (ab_split.h).
-  bool abActive() const { return abOn_ && b_.session != nullptr; }
-  /// A/B is wanted but B's session is missing or renders other settings than wanted.
-  bool abPending() const;
-  void startB();  ///< B's session for the current scene and camera (A has just restarted)
-  void stopB();
-  /// Both sides' images, fetched together (one compose, upload and frame for the pair).
-  void updateImagesAb(double now);
-  bool acceptCaptureB(Fetch what, SessionCapture& cap, double now, bool upload = true);
-  void measureAb(AbSide side, const SessionCapture& cap);
-  void composeAndUpload();
-  void snapshotAb();
-  void swapAb();
-  std::string abStatsFields();
-  void drawAbSection();
-  void drawAbOverlay();
-  void drawAbTable();
-
-  // viewer_ab.cpp (and the Presets tab in panels.cpp): the lecture presets (presets.h).
-  /// A's and B's settings, A/B on and the view of `p`, on the scene just installed.
-  std::string applyPreset(const Preset& p);
-  void drawPresetSection();
-
-  // viewer_refcache.cpp: the presets' references, from the cache or rendered in the
-  // background (reference_cache.h).
-  /// Loads `p`'s cached reference, or starts rendering it; nothing while the user's reference
-  /// (--ref, `ref`, the panel) is loaded.
-  /// `useCache` false renders it even when the cache has a file (found unreadable).
-  void presetReference(const Preset& p, bool useCache = true);
-  /// Installs a cached reference once its read is done; renders it again if unreadable.
-  void pollReferenceRead();
-  /// Stops a reference render in progress (its partial film is dropped), logging `why`.
-  void cancelPresetReference(const char* why);
-  /// Writes and loads a finished reference render.
-  void pollPresetReference();
-  void drawPresetReference();
-  std::string loadReferenceFile(const std::string& path, bool automatic);
+  /// The split of A's and B's view images at the divider.
+  void uploadSplit();
   /// Checks `r` against the render (resolution) and makes it the reference: "" or the problem.
   std::string installReference(ReferenceImage r, const std::string& path, bool automatic);
+  /// What a preset's reference is rendered for: the scene, camera and resolution as now set.
+  ReferenceTarget referenceTarget() const;
+  void snapshotAb();
+  Metadata snapshotMetadata(const SessionCapture& cap, const FilmSnapshot& film,
+                            const SideError& error) const;
+  double idleWait() const;
+  void drawFrame(double now);
 
-  // viewer_input.cpp: events, keys, drags, drops.
-  void handleEvents();
-  void apply(Action a);
-  void drop(const std::vector<std::string>& paths);
-
-  // panels.cpp and overlays.cpp: ImGui.
-  void drawPanel();
-  void drawRenderSection();
-  void drawStatsSection();
-  void drawViewSection();
-  void drawCameraSection();
-  void drawReferenceSection();
-  void drawTargetSection();
-  void checkTarget(const SessionCapture& cap);
-  void drawSnapshotSection();
-  void drawSceneSection();
-  void drawHelp();
-  void drawInspector();
-  void drawLegend();
-  void drawBadges();
+  // viewer_commands.cpp
+  void swapAb();
+  /// A's and B's settings, A/B on and the view of `p`, on the scene just installed.
+  std::string applyPreset(const Preset& p);
+  void setStatus(const std::string& text, bool error) { feedback_.status(text, error); }
+  Rect imageRect() const;
+  SideA sideA() const { return {session_.get(), restart_, a_, reference_.errorA()}; }
 
   ViewerOptions options_;
-  std::unique_ptr<Window> window_;
-  std::unique_ptr<Display> display_;
-  SnapshotWriter writer_;
+  Feedback feedback_;
+  std::unique_ptr<Screen> screen_;
 
+  // A's render: the scene, its session, the camera and settings wanted, the pause.
   cli::LoadedScene scene_;
   std::string scenePath_;
   std::unique_ptr<RenderSession> session_;
   OrbitCamera orbit_;
   RestartLogic restart_;
-  DisplayPolicy policy_;
-  FramePacer pacer_;
-  SettingsEditor settingsEditor_;
   int previewBlock_ = 0;
-
-  // What the screen shows.
-  SessionCapture spareCapture_;  ///< refetches reuse its memory (see Film::snapshotInto)
-  ViewImage viewImage_;          ///< the uploaded view, its memory reused
-  FilmSnapshot shown_;       ///< film (or expanded preview) of the shown image
-  SessionStats shownStats_;  // of the image fetched for display (maybe not yet drawn)
-  Fetch shownSource_ = Fetch::None;
-  // Of the image last drawn on screen: what the script's waits see.
-  uint64_t drawnEpoch_ = 0;
-  int drawnSpp_ = -1;
-  Fetch drawnSource_ = Fetch::None;
-  View view_ = View::Colour;
-  DisplayParams params_;
-  bool showHelp_ = false, showInspector_ = true, showPanel_ = true;
-  bool selectReferenceTab_ = false;  ///< once, when a reference was loaded
-  bool selectAbTab_ = false;         ///< once, when A/B was turned on
-  bool selectPresetTab_ = false;     ///< once, when a preset was applied
-
-  // Reference.
-  ReferenceImage reference_;
-  ConvergenceLog convergence_;
-  ErrorMetrics metrics_;
-  bool haveMetrics_ = false;
-  /// Why the shown image is not comparable with the reference ("" when it is): the metrics
-  /// and the plot pause meanwhile.
-  std::string metricsPaused_;
-  uint64_t metricsLoggedEpoch_ = 0;  ///< the epoch whose first metrics were logged
-  std::string sceneFingerprint_;     ///< of scene_, computed when first needed
-
-  // A preset's reference: the cache file loaded (autoReference_, "" for the user's or none)
-  // and the background render of a missing one.
-  std::string autoReference_;
-  struct ReferenceJob {
-    std::unique_ptr<RenderSession> session;
-    std::string path;  ///< the cache file it becomes
-    std::string scene;
-    int shownSpp = -1;  ///< of the progress bar drawn
-  };
-  ReferenceJob refJob_;
-  /// A cached reference being read off the UI thread (the first image does not wait for it).
-  struct ReferenceRead {
-    std::future<ReferenceImage> image;  ///< holds the read's IoError, if any
-    std::string path;
-    const Preset* preset = nullptr;  ///< rendered again if the file turns out unreadable
-    double started = 0;
-  };
-  ReferenceRead refRead_;
-  std::string refCacheStatus_;  ///< the last word of the cache, for the Presets tab
-  bool refCacheError_ = false;
-
-  // --target-relmse: the film's own estimate (metrics/estimated_error.h) and the pause at it.
-  RelMseEstimate estimate_;
-  double estimateSeconds_ = 0;
-  uint64_t estimateEpoch_ = 0;
-  uint64_t targetReachedEpoch_ = 0;
-  bool pausedByTarget_ = false;  ///< a restart resumes rendering then
-  std::string referenceField_, sceneField_, snapshotFolder_;
-
-  // Background work and messages.
-  std::future<cli::LoadedScene> loading_;
-  std::string loadingPath_;
-  const Preset* loadingPreset_ = nullptr;  ///< applied once loading_'s scene is installed
-  const Preset* preset_ = nullptr;         ///< the preset shown (null after another scene)
-  std::string status_;
-  bool statusError_ = false;
-  std::string lastExr_, lastPng_;
-  struct PendingScreenshot {
-    std::string path;
-    int frames = 3;  ///< taken on the 3rd frame from now: ImGui windows appear after one
-  };
-  std::vector<PendingScreenshot> screenshots_;
-
-  // A/B: B's session and what the screen shows of it (A's are the members above).
-  struct SideB {
-    std::unique_ptr<RenderSession> session;
-    RenderSettings wanted;  ///< as edited (width and height follow A's: abSettingsFor)
-    RenderSettings active;  ///< what the session renders
-    DisplayPolicy policy;
-    SessionCapture spare;
-    FilmSnapshot shown;
-    SessionStats shownStats;
-    Fetch shownSource = Fetch::None;
-    uint64_t drawnEpoch = 0;
-    int drawnSpp = -1;
-    Fetch drawnSource = Fetch::None;
-    ViewImage view;
-    ErrorMetrics metrics;
-    bool haveMetrics = false;
-    ConvergenceLog convergence;  ///< against the reference, over B's rendering time
-    SettingsEditor editor;
-  };
-  SideB b_;
-  bool abOn_ = false;
-  double abSplit_ = 0.5;
-  std::unique_ptr<AbTimeSlicer> slicer_;  ///< while B's session exists
-  RelMseEstimate abEstimate_[2];     ///< each side's own error estimate (no reference needed)
-  ConvergenceLog abEstimated_[2];    ///< ... over its rendering time
-  ViewImage splitImage_;
-  bool draggingDivider_ = false;
   /// Paused by Space or by --target-relmse (the sessions' own pause flags are A/B's slicing).
   bool userPaused_ = false;
+  bool pausedByTarget_ = false;  ///< a restart resumes rendering then
+  ShownImage a_;                 ///< what the screen shows of it
+  View view_ = View::Colour;
+  std::future<cli::LoadedScene> loading_;
+  std::string loadingPath_;
 
-  // Input.
-  int dragButton_ = -1;
-  vec2 lastCursor_{0.f};
+  ReferenceState reference_;
+  PresetState presets_;
+  ErrorTarget target_;
+  Snapshots snapshots_;
+  AbCompare ab_;
+  Input input_;
+  Panel panel_;
 
   // Script and exit.
   std::unique_ptr<ScriptRunner> script_;
-  bool logging_ = false;
   bool quit_ = false;
   int exitCode_ = 0;
 
-  // Measurements: frames, restarts, latency from a restart to its first image on screen.
-  uint64_t frames_ = 0;
-  std::vector<double> frameMs_;
-  double lastFrameMs_ = 0;
+  // Measurements: restarts, latency from a restart to its first image on screen.
   double restartTime_ = 0, restartMs_ = 0;
   uint64_t firstImageEpoch_ = 0, firstFilmEpoch_ = 0;  ///< awaited on screen (0: none)
-  double startTime_ = 0;
   double statsTime_ = 0;  ///< when the panel's statistics were last redrawn
 };
-
-/// Seconds on a steady clock.
-double nowSeconds();
 
 }  // namespace paprsek::viewer

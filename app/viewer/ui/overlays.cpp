@@ -1,0 +1,144 @@
+// Overlays on the image: the help (H), the pixel inspector under the cursor, the false-colour
+// legend and the preview / paused badges.
+#include <cstdio>
+
+#include "imgui.h"
+#include "viewer/ui/colormap.h"
+#include "viewer/ui/panel.h"
+#include "viewer/ui/pixel_inspector.h"
+
+namespace paprsek::viewer {
+namespace {
+
+constexpr ImGuiWindowFlags kOverlay =
+    ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+    ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav;
+
+ImU32 colour(const vec3& c) {
+  return IM_COL32(int(c.x * 255.f + 0.5f), int(c.y * 255.f + 0.5f), int(c.z * 255.f + 0.5f), 255);
+}
+
+}  // namespace
+
+void Panel::drawHelp(const PanelView& v) {
+  const glm::ivec2 ws = v.screen.window().size();
+  ImGui::SetNextWindowPos(ImVec2(0.5f * float(ws.x), 0.5f * float(ws.y)), ImGuiCond_Always,
+                          ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowBgAlpha(0.92f);
+  if (!ImGui::Begin("Keys and mouse", &showHelp_,
+                    ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse)) {
+    ImGui::End();
+    return;
+  }
+  if (ImGui::BeginTable("keys", 2, ImGuiTableFlags_RowBg)) {
+    for (const KeyBinding& b : keyBindings()) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(chordLabel(b.chord).c_str());
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(b.description);
+    }
+    for (const MouseBinding& m : mouseBindings()) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(m.gesture);
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(m.description);
+    }
+    ImGui::EndTable();
+  }
+  ImGui::End();
+}
+
+void Panel::drawInspector(const PanelView& v) {
+  const FilmSnapshot& shown = v.image.film();
+  if (!showInspector_ || v.dragging || shown.empty() || ImGui::GetIO().WantCaptureMouse) return;
+  const Rect r = imageRect(v);
+  const vec2 c = v.screen.window().cursor();
+  const auto px = pixelAt(c.x, c.y, r.x, r.y, r.w, r.h, shown.width, shown.height);
+  if (!px) return;
+  // With A/B on, the side under the cursor.
+  const bool sideB = v.ab.active() && px->x >= dividerColumn(v.ab.split(), shown.width);
+  const FilmSnapshot& film = sideB ? v.ab.image().film() : shown;
+  if (film.width != shown.width || film.height != shown.height) return;
+  const auto info = inspectPixel(film, v.reference.mean(), px->x, px->y);
+  if (!info) return;
+  ImGui::BeginTooltip();
+  ImGui::Text(
+      "%spixel %d, %d%s", v.ab.active() ? (sideB ? "B  " : "A  ") : "", info->x, info->y,
+      (sideB ? v.ab.image().source() : v.image.source()) == Fetch::Preview ? "  (preview)" : "");
+  ImGui::Text("value     %.5g  %.5g  %.5g", info->mean.x, info->mean.y, info->mean.z);
+  if (info->spp >= 2) {
+    ImGui::Text("std error %.3g  %.3g  %.3g", info->standardError.x, info->standardError.y,
+                info->standardError.z);
+    ImGui::Text("rel. std error %.3g", info->relStdError);
+    if (v.session)
+      if (const char* caveat = standardErrorCaveat(v.session->settings().sampler))
+        ImGui::TextDisabled("(%s)", caveat);
+  }
+  ImGui::Text("spp       %u", info->spp);
+  if (info->reference) {
+    const vec3 ref = *info->reference, d = info->mean - ref;
+    ImGui::Text("reference %.5g  %.5g  %.5g", ref.x, ref.y, ref.z);
+    ImGui::Text("difference %.3g  %.3g  %.3g", d.x, d.y, d.z);
+  }
+  ImGui::EndTooltip();
+}
+
+void Panel::drawLegend(const PanelView& v) {
+  const Encoding e = v.screen.display().encoding();
+  if (!v.screen.display().hasImage() || (e != Encoding::LogScalar && e != Encoding::Signed)) return;
+  const Rect r = imageRect(v);
+  ImGui::SetNextWindowPos(ImVec2(r.x + 10.f, r.y + r.h - 10.f), ImGuiCond_Always, ImVec2(0.f, 1.f));
+  ImGui::SetNextWindowBgAlpha(0.75f);
+  ImGui::Begin("legend", nullptr, kOverlay);
+  ImGui::TextUnformatted(kViewLabels[int(v.view)]);
+  const float w = 260.f, h = 14.f;
+  const ImVec2 p = ImGui::GetCursorScreenPos();
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  if (e == Encoding::LogScalar) {
+    const int steps = 64;
+    for (int i = 0; i < steps; ++i) {
+      const float t0 = float(i) / steps, t1 = float(i + 1) / steps;
+      dl->AddRectFilledMultiColor(ImVec2(p.x + t0 * w, p.y), ImVec2(p.x + t1 * w, p.y + h),
+                                  colour(falseColour(t0)), colour(falseColour(t1)),
+                                  colour(falseColour(t1)), colour(falseColour(t0)));
+    }
+    ImGui::Dummy(ImVec2(w, h + 16.f));
+    const DisplayParams& params = v.screen.params();
+    char label[32];
+    for (float tick : decadeTicks(params.logLo, params.logHi)) {
+      const float x = p.x + logScalePosition(tick, params.logLo, params.logHi) * w;
+      dl->AddLine(ImVec2(x, p.y + h), ImVec2(x, p.y + h + 4.f), IM_COL32(230, 230, 230, 255));
+      std::snprintf(label, sizeof label, "%g", tick);
+      dl->AddText(ImVec2(x - 8.f, p.y + h + 3.f), IM_COL32(230, 230, 230, 255), label);
+    }
+    if (v.view == View::RelStdError) {
+      ImGui::TextDisabled("grey: no estimate (fewer than 2 samples)");
+      if (v.session)
+        if (const char* caveat = standardErrorCaveat(v.session->settings().sampler))
+          ImGui::TextDisabled("%s", caveat);
+    }
+  } else {
+    ImGui::TextColored(ImVec4(0.45f, 0.6f, 1.f, 1.f), "blue: darker than the reference");
+    ImGui::TextColored(ImVec4(1.f, 0.5f, 0.35f, 1.f), "red: brighter than the reference");
+    ImGui::TextDisabled("channel mean x 2^exposure, d / (1 + |d|)");
+  }
+  ImGui::End();
+}
+
+void Panel::drawBadges(const PanelView& v) {
+  const bool preview = v.image.source() == Fetch::Preview;
+  const bool paused = v.session && v.paused;
+  if (!preview && !paused && !v.loading.valid()) return;
+  const Rect r = imageRect(v);
+  ImGui::SetNextWindowPos(ImVec2(r.x + 10.f, r.y + 10.f));
+  ImGui::SetNextWindowBgAlpha(0.6f);
+  ImGui::Begin("badges", nullptr, kOverlay);
+  if (preview) ImGui::Text("preview (1 sample per %dx%d block)", v.previewBlock, v.previewBlock);
+  if (paused) ImGui::TextColored(ImVec4(1.f, 0.8f, 0.3f, 1.f), "paused");
+  if (v.loading.valid()) ImGui::Text("loading %s ...", v.loadingPath.c_str());
+  ImGui::End();
+}
+
+}  // namespace paprsek::viewer
