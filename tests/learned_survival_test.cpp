@@ -333,5 +333,46 @@ TEST(LearnedSurvival, SampleRangesMergeUnbiasedNotExactly) {
   EXPECT_EQ(merged.spp[0], 256u);
 }
 
+// What the viewer shows: the first-hit factor image (asked for) and the decisions along one
+// path of a pixel; neither exists under a survival that does not learn.
+TEST(LearnedSurvival, FactorImageAndPathDecisionsForTheViewer) {
+  const auto scene = test::loadAsset("assets/scenes/cornell-box.json");
+  RenderSettings s = learnedSettings(Survival::Ears, 24, 24, 16, 3);
+  RenderSession session(scene, s, scene->camera());
+  session.setLearnedFactorImage(true);
+  session.start();
+  session.wait();
+  const auto state = session.learnedState();
+  ASSERT_TRUE(state);
+  EXPECT_EQ(session.stats().learnedIterations, 4);  // 1 + 2 + 4 + 8 = 15 of 16 spp
+  ASSERT_EQ(state->firstHitFactor.size(), size_t(24 * 24));
+  int decided = 0;
+  for (const float f : state->firstHitFactor)
+    if (!std::isnan(f)) {
+      ++decided;
+      EXPECT_GE(f, learning::kMinFactor);
+      EXPECT_LE(f, learning::kMaxFactor);
+    }
+  EXPECT_GT(decided, 24 * 24 / 2);  // the walls; not the light
+  const auto decisions = session.learnedDecisions(12, 12);
+  ASSERT_FALSE(decisions.empty());
+  EXPECT_EQ(decisions.front().depth, 1);
+  for (size_t i = 0; i < decisions.size(); ++i) {
+    EXPECT_EQ(decisions[i].depth, int(i) + 1);
+    EXPECT_GE(decisions[i].factor, learning::kMinFactor);
+    EXPECT_LE(decisions[i].continuations, int(std::ceil(decisions[i].factor)));
+  }
+  EXPECT_TRUE(session.learnedDecisions(-1, 3).empty());
+  session.stop();
+
+  s.survival = Survival::RrAlbedo;
+  RenderSession plain(scene, s, scene->camera());
+  plain.start();
+  plain.wait();
+  EXPECT_FALSE(plain.learnedState());
+  EXPECT_TRUE(plain.learnedDecisions(12, 12).empty());
+  plain.stop();
+}
+
 }  // namespace
 }  // namespace paprsek

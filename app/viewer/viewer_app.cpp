@@ -107,6 +107,7 @@ void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
   // The workers below the UI thread (and the GL driver's threads it starts): they take what
   // the UI leaves idle, and a frame never waits for a tile to let go of a core.
   session_->setWorkerNice(options_.workerNice);
+  session_->setLearnedFactorImage(view_ == View::LearnedFactor);
   userPaused_ = pausedByTarget_ = false;  // a new scene renders
   session_->start();
   restartTime_ = nowSeconds();

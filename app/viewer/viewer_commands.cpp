@@ -90,6 +90,13 @@ void ViewerApp::changeView(View v) {
       return;
     }
   }
+  if (const auto range = defaultLogRange(v); range && v != view_) {
+    screen_->params().logLo = range->first;
+    screen_->params().logHi = range->second;
+  }
+  // The factor view's image is traced once per learning iteration, only while it is shown.
+  session_->setLearnedFactorImage(v == View::LearnedFactor);
+  ab_.setLearnedFactorImage(v == View::LearnedFactor);
   view_ = v;
   a_.invalidate();  // refetch with the layers this view needs
   ab_.invalidate();

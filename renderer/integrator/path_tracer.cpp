@@ -1,5 +1,6 @@
 #include "integrator/path_tracer.h"
 
+#include <limits>
 #include <optional>
 
 #include "core/ray_offset.h"
@@ -416,6 +417,24 @@ void PathTracer::LiLearnedBlock(const Ray* rays, PathSampler* smp, const Learned
                  found[i] ? &hits[i] : &kEscaped);
     addPixelSums(lp[i], out[i]);
   }
+}
+
+float PathTracer::firstVertexFactor(const Ray& ray, const learning::RrsState& state,
+                                    const vec3& pixelEstimate) const {
+  constexpr float kNone = std::numeric_limits<float>::quiet_NaN();
+  Hit hit;
+  if (!scene_.intersect(ray, hit)) return kNone;
+  const bool front = glm::dot(hit.ng, -ray.d) >= 0.f;
+  const Bsdf bsdf(scene_.needsShading(hit.material) ? scene_.shade(hit, front).bsdf
+                                                    : scene_.materialBsdf(hit.material));
+  if (bsdf.isBlack() || bsdf.isDelta()) return kNone;
+  if (!state.trained()) return kNone;
+  uint32_t key;
+  const learning::RrsCell& cell = state.lookup(hit.p, ray.d, key);
+  return learning::clampFactor(
+      learning::rrsFactor(s_.survival, cell, vec3(1.f) / (pixelEstimate + 0.01f),
+                          state.imageFactor),
+      learning::kMaxPaths);
 }
 
 PathSample PathTracer::Li(Ray ray, PathSampler& smp) const {

@@ -63,6 +63,11 @@ class PathTracer {
   /// each path alone).
   void LiLearnedBlock(const Ray* rays, PathSampler* smp, const LearnedPath* lp, int n,
                       PathSample* out) const;
+  /// The factor a learned survival gives a path at its first vertex along the camera ray `ray`
+  /// (throughput 1, the pixel's estimate `pixelEstimate`); NaN where the ray finds no vertex
+  /// that decides (it escapes, or the surface is black or a delta lobe).
+  float firstVertexFactor(const Ray& ray, const learning::RrsState& state,
+                          const vec3& pixelEstimate) const;
   /// LiBlock without packets, as on an Embree that lacks them (for tests and comparisons).
   void disablePackets() { packets_ = false; }
 

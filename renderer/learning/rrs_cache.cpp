@@ -136,7 +136,8 @@ void RrsLearner::absorb(int tile, RrsTraining& t) {
   t.clear();
 }
 
-void RrsLearner::rebuild(const std::vector<vec3>& mean, int spp) {
+void RrsLearner::rebuild(const std::vector<vec3>& mean, int spp,
+                         const std::function<void(RrsState&)>& finish) {
   const std::shared_ptr<const RrsState> prev = state();
   auto next = std::make_shared<RrsState>();
   next->strategy = strategy_;
@@ -238,6 +239,7 @@ void RrsLearner::rebuild(const std::vector<vec3>& mean, int spp) {
   next->stats.raysPerSample = pixelCost;
   next->stats.relativeSecondMoment = samples > 0 ? squareError / samples : 0;
   next->resolve();
+  if (finish) finish(*next);
   std::lock_guard lock(stateMutex_);
   state_ = std::move(next);
 }

@@ -34,6 +34,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -131,6 +132,10 @@ struct RrsState {
   float imageFactor = 1.f;     ///< sqrt(C_px / V_px)
   int width = 0, height = 0;
   std::vector<vec3> pixelEstimate;  ///< width x height (empty in iteration 0)
+  /// If the session was asked for it (RenderSession::setLearnedFactorImage): the factor a path
+  /// gets at its first vertex through each pixel's centre, width x height (NaN: no vertex
+  /// there, or a delta one); else empty.
+  std::vector<float> firstHitFactor;
   /// What the iteration before this state measured (for logs, the viewer and the reports).
   struct Stats {
     double cameraSamples = 0, continuations = 0;  ///< the iteration's
@@ -169,7 +174,9 @@ class RrsLearner {
   /// samples' errors against the last estimate; after the first iteration (one sample per
   /// pixel, no estimate yet) from the film's deviation from the new, filtered one.
   /// Not concurrently with absorb().
-  void rebuild(const std::vector<vec3>& mean, int spp);
+  /// `finish` (if set) completes the new state before it is published (the factor image).
+  void rebuild(const std::vector<vec3>& mean, int spp,
+               const std::function<void(RrsState&)>& finish = {});
 
  private:
   struct Sums {

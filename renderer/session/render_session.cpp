@@ -289,6 +289,30 @@ std::shared_ptr<const learning::RrsState> RenderSession::learnedState() const {
   return epoch_->learner ? epoch_->learner->state() : nullptr;
 }
 
+std::vector<LearnedPath::Decision> RenderSession::learnedDecisions(int x, int y) const {
+  std::shared_ptr<Epoch> ep;
+  int spp;
+  {
+    std::lock_guard lock(mutex_);
+    ep = epoch_;
+    spp = ep->completedSpp;
+  }
+  std::vector<LearnedPath::Decision> out;
+  if (!ep->learner || spp < 1 || x < 0 || y < 0 || x >= ep->camera.width() ||
+      y >= ep->camera.height())
+    return out;
+  const std::shared_ptr<const learning::RrsState> state = ep->learner->state();
+  PathSampler smp = ep->sampler.start(uint32_t(x), uint32_t(y),
+                                      uint32_t(ep->settings.firstSample + spp - 1));
+  const vec2 j = smp.get2D(dims::kCamera);
+  LearnedPath lp;
+  lp.state = state.get();
+  lp.pixelEstimate = state->pixel(x, y);
+  lp.decisions = &out;
+  (void)ep->tracer.LiLearned(ep->camera.generateRay(float(x) + j.x, float(y) + j.y), smp, lp);
+  return out;
+}
+
 SessionStats RenderSession::stats() const {
   std::lock_guard lock(mutex_);
   return statsLocked();
@@ -374,6 +398,7 @@ void RenderSession::capture(CaptureSource source, unsigned layers, SessionCaptur
     c.settings = ep->settings;
     c.camera = ep->cameraDesc;
     previewReady = ep->previewReady();
+    c.learned = ep->learner ? ep->learner->state() : nullptr;
   }
   // The copy happens outside the session lock (tile by tile, under the tile locks).
   if (source == CaptureSource::Film)
@@ -557,7 +582,17 @@ void RenderSession::workerLoop(int) {
           const int spp = ep->completedSpp;
           lock.unlock();
           const FilmSnapshot film = ep->film->snapshot(0, ep->id);
-          ep->learner->rebuild(film.mean, spp);
+          std::function<void(learning::RrsState&)> finish;
+          if (factorImage_.load())
+            finish = [&](learning::RrsState& st) {
+              const Camera& cam = ep->camera;
+              st.firstHitFactor.resize(size_t(cam.width()) * cam.height());
+              for (int y = 0; y < cam.height(); ++y)
+                for (int x = 0; x < cam.width(); ++x)
+                  st.firstHitFactor[size_t(y) * cam.width() + x] = ep->tracer.firstVertexFactor(
+                      cam.generateRay(float(x) + 0.5f, float(y) + 0.5f), st, st.pixel(x, y));
+            };
+          ep->learner->rebuild(film.mean, spp, finish);
           lock.lock();
           ep->rebuilding = false;
           ++ep->learnedIterations;

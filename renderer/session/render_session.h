@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "film/film.h"
+#include "integrator/path_tracer.h"
 #include "learning/rrs_cache.h"
 #include "core/settings.h"
 #include "scene/scene.h"
@@ -71,6 +72,8 @@ struct SessionCapture {
   RenderSettings settings;
   CameraDesc camera;  ///< the resolved camera (settings' resolution applied)
   FilmSnapshot image;
+  /// A learned survival's cache as the capture was taken (null under the other strategies).
+  std::shared_ptr<const learning::RrsState> learned;
 };
 
 class RenderSession {
@@ -129,6 +132,14 @@ class RenderSession {
   CameraDesc camera() const;
   /// Under a learned survival, the cache the current iteration renders with; else null.
   std::shared_ptr<const learning::RrsState> learnedState() const;
+  /// Whether each iteration's cache also holds the first-hit factor image
+  /// (RrsState::firstHitFactor: one ray per pixel, traced while the next iteration waits).
+  /// Off unless asked (the viewer's view of the factor); from the next iteration on.
+  void setLearnedFactorImage(bool on) { factorImage_.store(on); }
+  /// The decisions (vertex, factor, continuations) along the first branch of one path of
+  /// pixel (x, y) under a learned survival: the last sample the film holds, traced again with
+  /// the current cache (which rendered it unless an iteration ended since). Empty otherwise.
+  std::vector<LearnedPath::Decision> learnedDecisions(int x, int y) const;
   const Scene& scene() const { return *scene_; }
   std::shared_ptr<const Scene> scenePtr() const { return scene_; }
   int threadCount() const;
@@ -167,6 +178,7 @@ class RenderSession {
   int previewBlock_ = 0;
   std::atomic<unsigned> filmLayers_{0};
   std::atomic<int> workerNice_{0};
+  std::atomic<bool> factorImage_{false};
   ProgressCallback progress_;
   std::vector<std::thread> workers_;
 };

@@ -107,6 +107,7 @@ void AbCompare::start(const SideA& a, const AbStart& s) {
   session_->setPaused(true);  // until the scheduler gives it its turn
   session_->setProgressCallback([](const SessionStats&) { Window::wake(); });
   session_->setWorkerNice(s.workerNice);  // as A's
+  session_->setLearnedFactorImage(factorImage_);
   session_->start();
   image_.clear();
   // Equal time from here on: the slicer keeps one of the two unpaused (ab_split.h).

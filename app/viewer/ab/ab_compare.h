@@ -113,6 +113,11 @@ class AbCompare {
   void makeView(View view, const std::vector<vec3>* reference);
   const ViewImage* compose(const ViewImage& a);
   void enableLayers(unsigned layers);
+  /// B's session keeps the first-hit factor image of a learned survival (the factor view).
+  void setLearnedFactorImage(bool on) {
+    factorImage_ = on;
+    if (session_) session_->setLearnedFactorImage(on);
+  }
   /// B's image is fetched again (the view needs other layers).
   void invalidate() { image_.invalidate(); }
   /// A new reference: B's image is fetched again and its curve starts over.
@@ -153,6 +158,7 @@ class AbCompare {
   RenderSettings wanted_;  ///< as edited (width and height follow A's: abSettingsFor)
   RenderSettings active_;  ///< what B's session renders
   std::unique_ptr<RenderSession> session_;
+  bool factorImage_ = false;
   std::unique_ptr<AbTimeSlicer> slicer_;  ///< while B's session exists
   ShownImage image_;
   SideError error_;              ///< against the reference, over B's rendering time

@@ -17,12 +17,15 @@ bool ShownImage::accept(Fetch what, SessionCapture& cap, double now) {
   else
     std::swap(film_, cap.image);
   stats_ = cap.stats;
+  learned_ = cap.learned;
   source_ = what;
   return true;
 }
 
 const ViewImage& ShownImage::makeView(View view, const std::vector<vec3>* reference) {
-  if (!makeViewImage(view, film_, reference, view_))
+  if (!makeViewImage(view, film_, reference, view_,
+                     learned_ && !learned_->firstHitFactor.empty() ? &learned_->firstHitFactor
+                                                                   : nullptr))
     makeViewImage(View::Colour, film_, nullptr, view_);
   return view_;
 }
@@ -30,6 +33,7 @@ const ViewImage& ShownImage::makeView(View view, const std::vector<vec3>* refere
 void ShownImage::restart() {
   policy_ = DisplayPolicy();
   stats_ = {};
+  learned_.reset();
   source_ = drawnSource_ = Fetch::None;
   drawnEpoch_ = 0;
   drawnSpp_ = -1;

@@ -48,6 +48,8 @@ class ShownImage {
 
   const FilmSnapshot& film() const { return film_; }
   const SessionStats& stats() const { return stats_; }
+  /// A learned survival's cache as the shown image was fetched (null otherwise).
+  const learning::RrsState* learned() const { return learned_.get(); }
   Fetch source() const { return source_; }
   const ViewImage& view() const { return view_; }
   /// The spp of the image on screen when it is the film of `epoch`, else -1.
@@ -64,6 +66,7 @@ class ShownImage {
   SessionCapture spare_;  ///< refetches reuse its memory (see Film::snapshotInto)
   FilmSnapshot film_;
   SessionStats stats_;  ///< of the image fetched (maybe not yet drawn)
+  std::shared_ptr<const learning::RrsState> learned_;  ///< its learned cache, if any
   Fetch source_ = Fetch::None;
   ViewImage view_;  ///< its memory reused
   uint64_t drawnEpoch_ = 0;

@@ -144,6 +144,22 @@ const std::vector<Preset>& presets() {
        "Veach's scene 384 x 256, 10 s each (3 rounds): relMSE cosine 4.02e-4, lobe 1.04e-4; "
        "efficiency 246 against 951 (3.9x); 3.5x less error per sample.",
        "docs/measurements/many-lights.md"},
+      {"ears-roulette",
+       "Learned survival: EARS vs the lecture's roulette (courtyard)",
+       "env-courtyard.json",
+       {},
+       {{"survival", "rr-albedo"}, {"rr-start", "1"}},
+       {{"survival", "ears"}},
+       "colour",
+       "The lecture's roulette survives by albedo from the first hit. EARS learns, per region "
+       "and direction, how many continuations a path is worth there for the image's efficiency: "
+       "it splits where the light that comes back varies and ends paths early where it does not. "
+       "Switch to the learned-factor view to see its choice at the first hit.",
+       "Courtyard 160 x 80, 4 s per render, 2 threads: efficiency (1 / (relative variance x CPU "
+       "s)) of EARS 1.5x the lecture's roulette (0.81x against 0.53x today's default, "
+       "rr-albedo from the third vertex, which stays ahead of both); on the Cornell box EARS is "
+       "0.7x the lecture's roulette.",
+       "docs/measurements/survival.md"},
   };
   return table;
 }

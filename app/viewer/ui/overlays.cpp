@@ -77,6 +77,19 @@ void Panel::drawInspector(const PanelView& v) {
         ImGui::TextDisabled("(%s)", caveat);
   }
   ImGui::Text("spp       %u", info->spp);
+  // A learned survival: its decisions along one path of this pixel.
+  const RenderSession* session = sideB ? &v.ab.session() : v.session;
+  if (session && isLearned(session->settings().survival)) {
+    const auto decisions = session->learnedDecisions(info->x, info->y);
+    if (!decisions.empty()) {
+      ImGui::Text("%s factor per vertex (last sample, current cache):",
+                  name(session->settings().survival));
+      for (const LearnedPath::Decision& d : decisions)
+        ImGui::Text("  vertex %d  n = %.3g  %s %d", d.depth, d.factor,
+                    d.factor < 1.f ? "roulette:" : d.factor > 1.f ? "split:" : "kept:",
+                    d.continuations);
+    }
+  }
   if (info->reference) {
     const vec3 ref = *info->reference, d = info->mean - ref;
     ImGui::Text("reference %.5g  %.5g  %.5g", ref.x, ref.y, ref.z);
@@ -112,6 +125,10 @@ void Panel::drawLegend(const PanelView& v) {
       dl->AddLine(ImVec2(x, p.y + h), ImVec2(x, p.y + h + 4.f), IM_COL32(230, 230, 230, 255));
       std::snprintf(label, sizeof label, "%g", tick);
       dl->AddText(ImVec2(x - 8.f, p.y + h + 3.f), IM_COL32(230, 230, 230, 255), label);
+    }
+    if (v.view == View::LearnedFactor) {
+      ImGui::TextDisabled("below 1: roulette, above 1: splitting (continuations per vertex)");
+      ImGui::TextDisabled("grey: no decision there (no hit, a mirror) or nothing learned yet");
     }
     if (v.view == View::RelStdError) {
       ImGui::TextDisabled("grey: no estimate (fewer than 2 samples)");

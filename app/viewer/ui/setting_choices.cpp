@@ -34,9 +34,10 @@ bool settingMatters(const RenderSettings& s, const std::string& key) {
   if (key == "sampler-spp") return s.sampler == SamplerType::ZSobol;
   if (key == "tree-importance")
     return s.lights == LightSelection::Tree || s.lights == LightSelection::Auto;
+  // (A learned survival plays roulette from rr-start only in its first iteration.)
   if (key == "rr-start")
     return s.survival == Survival::RrAlbedo || s.survival == Survival::RrRatio ||
-           s.survival == Survival::RrThroughput;
+           s.survival == Survival::RrThroughput || isLearned(s.survival);
   return true;
 }
 

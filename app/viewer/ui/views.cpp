@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "learning/rrs_cache.h"
 #include "metrics/error_metrics.h"
 
 namespace paprsek::viewer {
@@ -52,6 +53,8 @@ View cycleView(View v, int step, bool haveReference) {
   int i = int(v);
   for (int tries = 0; tries < kViewCount; ++tries) {
     i = ((i + step) % kViewCount + kViewCount) % kViewCount;
+    // The learned-factor view is chosen from the list only (it has data under adrrs and ears).
+    if (View(i) == View::LearnedFactor) continue;
     if (haveReference || !needsReference(View(i))) return View(i);
   }
   return v;
@@ -90,13 +93,20 @@ int partIndex(View v) {
 
 }  // namespace
 
-ViewImage makeViewImage(View view, const FilmSnapshot& s, const std::vector<vec3>* ref) {
+std::optional<std::pair<float, float>> defaultLogRange(View v) {
+  if (v == View::LearnedFactor) return std::pair{learning::kMinFactor, learning::kMaxFactor};
+  return std::nullopt;
+}
+
+ViewImage makeViewImage(View view, const FilmSnapshot& s, const std::vector<vec3>* ref,
+                        const std::vector<float>* learnedFactor) {
   ViewImage v;
-  makeViewImage(view, s, ref, v);
+  makeViewImage(view, s, ref, v, learnedFactor);
   return v;
 }
 
-bool makeViewImage(View view, const FilmSnapshot& s, const std::vector<vec3>* ref, ViewImage& v) {
+bool makeViewImage(View view, const FilmSnapshot& s, const std::vector<vec3>* ref, ViewImage& v,
+                   const std::vector<float>* learnedFactor) {
   const size_t n = size_t(s.width) * s.height;
   v.width = s.width;
   v.height = s.height;
@@ -130,6 +140,12 @@ bool makeViewImage(View view, const FilmSnapshot& s, const std::vector<vec3>* re
         v.encoding = Encoding::Signed;
         v.pixels.resize(n);
         for (size_t i = 0; i < n; ++i) v.pixels[i] = s.mean[i] - (*ref)[i];
+        return true;
+      case View::LearnedFactor:
+        if (!learnedFactor || learnedFactor->size() != n) return false;
+        v.encoding = Encoding::LogScalar;
+        v.pixels.resize(n);
+        for (size_t i = 0; i < n; ++i) v.pixels[i] = vec3((*learnedFactor)[i]);
         return true;
       case View::RelSquaredError: {
         v.encoding = Encoding::LogScalar;

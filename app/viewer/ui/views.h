@@ -26,8 +26,11 @@ enum class View {
   Reference,        ///< the reference image
   Difference,       ///< image - reference, signed
   RelSquaredError,  ///< tev's relative squared error (false colour, log scale)
+  /// A learned survival's factor at the first hit (false colour, log scale: roulette below 1,
+  /// splitting above); RrsState::firstHitFactor
+  LearnedFactor,
 };
-inline constexpr int kViewCount = 11;
+inline constexpr int kViewCount = 12;
 
 /// What the standard errors shown (relative-standard-error view, pixel inspector) estimate
 /// under `sampler`: null for independent samples (exact in expectation), else a caution.
@@ -35,6 +38,7 @@ const char* standardErrorCaveat(SamplerType sampler);
 inline constexpr std::array kViewNames = {
     "colour", "rel-std-error", "direct-light", "direct-bsdf", "indirect",          "emitted",
     "albedo", "normal",        "reference",    "difference",  "rel-squared-error",
+    "learned-factor",
 };
 inline constexpr std::array kViewLabels = {
     "Colour",
@@ -48,6 +52,7 @@ inline constexpr std::array kViewLabels = {
     "Reference",
     "Difference (image - ref)",
     "Relative squared error",
+    "Learned survival factor (first hit)",
 };
 
 std::optional<View> parseView(std::string_view name);
@@ -55,7 +60,8 @@ std::optional<View> parseView(std::string_view name);
 bool needsReference(View v);
 /// The film layers (SnapshotLayer bits) a view needs.
 unsigned layersFor(View v);
-/// The next (or previous) view, skipping the comparison views when there is no reference.
+/// The next (or previous) view, skipping the comparison views when there is no reference, and
+/// the learned-factor view (chosen from the list).
 View cycleView(View v, int step, bool haveReference);
 
 /// How the display shader draws a view image.
@@ -75,12 +81,16 @@ struct ViewImage {
 };
 
 /// The image of `view` for a snapshot; `reference` (may be null) is the reference's mean, the
-/// snapshot's size. Missing data (no reference, layer absent) gives an empty image.
-ViewImage makeViewImage(View view, const FilmSnapshot& snap, const std::vector<vec3>* reference);
+/// snapshot's size; `learnedFactor` (may be null) a learned survival's first-hit factors.
+/// Missing data (no reference, layer absent) gives an empty image.
+ViewImage makeViewImage(View view, const FilmSnapshot& snap, const std::vector<vec3>* reference,
+                        const std::vector<float>* learnedFactor = nullptr);
 /// The same into `out`, reusing its memory (no fresh pages per refetch of a large film); false
 /// (and `out` empty) for missing data.
 bool makeViewImage(View view, const FilmSnapshot& snap, const std::vector<vec3>* reference,
-                   ViewImage& out);
+                   ViewImage& out, const std::vector<float>* learnedFactor = nullptr);
+/// The false-colour range a view opens with (log scale), if it has one of its own.
+std::optional<std::pair<float, float>> defaultLogRange(View v);
 
 /// Relative standard error of one pixel's mean: sqrt(mean over channels of
 /// (variance / n) / (mean^2 + 0.01)). Its square estimates the pixel's expected tev relative
