@@ -1,7 +1,8 @@
 // Learned roulette and splitting (`--survival adrrs|ears`, learning/rrs_cache.h): the spatial
 // tree and the factors' arithmetic on bad input, the learner's reduction order, and renders:
-// unbiased against known answers and against rr-albedo, bit-identical across thread counts,
-// bounded at the worst-case factor, and what holds for sample ranges and merges.
+// unbiased against known answers and against rr-albedo,
+// bounded at the worst-case factor, and what holds for sample ranges and merges (the
+// sessions: learned_session_test).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -221,24 +222,16 @@ TEST(LearnedSurvival, WorstCaseSplittingIsBoundedAndBothExtremesStayUnbiased) {
   }
 }
 
-RenderSettings learnedSettings(Survival sv, int w, int h, int spp, uint64_t seed) {
-  RenderSettings s;
-  applyEstimator(s, Estimator::Best);
-  s.survival = sv;
-  s.width = w, s.height = h, s.spp = spp, s.seed = seed;
-  s.threads = 2;
-  return s;
-}
 
 // The learned strategies against rr-albedo (the lecture's unbiased survival) on the committed
 // scenes, region by region; no NaN or Inf.
 void expectAgreesWithRrAlbedo(const char* asset, int w, int h, int spp, int regions) {
   const auto scene = test::loadAsset(asset);
-  RenderSettings ref = learnedSettings(Survival::RrAlbedo, w, h, spp, 1);
+  RenderSettings ref = test::learnedSettings(Survival::RrAlbedo, w, h, spp, 1);
   const FilmSnapshot r = test::render(scene, ref);
   uint64_t seed = 2;
   for (const Survival sv : {Survival::Ears, Survival::Adrrs}) {
-    const FilmSnapshot f = test::render(scene, learnedSettings(sv, w, h, spp, ++seed));
+    const FilmSnapshot f = test::render(scene, test::learnedSettings(sv, w, h, spp, ++seed));
     std::string worst;
     EXPECT_LT(test::maxRegionZ(r, f, regions, regions, &worst), kMaxZ)
         << asset << " " << name(sv) << ": " << worst;
@@ -280,7 +273,7 @@ void expectProbeMatches(double r, double d, double thetaDeg, const char* what) {
   const double expected = 0.5 / M_PI;
   uint64_t seed = 70;
   for (const Survival sv : {Survival::Ears, Survival::Adrrs}) {
-    RenderSettings st = learnedSettings(sv, 0, 0, 4096, ++seed);
+    RenderSettings st = test::learnedSettings(sv, 0, 0, 4096, ++seed);
     st.maxDepth = 1;
     const FilmSnapshot f = test::render(scene, st);
     const auto m = test::regionMean(f, 0, 0, 2, 2, 0);
@@ -296,27 +289,12 @@ TEST(LearnedSurvival, TinyAndGrazingLightsStayUnbiased) {
   expectProbeMatches(1e-3, 1.0, 89.9, "grazing");
 }
 
-// The cache is reduced in tile order: the film is the same bits with 1 thread and with 3.
-TEST(LearnedSurvival, BitIdenticalWhateverTheThreadCount) {
-  const auto scene = test::loadAsset("assets/scenes/cornell-box.json");
-  for (const Survival sv : {Survival::Ears, Survival::Adrrs}) {
-    RenderSettings s = learnedSettings(sv, 40, 40, 32, 5);
-    s.threads = 1;
-    const FilmSnapshot one = test::render(scene, s);
-    s.threads = 3;
-    const FilmSnapshot three = test::render(scene, s);
-    ASSERT_EQ(one.mean.size(), three.mean.size());
-    EXPECT_EQ(std::memcmp(one.mean.data(), three.mean.data(), one.mean.size() * sizeof(vec3)), 0)
-        << name(sv);
-  }
-}
-
 // Sample ranges: a learned render of [first, first + n) learns from its own samples only, so
 // two ranges do not merge into the render of their union bit for bit (the rr-albedo ones do,
 // sampler_test), but each is unbiased and their merge agrees with it within the noise.
 TEST(LearnedSurvival, SampleRangesMergeUnbiasedNotExactly) {
   const auto scene = test::loadAsset("assets/scenes/cornell-box.json");
-  RenderSettings s = learnedSettings(Survival::Ears, 24, 24, 256, 9);
+  RenderSettings s = test::learnedSettings(Survival::Ears, 24, 24, 256, 9);
   const FilmSnapshot whole = test::render(scene, s);
   s.seed = 10;
   const FilmSnapshot other = test::render(scene, s);
@@ -331,47 +309,6 @@ TEST(LearnedSurvival, SampleRangesMergeUnbiasedNotExactly) {
   std::string worst;
   EXPECT_LT(test::maxRegionZ(other, merged, 3, 3, &worst), kMaxZ) << worst;
   EXPECT_EQ(merged.spp[0], 256u);
-}
-
-// What the viewer shows: the first-hit factor image (asked for) and the decisions along one
-// path of a pixel; neither exists under a survival that does not learn.
-TEST(LearnedSurvival, FactorImageAndPathDecisionsForTheViewer) {
-  const auto scene = test::loadAsset("assets/scenes/cornell-box.json");
-  RenderSettings s = learnedSettings(Survival::Ears, 24, 24, 16, 3);
-  RenderSession session(scene, s, scene->camera());
-  session.setLearnedFactorImage(true);
-  session.start();
-  session.wait();
-  const auto state = session.learnedState();
-  ASSERT_TRUE(state);
-  EXPECT_EQ(session.stats().learnedIterations, 4);  // 1 + 2 + 4 + 8 = 15 of 16 spp
-  ASSERT_EQ(state->firstHitFactor.size(), size_t(24 * 24));
-  int decided = 0;
-  for (const float f : state->firstHitFactor)
-    if (!std::isnan(f)) {
-      ++decided;
-      EXPECT_GE(f, learning::kMinFactor);
-      EXPECT_LE(f, learning::kMaxFactor);
-    }
-  EXPECT_GT(decided, 24 * 24 / 2);  // the walls; not the light
-  const auto decisions = session.learnedDecisions(12, 12);
-  ASSERT_FALSE(decisions.empty());
-  EXPECT_EQ(decisions.front().depth, 1);
-  for (size_t i = 0; i < decisions.size(); ++i) {
-    EXPECT_EQ(decisions[i].depth, int(i) + 1);
-    EXPECT_GE(decisions[i].factor, learning::kMinFactor);
-    EXPECT_LE(decisions[i].continuations, int(std::ceil(decisions[i].factor)));
-  }
-  EXPECT_TRUE(session.learnedDecisions(-1, 3).empty());
-  session.stop();
-
-  s.survival = Survival::RrAlbedo;
-  RenderSession plain(scene, s, scene->camera());
-  plain.start();
-  plain.wait();
-  EXPECT_FALSE(plain.learnedState());
-  EXPECT_TRUE(plain.learnedDecisions(12, 12).empty());
-  plain.stop();
 }
 
 }  // namespace

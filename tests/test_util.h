@@ -64,6 +64,16 @@ inline RegionEstimate regionMean(const FilmSnapshot& s, int x0, int y0, int x1, 
   return r;
 }
 
+/// The commands' default settings with survival `sv` (2 threads).
+inline RenderSettings learnedSettings(Survival sv, int w, int h, int spp, uint64_t seed) {
+  RenderSettings s;
+  applyEstimator(s, Estimator::Best);
+  s.survival = sv;
+  s.width = w, s.height = h, s.spp = spp, s.seed = seed;
+  s.threads = 2;
+  return s;
+}
+
 /// A scene with no geometry yet: one camera at `eye` looking at `lookAt`.
 inline SceneDesc emptyScene(dvec3 eye, dvec3 lookAt, int w, int h, float vfov = 40.f) {
   SceneDesc d;
