@@ -17,16 +17,13 @@ usage: measure_survival.py [--time S] [--scenes a.json,b.glb] [--curve SCENE] [-
 """
 import argparse
 import os
-import subprocess
 import sys
 import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from exr_read import read_exr  # noqa: E402
-
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-PAPRSEK = os.path.join(ROOT, "build", "app", "paprsek")
+from measure.common import ROOT, run, two_seed_variance  # noqa: E402
 
 SCENES = [
     ("assets/scenes/cornell-box.json", 128, 128),
@@ -45,10 +42,9 @@ CONFIGS = [
 
 
 def render(scene, w, h, flags, seed, out, seconds=None, spp=None):
-    cmd = [PAPRSEK, "render", os.path.join(ROOT, scene), "--seed", str(seed), "--threads", "2",
-           "--width", str(w), "--height", str(h), "--quiet", "-o", out] + flags.split()
-    cmd += ["--time", str(seconds), "--spp", "0"] if seconds else ["--spp", str(spp)]
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    args = ["render", os.path.join(ROOT, scene), "--seed", str(seed), "--threads", "2",
+            "--width", str(w), "--height", str(h), "--quiet", "-o", out] + flags.split()
+    run(args + (["--time", str(seconds), "--spp", "0"] if seconds else ["--spp", str(spp)]))
     img = read_exr(out)
     r, g, b = img.rgb()
     at = img.attributes
@@ -61,11 +57,6 @@ def render(scene, w, h, flags, seed, out, seconds=None, spp=None):
             "iterations": int(num("paprsek.learned_iterations", "0")),
             "nodes": int(num("paprsek.learned_nodes", "0")),
             "bytes": int(num("paprsek.learned_bytes", "0"))}
-
-
-def pair_variance(a, b, ref):
-    n = len(ref)
-    return sum((a[i] - b[i]) ** 2 / (2 * (ref[i] * ref[i] + 0.01)) for i in range(n)) / n
 
 
 def efficiency_table(scenes, seconds, tmp, configs=None):
@@ -86,7 +77,7 @@ def efficiency_table(scenes, seconds, tmp, configs=None):
         base = None
         for name, _ in configs:
             a, b = runs[name]
-            v = pair_variance(a["lum"], b["lum"], ref)
+            v = two_seed_variance(a["lum"], b["lum"], ref)
             cost = v * (a["cpu"] + b["cpu"]) / 2
             base = base or cost
             rays = (a["rays"] + b["rays"]) / (a["samples"] + b["samples"])
@@ -114,7 +105,7 @@ def learning_curve(scene, w, h, tmp, iterations=8):
         row = {}
         for name in cfg:
             a, b = runs[name]
-            row[name] = (pair_variance(a["lum"], b["lum"], ref), (a["cpu"] + b["cpu"]) / 2)
+            row[name] = (two_seed_variance(a["lum"], b["lum"], ref), (a["cpu"] + b["cpu"]) / 2)
         eff = (row["today"][0] * row["today"][1]) / (row["ears"][0] * row["ears"][1])
         lines.append(f"| {spp} | {row['today'][0]:.3e} | {row['today'][1]:.2f} | "
                      f"{row['ears'][0]:.3e} | {row['ears'][1]:.2f} | {eff:.2f}x |")
