@@ -33,6 +33,7 @@ add_library(paprsek_renderer STATIC
   io/png.cpp
   io/radiance_hdr.cpp
   io/rgb_image.cpp
+  learning/dtree.cpp
   learning/rrs_cache.cpp
   learning/spatial_tree.cpp
   lights/environment.cpp

@@ -1,0 +1,138 @@
+#include "learning/dtree.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace paprsek::learning {
+
+vec2 directionToSquare(const vec3& d) {
+  const float cosTheta = std::clamp(d.z, -1.f, 1.f);
+  float phi = std::atan2(d.y, d.x);
+  if (phi < 0.f) phi += 2.f * kPi;
+  const vec2 p((cosTheta + 1.f) * 0.5f, phi * (0.5f / kPi));
+  // Just below 1: a quadrant test p >= 0.5 must never see 1 (NaN goes to 0).
+  constexpr float kBelowOne = 0x1.fffffep-1f;
+  return vec2(std::clamp(std::isnan(p.x) ? 0.f : p.x, 0.f, kBelowOne),
+              std::clamp(std::isnan(p.y) ? 0.f : p.y, 0.f, kBelowOne));
+}
+
+vec3 squareToDirection(const vec2& p) {
+  const float cosTheta = 2.f * p.x - 1.f;
+  const float sinTheta = std::sqrt(std::max(0.f, 1.f - cosTheta * cosTheta));
+  const float phi = 2.f * kPi * p.y;
+  return vec3(sinTheta * std::cos(phi), sinTheta * std::sin(phi), cosTheta);
+}
+
+DTree::DTree() : nodes_(1) {}
+
+int DTree::quadrant(vec2& p) {
+  const int qx = p.x >= 0.5f, qy = p.y >= 0.5f;
+  p.x = p.x * 2.f - float(qx);
+  p.y = p.y * 2.f - float(qy);
+  return qx | (qy << 1);
+}
+
+vec3 DTree::sample(vec2 u) const {
+  vec2 origin(0.f);
+  float size = 1.f;
+  uint32_t n = 0;
+  for (;;) {
+    const Node& node = nodes_[n];
+    const double s = node.sum();
+    if (!(s > 0.0)) break;  // nothing learned below here: uniform over this square
+    // u.x picks the half in u, then u.y the quadrant within it, each by its energy: a 2D warp
+    // that keeps the stratification of u.
+    const double left = double(node.energy[0]) + node.energy[2];
+    const double pLeft = left / s;
+    int qx;
+    if (u.x < pLeft) {
+      qx = 0;
+      u.x = float(u.x / pLeft);
+    } else {
+      qx = 1;
+      u.x = float((u.x - pLeft) / (1.0 - pLeft));
+    }
+    const double a = node.energy[qx], b = node.energy[qx | 2];
+    const double pLow = a + b > 0.0 ? a / (a + b) : 0.5;
+    int qy;
+    if (u.y < pLow) {
+      qy = 0;
+      u.y = float(u.y / pLow);
+    } else {
+      qy = 1;
+      u.y = float((u.y - pLow) / (1.0 - pLow));
+    }
+    u = glm::min(u, vec2(0x1.fffffep-1f));
+    const int q = qx | (qy << 1);
+    size *= 0.5f;
+    origin += vec2(float(qx), float(qy)) * size;
+    if (!node.child[q]) break;
+    n = node.child[q];
+  }
+  return squareToDirection(origin + u * size);
+}
+
+float DTree::pdf(const vec3& d) const {
+  vec2 p = directionToSquare(d);
+  double density = 1.0;
+  uint32_t n = 0;
+  for (;;) {
+    const Node& node = nodes_[n];
+    const double s = node.sum();
+    if (!(s > 0.0)) break;
+    const int q = quadrant(p);
+    density *= 4.0 * node.energy[q] / s;
+    if (!node.child[q] || density == 0.0) break;
+    n = node.child[q];
+  }
+  return float(density / (4.0 * kPi));
+}
+
+void DTree::record(const vec3& d, float weight) {
+  if (!(weight > 0.f) || !std::isfinite(weight)) return;
+  vec2 p = directionToSquare(d);
+  uint32_t n = 0;
+  for (;;) {
+    const int q = quadrant(p);
+    nodes_[n].energy[q] += weight;
+    if (!nodes_[n].child[q]) return;
+    n = nodes_[n].child[q];
+  }
+}
+
+int DTree::depth() const {
+  // Nodes are created parent first: a child's depth is its parent's plus one.
+  std::vector<int> d(nodes_.size(), 1);
+  int deepest = 1;
+  for (size_t n = 0; n < nodes_.size(); ++n)
+    for (const uint32_t c : nodes_[n].child)
+      if (c) deepest = std::max(deepest, d[c] = d[n] + 1);
+  return deepest;
+}
+
+// Fills node `dst` of this tree from the square that node `src` of `from` covers (src = ~0u:
+// a leaf of `from` whose energy, times srcScale, spreads evenly over the square).
+void DTree::build(const DTree& from, uint32_t src, double srcScale, uint32_t dst, int depth,
+                  double total, float splitShare, int maxDepth) {
+  for (int q = 0; q < 4; ++q) {
+    const bool real = src != ~0u;
+    const double e = real ? from.nodes_[src].energy[q] : srcScale / 4.0;
+    nodes_[dst].energy[q] = float(e);
+    if (depth >= maxDepth || !(e > splitShare * total)) continue;
+    const uint32_t c = uint32_t(nodes_.size());
+    nodes_.emplace_back();
+    nodes_[dst].child[q] = c;
+    const uint32_t srcChild = real && from.nodes_[src].child[q] ? from.nodes_[src].child[q] : ~0u;
+    build(from, srcChild, e, c, depth + 1, total, splitShare, maxDepth);
+  }
+}
+
+DTree DTree::refined(float splitShare, int maxDepth) const {
+  DTree out;
+  const double total = energy();
+  if (!(total > 0.0)) return out;
+  out.build(*this, 0, total, 0, 1, total, splitShare, maxDepth);
+  return out;
+}
+
+}  // namespace paprsek::learning

@@ -1,0 +1,61 @@
+// DTree: a distribution over the sphere of directions as a quadtree over the square of the
+// cylindrical equal-area map (u = (cos theta + 1) / 2, v = phi / 2 pi; dw = 4 pi du dv), the
+// directional half of path guiding's SD-tree (Mueller, Gross and Novak 2017, "Practical Path
+// Guiding for Efficient Light-Transport Simulation", section 3). Each node splits its square
+// into four quadrants and keeps their energies; sampling walks from the root choosing a
+// quadrant by its share of the energy, and is uniform within a leaf, so the density is
+// piecewise constant: 4^depth x (the product of the chosen shares) / (4 pi) per steradian.
+//
+// A tree learns in two steps: record() adds a sample's weight to the leaf that holds its
+// direction (the energies of the tree being built), then refined() returns the next tree: every
+// node whose share of the total energy is above `splitShare` (the paper's rho = 0.01) split into
+// four, every node below it merged back, down to `maxDepth`; its energies are the recorded ones
+// spread over the new cells by area. A tree with no energy samples uniformly over the sphere.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "core/math.h"
+
+namespace paprsek::learning {
+
+/// Unit direction <-> the square [0, 1)^2 of the cylindrical equal-area map.
+vec2 directionToSquare(const vec3& d);
+vec3 squareToDirection(const vec2& p);
+
+class DTree {
+ public:
+  DTree();  ///< one leaf: uniform
+
+  /// A direction drawn from the distribution with `u` in [0, 1)^2 (a sample of the unit
+  /// square: stratification carries over, as the map is continuous within each cell).
+  vec3 sample(vec2 u) const;
+  /// Solid-angle density of `d` (1 / 4 pi with no energy).
+  float pdf(const vec3& d) const;
+
+  /// Adds `weight` (>= 0; anything else is ignored) at direction `d`.
+  void record(const vec3& d, float weight);
+  /// The tree for the next iteration, from what record() gathered (see above).
+  DTree refined(float splitShare = 0.01f, int maxDepth = 20) const;
+
+  double energy() const { return nodes_[0].sum(); }
+  size_t nodeCount() const { return nodes_.size(); }
+  int depth() const;
+  size_t bytes() const { return nodes_.capacity() * sizeof(Node); }
+
+ private:
+  struct Node {
+    std::array<float, 4> energy{};    ///< per quadrant (x-major: bit 0 = upper u, bit 1 = upper v)
+    std::array<uint32_t, 4> child{};  ///< 0: the quadrant is a leaf
+    double sum() const { return double(energy[0]) + energy[1] + energy[2] + energy[3]; }
+  };
+  static int quadrant(vec2& p);  // of p in the unit square, rescaling p into it
+  void build(const DTree& from, uint32_t src, double srcScale, uint32_t dst, int depth,
+             double total, float splitShare, int maxDepth);
+
+  std::vector<Node> nodes_;
+};
+
+}  // namespace paprsek::learning

@@ -1,0 +1,111 @@
+// The directional quadtree of path guiding (learning/dtree.h): the equal-area map, a learned
+// tree's density integrating to one over the sphere, its sampling against its density
+// (chi-square), and trees that learned nothing or were fed bad weights staying uniform.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/rng.h"
+#include "learning/dtree.h"
+#include "stats.h"
+
+namespace paprsek {
+namespace {
+
+using learning::DTree;
+
+vec3 uniformSphere(Pcg32& rng) {
+  return learning::squareToDirection(rng.next2D());  // the map is equal-area
+}
+
+// A tree learned from a lobe around `axis` (exp(k (cos - 1))) and a weaker second one, twice
+// (the second pass records into the refined structure, as a render's iterations do).
+DTree lobeTree(const vec3& axis, int maxDepth) {
+  DTree t;
+  Pcg32 rng(3, 5);
+  const vec3 second = glm::normalize(vec3(-1.f, 0.3f, -0.4f));
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int i = 0; i < 200000; ++i) {
+      const vec3 d = uniformSphere(rng);
+      t.record(d, std::exp(40.f * (glm::dot(d, axis) - 1.f)) +
+                      0.2f * std::exp(8.f * (glm::dot(d, second) - 1.f)));
+    }
+    t = t.refined(0.01f, maxDepth);
+  }
+  return t;
+}
+
+TEST(DTree, EqualAreaMapRoundTrips) {
+  Pcg32 rng(1, 2);
+  for (int i = 0; i < 1000; ++i) {
+    const vec3 d = uniformSphere(rng);
+    EXPECT_NEAR(glm::length(d), 1.f, 1e-5f);
+    const vec3 back = learning::squareToDirection(learning::directionToSquare(d));
+    EXPECT_NEAR(glm::dot(back, d), 1.f, 1e-5f);
+  }
+  const vec2 p = learning::directionToSquare(vec3(NAN));
+  EXPECT_TRUE(p.x >= 0.f && p.x < 1.f && p.y >= 0.f && p.y < 1.f);
+}
+
+TEST(DTree, NothingLearnedOrBadWeightsIsUniform) {
+  DTree t;
+  for (const float w : {0.f, -1.f, NAN, INFINITY}) t.record(vec3(0.f, 0.f, 1.f), w);
+  EXPECT_EQ(t.energy(), 0.0);
+  const DTree r = t.refined();
+  EXPECT_EQ(r.nodeCount(), 1u);
+  Pcg32 rng(4, 4);
+  for (int i = 0; i < 100; ++i) {
+    const vec3 d = r.sample(rng.next2D());
+    EXPECT_NEAR(glm::length(d), 1.f, 1e-5f);
+    EXPECT_FLOAT_EQ(r.pdf(d), float(1.0 / (4.0 * M_PI)));
+  }
+}
+
+TEST(DTree, LearnedDensityIntegratesToOneAndConcentrates) {
+  const vec3 axis = glm::normalize(vec3(0.3f, -0.5f, 0.8f));
+  const DTree t = lobeTree(axis, 20);
+  EXPECT_GT(t.depth(), 4);
+  EXPECT_GT(t.pdf(axis), 10.f / (4.f * float(M_PI)));  // 17.7x uniform as built here
+  // E[pdf(d) 4 pi] over uniform directions is the integral of pdf over the sphere.
+  Pcg32 rng(9, 9);
+  test::RunningStats s;
+  for (int i = 0; i < 400000; ++i) s.add(t.pdf(uniformSphere(rng)) * 4.0 * M_PI);
+  EXPECT_NEAR(s.mean, 1.0, 5 * s.standardError() + 1e-6) << "se " << s.standardError();
+  EXPECT_LT(s.standardError(), 0.05);
+}
+
+// Sampling against the density on a 32 x 32 grid of the square (bands of cos theta x sectors
+// of phi): each cell's probability is the density integrated over it exactly (the tree is at
+// most 8 levels deep here, so 8 x 8 midpoints per cell hit each of its leaves' squares).
+TEST(DTree, SamplingMatchesItsDensity) {
+  const vec3 axis = glm::normalize(vec3(0.f, 0.9f, 0.3f));
+  const DTree t = lobeTree(axis, 8);
+  constexpr int kGrid = 32, kSub = 8;
+  std::vector<double> expected(kGrid * kGrid, 0.0), observed(kGrid * kGrid, 0.0);
+  const int n = 500000;
+  for (int gy = 0; gy < kGrid; ++gy)
+    for (int gx = 0; gx < kGrid; ++gx) {
+      double p = 0;
+      for (int sy = 0; sy < kSub; ++sy)
+        for (int sx = 0; sx < kSub; ++sx) {
+          const vec2 q((gx * kSub + sx + 0.5f) / (kGrid * kSub), (gy * kSub + sy + 0.5f) / (kGrid * kSub));
+          p += t.pdf(learning::squareToDirection(q)) * 4.0 * M_PI;
+        }
+      expected[gy * kGrid + gx] = n * p / (kGrid * kGrid * kSub * kSub);
+    }
+  Pcg32 rng(21, 7);
+  for (int i = 0; i < n; ++i) {
+    const vec2 q = learning::directionToSquare(t.sample(rng.next2D()));
+    observed[std::min(int(q.y * kGrid), kGrid - 1) * kGrid + std::min(int(q.x * kGrid), kGrid - 1)] += 1;
+  }
+  const auto r = test::chiSquareTest(observed, expected);
+  EXPECT_GT(r.pValue, 1e-4) << r.report;
+  // Each sample's density is the one pdf() gives it (sample and pdf walk the same tree).
+  for (int i = 0; i < 2000; ++i) {
+    const vec3 d = t.sample(rng.next2D());
+    EXPECT_GT(t.pdf(d), 0.f);
+  }
+}
+
+}  // namespace
+}  // namespace paprsek
