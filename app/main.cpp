@@ -127,6 +127,9 @@ settings (any command that renders; the scene file's "render" object sets defaul
   --survival max-depth|threshold|rr-albedo|rr-ratio|rr-throughput|adrrs|ears
                           how paths end (default rr-albedo); adrrs and ears learn
                           roulette and splitting from the render (docs/estimator.md)
+  --guiding off|sd-tree   path guiding: directions also drawn from a distribution of the
+                          incident light learned per region (default off; docs/estimator.md)
+  --guide-probability X   share of the directions drawn from the guide (default 0.5, <= 0.95)
   --max-depth N           bounces; a safety cap for the unbiased strategies (default 64)
   --rr-start N            first vertex where roulette may end a path (default 3;
                           the lecture plays it from the first hit: 1)

@@ -34,6 +34,7 @@ add_library(paprsek_renderer STATIC
   io/radiance_hdr.cpp
   io/rgb_image.cpp
   learning/dtree.cpp
+  learning/guide_cache.cpp
   learning/rrs_cache.cpp
   learning/spatial_tree.cpp
   lights/environment.cpp

@@ -63,6 +63,7 @@ paprsek_add_test(spherical_triangle_test spherical_triangle_test.cpp)
 paprsek_add_test(stats_test stats_test.cpp)
 paprsek_add_test(technique_test technique_test.cpp)
 paprsek_add_test(dtree_test dtree_test.cpp)
+paprsek_add_test(guiding_test guiding_test.cpp)
 paprsek_add_test(learned_survival_test learned_survival_test.cpp)
 paprsek_add_test(learned_session_test learned_session_test.cpp LABELS concurrency)
 

@@ -18,8 +18,11 @@ namespace {
 // The cache is reduced in tile order: the film is the same bits with 1 thread and with 3.
 TEST(LearnedSurvival, BitIdenticalWhateverTheThreadCount) {
   const auto scene = test::loadAsset("assets/scenes/cornell-box.json");
-  for (const Survival sv : {Survival::Ears, Survival::Adrrs}) {
+  for (const Survival sv : {Survival::Ears, Survival::Adrrs, Survival::RrAlbedo}) {
     RenderSettings s = test::learnedSettings(sv, 40, 40, 32, 5);
+    // rr-albedo: with the path guide (which learns in the same iterations); the others with
+    // and without it.
+    s.guiding = sv == Survival::Adrrs ? Guiding::Off : Guiding::SdTree;
     s.threads = 1;
     const FilmSnapshot one = test::render(scene, s);
     s.threads = 3;
@@ -44,6 +47,7 @@ TEST(LearnedSession, RestartsAndStopsInTheMiddleOfAnIteration) {
     cam.eye.x += 0.01;
     s.seed += 1;
     s.survival = i == 1 ? Survival::Adrrs : Survival::Ears;
+    s.guiding = i == 2 ? Guiding::SdTree : Guiding::Off;
     session.restart(s, cam);
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(10));

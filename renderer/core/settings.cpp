@@ -65,6 +65,10 @@ bool RenderSettings::sameEstimator(const RenderSettings& o) const {
   return a == b;
 }
 
+bool learnsInIterations(const RenderSettings& s) {
+  return isLearned(s.survival) || s.guiding != Guiding::Off;
+}
+
 void applyEstimator(RenderSettings& s, Estimator e) {
   s.estimator = e;
   s.direct = DirectTechnique::Mis;
@@ -96,6 +100,8 @@ std::vector<SettingField> describe(const RenderSettings& s) {
       {"sampler", name(s.sampler)},
       {"light-sampling", name(s.lightSampling)},
       {"tree-importance", name(s.treeImportance)},
+      {"guiding", name(s.guiding)},
+      {"guide-probability", formatShortest(s.guideProbability)},
       {"sampler-spp", std::to_string(s.samplerSpp)},
       {"max-depth", std::to_string(s.maxDepth)},
       {"rr-start", std::to_string(s.rrStartDepth)},
@@ -124,6 +130,9 @@ std::string setField(RenderSettings& s, std::string_view key, std::string_view v
   if (key == "sampler") return setEnum(s.sampler, value, kSamplerNames);
   if (key == "light-sampling") return setEnum(s.lightSampling, value, kLightSamplingNames);
   if (key == "tree-importance") return setEnum(s.treeImportance, value, kTreeImportanceNames);
+  if (key == "guiding") return setEnum(s.guiding, value, kGuidingNames);
+  // Below 1: where the guide has learned nothing of a direction the BSDF must still reach it.
+  if (key == "guide-probability") return setNumber(s.guideProbability, value, 0.f, 0.95f);
   if (key == "sampler-spp") return setNumber(s.samplerSpp, value, 0, 1 << 30);
   if (key == "max-depth") return setNumber(s.maxDepth, value, 1, 100000);
   if (key == "rr-start") return setNumber(s.rrStartDepth, value, 1, 100000);

@@ -87,6 +87,15 @@ inline constexpr std::array kLightSamplingNames = {"area", "solid-angle", "auto"
 enum class TreeImportance : uint8_t { Bsdf, Cosine };
 inline constexpr std::array kTreeImportanceNames = {"bsdf", "cosine"};
 
+/// Path guiding (learning/guide_cache.h): directions at each non-delta vertex drawn from the
+/// BSDF or from a distribution of the incident light learned per region of the scene.
+///  off      BSDF sampling alone;
+///  sd-tree  one-sample MIS between the BSDF and a learned directional quadtree per cell of
+///           an adaptive octree (Mueller, Gross and Novak 2017), `guideProbability` of the
+///           directions from the guide once it has learned.
+enum class Guiding : uint8_t { Off, SdTree };
+inline constexpr std::array kGuidingNames = {"off", "sd-tree"};
+
 /// The bundle of settings a render starts from (`--estimator`; explicit settings refine it):
 ///  best     the commands' defaults, each chosen by measurement at equal time on every
 ///           committed scene (docs/measurements/defaults.md): Owen-scrambled Sobol' samples,
@@ -113,6 +122,8 @@ struct RenderSettings {
   /// The commands' default is `bsdf` (app/cli/args.h); RenderSettings{} keeps `cosine`, the
   /// estimator of snapshots written before the setting existed (their metadata lacks it).
   TreeImportance treeImportance = TreeImportance::Cosine;
+  Guiding guiding = Guiding::Off;
+  float guideProbability = 0.5f;  ///< share of the directions drawn from the guide
   int maxDepth = 64;        ///< scattering vertices per path; the whole path for `max-depth`
   int rrStartDepth = 1;     ///< first vertex (1 = first hit) at which roulette may end a path
   float threshold = 0.01f;  ///< throughput cut-off of the `threshold` strategy
@@ -164,6 +175,7 @@ inline const char* name(SamplerType v) { return enumName(v, kSamplerNames); }
 inline const char* name(LightSampling v) { return enumName(v, kLightSamplingNames); }
 inline const char* name(TreeImportance v) { return enumName(v, kTreeImportanceNames); }
 inline const char* name(Estimator v) { return enumName(v, kEstimatorNames); }
+inline const char* name(Guiding v) { return enumName(v, kGuidingNames); }
 
 /// Sets the fields of bundle `e` (and s.estimator); the others are left as they are.
 /// (setField("estimator", ...) sets the label alone, so fields read back in any order restore
@@ -172,6 +184,9 @@ void applyEstimator(RenderSettings& s, Estimator e);
 inline bool isBiased(Survival s) { return s == Survival::MaxDepth || s == Survival::Threshold; }
 /// Learns from the render in iterations (learning/rrs_cache.h).
 inline bool isLearned(Survival s) { return s == Survival::Adrrs || s == Survival::Ears; }
+/// A render that learns in iterations: a learned survival, or guiding.
+struct RenderSettings;
+bool learnsInIterations(const RenderSettings& s);
 
 /// One settings field as text: its key (the command-line flag without "--", the scene file's
 /// "render" key and the EXR attribute name), its value, and whether it changes the estimate.

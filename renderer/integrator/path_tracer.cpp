@@ -84,6 +84,7 @@ struct PathTracer::Vertex {
   bool transmits = false;
   ReceiverLobe lobe;
   LightPicker picker;
+  const learning::DTree* guide = nullptr;  ///< `--guiding`, where it has learned: its tree here
 };
 
 bool PathTracer::arrive(State& st, const Hit* hitPtr, PathSampler& smp, PathSample& out,
@@ -206,6 +207,7 @@ bool PathTracer::scatter(State& st, const Vertex& v, PathSampler& smp, PathSampl
   const bool transmits = v.transmits;
   const LightPicker& picker = v.picker;
   const vec3& beta = st.beta;
+  const float bsdfShare = 1.f - s_.guideProbability;
 
   // Light sampling (next-event estimation).
   if (half != Half::Bsdf && !bsdf.isDelta() && selector_.anySampled()) {
@@ -226,7 +228,10 @@ bool PathTracer::scatter(State& st, const Vertex& v, PathSampler& smp, PathSampl
       const float cosI = std::abs(wi.z);
       float w = 1.f;
       if (!ls.delta && lightTechnique(light, s_) == LightTechnique::Mis) {
-        const float pdfBsdf = bsdf.pdf(wo, wi);
+        // Guided: the density of the vertex's direction is the mixture's.
+        const float pdfBsdf =
+            v.guide ? bsdfShare * bsdf.pdf(wo, wi) + (1.f - bsdfShare) * v.guide->pdf(ls.wi)
+                    : bsdf.pdf(wo, wi);
         const float q = !(pdfBsdf > 0.f) ? 0.f
                         : learnedQ > 0.f ? learnedQ
                                          : survival(depth, beta, f * cosI / pdfBsdf, albedo);
@@ -255,8 +260,31 @@ bool PathTracer::scatter(State& st, const Vertex& v, PathSampler& smp, PathSampl
   if (half == Half::Light) return false;
   // BSDF sampling: the same ray gathers direct light and continues the path.
   const vec2 ub = smp.get2D(dims::bsdf(depth));
-  const auto bs = bsdf.needsLobeNumber() ? bsdf.sample(wo, ub, smp.get1D(dims::bsdfLobe(depth)))
-                                         : bsdf.sample(wo, ub);
+  std::optional<BsdfSample> bs;
+  if (!v.guide) {
+    bs = bsdf.needsLobeNumber() ? bsdf.sample(wo, ub, smp.get1D(dims::bsdfLobe(depth)))
+                                : bsdf.sample(wo, ub);
+  } else if (smp.get1D(dims::guideSelect(depth)) < bsdfShare) {
+    // Guided, from the BSDF: one-sample MIS, the density the mixture's. A delta lobe (which
+    // the guide never reaches) is chosen with the BSDF's probability times bsdfShare.
+    bs = bsdf.needsLobeNumber() ? bsdf.sample(wo, ub, smp.get1D(dims::bsdfLobe(depth)))
+                                : bsdf.sample(wo, ub);
+    if (bs && bs->delta) {
+      bs->weight /= bsdfShare;
+    } else if (bs) {
+      const float mix = bsdfShare * bs->pdf +
+                        (1.f - bsdfShare) * v.guide->pdf(frame.toWorld(bs->wi));
+      bs->weight *= bs->pdf / mix;
+      bs->pdf = mix;
+    }
+  } else {
+    // Guided, from the guide.
+    const vec3 w = v.guide->sample(ub);
+    const vec3 wiLocal = frame.toLocal(w);
+    const vec3 f = bsdf.eval(wo, wiLocal);
+    const float mix = bsdfShare * bsdf.pdf(wo, wiLocal) + (1.f - bsdfShare) * v.guide->pdf(w);
+    if (!isBlack(f) && mix > 0.f) bs = BsdfSample{wiLocal, f * std::abs(wiLocal.z) / mix, mix, false};
+  }
   if (!bs) return false;
   // Unit up to rounding (an orthonormal frame and a unit wi): not renormalised.
   const vec3 wiWorld = frame.toWorld(bs->wi);
@@ -318,12 +346,19 @@ void PathTracer::traceLearned(State& st, PathSampler& smp, PathSample& out, cons
   if (!arrive(st, found ? &hit : nullptr, smp, out, v, true)) return;
   const int depth = st.depth;
 
-  // The factor: learned where the cache knows the cell, else (the first iteration) roulette
-  // by albedo. A delta vertex keeps its path (nothing competes with its one direction).
+  // The guide's tree here, once it has learned (and the leaf it learns into).
+  uint32_t guideLeaf = ~0u;
+  if (lp.guide && !v.bsdf.isDelta()) {
+    guideLeaf = lp.guide->leafOf(hit.p);
+    if (lp.guide->trained()) v.guide = &lp.guide->at(guideLeaf);
+  }
+  // The factor: learned where the cache knows the cell, else (the first iteration, or a
+  // survival that does not learn) roulette by albedo. A delta vertex keeps its path (nothing
+  // competes with its one direction).
   float n = 1.f;
   uint32_t key = ~0u;
   const learning::RrsState* state = lp.state;
-  if (!v.bsdf.isDelta()) {
+  if (!v.bsdf.isDelta() && s_.survival != Survival::MaxDepth) {
     if (state && state->trained()) {
       const learning::RrsCell& cell = state->lookup(hit.p, st.ray.d, key);
       n = learning::rrsFactor(s_.survival, cell, st.beta / (lp.pixelEstimate + 0.01f),
@@ -351,8 +386,21 @@ void PathTracer::traceLearned(State& st, PathSampler& smp, PathSample& out, cons
     PathSampler& s = c == 0 ? smp : other;
     const vec3 L0 = out.L;
     const uint32_t rays0 = out.rays;
-    if (scatter(branch, v, s, out, traceNow, Half::Bsdf, n))
-      traceLearned(branch, s, out, lp, childBudget, firstBranch && c == 0, nullptr);
+    const bool alive = scatter(branch, v, s, out, traceNow, Half::Bsdf, n);
+    // What the guide learns from this continuation: its direction and density, and the
+    // throughput that what comes back along it will carry.
+    const vec3 wi = branch.ray.d, betaAfter = branch.beta;
+    const float pdf = branch.prevPdfBsdf / n;
+    const bool guided = alive && lp.guideTraining && guideLeaf != ~0u && !branch.prevDelta;
+    if (alive) traceLearned(branch, s, out, lp, childBudget, firstBranch && c == 0, nullptr);
+    if (guided && pdf > 0.f) {
+      const vec3 d = out.L - L0;
+      const vec3 li(betaAfter.x > 0.f ? d.x / betaAfter.x : 0.f,
+                    betaAfter.y > 0.f ? d.y / betaAfter.y : 0.f,
+                    betaAfter.z > 0.f ? d.z / betaAfter.z : 0.f);
+      lp.guideTraining->push_back(
+          {guideLeaf, lp.guide->at(guideLeaf).leafCell(wi), luminance(li) / pdf});
+    }
     if (lp.training && key != ~0u) {
       // Lr: the light this continuation brought back, before the path's throughput and the
       // 1 / n (so that it estimates the same whatever n was).
@@ -388,7 +436,7 @@ PathSample PathTracer::LiLearned(Ray ray, PathSampler& smp, const LearnedPath& l
   PathSample out;
   State st;
   start(st, ray, selector_.picker(false));
-  if (!isLearned(s_.survival)) {
+  if (!learnsInIterations(s_)) {
     trace(st, smp, out);
     return out;
   }
@@ -400,7 +448,7 @@ PathSample PathTracer::LiLearned(Ray ray, PathSampler& smp, const LearnedPath& l
 void PathTracer::LiLearnedBlock(const Ray* rays, PathSampler* smp, const LearnedPath* lp, int n,
                                 PathSample* out) const {
   n = std::min(n, kBlockLanes);
-  if (!packets_ || !isLearned(s_.survival)) {
+  if (!packets_ || !learnsInIterations(s_)) {
     for (int i = 0; i < n; ++i) out[i] = LiLearned(rays[i], smp[i], lp[i]);
     return;
   }
@@ -438,7 +486,7 @@ float PathTracer::firstVertexFactor(const Ray& ray, const learning::RrsState& st
 }
 
 PathSample PathTracer::Li(Ray ray, PathSampler& smp) const {
-  if (isLearned(s_.survival)) return LiLearned(ray, smp, LearnedPath{});
+  if (learnsInIterations(s_)) return LiLearned(ray, smp, LearnedPath{});
   PathSample out;
   State st;
   start(st, ray, selector_.picker(false));
@@ -463,7 +511,7 @@ void PathTracer::LiBlock(const Ray* rays, Pcg32* rngs, int n, PathSample* out) c
 
 void PathTracer::LiBlock(const Ray* rays, PathSampler* smp, int n, PathSample* out) const {
   n = std::min(n, kBlockLanes);
-  if (!packets_ || isLearned(s_.survival)) {
+  if (!packets_ || learnsInIterations(s_)) {
     for (int i = 0; i < n; ++i) out[i] = Li(rays[i], smp[i]);
     return;
   }

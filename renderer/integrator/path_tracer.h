@@ -12,17 +12,21 @@
 #include "core/rng.h"
 #include "core/settings.h"
 #include "integrator/light_selection.h"
+#include "learning/guide_cache.h"
 #include "learning/rrs_cache.h"
 #include "sampling/sampler.h"
 #include "scene/scene.h"
 
 namespace paprsek {
 
-/// A learned survival's context for one camera sample (`--survival adrrs|ears`).
+/// The context of one camera sample of a render that learns (`--survival adrrs|ears`,
+/// `--guiding`).
 struct LearnedPath {
   const learning::RrsState* state = nullptr;  ///< null or untrained: the first iteration's rule
   vec3 pixelEstimate{0.5f};                   ///< the pixel's (state->pixel(x, y))
   learning::RrsTraining* training = nullptr;  ///< where the continuations' statistics go
+  const learning::GuideState* guide = nullptr;    ///< `--guiding`: the iteration's guide
+  std::vector<learning::GuideRecord>* guideTraining = nullptr;  ///< and where it learns to
   /// If set: the factor and the number of continuations at each vertex of the path's first
   /// branch (the pixel inspector's view of one path).
   struct Decision {

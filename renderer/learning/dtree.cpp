@@ -74,18 +74,18 @@ vec3 DTree::sample(vec2 u) const {
 
 float DTree::pdf(const vec3& d) const {
   vec2 p = directionToSquare(d);
-  double density = 1.0;
+  float density = 1.f / (4.f * kPi);
   uint32_t n = 0;
   for (;;) {
     const Node& node = nodes_[n];
     const double s = node.sum();
     if (!(s > 0.0)) break;
     const int q = quadrant(p);
-    density *= 4.0 * node.energy[q] / s;
-    if (!node.child[q] || density == 0.0) break;
+    density *= float(4.0 * node.energy[q] / s);
+    if (!node.child[q] || density == 0.f) break;
     n = node.child[q];
   }
-  return float(density / (4.0 * kPi));
+  return density;
 }
 
 void DTree::record(const vec3& d, float weight) {
@@ -98,6 +98,35 @@ void DTree::record(const vec3& d, float weight) {
     if (!nodes_[n].child[q]) return;
     n = nodes_[n].child[q];
   }
+}
+
+DTree DTree::emptied() const {
+  DTree t = *this;
+  for (Node& n : t.nodes_) n.energy = {};
+  return t;
+}
+
+uint32_t DTree::leafCell(const vec3& d) const {
+  vec2 p = directionToSquare(d);
+  uint32_t n = 0;
+  for (;;) {
+    const int q = quadrant(p);
+    if (!nodes_[n].child[q]) return n * 4 + uint32_t(q);
+    n = nodes_[n].child[q];
+  }
+}
+
+void DTree::addToCell(uint32_t cell, double weight) {
+  if (cell / 4 < nodes_.size() && weight > 0 && std::isfinite(weight))
+    nodes_[cell / 4].energy[cell % 4] += float(weight);
+}
+
+void DTree::sumUp() {
+  // Children come after their parents: from the last node back, each quadrant that has a
+  // child takes that child's sum.
+  for (size_t n = nodes_.size(); n-- > 0;)
+    for (int q = 0; q < 4; ++q)
+      if (const uint32_t c = nodes_[n].child[q]) nodes_[n].energy[q] = float(nodes_[c].sum());
 }
 
 int DTree::depth() const {

@@ -39,6 +39,14 @@ class DTree {
   void record(const vec3& d, float weight);
   /// The tree for the next iteration, from what record() gathered (see above).
   DTree refined(float splitShare = 0.01f, int maxDepth = 20) const;
+  /// The same cells with no energy: what an iteration records into.
+  DTree emptied() const;
+  /// The leaf cell that holds `d` (node x 4 + quadrant), and adding to one without its
+  /// ancestors (sumUp() then makes every node's quadrants the sums of their children): how a
+  /// learner adds the sums of many samples in a fixed order.
+  uint32_t leafCell(const vec3& d) const;
+  void addToCell(uint32_t cell, double weight);
+  void sumUp();
 
   double energy() const { return nodes_[0].sum(); }
   size_t nodeCount() const { return nodes_.size(); }

@@ -72,6 +72,8 @@ struct RenderSession::Epoch {
   Sampler sampler;
   // Learned survival: the learner, and the iterations rebuilt (guarded by the session mutex).
   std::unique_ptr<learning::RrsLearner> learner;
+  std::unique_ptr<learning::GuideLearner> guide;  // `--guiding`
+  bool learns() const { return learner || guide; }
   int learnedIterations = 0;
   bool rebuilding = false;
 
@@ -93,6 +95,9 @@ struct RenderSession::Epoch {
     if (isLearned(s.survival))
       learner = std::make_unique<learning::RrsLearner>(s.survival, scene.boundsMin(),
                                                        scene.boundsMax(), c.width, c.height,
+                                                       film->tileCount());
+    if (s.guiding != Guiding::Off)
+      guide = std::make_unique<learning::GuideLearner>(scene.boundsMin(), scene.boundsMax(),
                                                        film->tileCount());
   }
   // The learning iteration that sample `done` (counted from the first) belongs to.
@@ -284,6 +289,11 @@ CameraDesc RenderSession::camera() const {
   return epoch_->cameraDesc;
 }
 
+std::shared_ptr<const learning::GuideState> RenderSession::guideState() const {
+  std::lock_guard lock(mutex_);
+  return epoch_->guide ? epoch_->guide->state() : nullptr;
+}
+
 std::shared_ptr<const learning::RrsState> RenderSession::learnedState() const {
   std::lock_guard lock(mutex_);
   return epoch_->learner ? epoch_->learner->state() : nullptr;
@@ -341,6 +351,11 @@ SessionStats RenderSession::statsLocked() const {
     const std::shared_ptr<const learning::RrsState> st = ep.learner->state();
     s.learnedNodes = st->tree.nodeCount();
     s.learnedBytes = st->bytes();
+  }
+  if (ep.guide) {
+    const std::shared_ptr<const learning::GuideState> st = ep.guide->state();
+    s.guideNodes = st->tree.nodeCount();
+    s.guideBytes = st->bytes();
   }
   return s;
 }
@@ -443,12 +458,12 @@ bool RenderSession::nextItem(std::unique_lock<std::mutex>& lock, Item& item,
         if (sppDone || timeDone) ep.stopIssuing = true;
       }
       // A learned survival's next iteration waits for the cache of the last.
-      const bool waitForCache = ep.learner && ep.nextTile == 0 &&
+      const bool waitForCache = ep.learns() && ep.nextTile == 0 &&
                                 Epoch::iterationOf(issued) > ep.learnedIterations;
       if (!ep.stopIssuing && !waitForCache) {
         int spp = sppOfPass(ep.nextPass);
         if (s.spp > 0) spp = std::min(spp, s.spp - issued);
-        if (ep.learner) spp = std::min(spp, learning::rrsIterationEnd(issued) - issued);
+        if (ep.learns()) spp = std::min(spp, learning::rrsIterationEnd(issued) - issued);
         item = Item{ep.id, ep.nextPass, ep.nextTile, ep.passFirstSample, spp};
         if (ep.nextTile == 0) ep.mergedPerPass.push_back(0);  // a new pass begins
         if (++ep.nextTile == ep.film->tileCount()) {
@@ -510,6 +525,7 @@ void RenderSession::workerLoop(int) {
 
   TileBuffer buf;
   learning::RrsTraining training;
+  std::vector<learning::GuideRecord> guideTraining;
   std::unique_lock lock(mutex_);
   for (;;) {
     Item item;
@@ -538,11 +554,15 @@ void RenderSession::workerLoop(int) {
     // The iteration's cache cannot change while its tiles render (nextItem's barrier).
     const std::shared_ptr<const learning::RrsState> learned =
         ep->learner ? ep->learner->state() : nullptr;
+    const std::shared_ptr<const learning::GuideState> guide =
+        ep->guide ? ep->guide->state() : nullptr;
+    guideTraining.clear();
     training.clear();
     const bool stale = !renderTile(
         ep->tracer, ep->camera, item.firstSample, item.spp, ep->sampler, buf, counts,
         [&] { return epochId_.load(std::memory_order_relaxed) != item.epoch || quit_; },
-        TileLearning{learned.get(), ep->learner ? &training : nullptr});
+        TileLearning{learned.get(), ep->learner ? &training : nullptr, guide.get(),
+                     ep->guide ? &guideTraining : nullptr});
 
     bool merged = false;
     if (!stale) {
@@ -556,6 +576,7 @@ void RenderSession::workerLoop(int) {
       });
       // Still before the tile's next pass may merge: its training arrives in pass order.
       if (merged && ep->learner) ep->learner->absorb(item.tile, training);
+      if (merged && ep->guide) ep->guide->absorb(item.tile, guideTraining);
     }
     ep->cpuNanos += threadCpuNanos() - cpu0;
 
@@ -574,7 +595,8 @@ void RenderSession::workerLoop(int) {
         ep->lastPassSeconds = std::chrono::duration<double>(now - ep->lastPassEnd).count();
         ep->lastPassEnd = now;
         const bool sppDone = ep->settings.spp > 0 && ep->completedSpp >= ep->settings.spp;
-        if (ep->learner && ep->completedSpp == learning::rrsIterationEnd(ep->completedSpp - 1)) {
+        if (ep->learns() &&
+            ep->completedSpp == learning::rrsIterationEnd(ep->completedSpp - 1)) {
           // The last pass of a learning iteration: every tile of it has merged (a tile's
           // passes merge in order, so passes complete in order). Rebuild the cache outside
           // the lock; the next iteration's passes wait for it.
@@ -592,7 +614,8 @@ void RenderSession::workerLoop(int) {
                   st.firstHitFactor[size_t(y) * cam.width() + x] = ep->tracer.firstVertexFactor(
                       cam.generateRay(float(x) + 0.5f, float(y) + 0.5f), st, st.pixel(x, y));
             };
-          ep->learner->rebuild(film.mean, spp, finish);
+          if (ep->learner) ep->learner->rebuild(film.mean, spp, finish);
+          if (ep->guide) ep->guide->rebuild();
           lock.lock();
           ep->rebuilding = false;
           ++ep->learnedIterations;

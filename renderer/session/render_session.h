@@ -8,7 +8,8 @@
 // the thread count. A restart bumps the epoch: in-flight tiles of the old epoch are dropped at
 // merge time, the film is cleared, and the next pass starts at once.
 //
-// Under a learned survival (`--survival adrrs|ears`, learning/rrs_cache.h) the passes also
+// Under a learned survival (`--survival adrrs|ears`, learning/rrs_cache.h) or guiding
+// (`--guiding`, learning/guide_cache.h) the passes also
 // stop at the learning iterations' ends (1, 3, 7, 15, ... samples after the first): the next
 // iteration's passes wait until every tile of the last one has merged and the cache is
 // rebuilt from them, so the film is still the same whatever the thread count.
@@ -58,6 +59,8 @@ struct SessionStats {
   /// the size of the cache they built (nodes of its tree, bytes).
   int learnedIterations = 0;
   uint64_t learnedNodes = 0, learnedBytes = 0;
+  /// `--guiding`: the guide's spatial nodes and bytes (the iterations are the same).
+  uint64_t guideNodes = 0, guideBytes = 0;
   int previewBlock = 0;       ///< this epoch's preview block size (0: no preview)
 };
 
@@ -132,6 +135,8 @@ class RenderSession {
   CameraDesc camera() const;
   /// Under a learned survival, the cache the current iteration renders with; else null.
   std::shared_ptr<const learning::RrsState> learnedState() const;
+  /// Under `--guiding`, the guide the current iteration samples with; else null.
+  std::shared_ptr<const learning::GuideState> guideState() const;
   /// Whether each iteration's cache also holds the first-hit factor image
   /// (RrsState::firstHitFactor: one ray per pixel, traced while the next iteration waits).
   /// Off unless asked (the viewer's view of the factor); from the next iteration on.

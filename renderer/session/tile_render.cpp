@@ -8,7 +8,7 @@ bool renderTile(const PathTracer& tracer, const Camera& camera, int firstSample,
   constexpr int kBlock = 4;
   static_assert(kBlock * kBlock == PathTracer::kBlockLanes);
   const TileRect& r = buf.rect;
-  const bool learned = isLearned(tracer.settings().survival);
+  const bool learned = learnsInIterations(tracer.settings());
   Ray rays[PathTracer::kBlockLanes];
   PathSampler smp[PathTracer::kBlockLanes];
   PathSample out[PathTracer::kBlockLanes];
@@ -35,6 +35,8 @@ bool renderTile(const PathTracer& tracer, const Camera& camera, int firstSample,
           for (int i = 0; i < n; ++i) {
             lp[i].state = learning.state;
             lp[i].training = learning.training;
+            lp[i].guide = learning.guide;
+            lp[i].guideTraining = learning.guideTraining;
             if (learning.state)
               lp[i].pixelEstimate = learning.state->pixel(int(pixel[i].x), int(pixel[i].y));
           }

@@ -26,6 +26,8 @@ struct TileCounts {
 struct TileLearning {
   const learning::RrsState* state = nullptr;
   learning::RrsTraining* training = nullptr;
+  const learning::GuideState* guide = nullptr;
+  std::vector<learning::GuideRecord>* guideTraining = nullptr;
 };
 
 /// Adds samples [firstSample, firstSample + spp) of every pixel of `buf.rect` to `buf`.

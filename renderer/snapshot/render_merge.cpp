@@ -25,7 +25,8 @@ const char* const kPerJob[] = {"paprsek.seconds",        "paprsek.cpu_seconds",
                                "paprsek.target_relmse",  "paprsek.estimated_relmse",
                                // a learned survival's cache: each job learned its own
                                "paprsek.learned_iterations", "paprsek.learned_nodes",
-                               "paprsek.learned_bytes"};
+                               "paprsek.learned_bytes", "paprsek.guide_nodes",
+                               "paprsek.guide_bytes"};
 
 uint64_t attrU64(const RenderFile& f, const std::string& key, uint64_t fallback) {
   const std::string* v = f.image.attribute(key);

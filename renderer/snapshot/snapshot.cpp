@@ -62,8 +62,13 @@ Metadata renderMetadata(const Scene& scene, const RenderSettings& settings,
   if (settings.lights == LightSelection::Auto)
     m.emplace_back("paprsek.lights_resolved", name(resolveLightSelection(scene, settings.lights)));
   // A learned survival's cache, as the render ended (learning/rrs_cache.h).
-  if (isLearned(settings.survival)) {
+  if (settings.guiding != Guiding::Off) {
+    m.emplace_back("paprsek.guide_nodes", std::to_string(stats.guideNodes));
+    m.emplace_back("paprsek.guide_bytes", std::to_string(stats.guideBytes));
+  }
+  if (learnsInIterations(settings))
     m.emplace_back("paprsek.learned_iterations", std::to_string(stats.learnedIterations));
+  if (isLearned(settings.survival)) {
     m.emplace_back("paprsek.learned_nodes", std::to_string(stats.learnedNodes));
     m.emplace_back("paprsek.learned_bytes", std::to_string(stats.learnedBytes));
   }

@@ -1,0 +1,98 @@
+#include "learning/guide_cache.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace paprsek::learning {
+
+size_t GuideState::bytes() const {
+  size_t b = sizeof(*this) + tree.nodeCount() * 12;
+  for (const DTree& t : trees) b += sizeof(DTree) + t.bytes();
+  return b;
+}
+
+GuideLearner::GuideLearner(const vec3& lo, const vec3& hi, int tileCount)
+    : tiles_(size_t(tileCount)) {
+  auto s = std::make_shared<GuideState>();
+  s->tree = SpatialTree(lo, hi);
+  s->trees.assign(1, DTree());
+  state_ = std::move(s);
+}
+
+std::shared_ptr<const GuideState> GuideLearner::state() const {
+  std::lock_guard lock(stateMutex_);
+  return state_;
+}
+
+void GuideLearner::absorb(int tile, std::vector<GuideRecord>& records) {
+  // Sorted by key, equal keys in sample order: the sums are the same whatever thread rendered
+  // the tile.
+  std::vector<std::pair<uint64_t, uint32_t>> order(records.size());
+  for (size_t i = 0; i < records.size(); ++i)
+    order[i] = {(uint64_t(records[i].leaf) << 32) | records[i].cell, uint32_t(i)};
+  std::sort(order.begin(), order.end());
+  std::vector<std::pair<uint64_t, Acc>> pass;
+  for (const auto& [key, i] : order) {
+    const float w = records[i].weight;
+    if (!(w >= 0.f) || !std::isfinite(w)) continue;  // a zero still counts as a sample
+    if (pass.empty() || pass.back().first != key) pass.emplace_back(key, Acc{});
+    pass.back().second.sum += w;
+    pass.back().second.samples += 1;
+  }
+  records.clear();
+  Tile& t = tiles_[size_t(tile)];
+  std::lock_guard lock(t.mutex);
+  std::vector<std::pair<uint64_t, Acc>> merged;
+  merged.reserve(t.sums.size() + pass.size());
+  std::merge(t.sums.begin(), t.sums.end(), pass.begin(), pass.end(), std::back_inserter(merged),
+             [](const auto& a, const auto& b) { return a.first < b.first; });
+  // Equal keys are now neighbours, the tile's earlier sum first: fold them.
+  t.sums.clear();
+  for (const auto& e : merged) {
+    if (!t.sums.empty() && t.sums.back().first == e.first) {
+      t.sums.back().second.sum += e.second.sum;
+      t.sums.back().second.samples += e.second.samples;
+    } else
+      t.sums.push_back(e);
+  }
+}
+
+void GuideLearner::rebuild() {
+  const std::shared_ptr<const GuideState> prev = state();
+  // This iteration's energies in the structure it sampled with: tiles in tile order.
+  std::vector<DTree> recording;
+  recording.reserve(prev->trees.size());
+  for (const DTree& t : prev->trees) recording.push_back(t.emptied());
+  std::vector<double> samples(prev->tree.nodeCount(), 0.0);
+  for (Tile& t : tiles_) {
+    std::lock_guard lock(t.mutex);
+    for (const auto& [key, acc] : t.sums) {
+      const uint32_t leaf = uint32_t(key >> 32);
+      if (leaf >= recording.size()) continue;
+      recording[leaf].addToCell(uint32_t(key), acc.sum);
+      samples[leaf] += acc.samples;
+    }
+    t.sums.clear();
+    t.sums.shrink_to_fit();
+  }
+  auto next = std::make_shared<GuideState>();
+  next->iteration = prev->iteration + 1;
+  next->tree = prev->tree;
+  next->trees.resize(prev->trees.size());
+  for (size_t n = 0; n < recording.size(); ++n) {
+    if (!prev->tree.isLeaf(uint32_t(n))) continue;
+    recording[n].sumUp();
+    // A leaf that learned nothing this time keeps what it knew.
+    next->trees[n] = recording[n].energy() > 0 ? recording[n].refined() : prev->trees[n];
+  }
+  // Finer cells where the samples were many: children start from their parent's tree.
+  const size_t before = next->tree.nodeCount();
+  next->tree.refine(samples, kGuideSplitSamples, kGuideMaxNodes, 20);
+  next->trees.resize(next->tree.nodeCount());
+  for (size_t n = before; n < next->tree.nodeCount(); ++n)
+    next->trees[n] = next->trees[next->tree.parent(uint32_t(n))];
+  std::lock_guard lock(stateMutex_);
+  state_ = std::move(next);
+}
+
+}  // namespace paprsek::learning

@@ -1,0 +1,73 @@
+// The path guide (`--guiding sd-tree`): an SD-tree (Mueller, Gross and Novak 2017), i.e. the
+// spatial octree of learning/spatial_tree.h with a directional quadtree (learning/dtree.h) in
+// each leaf, learned from the radiance the render's own paths bring back.
+//
+// Each continuation a path takes from a non-delta vertex is a training sample: the leaf of the
+// vertex, the direction and the luminance of the radiance that came back along it divided by
+// the density it was drawn with (so a leaf's tree learns the incident radiance integrated over
+// each of its cells). Learning runs in the iterations of learning/rrs_cache.h (1, 2, 4, ... spp,
+// the same barrier in the session): the samples of an iteration are summed per tile by cell in
+// the tile's order, the tiles in tile order when it ends, so a render is the same for a seed
+// whatever the thread count. Then each leaf's tree is refined by the energy shares of its cells
+// (the paper's rho = 0.01, at most 20 levels) and a leaf that saw kGuideSplitSamples samples is
+// split in 8, its children starting from its tree (the paper: sqrt(2^k) c, here a constant).
+// The guide of iteration k is learned from iteration k - 1 alone; iteration 0 has none.
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "core/math.h"
+#include "learning/dtree.h"
+#include "learning/spatial_tree.h"
+
+namespace paprsek::learning {
+
+inline constexpr double kGuideSplitSamples = 8000;
+inline constexpr size_t kGuideMaxNodes = 1u << 14;
+
+/// One continuation's training sample: the spatial leaf, the cell of that leaf's tree the
+/// direction falls in, and luminance(Li) / pdf.
+struct GuideRecord {
+  uint32_t leaf;
+  uint32_t cell;
+  float weight;
+};
+
+/// The guide as one iteration reads it: immutable, shared by the workers.
+struct GuideState {
+  int iteration = 0;  ///< 0: nothing learned (BSDF sampling alone)
+  SpatialTree tree;
+  std::vector<DTree> trees;  ///< per node of `tree` (the leaves' are used)
+  bool trained() const { return iteration > 0; }
+  /// The leaf that holds `p` and its tree.
+  uint32_t leafOf(const vec3& p) const { return tree.leafOf(p); }
+  const DTree& at(uint32_t leaf) const { return trees[leaf]; }
+  size_t bytes() const;
+};
+
+class GuideLearner {
+ public:
+  GuideLearner(const vec3& lo, const vec3& hi, int tileCount);
+  std::shared_ptr<const GuideState> state() const;
+  /// Adds one pass of a tile's training, in pass order per tile (concurrently for different
+  /// tiles); `records` is left empty.
+  void absorb(int tile, std::vector<GuideRecord>& records);
+  /// Ends an iteration (not concurrently with absorb()).
+  void rebuild();
+
+ private:
+  struct Acc {
+    double sum = 0, samples = 0;
+  };
+  struct Tile {
+    std::mutex mutex;
+    std::vector<std::pair<uint64_t, Acc>> sums;  // (leaf << 32 | cell) -> sums, sorted
+  };
+  std::vector<Tile> tiles_;
+  std::shared_ptr<const GuideState> state_;
+  mutable std::mutex stateMutex_;
+};
+
+}  // namespace paprsek::learning

@@ -1,0 +1,125 @@
+// Path guiding (`--guiding sd-tree`, learning/guide_cache.h): the learner's reduction order and
+// bad training data, and guided renders unbiased against known answers and against unguided
+// renders of the committed scenes (region z-tests), alone and with EARS; no NaN or Inf.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/rng.h"
+#include "learning/guide_cache.h"
+#include "test_util.h"
+
+namespace paprsek {
+namespace {
+
+using learning::GuideLearner;
+using learning::GuideRecord;
+
+constexpr double kMaxZ = 4.5;  // region z-tests, as in technique_test.cpp
+
+// Tiles delivered in two orders build the same guide; NaN, Inf and negative weights are
+// dropped; an iteration that learned nothing keeps the trees.
+TEST(GuideLearner, ReducesInTileOrderAndDropsBadSamples) {
+  const int tiles = 5;
+  std::vector<std::vector<GuideRecord>> per(tiles);
+  Pcg32 rng(5, 6);
+  const learning::DTree uniform;
+  for (int t = 0; t < tiles; ++t) {
+    for (int i = 0; i < 4000; ++i) {
+      const vec3 d = learning::squareToDirection(vec2(0.8f + 0.2f * rng.next1D(), rng.next1D()));
+      per[t].push_back({0, uniform.leafCell(d), 1.f + rng.next1D()});
+    }
+    per[t].push_back({0, 0, NAN});
+    per[t].push_back({0, 1, -2.f});
+    per[t].push_back({0, 2, INFINITY});
+  }
+  GuideLearner a(vec3(0.f), vec3(1.f), tiles), b(vec3(0.f), vec3(1.f), tiles);
+  for (int t = 0; t < tiles; ++t) {
+    auto copy = per[t];
+    a.absorb(t, copy);
+    EXPECT_TRUE(copy.empty());
+  }
+  for (int t = tiles; t-- > 0;) {
+    auto copy = per[t];
+    b.absorb(t, copy);
+  }
+  a.rebuild();
+  b.rebuild();
+  const auto sa = a.state(), sb = b.state();
+  EXPECT_TRUE(sa->trained());
+  // 20,000 samples in the root: it split (kGuideSplitSamples 8,000), children start from its tree.
+  EXPECT_GT(sa->tree.nodeCount(), 1u);
+  ASSERT_EQ(sa->trees.size(), sb->trees.size());
+  for (int i = 0; i < 200; ++i) {
+    const vec3 d = learning::squareToDirection(rng.next2D());
+    for (size_t n = 0; n < sa->trees.size(); ++n) {
+      EXPECT_EQ(sa->trees[n].pdf(d), sb->trees[n].pdf(d));
+      EXPECT_TRUE(std::isfinite(sa->trees[n].pdf(d)));
+    }
+  }
+  // All the energy was in cos theta > 0.6, recorded into the root's four quadrants (the tree
+  // of iteration 0): the guide now samples the upper half of the sphere, uniformly within it
+  // (each iteration resolves one level more), and never the lower.
+  const uint32_t leaf = sa->leafOf(vec3(0.5f));
+  EXPECT_NEAR(sa->at(leaf).pdf(vec3(0.f, 0.f, 1.f)), 1.0 / (2.0 * M_PI), 0.02 / (2.0 * M_PI));
+  EXPECT_EQ(sa->at(leaf).pdf(vec3(0.f, 0.f, -1.f)), 0.f);
+  a.rebuild();  // nothing recorded
+  const auto s2 = a.state();
+  EXPECT_EQ(s2->iteration, 2);
+  EXPECT_EQ(s2->at(leaf).pdf(vec3(0.f, 0.f, 1.f)), sa->at(leaf).pdf(vec3(0.f, 0.f, 1.f)));
+}
+
+RenderSettings guided(Survival sv, int w, int h, int spp, uint64_t seed) {
+  RenderSettings s = test::learnedSettings(sv, w, h, spp, seed);
+  s.guiding = Guiding::SdTree;
+  return s;
+}
+
+// Camera inside a closed sphere of albedo a emitting Le everywhere: L = Le / (1 - a).
+TEST(Guiding, FurnaceIsUnbiased) {
+  SceneDesc d = test::emptyScene({0.1, -0.2, 0.05}, {1, 0.3, 0.2}, 8, 8, 60.f);
+  d.materials.push_back(test::lambert(vec3(0.6f), vec3(0.8f), /*twoSided=*/true));
+  SphereDesc sphere;
+  sphere.material = 0;
+  sphere.radius = 1.0;
+  d.spheres.push_back(sphere);
+  const auto scene = Scene::build(d);
+  uint64_t seed = 20;
+  for (const Survival sv : {Survival::RrAlbedo, Survival::Ears}) {
+    RenderSettings s = guided(sv, 0, 0, 1024, ++seed);
+    s.maxDepth = 1000;
+    const FilmSnapshot f = test::render(scene, s);
+    const auto r = test::regionMean(f, 0, 0, f.width, f.height, 0);
+    EXPECT_NEAR(r.mean, 2.0, 5 * r.standardError) << name(sv) << " se " << r.standardError;
+    EXPECT_LT(r.standardError, 0.01 * 2.0);
+    EXPECT_EQ(f.invalidSamples, 0u);
+  }
+}
+
+void expectAgreesWithUnguided(const char* asset, int w, int h, int spp) {
+  const auto scene = test::loadAsset(asset);
+  const FilmSnapshot r = test::render(scene, test::learnedSettings(Survival::RrAlbedo, w, h, spp, 1));
+  uint64_t seed = 2;
+  for (const Survival sv : {Survival::RrAlbedo, Survival::Ears}) {
+    const FilmSnapshot f = test::render(scene, guided(sv, w, h, spp, ++seed));
+    std::string worst;
+    EXPECT_LT(test::maxRegionZ(r, f, 4, 4, &worst), kMaxZ) << asset << " " << name(sv) << ": " << worst;
+    EXPECT_EQ(f.invalidSamples, 0u) << asset << " " << name(sv);
+  }
+}
+
+TEST(Guiding, AgreesWithUnguidedOnTheCornellBox) {
+  expectAgreesWithUnguided("assets/scenes/cornell-box.json", 32, 32, 512);
+}
+TEST(Guiding, AgreesWithUnguidedOnVeachMis) {
+  expectAgreesWithUnguided("assets/scenes/veach-mis.json", 48, 32, 512);
+}
+TEST(Guiding, AgreesWithUnguidedUnderAnEnvironmentMap) {
+  expectAgreesWithUnguided("assets/scenes/env-courtyard.json", 40, 20, 512);
+}
+TEST(Guiding, AgreesWithUnguidedOnTheManyLightsRooms) {
+  expectAgreesWithUnguided("assets/scenes/many-lights-rooms.json", 40, 25, 256);
+}
+
+}  // namespace
+}  // namespace paprsek
