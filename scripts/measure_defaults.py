@@ -6,7 +6,7 @@ mean over pixels of ((a - b)^2 / 2) / (ref^2 + 0.01) (relMSE's weighting), with 
 of every render of the scene (so neither a reference's own noise nor a bias enters). Equal time: the ratio of two configurations' variances
 is the ratio of their efficiencies (1 / (variance x time)). Standard library only.
 
-usage: measure_defaults.py [--time S] [--scale F] [--out FILE.md] [--scenes a.json,b.glb]
+usage: measure_defaults.py [--time S] [--out FILE.md] [--scenes a.json,b.glb] [--goal]
                            [--configs NAME=FLAGS;...]
 """
 import argparse
@@ -61,7 +61,18 @@ def main():
     ap.add_argument("--out", default="", help="also write the table here (Markdown)")
     ap.add_argument("--scenes", default="", help="comma-separated subset of the scenes")
     ap.add_argument("--configs", default="", help="NAME=FLAGS;NAME=FLAGS instead of the list")
+    ap.add_argument("--goal", action="store_true",
+                    help="issue 32's goal form instead: no flags against the former defaults, "
+                         "10 s, Veach's scene at 768 x 512 and the Cornell box at 512 x 512")
     a = ap.parse_args()
+    if a.goal:
+        from measure_survival import efficiency_table
+        lines = efficiency_table([("assets/scenes/veach-mis.json", 768, 512),
+                                  ("assets/scenes/cornell-box.json", 512, 512)], 10.0,
+                                 tempfile.mkdtemp(prefix="defaults-goal-"),
+                                 [("former defaults", BASE), ("no flags", "")])
+        print("\n".join(lines))
+        return
     scenes = SCENES
     if a.scenes:
         keep = a.scenes.split(",")
