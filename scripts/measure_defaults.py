@@ -17,18 +17,9 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from exr_read import read_exr  # noqa: E402
-from measure.common import ROOT, run, two_seed_variance  # noqa: E402
+from measure.common import ROOT, SMALL_SCENES, run, two_seed_variance  # noqa: E402
 
-# (scene, width, height): small enough for a few seconds per render to mean something.
-SCENES = [
-    ("assets/scenes/cornell-box.json", 128, 128),
-    ("assets/scenes/veach-mis.json", 192, 128),
-    ("assets/scenes/env-courtyard.json", 160, 80),
-    ("assets/scenes/many-lights.json", 160, 100),
-    ("assets/scenes/many-lights-rooms.json", 160, 100),
-    ("assets/scenes/cornell-box.glb", 128, 128),
-    ("assets/scenes/interior.glb", 192, 128),
-]
+SCENES = SMALL_SCENES
 
 # Today's defaults spelled out (the baseline), then one change each, then the candidates.
 BASE = "--estimator best --sampler sobol --rr-start 3 --heuristic balance --lights power " \

@@ -23,16 +23,10 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from exr_read import read_exr  # noqa: E402
-from measure.common import ROOT, run, two_seed_variance  # noqa: E402
+from measure.common import ROOT, SMALL_SCENES, run, two_seed_variance  # noqa: E402
 
-SCENES = [
-    ("assets/scenes/cornell-box.json", 128, 128),
-    ("assets/scenes/veach-mis.json", 192, 128),
-    ("assets/scenes/env-courtyard.json", 160, 80),
-    ("assets/scenes/many-lights.json", 160, 100),
-    ("assets/scenes/many-lights-rooms.json", 160, 100),
-    ("assets/scenes/interior.glb", 192, 128),
-]
+# The glTF Cornell box renders the JSON one's image: measured once, as JSON.
+SCENES = [s for s in SMALL_SCENES if not s[0].endswith(".glb") or "interior" in s[0]]
 CONFIGS = [
     ("today (rr-albedo, rr-start 3)", "--estimator best"),
     ("lecture roulette (rr-start 1)", "--estimator best --rr-start 1"),

@@ -17,6 +17,19 @@ TIMES = {"references": 0.0, "renders": 0.0}
 LAST_CPU = [0.0]  # CPU seconds (user + system) of the last paprsek run
 
 
+# The committed scenes at sizes small enough for a few seconds per render to mean something
+# (measure_defaults.py, measure_survival.py).
+SMALL_SCENES = [
+    ("assets/scenes/cornell-box.json", 128, 128),
+    ("assets/scenes/veach-mis.json", 192, 128),
+    ("assets/scenes/env-courtyard.json", 160, 80),
+    ("assets/scenes/many-lights.json", 160, 100),
+    ("assets/scenes/many-lights-rooms.json", 160, 100),
+    ("assets/scenes/cornell-box.glb", 128, 128),
+    ("assets/scenes/interior.glb", 192, 128),
+]
+
+
 def cpu_children():
     r = resource.getrusage(resource.RUSAGE_CHILDREN)
     return r.ru_utime + r.ru_stime
