@@ -485,6 +485,42 @@ float PathTracer::firstVertexFactor(const Ray& ray, const learning::RrsState& st
       learning::kMaxPaths);
 }
 
+bool PathTracer::firstVertexDistributions(const Ray& ray, const learning::GuideState& guide,
+                                          int w, int h, std::vector<float>& guidePdf,
+                                          std::vector<float>& bsdfPdf) const {
+  guidePdf.clear();
+  bsdfPdf.clear();
+  Hit hit;
+  if (!guide.trained() || w < 1 || h < 1 || !scene_.intersect(ray, hit)) return false;
+  const vec3 woWorld = -ray.d;
+  const bool front = glm::dot(hit.ng, woWorld) >= 0.f;
+  std::optional<SurfaceShading> shading;
+  if (scene_.needsShading(hit.material)) shading = scene_.shade(hit, front);
+  const Bsdf bsdf(shading ? shading->bsdf : scene_.materialBsdf(hit.material));
+  if (bsdf.isBlack() || bsdf.isDelta()) return false;
+  vec3 ns = shading ? shading->ns : hit.ns, ng = hit.ng;
+  if (!front) ng = -ng, ns = -ns;
+  Frame frame(ns);
+  vec3 wo = frame.toLocal(woWorld);
+  if (wo.z <= 0.f) {
+    frame = Frame(ng);
+    wo = frame.toLocal(woWorld);
+  }
+  const learning::DTree& tree = guide.at(guide.leafOf(hit.p));
+  guidePdf.resize(size_t(w) * h);
+  bsdfPdf.resize(size_t(w) * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float theta = kPi * (float(y) + 0.5f) / float(h);
+      const float phi = 2.f * kPi * (float(x) + 0.5f) / float(w);
+      const vec3 d(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                   std::cos(theta));
+      guidePdf[size_t(y) * w + x] = tree.pdf(d);
+      bsdfPdf[size_t(y) * w + x] = bsdf.pdf(wo, frame.toLocal(d));
+    }
+  return true;
+}
+
 PathSample PathTracer::Li(Ray ray, PathSampler& smp) const {
   if (learnsInIterations(s_)) return LiLearned(ray, smp, LearnedPath{});
   PathSample out;

@@ -72,6 +72,13 @@ class PathTracer {
   /// that decides (it escapes, or the surface is black or a delta lobe).
   float firstVertexFactor(const Ray& ray, const learning::RrsState& state,
                           const vec3& pixelEstimate) const;
+  /// What the guide and the BSDF would sample at the first vertex along `ray`: their
+  /// solid-angle densities over a latitude-longitude grid of world directions (`w` x `h`,
+  /// row 0 at +z, theta and phi at the cell centres) into `guidePdf` and `bsdfPdf`. False
+  /// (both left empty) where the ray finds no vertex that samples a direction (it escapes,
+  /// the surface is black or a delta lobe) or the guide has not learned yet.
+  bool firstVertexDistributions(const Ray& ray, const learning::GuideState& guide, int w, int h,
+                                std::vector<float>& guidePdf, std::vector<float>& bsdfPdf) const;
   /// LiBlock without packets, as on an Embree that lacks them (for tests and comparisons).
   void disablePackets() { packets_ = false; }
 

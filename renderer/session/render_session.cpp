@@ -289,6 +289,22 @@ CameraDesc RenderSession::camera() const {
   return epoch_->cameraDesc;
 }
 
+bool RenderSession::guideDistributions(int x, int y, int w, int h, std::vector<float>& guidePdf,
+                                       std::vector<float>& bsdfPdf) const {
+  std::shared_ptr<Epoch> ep;
+  {
+    std::lock_guard lock(mutex_);
+    ep = epoch_;
+  }
+  guidePdf.clear();
+  bsdfPdf.clear();
+  if (!ep->guide || x < 0 || y < 0 || x >= ep->camera.width() || y >= ep->camera.height())
+    return false;
+  const std::shared_ptr<const learning::GuideState> guide = ep->guide->state();
+  return ep->tracer.firstVertexDistributions(
+      ep->camera.generateRay(float(x) + 0.5f, float(y) + 0.5f), *guide, w, h, guidePdf, bsdfPdf);
+}
+
 std::shared_ptr<const learning::GuideState> RenderSession::guideState() const {
   std::lock_guard lock(mutex_);
   return epoch_->guide ? epoch_->guide->state() : nullptr;

@@ -137,6 +137,10 @@ class RenderSession {
   std::shared_ptr<const learning::RrsState> learnedState() const;
   /// Under `--guiding`, the guide the current iteration samples with; else null.
   std::shared_ptr<const learning::GuideState> guideState() const;
+  /// Under `--guiding`: the guide's and the BSDF's densities at the first vertex through the
+  /// centre of pixel (x, y) (PathTracer::firstVertexDistributions); false where there is none.
+  bool guideDistributions(int x, int y, int w, int h, std::vector<float>& guidePdf,
+                          std::vector<float>& bsdfPdf) const;
   /// Whether each iteration's cache also holds the first-hit factor image
   /// (RrsState::firstHitFactor: one ray per pixel, traced while the next iteration waits).
   /// Off unless asked (the viewer's view of the factor); from the next iteration on.

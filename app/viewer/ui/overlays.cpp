@@ -90,12 +90,44 @@ void Panel::drawInspector(const PanelView& v) {
                     d.continuations);
     }
   }
+  if (session && session->settings().guiding != Guiding::Off) drawGuide(*session, info->x, info->y);
   if (info->reference) {
     const vec3 ref = *info->reference, d = info->mean - ref;
     ImGui::Text("reference %.5g  %.5g  %.5g", ref.x, ref.y, ref.z);
     ImGui::Text("difference %.3g  %.3g  %.3g", d.x, d.y, d.z);
   }
   ImGui::EndTooltip();
+}
+
+// Two latitude-longitude images (theta down from +z, phi across), each in false colour on a
+// log scale over three decades below its own largest density.
+void Panel::drawGuide(const RenderSession& session, int x, int y) {
+  constexpr int kW = 64, kH = 32;
+  constexpr float kCell = 3.f;
+  if (!session.guideDistributions(x, y, kW, kH, guidePdf_, bsdfPdf_)) {
+    ImGui::TextDisabled("guide: no vertex to guide here, or nothing learned yet");
+    return;
+  }
+  ImGui::TextUnformatted("first vertex: the guide (learned incident light) | the BSDF");
+  ImGui::TextDisabled("densities over the sphere, +z at the top; 3 decades of false colour");
+  const ImVec2 p = ImGui::GetCursorScreenPos();
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const auto draw = [&](const std::vector<float>& pdf, float x0) {
+    float top = 0.f;
+    for (const float v : pdf) top = std::max(top, v);
+    for (int j = 0; j < kH; ++j)
+      for (int i = 0; i < kW; ++i) {
+        const float v = pdf[size_t(j) * kW + i];
+        const float t = top > 0.f && v > 0.f ? std::clamp(std::log10(v / top) / 3.f + 1.f, 0.f, 1.f)
+                                             : 0.f;
+        const ImVec2 a(x0 + float(i) * kCell, p.y + float(j) * kCell);
+        dl->AddRectFilled(a, ImVec2(a.x + kCell, a.y + kCell),
+                          v > 0.f ? colour(falseColour(t)) : IM_COL32(40, 40, 40, 255));
+      }
+  };
+  draw(guidePdf_, p.x);
+  draw(bsdfPdf_, p.x + kW * kCell + 8.f);
+  ImGui::Dummy(ImVec2(2 * kW * kCell + 8.f, kH * kCell));
 }
 
 void Panel::drawLegend(const PanelView& v) {

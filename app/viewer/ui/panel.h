@@ -88,6 +88,8 @@ class Panel {
   void drawInspector(const PanelView& v);
   void drawLegend(const PanelView& v);
   void drawBadges(const PanelView& v);
+  /// Under --guiding: the guide's and the BSDF's densities at the pixel's first vertex.
+  void drawGuide(const RenderSession& session, int x, int y);
   /// Where the image is drawn (the panel may have been hidden meanwhile).
   static Rect imageRect(const PanelView& v);
 
@@ -95,6 +97,7 @@ class Panel {
   unsigned select_ = 0;  ///< Tab bits
   std::string referenceField_, sceneField_;
   SettingsEditor settingsEditor_;  ///< A's
+  std::vector<float> guidePdf_, bsdfPdf_;  ///< drawGuide's, their memory reused
 };
 
 }  // namespace paprsek::viewer

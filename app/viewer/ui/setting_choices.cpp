@@ -25,12 +25,14 @@ std::vector<const char*> settingChoices(const std::string& key) {
   if (key == "sampler") return names(kSamplerNames);
   if (key == "light-sampling") return names(kLightSamplingNames);
   if (key == "tree-importance") return names(kTreeImportanceNames);
+  if (key == "guiding") return names(kGuidingNames);
   return {};
 }
 
 bool settingMatters(const RenderSettings& s, const std::string& key) {
   if (key == "heuristic") return s.direct == DirectTechnique::Mis;
   if (key == "threshold") return s.survival == Survival::Threshold;
+  if (key == "guide-probability") return s.guiding != Guiding::Off;
   if (key == "sampler-spp") return s.sampler == SamplerType::ZSobol;
   if (key == "tree-importance")
     return s.lights == LightSelection::Tree || s.lights == LightSelection::Auto;
