@@ -350,7 +350,7 @@ void PathTracer::traceLearned(State& st, PathSampler& smp, PathSample& out, cons
   uint32_t guideLeaf = ~0u;
   if (lp.guide && !v.bsdf.isDelta()) {
     guideLeaf = lp.guide->leafOf(hit.p);
-    if (lp.guide->trained()) v.guide = &lp.guide->at(guideLeaf);
+    if (lp.guide->trained() && s_.guideProbability > 0.f) v.guide = &lp.guide->at(guideLeaf);
   }
   // The factor: learned where the cache knows the cell, else (the first iteration, or a
   // survival that does not learn) roulette by albedo. A delta vertex keeps its path (nothing

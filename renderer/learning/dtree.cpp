@@ -38,31 +38,29 @@ vec3 DTree::sample(vec2 u) const {
   uint32_t n = 0;
   for (;;) {
     const Node& node = nodes_[n];
-    const double s = node.sum();
-    if (!(s > 0.0)) break;  // nothing learned below here: uniform over this square
-    // u.x picks the half in u, then u.y the quadrant within it, each by its energy: a 2D warp
-    // that keeps the stratification of u.
-    const double left = double(node.energy[0]) + node.energy[2];
-    const double pLeft = left / s;
+    // u.x picks the half in u, then u.y the quadrant within it, each by its share: a 2D warp
+    // that keeps the stratification of u (a node without energy: uniform, shares 1/4).
+    const std::array<float, 4>& sc = node.scale;
+    const float pLeft = (sc[0] + sc[2]) * 0.25f;
     int qx;
     if (u.x < pLeft) {
       qx = 0;
-      u.x = float(u.x / pLeft);
+      u.x = u.x / pLeft;
     } else {
       qx = 1;
-      u.x = float((u.x - pLeft) / (1.0 - pLeft));
+      u.x = (u.x - pLeft) / (1.f - pLeft);
     }
-    const double a = node.energy[qx], b = node.energy[qx | 2];
-    const double pLow = a + b > 0.0 ? a / (a + b) : 0.5;
+    const float a = sc[qx], b = sc[qx | 2];
+    const float pLow = a + b > 0.f ? a / (a + b) : 0.5f;
     int qy;
     if (u.y < pLow) {
       qy = 0;
-      u.y = float(u.y / pLow);
+      u.y = u.y / pLow;
     } else {
       qy = 1;
-      u.y = float((u.y - pLow) / (1.0 - pLow));
+      u.y = (u.y - pLow) / (1.f - pLow);
     }
-    u = glm::min(u, vec2(0x1.fffffep-1f));
+    u = glm::clamp(u, vec2(0.f), vec2(0x1.fffffep-1f));
     const int q = qx | (qy << 1);
     size *= 0.5f;
     origin += vec2(float(qx), float(qy)) * size;
@@ -72,20 +70,16 @@ vec3 DTree::sample(vec2 u) const {
   return squareToDirection(origin + u * size);
 }
 
-float DTree::pdf(const vec3& d) const {
-  vec2 p = directionToSquare(d);
+float DTree::pdfSquare(vec2 p) const {
   float density = 1.f / (4.f * kPi);
   uint32_t n = 0;
   for (;;) {
     const Node& node = nodes_[n];
-    const double s = node.sum();
-    if (!(s > 0.0)) break;
     const int q = quadrant(p);
-    density *= float(4.0 * node.energy[q] / s);
-    if (!node.child[q] || density == 0.f) break;
+    density *= node.scale[q];
+    if (!node.child[q] || density == 0.f) return density;
     n = node.child[q];
   }
-  return density;
 }
 
 void DTree::record(const vec3& d, float weight) {
@@ -102,7 +96,7 @@ void DTree::record(const vec3& d, float weight) {
 
 DTree DTree::emptied() const {
   DTree t = *this;
-  for (Node& n : t.nodes_) n.energy = {};
+  for (Node& n : t.nodes_) n.energy = {};  // (the scales stay: it samples as this one)
   return t;
 }
 
@@ -161,7 +155,15 @@ DTree DTree::refined(float splitShare, int maxDepth) const {
   const double total = energy();
   if (!(total > 0.0)) return out;
   out.build(*this, 0, total, 0, 1, total, splitShare, maxDepth);
+  out.rescale();
   return out;
+}
+
+void DTree::rescale() {
+  for (Node& n : nodes_) {
+    const double s = n.sum();
+    for (int q = 0; q < 4; ++q) n.scale[q] = s > 0.0 ? float(4.0 * n.energy[q] / s) : 1.f;
+  }
 }
 
 }  // namespace paprsek::learning

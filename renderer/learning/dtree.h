@@ -30,10 +30,14 @@ class DTree {
   DTree();  ///< one leaf: uniform
 
   /// A direction drawn from the distribution with `u` in [0, 1)^2 (a sample of the unit
-  /// square: stratification carries over, as the map is continuous within each cell).
+  /// square: stratification carries over, as the map is continuous within each cell). The
+  /// distribution is the tree's as refined() made it (record() changes only what the next
+  /// refined() learns).
   vec3 sample(vec2 u) const;
   /// Solid-angle density of `d` (1 / 4 pi with no energy).
-  float pdf(const vec3& d) const;
+  float pdf(const vec3& d) const { return pdfSquare(directionToSquare(d)); }
+  /// The same for a direction given by its point of the square (directionToSquare).
+  float pdfSquare(vec2 p) const;
 
   /// Adds `weight` (>= 0; anything else is ignored) at direction `d`.
   void record(const vec3& d, float weight);
@@ -57,11 +61,15 @@ class DTree {
   struct Node {
     std::array<float, 4> energy{};    ///< per quadrant (x-major: bit 0 = upper u, bit 1 = upper v)
     std::array<uint32_t, 4> child{};  ///< 0: the quadrant is a leaf
+    /// 4 x each quadrant's share of the energy as refined() left it (1: no energy), the
+    /// factor by which the density of the square grows in that quadrant.
+    std::array<float, 4> scale{1.f, 1.f, 1.f, 1.f};
     double sum() const { return double(energy[0]) + energy[1] + energy[2] + energy[3]; }
   };
   static int quadrant(vec2& p);  // of p in the unit square, rescaling p into it
   void build(const DTree& from, uint32_t src, double srcScale, uint32_t dst, int depth,
              double total, float splitShare, int maxDepth);
+  void rescale();  // scale from energy, every node
 
   std::vector<Node> nodes_;
 };

@@ -1,5 +1,7 @@
 #include "learning/guide_cache.h"
 
+#include "learning/key_order.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -27,12 +29,12 @@ std::shared_ptr<const GuideState> GuideLearner::state() const {
 void GuideLearner::absorb(int tile, std::vector<GuideRecord>& records) {
   // Sorted by key, equal keys in sample order: the sums are the same whatever thread rendered
   // the tile.
-  std::vector<std::pair<uint64_t, uint32_t>> order(records.size());
-  for (size_t i = 0; i < records.size(); ++i)
-    order[i] = {(uint64_t(records[i].leaf) << 32) | records[i].cell, uint32_t(i)};
-  std::sort(order.begin(), order.end());
+  const auto keyOf = [&](uint32_t i) {
+    return (uint64_t(records[i].leaf) << 32) | records[i].cell;
+  };
   std::vector<std::pair<uint64_t, Acc>> pass;
-  for (const auto& [key, i] : order) {
+  for (const uint32_t i : orderByKey(records.size(), keyOf, 48)) {
+    const uint64_t key = keyOf(i);
     const float w = records[i].weight;
     if (!(w >= 0.f) || !std::isfinite(w)) continue;  // a zero still counts as a sample
     if (pass.empty() || pass.back().first != key) pass.emplace_back(key, Acc{});

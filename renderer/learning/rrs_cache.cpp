@@ -1,5 +1,7 @@
 #include "learning/rrs_cache.h"
 
+#include "learning/key_order.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -89,21 +91,11 @@ std::shared_ptr<const RrsState> RrsLearner::state() const {
 }
 
 void RrsLearner::absorb(int tile, RrsTraining& t) {
-  // Sorted by key, equal keys in sample order (stable): the sums below are then the same
-  // whatever thread rendered the tile.
-  // (A two-pass LSD radix sort of the keys: stable, and linear in the records.)
+  // Sorted by key, equal keys in sample order: the sums below are then the same whatever
+  // thread rendered the tile.
   const std::vector<RrsRecord>& in = t.records;
-  std::vector<uint32_t> order(in.size()), tmp(in.size());
-  for (size_t i = 0; i < in.size(); ++i) tmp[i] = uint32_t(i);
-  for (int shift = 0; shift < 32; shift += 16) {
-    std::vector<uint32_t> count(65537, 0);
-    for (const uint32_t i : tmp) ++count[((in[i].key >> shift) & 0xffffu) + 1];
-    for (size_t b = 1; b < count.size(); ++b) count[b] += count[b - 1];
-    for (const uint32_t i : tmp) order[count[(in[i].key >> shift) & 0xffffu]++] = i;
-    std::swap(order, tmp);
-  }
   KeyedSums pass;
-  for (const uint32_t i : tmp) {
+  for (const uint32_t i : orderByKey(in.size(), [&](uint32_t i) { return in[i].key; }, 32)) {
     const RrsRecord& r = in[i];
     if (pass.empty() || pass.back().first != r.key) pass.emplace_back(r.key, Sums{});
     Sums& s = pass.back().second;
