@@ -23,6 +23,11 @@ inline bool isBlack(const vec3& c) { return c.x == 0.f && c.y == 0.f && c.z == 0
 inline bool isFinite(const vec3& c) {
   return std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z);
 }
+/// a / b per component, 0 where b is not positive.
+inline vec3 divideWherePositive(const vec3& a, const vec3& b) {
+  return vec3(b.x > 0.f ? a.x / b.x : 0.f, b.y > 0.f ? a.y / b.y : 0.f,
+              b.z > 0.f ? a.z / b.z : 0.f);
+}
 inline float safeSqrt(float x) { return std::sqrt(std::max(0.f, x)); }
 inline float sqr(float x) { return x * x; }
 

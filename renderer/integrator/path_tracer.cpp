@@ -394,20 +394,15 @@ void PathTracer::traceLearned(State& st, PathSampler& smp, PathSample& out, cons
     const bool guided = alive && lp.guideTraining && guideLeaf != ~0u && !branch.prevDelta;
     if (alive) traceLearned(branch, s, out, lp, childBudget, firstBranch && c == 0, nullptr);
     if (guided && pdf > 0.f) {
-      const vec3 d = out.L - L0;
-      const vec3 li(betaAfter.x > 0.f ? d.x / betaAfter.x : 0.f,
-                    betaAfter.y > 0.f ? d.y / betaAfter.y : 0.f,
-                    betaAfter.z > 0.f ? d.z / betaAfter.z : 0.f);
+      const vec3 li = divideWherePositive(out.L - L0, betaAfter);
       lp.guideTraining->push_back(
           {guideLeaf, lp.guide->at(guideLeaf).leafCell(wi), luminance(li) / pdf});
     }
     if (lp.training && key != ~0u) {
       // Lr: the light this continuation brought back, before the path's throughput and the
       // 1 / n (so that it estimates the same whatever n was).
-      const vec3 d = (out.L - L0) * n;
-      const vec3 lr(beta.x > 0.f ? d.x / beta.x : 0.f, beta.y > 0.f ? d.y / beta.y : 0.f,
-                    beta.z > 0.f ? d.z / beta.z : 0.f);
-      lp.training->records.push_back({key, float(out.rays - rays0), lr});
+      lp.training->records.push_back(
+          {key, float(out.rays - rays0), divideWherePositive((out.L - L0) * n, beta)});
     }
   }
 }
@@ -467,16 +462,21 @@ void PathTracer::LiLearnedBlock(const Ray* rays, PathSampler* smp, const Learned
   }
 }
 
+bool PathTracer::firstVertex(const Ray& ray, Hit& hit, Vertex& v) const {
+  if (!scene_.intersect(ray, hit)) return false;
+  // arrive() as for a camera ray, into scratch state: its shading, frame and BSDF.
+  State st;
+  start(st, ray, selector_.picker(false));
+  PathSampler smp;  // not drawn from: arrive() only prepares points of low-discrepancy samplers
+  PathSample scratch;
+  return arrive(st, &hit, smp, scratch, v, false) && !v.bsdf.isDelta();
+}
+
 float PathTracer::firstVertexFactor(const Ray& ray, const learning::RrsState& state,
                                     const vec3& pixelEstimate) const {
-  constexpr float kNone = std::numeric_limits<float>::quiet_NaN();
   Hit hit;
-  if (!scene_.intersect(ray, hit)) return kNone;
-  const bool front = glm::dot(hit.ng, -ray.d) >= 0.f;
-  const Bsdf bsdf(scene_.needsShading(hit.material) ? scene_.shade(hit, front).bsdf
-                                                    : scene_.materialBsdf(hit.material));
-  if (bsdf.isBlack() || bsdf.isDelta()) return kNone;
-  if (!state.trained()) return kNone;
+  Vertex v;
+  if (!state.trained() || !firstVertex(ray, hit, v)) return std::numeric_limits<float>::quiet_NaN();
   uint32_t key;
   const learning::RrsCell& cell = state.lookup(hit.p, ray.d, key);
   return learning::clampFactor(
@@ -491,21 +491,8 @@ bool PathTracer::firstVertexDistributions(const Ray& ray, const learning::GuideS
   guidePdf.clear();
   bsdfPdf.clear();
   Hit hit;
-  if (!guide.trained() || w < 1 || h < 1 || !scene_.intersect(ray, hit)) return false;
-  const vec3 woWorld = -ray.d;
-  const bool front = glm::dot(hit.ng, woWorld) >= 0.f;
-  std::optional<SurfaceShading> shading;
-  if (scene_.needsShading(hit.material)) shading = scene_.shade(hit, front);
-  const Bsdf bsdf(shading ? shading->bsdf : scene_.materialBsdf(hit.material));
-  if (bsdf.isBlack() || bsdf.isDelta()) return false;
-  vec3 ns = shading ? shading->ns : hit.ns, ng = hit.ng;
-  if (!front) ng = -ng, ns = -ns;
-  Frame frame(ns);
-  vec3 wo = frame.toLocal(woWorld);
-  if (wo.z <= 0.f) {
-    frame = Frame(ng);
-    wo = frame.toLocal(woWorld);
-  }
+  Vertex v;
+  if (!guide.trained() || w < 1 || h < 1 || !firstVertex(ray, hit, v)) return false;
   const learning::DTree& tree = guide.at(guide.leafOf(hit.p));
   guidePdf.resize(size_t(w) * h);
   bsdfPdf.resize(size_t(w) * h);
@@ -516,7 +503,7 @@ bool PathTracer::firstVertexDistributions(const Ray& ray, const learning::GuideS
       const vec3 d(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
                    std::cos(theta));
       guidePdf[size_t(y) * w + x] = tree.pdf(d);
-      bsdfPdf[size_t(y) * w + x] = bsdf.pdf(wo, frame.toLocal(d));
+      bsdfPdf[size_t(y) * w + x] = v.bsdf.pdf(v.wo, v.frame.toLocal(d));
     }
   return true;
 }

@@ -126,6 +126,9 @@ class PathTracer {
   void traceLearned(State& st, PathSampler& smp, PathSample& out, const LearnedPath& lp,
                     int budget, bool firstBranch, const Hit* firstHit) const;
   static inline const Hit kEscaped{};
+  /// The first vertex along a camera ray as arrive() sets it up (false: no hit, or a black
+  /// or delta surface): for the viewer's probes of the learned caches.
+  bool firstVertex(const Ray& ray, Hit& hit, Vertex& v) const;
   static void resolve(const PendingShadow& p, bool blocked, PathSample& out);
 
   const Scene& scene_;
