@@ -129,7 +129,11 @@ settings (any command that renders; the scene file's "render" object sets defaul
                           roulette and splitting from the render (docs/estimator.md)
   --guiding off|sd-tree   path guiding: directions also drawn from a distribution of the
                           incident light learned per region (default off; docs/estimator.md)
-  --guide-probability X   share of the directions drawn from the guide (default 0.5, <= 0.95)
+  --guide-probability X   share of the directions drawn from the guide (default 0.5, <= 0.95);
+                          under --guide-mix learned, until a region has learned its own
+  --guide-mix learned|fixed
+                          the guide's share learned per region from the render (default
+                          learned) or --guide-probability everywhere
   --max-depth N           bounces; a safety cap for the unbiased strategies (default 64)
   --rr-start N            first vertex where roulette may end a path (default 3;
                           the lecture plays it from the first hit: 1)

@@ -102,6 +102,7 @@ std::vector<SettingField> describe(const RenderSettings& s) {
       {"tree-importance", name(s.treeImportance)},
       {"guiding", name(s.guiding)},
       {"guide-probability", formatShortest(s.guideProbability)},
+      {"guide-mix", name(s.guideMix)},
       {"sampler-spp", std::to_string(s.samplerSpp)},
       {"max-depth", std::to_string(s.maxDepth)},
       {"rr-start", std::to_string(s.rrStartDepth)},
@@ -133,6 +134,7 @@ std::string setField(RenderSettings& s, std::string_view key, std::string_view v
   if (key == "guiding") return setEnum(s.guiding, value, kGuidingNames);
   // Below 1: where the guide has learned nothing of a direction the BSDF must still reach it.
   if (key == "guide-probability") return setNumber(s.guideProbability, value, 0.f, 0.95f);
+  if (key == "guide-mix") return setEnum(s.guideMix, value, kGuideMixNames);
   if (key == "sampler-spp") return setNumber(s.samplerSpp, value, 0, 1 << 30);
   if (key == "max-depth") return setNumber(s.maxDepth, value, 1, 100000);
   if (key == "rr-start") return setNumber(s.rrStartDepth, value, 1, 100000);

@@ -96,6 +96,14 @@ inline constexpr std::array kTreeImportanceNames = {"bsdf", "cosine"};
 enum class Guiding : uint8_t { Off, SdTree };
 inline constexpr std::array kGuidingNames = {"off", "sd-tree"};
 
+/// How guiding splits the directions between the BSDF and the guide:
+///  learned  per spatial leaf, the share whose estimates would have had the least second
+///           moment in the last iteration (learning/guide_cache.h), `guideProbability` the
+///           guide's share until a leaf has learned its own;
+///  fixed    `guideProbability` everywhere.
+enum class GuideMix : uint8_t { Learned, Fixed };
+inline constexpr std::array kGuideMixNames = {"learned", "fixed"};
+
 /// The bundle of settings a render starts from (`--estimator`; explicit settings refine it):
 ///  best     the commands' defaults, each chosen by measurement at equal time on every
 ///           committed scene (docs/measurements/defaults.md): Owen-scrambled Sobol' samples,
@@ -124,6 +132,7 @@ struct RenderSettings {
   TreeImportance treeImportance = TreeImportance::Cosine;
   Guiding guiding = Guiding::Off;
   float guideProbability = 0.5f;  ///< share of the directions drawn from the guide
+  GuideMix guideMix = GuideMix::Learned;
   int maxDepth = 64;        ///< scattering vertices per path; the whole path for `max-depth`
   int rrStartDepth = 1;     ///< first vertex (1 = first hit) at which roulette may end a path
   float threshold = 0.01f;  ///< throughput cut-off of the `threshold` strategy
@@ -176,6 +185,7 @@ inline const char* name(LightSampling v) { return enumName(v, kLightSamplingName
 inline const char* name(TreeImportance v) { return enumName(v, kTreeImportanceNames); }
 inline const char* name(Estimator v) { return enumName(v, kEstimatorNames); }
 inline const char* name(Guiding v) { return enumName(v, kGuidingNames); }
+inline const char* name(GuideMix v) { return enumName(v, kGuideMixNames); }
 
 /// Sets the fields of bundle `e` (and s.estimator); the others are left as they are.
 /// (setField("estimator", ...) sets the label alone, so fields read back in any order restore

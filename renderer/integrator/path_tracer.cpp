@@ -57,7 +57,43 @@ struct PathTracer::State {
   float prevPdfBsdf = 0.f;  // q * p_bsdf: the density of the path actually continuing there
   bool prevDelta = true;    // the camera, or a delta lobe: no light sample competed
   LightPicker prevPicker;
+  // `--guiding` on the iterative path: the iteration's guide and where its training goes.
+  const learning::GuideState* guide = nullptr;
+  GuideTrail* trail = nullptr;
+  // The last continuation's direction: its densities under the BSDF, the guide (0 where none
+  // was consulted) and the mixture it was drawn from, and f |cos| / mixture.
+  float lastPdfBsdf = 0.f, lastPdfGuide = 0.f, lastPdfMix = 0.f;
+  vec3 lastWeight{0.f};
 };
+
+// The training of the guide along one path traced iteratively: an entry per continuation from
+// a guided vertex, whose radiance is what the path gathers after it (from the moment the
+// continuation's ray arrives: every earlier shadow ray is resolved by then).
+struct PathTracer::GuideTrail {
+  struct Entry {
+    uint32_t leaf, cell;
+    float pdfBsdf, pdfGuide, pdfMix;
+    vec3 beta, betaAfter, weight, L0;
+  };
+  std::vector<Entry> entries;
+  bool open = false;
+  void arrived(const vec3& L) {
+    if (open) entries.back().L0 = L;
+    open = false;
+  }
+};
+
+namespace {
+
+// What one continuation teaches the guide, `li` the radiance that came back along it.
+learning::GuideRecord guideRecord(uint32_t leaf, uint32_t cell, const vec3& li, const vec3& beta,
+                                  const vec3& weight, float pdfBsdf, float pdfGuide,
+                                  float pdfMix) {
+  const float e = luminance(beta * weight * li);
+  return {leaf, cell, luminance(li) / pdfMix, e * e, pdfBsdf, pdfGuide, pdfMix};
+}
+
+}  // namespace
 
 // A light sample waiting for its shadow ray: `contribution` counts if the ray is not blocked.
 struct PathTracer::PendingShadow {
@@ -85,6 +121,7 @@ struct PathTracer::Vertex {
   ReceiverLobe lobe;
   LightPicker picker;
   const learning::DTree* guide = nullptr;  ///< `--guiding`, where it has learned: its tree here
+  float bsdfShare = 1.f;                    ///< and the share of the directions the BSDF draws
 };
 
 bool PathTracer::arrive(State& st, const Hit* hitPtr, PathSampler& smp, PathSample& out,
@@ -207,7 +244,7 @@ bool PathTracer::scatter(State& st, const Vertex& v, PathSampler& smp, PathSampl
   const bool transmits = v.transmits;
   const LightPicker& picker = v.picker;
   const vec3& beta = st.beta;
-  const float bsdfShare = 1.f - s_.guideProbability;
+  const float bsdfShare = v.bsdfShare;
 
   // Light sampling (next-event estimation).
   if (half != Half::Bsdf && !bsdf.isDelta() && selector_.anySampled()) {
@@ -259,12 +296,19 @@ bool PathTracer::scatter(State& st, const Vertex& v, PathSampler& smp, PathSampl
 
   if (half == Half::Light) return false;
   // BSDF sampling: the same ray gathers direct light and continues the path.
-  const vec2 ub = smp.get2D(dims::bsdf(depth));
+  vec2 ub = smp.get2D(dims::bsdf(depth));
   std::optional<BsdfSample> bs;
+  float pdfB = 0.f, pdfG = 0.f;
+  // Guided, the technique is chosen by the sample's first coordinate, which is then stretched
+  // back over [0, 1): each technique's samples keep the stratification of the whole set (a
+  // number of its own would leave each a random subset of it).
+  constexpr float kBelowOne = 0x1.fffffep-1f;
   if (!v.guide) {
     bs = bsdf.needsLobeNumber() ? bsdf.sample(wo, ub, smp.get1D(dims::bsdfLobe(depth)))
                                 : bsdf.sample(wo, ub);
-  } else if (smp.get1D(dims::guideSelect(depth)) < bsdfShare) {
+    if (bs) pdfB = bs->pdf;
+  } else if (ub.x < bsdfShare) {
+    ub.x = std::min(ub.x / bsdfShare, kBelowOne);
     // Guided, from the BSDF: one-sample MIS, the density the mixture's. A delta lobe (which
     // the guide never reaches) is chosen with the BSDF's probability times bsdfShare.
     bs = bsdf.needsLobeNumber() ? bsdf.sample(wo, ub, smp.get1D(dims::bsdfLobe(depth)))
@@ -272,17 +316,21 @@ bool PathTracer::scatter(State& st, const Vertex& v, PathSampler& smp, PathSampl
     if (bs && bs->delta) {
       bs->weight /= bsdfShare;
     } else if (bs) {
-      const float mix = bsdfShare * bs->pdf +
-                        (1.f - bsdfShare) * v.guide->pdf(frame.toWorld(bs->wi));
+      pdfB = bs->pdf;
+      pdfG = v.guide->pdf(frame.toWorld(bs->wi));
+      const float mix = bsdfShare * pdfB + (1.f - bsdfShare) * pdfG;
       bs->weight *= bs->pdf / mix;
       bs->pdf = mix;
     }
   } else {
     // Guided, from the guide.
+    ub.x = std::min((ub.x - bsdfShare) / (1.f - bsdfShare), kBelowOne);
     const vec3 w = v.guide->sample(ub);
     const vec3 wiLocal = frame.toLocal(w);
     const vec3 f = bsdf.eval(wo, wiLocal);
-    const float mix = bsdfShare * bsdf.pdf(wo, wiLocal) + (1.f - bsdfShare) * v.guide->pdf(w);
+    pdfB = bsdf.pdf(wo, wiLocal);
+    pdfG = v.guide->pdf(w);
+    const float mix = bsdfShare * pdfB + (1.f - bsdfShare) * pdfG;
     if (!isBlack(f) && mix > 0.f) bs = BsdfSample{wiLocal, f * std::abs(wiLocal.z) / mix, mix, false};
   }
   if (!bs) return false;
@@ -297,6 +345,10 @@ bool PathTracer::scatter(State& st, const Vertex& v, PathSampler& smp, PathSampl
   if (!(q > 0.f) || (learnedQ <= 0.f && q < 1.f && smp.get1D(dims::roulette(depth)) >= q))
     return false;
   st.beta *= bs->weight / q;
+  st.lastPdfBsdf = pdfB;
+  st.lastPdfGuide = pdfG;
+  st.lastPdfMix = bs->pdf;
+  st.lastWeight = bs->weight;
 
   st.prevP = v.p;
   st.prevN = v.pickN;
@@ -310,13 +362,37 @@ bool PathTracer::scatter(State& st, const Vertex& v, PathSampler& smp, PathSampl
   return true;
 }
 
+uint32_t PathTracer::attachGuide(const learning::GuideState& guide, Vertex& v,
+                                 const vec3& p) const {
+  if (v.bsdf.isDelta()) return ~0u;
+  const uint32_t leaf = guide.leafOf(p);
+  if (guide.trained()) {
+    v.bsdfShare = guide.share(leaf);
+    // A leaf whose BSDF draws everything still reads the guide's density under a learned
+    // mix: what the share would have cost is how it learns to change.
+    if (v.bsdfShare < 1.f || s_.guideMix == GuideMix::Learned) v.guide = &guide.at(leaf);
+  }
+  return leaf;
+}
+
 template <typename ShadowSink>
 bool PathTracer::vertex(State& st, const Hit* hit, PathSampler& smp, PathSample& out,
                         ShadowSink&& shadow) const {
+  if (st.trail) st.trail->arrived(out.L);
   Vertex v;
   if (!arrive(st, hit, smp, out, v, !isBiased(s_.survival) && st.depth >= s_.rrStartDepth))
     return false;
-  return scatter(st, v, smp, out, shadow, Half::Both, 0.f);
+  if (!st.guide) return scatter(st, v, smp, out, shadow, Half::Both, 0.f);
+  const uint32_t leaf = attachGuide(*st.guide, v, hit->p);
+  const vec3 beta = st.beta;
+  if (!scatter(st, v, smp, out, shadow, Half::Both, 0.f)) return false;
+  if (st.trail && leaf != ~0u && !st.prevDelta && st.lastPdfMix > 0.f) {
+    st.trail->entries.push_back({leaf, st.guide->at(leaf).leafCell(st.ray.d), st.lastPdfBsdf,
+                                 st.lastPdfGuide, st.lastPdfMix, beta, st.beta, st.lastWeight,
+                                 vec3(0.f)});
+    st.trail->open = true;
+  }
+  return true;
 }
 
 void PathTracer::trace(State& st, PathSampler& smp, PathSample& out) const {
@@ -347,11 +423,7 @@ void PathTracer::traceLearned(State& st, PathSampler& smp, PathSample& out, cons
   const int depth = st.depth;
 
   // The guide's tree here, once it has learned (and the leaf it learns into).
-  uint32_t guideLeaf = ~0u;
-  if (lp.guide && !v.bsdf.isDelta()) {
-    guideLeaf = lp.guide->leafOf(hit.p);
-    if (lp.guide->trained() && s_.guideProbability > 0.f) v.guide = &lp.guide->at(guideLeaf);
-  }
+  const uint32_t guideLeaf = lp.guide ? attachGuide(*lp.guide, v, hit.p) : ~0u;
   // The factor: learned where the cache knows the cell, else (the first iteration, or a
   // survival that does not learn) roulette by albedo. A delta vertex keeps its path (nothing
   // competes with its one direction).
@@ -389,14 +461,14 @@ void PathTracer::traceLearned(State& st, PathSampler& smp, PathSample& out, cons
     const bool alive = scatter(branch, v, s, out, traceNow, Half::Bsdf, n);
     // What the guide learns from this continuation: its direction and density, and the
     // throughput that what comes back along it will carry.
-    const vec3 wi = branch.ray.d, betaAfter = branch.beta;
-    const float pdf = branch.prevPdfBsdf / n;
+    const vec3 wi = branch.ray.d, betaAfter = branch.beta, weight = branch.lastWeight;
+    const float pdfB = branch.lastPdfBsdf, pdfG = branch.lastPdfGuide, pdf = branch.lastPdfMix;
     const bool guided = alive && lp.guideTraining && guideLeaf != ~0u && !branch.prevDelta;
     if (alive) traceLearned(branch, s, out, lp, childBudget, firstBranch && c == 0, nullptr);
     if (guided && pdf > 0.f) {
       const vec3 li = divideWherePositive(out.L - L0, betaAfter);
-      lp.guideTraining->push_back(
-          {guideLeaf, lp.guide->at(guideLeaf).leafCell(wi), luminance(li) / pdf});
+      lp.guideTraining->push_back(guideRecord(guideLeaf, lp.guide->at(guideLeaf).leafCell(wi),
+                                              li, beta, weight, pdfB, pdfG, pdf));
     }
     if (lp.training && key != ~0u) {
       // Lr: the light this continuation brought back, before the path's throughput and the
@@ -427,12 +499,40 @@ void addPixelSums(const LearnedPath& lp, const PathSample& out) {
 
 }  // namespace
 
+PathTracer::GuideTrail* PathTracer::guideTrails() {
+  static thread_local GuideTrail trails[kBlockLanes];
+  return trails;
+}
+
+void PathTracer::followGuide(State& st, const LearnedPath& lp, GuideTrail& trail) {
+  st.guide = lp.guide;
+  trail.entries.clear();
+  trail.open = false;
+  st.trail = lp.guide && lp.guideTraining ? &trail : nullptr;
+}
+
+void PathTracer::teachGuide(const State& st, const LearnedPath& lp, const PathSample& out) {
+  if (!st.trail) return;
+  for (const GuideTrail::Entry& e : st.trail->entries) {
+    if (&e == &st.trail->entries.back() && st.trail->open) break;  // (never arrived)
+    lp.guideTraining->push_back(guideRecord(e.leaf, e.cell,
+                                            divideWherePositive(out.L - e.L0, e.betaAfter),
+                                            e.beta, e.weight, e.pdfBsdf, e.pdfGuide, e.pdfMix));
+  }
+}
+
 PathSample PathTracer::LiLearned(Ray ray, PathSampler& smp, const LearnedPath& lp) const {
   PathSample out;
   State st;
   start(st, ray, selector_.picker(false));
   if (!learnsInIterations(s_)) {
     trace(st, smp, out);
+    return out;
+  }
+  if (!isLearned(s_.survival)) {  // guiding alone: the path traced as always
+    followGuide(st, lp, guideTrails()[0]);
+    trace(st, smp, out);
+    teachGuide(st, lp, out);
     return out;
   }
   traceLearned(st, smp, out, lp, learning::kMaxPaths, true, nullptr);
@@ -445,6 +545,10 @@ void PathTracer::LiLearnedBlock(const Ray* rays, PathSampler* smp, const Learned
   n = std::min(n, kBlockLanes);
   if (!packets_ || !learnsInIterations(s_)) {
     for (int i = 0; i < n; ++i) out[i] = LiLearned(rays[i], smp[i], lp[i]);
+    return;
+  }
+  if (!isLearned(s_.survival)) {  // guiding alone: the packets of LiBlock
+    liPackets(rays, smp, n, out, lp);
     return;
   }
   Hit hits[kBlockLanes];
@@ -538,6 +642,11 @@ void PathTracer::LiBlock(const Ray* rays, PathSampler* smp, int n, PathSample* o
     for (int i = 0; i < n; ++i) out[i] = Li(rays[i], smp[i]);
     return;
   }
+  liPackets(rays, smp, n, out, nullptr);
+}
+
+void PathTracer::liPackets(const Ray* rays, PathSampler* smp, int n, PathSample* out,
+                           const LearnedPath* lp) const {
   // States and samples filled in place: assigned whole from temporaries they cost partial-store
   // forwarding stalls, measured 25 % of this function before.
   State st[kBlockLanes];
@@ -548,6 +657,7 @@ void PathTracer::LiBlock(const Ray* rays, PathSampler* smp, int n, PathSample* o
     out[i].clear();
     out[i].rays = 1;
     start(st[i], rays[i], cameraPicker);
+    if (lp) followGuide(st[i], lp[i], guideTrails()[i]);
   }
   scene_.intersect16(rays, n, hits, found);
 
@@ -577,8 +687,10 @@ void PathTracer::LiBlock(const Ray* rays, PathSampler* smp, int n, PathSample* o
   if (queued) flush();
 
   // The rest of each path, alone: its rays are incoherent, packets would not pay.
-  for (int i = 0; i < n; ++i)
+  for (int i = 0; i < n; ++i) {
     if (alive[i]) trace(st[i], smp[i], out[i]);
+    if (lp) teachGuide(st[i], lp[i], out[i]);
+  }
 }
 
 }  // namespace paprsek

@@ -94,6 +94,20 @@ class PathTracer {
   struct State;
   struct PendingShadow;
   struct Vertex;
+  struct GuideTrail;
+  /// LiBlock's packets; with `lp` (guiding under a survival that does not learn), each lane
+  /// guided by lp[i].guide and teaching lp[i].guideTraining.
+  void liPackets(const Ray* rays, PathSampler* smp, int n, PathSample* out,
+                 const LearnedPath* lp) const;
+  /// The calling thread's trails, one per lane.
+  static GuideTrail* guideTrails();
+  /// Sets `st` up to sample with lp's guide and record into `trail` (if lp trains one), and
+  /// after the path ended, hands what it recorded to lp.guideTraining.
+  static void followGuide(State& st, const LearnedPath& lp, GuideTrail& trail);
+  static void teachGuide(const State& st, const LearnedPath& lp, const PathSample& out);
+  /// The guide's tree and share at a vertex at `p` (none at a delta BSDF or before it has
+  /// learned); returns the leaf it learns into (~0u: none).
+  uint32_t attachGuide(const learning::GuideState& guide, Vertex& v, const vec3& p) const;
   /// Sets up a default-constructed `st` for a path leaving the camera along `ray`, in place
   /// (assigning a State from a temporary costs partial-store forwarding stalls). `cameraPicker`
   /// is selector_.picker(false), fetched once by the caller.

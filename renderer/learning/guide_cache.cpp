@@ -4,20 +4,43 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace paprsek::learning {
 
+void ShareSums::add(const GuideRecord& r) {
+  samples += 1;
+  if (!(r.e2 > 0.f) || !std::isfinite(r.e2) || !(r.pdfMix > 0.f) || !std::isfinite(r.pdfMix))
+    return;  // a zero contributes nothing whatever the share; bad data nothing at all
+  for (size_t j = 0; j < kShareGrid.size(); ++j) {
+    const double a = kShareGrid[j];
+    const double q = a * double(r.pdfBsdf) + (1.0 - a) * double(r.pdfGuide);
+    // A share under which the direction could not be drawn, yet it carried light: that
+    // share would miss it (an infinite moment).
+    moment[j] += q > 0.0 ? double(r.e2) * r.pdfMix / q : std::numeric_limits<double>::infinity();
+  }
+}
+
+float ShareSums::best() const {
+  size_t b = kShareGrid.size() - 1;
+  for (size_t j = kShareGrid.size() - 1; j-- > 0;)
+    if (moment[j] < moment[b]) b = j;
+  return kShareGrid[b];
+}
+
 size_t GuideState::bytes() const {
-  size_t b = sizeof(*this) + tree.nodeCount() * 12;
+  size_t b = sizeof(*this) + tree.nodeCount() * 12 + bsdfShare.capacity() * sizeof(float);
   for (const DTree& t : trees) b += sizeof(DTree) + t.bytes();
   return b;
 }
 
-GuideLearner::GuideLearner(const vec3& lo, const vec3& hi, int tileCount)
-    : tiles_(size_t(tileCount)) {
+GuideLearner::GuideLearner(const vec3& lo, const vec3& hi, int tileCount, float bsdfShare,
+                           bool learnShare)
+    : tiles_(size_t(tileCount)), initialShare_(bsdfShare), learnShare_(learnShare) {
   auto s = std::make_shared<GuideState>();
   s->tree = SpatialTree(lo, hi);
   s->trees.assign(1, DTree());
+  s->bsdfShare.assign(1, bsdfShare);
   state_ = std::move(s);
 }
 
@@ -33,8 +56,14 @@ void GuideLearner::absorb(int tile, std::vector<GuideRecord>& records) {
     return (uint64_t(records[i].leaf) << 32) | records[i].cell;
   };
   std::vector<std::pair<uint64_t, Acc>> pass;
+  std::vector<std::pair<uint32_t, ShareSums>> passShares;
   for (const uint32_t i : orderByKey(records.size(), keyOf, 48)) {
     const uint64_t key = keyOf(i);
+    if (learnShare_) {
+      if (passShares.empty() || passShares.back().first != records[i].leaf)
+        passShares.emplace_back(records[i].leaf, ShareSums{});
+      passShares.back().second.add(records[i]);
+    }
     const float w = records[i].weight;
     if (!(w >= 0.f) || !std::isfinite(w)) continue;  // a zero still counts as a sample
     if (pass.empty() || pass.back().first != key) pass.emplace_back(key, Acc{});
@@ -57,6 +86,21 @@ void GuideLearner::absorb(int tile, std::vector<GuideRecord>& records) {
     } else
       t.sums.push_back(e);
   }
+  if (passShares.empty()) return;
+  std::vector<std::pair<uint32_t, ShareSums>> mergedShares;
+  mergedShares.reserve(t.shares.size() + passShares.size());
+  std::merge(t.shares.begin(), t.shares.end(), passShares.begin(), passShares.end(),
+             std::back_inserter(mergedShares),
+             [](const auto& a, const auto& b) { return a.first < b.first; });
+  t.shares.clear();
+  for (const auto& e : mergedShares) {
+    if (!t.shares.empty() && t.shares.back().first == e.first) {
+      ShareSums& to = t.shares.back().second;
+      for (size_t j = 0; j < kShareGrid.size(); ++j) to.moment[j] += e.second.moment[j];
+      to.samples += e.second.samples;
+    } else
+      t.shares.push_back(e);
+  }
 }
 
 void GuideLearner::rebuild() {
@@ -66,8 +110,17 @@ void GuideLearner::rebuild() {
   recording.reserve(prev->trees.size());
   for (const DTree& t : prev->trees) recording.push_back(t.emptied());
   std::vector<double> samples(prev->tree.nodeCount(), 0.0);
+  std::vector<ShareSums> shares(learnShare_ ? prev->tree.nodeCount() : 0);
   for (Tile& t : tiles_) {
     std::lock_guard lock(t.mutex);
+    for (const auto& [leaf, sums] : t.shares) {
+      if (leaf >= shares.size()) continue;
+      ShareSums& to = shares[leaf];
+      for (size_t j = 0; j < kShareGrid.size(); ++j) to.moment[j] += sums.moment[j];
+      to.samples += sums.samples;
+    }
+    t.shares.clear();
+    t.shares.shrink_to_fit();
     for (const auto& [key, acc] : t.sums) {
       const uint32_t leaf = uint32_t(key >> 32);
       if (leaf >= recording.size()) continue;
@@ -81,8 +134,14 @@ void GuideLearner::rebuild() {
   next->iteration = prev->iteration + 1;
   next->tree = prev->tree;
   next->trees.resize(prev->trees.size());
+  next->bsdfShare = prev->bsdfShare;
   for (size_t n = 0; n < recording.size(); ++n) {
     if (!prev->tree.isLeaf(uint32_t(n))) continue;
+    // The share that would have made this iteration's estimates the least noisy, judged
+    // with the guide it sampled (the first trained iteration keeps the initial share: the
+    // untrained guide is not the one the next iteration samples).
+    if (learnShare_ && prev->trained() && shares[n].samples >= kShareMinSamples)
+      next->bsdfShare[n] = shares[n].best();
     recording[n].sumUp();
     // A leaf that learned nothing this time keeps what it knew.
     next->trees[n] = recording[n].energy() > 0 ? recording[n].refined() : prev->trees[n];
@@ -91,8 +150,11 @@ void GuideLearner::rebuild() {
   const size_t before = next->tree.nodeCount();
   next->tree.refine(samples, kGuideSplitSamples, kGuideMaxNodes, 20);
   next->trees.resize(next->tree.nodeCount());
-  for (size_t n = before; n < next->tree.nodeCount(); ++n)
+  next->bsdfShare.resize(next->tree.nodeCount());
+  for (size_t n = before; n < next->tree.nodeCount(); ++n) {
     next->trees[n] = next->trees[next->tree.parent(uint32_t(n))];
+    next->bsdfShare[n] = next->bsdfShare[next->tree.parent(uint32_t(n))];
+  }
   std::lock_guard lock(stateMutex_);
   state_ = std::move(next);
 }

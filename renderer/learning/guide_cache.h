@@ -14,6 +14,7 @@
 // The guide of iteration k is learned from iteration k - 1 alone; iteration 0 has none.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -28,11 +29,33 @@ inline constexpr double kGuideSplitSamples = 8000;
 inline constexpr size_t kGuideMaxNodes = 1u << 14;
 
 /// One continuation's training sample: the spatial leaf, the cell of that leaf's tree the
-/// direction falls in, and luminance(Li) / pdf.
+/// direction falls in, and luminance(Li) / pdf; for the learned share of the BSDF, the
+/// sample's squared contribution `e2` (beta f |cos| Li / mix, luminance, squared) and the
+/// densities of its direction under the BSDF, the guide and the mixture it was drawn from.
 struct GuideRecord {
   uint32_t leaf;
   uint32_t cell;
   float weight;
+  float e2 = 0.f;
+  float pdfBsdf = 0.f, pdfGuide = 0.f, pdfMix = 0.f;
+};
+
+/// The shares of the BSDF among which `--guide-mix learned` picks, per leaf (the smallest is
+/// 1 - the largest guide probability the setting allows).
+inline constexpr std::array<float, 11> kShareGrid = {0.05f, 0.1f, 0.2f, 0.3f, 0.4f, 0.5f,
+                                                     0.6f,  0.7f, 0.8f, 0.9f, 1.f};
+/// Samples a leaf needs in an iteration before its share is learned from them.
+inline constexpr double kShareMinSamples = 256;
+
+/// The estimated second moment, per candidate share a, of a vertex's one-sample MIS estimate
+/// at a leaf: sum over samples of e2 x mix / (a p_bsdf + (1 - a) p_guide), i.e. E[F^2 / q_a]
+/// from samples drawn from the mixture it rendered with (importance-weighted).
+struct ShareSums {
+  std::array<double, kShareGrid.size()> moment{};
+  double samples = 0;
+  void add(const GuideRecord& r);
+  /// The share of the smallest moment (ties: the larger share, which costs less).
+  float best() const;
 };
 
 /// The guide as one iteration reads it: immutable, shared by the workers.
@@ -40,16 +63,22 @@ struct GuideState {
   int iteration = 0;  ///< 0: nothing learned (BSDF sampling alone)
   SpatialTree tree;
   std::vector<DTree> trees;  ///< per node of `tree` (the leaves' are used)
+  /// Per node of `tree`: the share of the directions the BSDF draws there (1 - the guide
+  /// probability; learned per leaf under `--guide-mix learned`).
+  std::vector<float> bsdfShare;
   bool trained() const { return iteration > 0; }
   /// The leaf that holds `p` and its tree.
   uint32_t leafOf(const vec3& p) const { return tree.leafOf(p); }
   const DTree& at(uint32_t leaf) const { return trees[leaf]; }
+  float share(uint32_t leaf) const { return bsdfShare[leaf]; }
   size_t bytes() const;
 };
 
 class GuideLearner {
  public:
-  GuideLearner(const vec3& lo, const vec3& hi, int tileCount);
+  /// `bsdfShare`: 1 - the guide probability, every leaf's until it learns its own (`learnShare`).
+  GuideLearner(const vec3& lo, const vec3& hi, int tileCount, float bsdfShare = 0.5f,
+               bool learnShare = false);
   std::shared_ptr<const GuideState> state() const;
   /// Adds one pass of a tile's training, in pass order per tile (concurrently for different
   /// tiles); `records` is left empty.
@@ -64,8 +93,11 @@ class GuideLearner {
   struct Tile {
     std::mutex mutex;
     std::vector<std::pair<uint64_t, Acc>> sums;  // (leaf << 32 | cell) -> sums, sorted
+    std::vector<std::pair<uint32_t, ShareSums>> shares;  // leaf -> moments, sorted
   };
   std::vector<Tile> tiles_;
+  float initialShare_;
+  bool learnShare_;
   std::shared_ptr<const GuideState> state_;
   mutable std::mutex stateMutex_;
 };

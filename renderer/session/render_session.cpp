@@ -97,8 +97,9 @@ struct RenderSession::Epoch {
                                                        scene.boundsMax(), c.width, c.height,
                                                        film->tileCount());
     if (s.guiding != Guiding::Off)
-      guide = std::make_unique<learning::GuideLearner>(scene.boundsMin(), scene.boundsMax(),
-                                                       film->tileCount());
+      guide = std::make_unique<learning::GuideLearner>(
+          scene.boundsMin(), scene.boundsMax(), film->tileCount(), 1.f - s.guideProbability,
+          s.guideMix == GuideMix::Learned);
   }
   // The learning iteration that sample `done` (counted from the first) belongs to.
   static int iterationOf(int done) {

@@ -26,13 +26,14 @@ std::vector<const char*> settingChoices(const std::string& key) {
   if (key == "light-sampling") return names(kLightSamplingNames);
   if (key == "tree-importance") return names(kTreeImportanceNames);
   if (key == "guiding") return names(kGuidingNames);
+  if (key == "guide-mix") return names(kGuideMixNames);
   return {};
 }
 
 bool settingMatters(const RenderSettings& s, const std::string& key) {
   if (key == "heuristic") return s.direct == DirectTechnique::Mis;
   if (key == "threshold") return s.survival == Survival::Threshold;
-  if (key == "guide-probability") return s.guiding != Guiding::Off;
+  if (key == "guide-probability" || key == "guide-mix") return s.guiding != Guiding::Off;
   if (key == "sampler-spp") return s.sampler == SamplerType::ZSobol;
   if (key == "tree-importance")
     return s.lights == LightSelection::Tree || s.lights == LightSelection::Auto;
@@ -81,6 +82,13 @@ const char* settingHelp(const std::string& key) {
            "by the cosine alone";
   if (key == "max-depth")
     return "scattering vertices per path (a safety cap for unbiased strategies)";
+  if (key == "guiding")
+    return "path guiding: directions also drawn from the incident light learned per region";
+  if (key == "guide-probability")
+    return "share of the directions drawn from the guide (under guide-mix learned: until a "
+           "region has learned its own)";
+  if (key == "guide-mix")
+    return "the guide's share learned per region (least second moment) or fixed everywhere";
   if (key == "rr-start") return "first vertex where Russian roulette may end a path";
   if (key == "threshold") return "throughput cut-off of the threshold strategy";
   if (key == "width" || key == "height") return "film resolution (0: the scene camera's)";
