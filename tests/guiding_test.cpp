@@ -69,6 +69,64 @@ TEST(GuideLearner, ReducesInTileOrderAndDropsBadSamples) {
   EXPECT_EQ(s2->at(leaf).pdf(vec3(0.f, 0.f, 1.f)), sa->at(leaf).pdf(vec3(0.f, 0.f, 1.f)));
 }
 
+// The share's second moments: samples whose contribution follows the guide's density make the
+// guide's largest share the best, samples that follow the BSDF's make the BSDF alone the best;
+// records where the guide was not read, and bad ones, are left out.
+TEST(GuideShare, PicksTheShareOfLeastSecondMoment) {
+  using learning::ShareSums;
+  Pcg32 rng(3, 4);
+  ShareSums followsGuide, followsBsdf;
+  for (int i = 0; i < 2000; ++i) {
+    // Two densities over a toy domain, each sample drawn from the 50/50 mixture: F = p_guide
+    // (or p_bsdf), so e = F / mix.
+    const float pb = 0.05f + rng.next1D(), pg = 0.05f + rng.next1D();
+    const float mix = 0.5f * pb + 0.5f * pg;
+    followsGuide.add({0, 0, 1.f, (pg / mix) * (pg / mix), pb, pg, mix});
+    followsBsdf.add({0, 0, 1.f, (pb / mix) * (pb / mix), pb, pg, mix});
+  }
+  EXPECT_EQ(followsGuide.best(), learning::kShareGrid.front());
+  EXPECT_EQ(followsBsdf.best(), 1.f);
+  EXPECT_EQ(followsGuide.samples, 2000);
+  ShareSums skipped = followsGuide;
+  skipped.add({0, 0, 1.f, 1.f, 0.5f, -1.f, 0.5f});  // the guide not read: not a sample
+  EXPECT_EQ(skipped.samples, 2000);
+  skipped.add({0, 0, 1.f, NAN, 0.5f, 0.5f, 0.5f});  // counts, adds nothing
+  skipped.add({0, 0, 1.f, 1.f, 0.5f, 0.5f, INFINITY});
+  for (size_t j = 0; j < learning::kShareGrid.size(); ++j)
+    EXPECT_EQ(skipped.moment[j], followsGuide.moment[j]);
+  // A direction only the guide can draw (p_bsdf 0) that carried light: the BSDF alone would
+  // miss it, an infinite moment.
+  ShareSums onlyGuide;
+  onlyGuide.add({0, 0, 1.f, 1.f, 0.f, 1.f, 0.5f});
+  EXPECT_TRUE(std::isinf(onlyGuide.moment.back()));
+  EXPECT_LT(onlyGuide.best(), 1.f);
+}
+
+// Under a learned mix the first trained iteration keeps the initial share, the next takes the
+// least-moment share of the leaf (from kShareMinSamples samples on); a fixed mix never moves.
+TEST(GuideShare, LearnerLearnsItPerLeafFromTheSecondIteration) {
+  const learning::DTree uniform;
+  const auto feed = [&](GuideLearner& g, float pb, float pg) {
+    std::vector<GuideRecord> recs;
+    Pcg32 rng(8, 9);
+    for (int i = 0; i < 1000; ++i) {
+      const vec3 d = learning::squareToDirection(rng.next2D());
+      const float mix = 0.5f * pb + 0.5f * pg;
+      recs.push_back({0, uniform.leafCell(d), 1.f, (pg / mix) * (pg / mix), pb, pg, mix});
+    }
+    g.absorb(0, recs);
+    g.rebuild();
+  };
+  GuideLearner learned(vec3(0.f), vec3(1.f), 1, 0.5f, true), fixed(vec3(0.f), vec3(1.f), 1, 0.5f);
+  for (GuideLearner* g : {&learned, &fixed}) {
+    feed(*g, 0.2f, 2.f);  // iteration 0 (untrained): no share learned
+    EXPECT_EQ(g->state()->share(0), 0.5f);
+    feed(*g, 0.2f, 2.f);  // the contributions follow the guide
+  }
+  EXPECT_EQ(learned.state()->share(0), learning::kShareGrid.front());
+  EXPECT_EQ(fixed.state()->share(0), 0.5f);
+}
+
 RenderSettings guided(Survival sv, int w, int h, int spp, uint64_t seed) {
   RenderSettings s = test::learnedSettings(sv, w, h, spp, seed);
   s.guiding = Guiding::SdTree;
@@ -119,6 +177,22 @@ TEST(Guiding, AgreesWithUnguidedUnderAnEnvironmentMap) {
 }
 TEST(Guiding, AgreesWithUnguidedOnTheManyLightsRooms) {
   expectAgreesWithUnguided("assets/scenes/many-lights-rooms.json", 40, 25, 256);
+}
+// The caustic scene, where the guide takes most directions (shares down to 0.05), under a
+// learned and a fixed mix, and with a stochastic survival that ends guided paths by roulette.
+TEST(Guiding, AgreesWithUnguidedOnTheCausticScene) {
+  const auto scene = test::loadAsset("assets/scenes/caustic.json");
+  const FilmSnapshot r = test::render(scene, test::learnedSettings(Survival::RrAlbedo, 40, 30, 512, 1));
+  uint64_t seed = 2;
+  for (const GuideMix mix : {GuideMix::Learned, GuideMix::Fixed}) {
+    RenderSettings s = guided(Survival::RrThroughput, 40, 30, 512, ++seed);
+    s.guideMix = mix;
+    s.guideProbability = mix == GuideMix::Fixed ? 0.8f : 0.5f;
+    const FilmSnapshot f = test::render(scene, s);
+    std::string worst;
+    EXPECT_LT(test::maxRegionZ(r, f, 4, 4, &worst), kMaxZ) << name(mix) << ": " << worst;
+    EXPECT_EQ(f.invalidSamples, 0u) << name(mix);
+  }
 }
 
 }  // namespace

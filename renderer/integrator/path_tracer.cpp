@@ -1,5 +1,6 @@
 #include "integrator/path_tracer.h"
 
+#include <bit>
 #include <limits>
 #include <optional>
 
@@ -60,10 +61,12 @@ struct PathTracer::State {
   // `--guiding` on the iterative path: the iteration's guide and where its training goes.
   const learning::GuideState* guide = nullptr;
   GuideTrail* trail = nullptr;
-  // The last continuation's direction: its densities under the BSDF, the guide (0 where none
-  // was consulted) and the mixture it was drawn from, and f |cos| / mixture.
-  float lastPdfBsdf = 0.f, lastPdfGuide = 0.f, lastPdfMix = 0.f;
+  // The last continuation's direction: its densities under the BSDF, the guide it was drawn from, and f |cos| / mixture.
+  // (< 0: the guide was not read), the mixture it was drawn from, and f |cos| / mixture; the
+  // guide's cell that holds it (~0u: not looked up).
+  float lastPdfBsdf = 0.f, lastPdfGuide = -1.f, lastPdfMix = 0.f;
   vec3 lastWeight{0.f};
+  uint32_t lastGuideCell = ~0u;
 };
 
 // The training of the guide along one path traced iteratively: an entry per continuation from
@@ -84,6 +87,14 @@ struct PathTracer::GuideTrail {
 };
 
 namespace {
+
+// A well-mixed hash of a point's bits.
+inline uint32_t hashBits(const vec3& p) {
+  uint32_t h = std::bit_cast<uint32_t>(p.x) * 0x9E3779B1u;
+  h = (h ^ std::bit_cast<uint32_t>(p.y)) * 0x85EBCA77u;
+  h = (h ^ std::bit_cast<uint32_t>(p.z)) * 0xC2B2AE3Du;
+  return h ^ (h >> 16);
+}
 
 // What one continuation teaches the guide, `li` the radiance that came back along it.
 learning::GuideRecord guideRecord(uint32_t leaf, uint32_t cell, const vec3& li, const vec3& beta,
@@ -298,7 +309,8 @@ bool PathTracer::scatter(State& st, const Vertex& v, PathSampler& smp, PathSampl
   // BSDF sampling: the same ray gathers direct light and continues the path.
   vec2 ub = smp.get2D(dims::bsdf(depth));
   std::optional<BsdfSample> bs;
-  float pdfB = 0.f, pdfG = 0.f;
+  float pdfB = 0.f, pdfG = -1.f;
+  uint32_t cell = ~0u;
   // Guided, the technique is chosen by the sample's first coordinate, which is then stretched
   // back over [0, 1): each technique's samples keep the stratification of the whole set (a
   // number of its own would leave each a random subset of it).
@@ -317,7 +329,7 @@ bool PathTracer::scatter(State& st, const Vertex& v, PathSampler& smp, PathSampl
       bs->weight /= bsdfShare;
     } else if (bs) {
       pdfB = bs->pdf;
-      pdfG = v.guide->pdf(frame.toWorld(bs->wi));
+      pdfG = v.guide->pdf(frame.toWorld(bs->wi), cell);
       const float mix = bsdfShare * pdfB + (1.f - bsdfShare) * pdfG;
       bs->weight *= bs->pdf / mix;
       bs->pdf = mix;
@@ -329,7 +341,7 @@ bool PathTracer::scatter(State& st, const Vertex& v, PathSampler& smp, PathSampl
     const vec3 wiLocal = frame.toLocal(w);
     const vec3 f = bsdf.eval(wo, wiLocal);
     pdfB = bsdf.pdf(wo, wiLocal);
-    pdfG = v.guide->pdf(w);
+    pdfG = v.guide->pdf(w, cell);
     const float mix = bsdfShare * pdfB + (1.f - bsdfShare) * pdfG;
     if (!isBlack(f) && mix > 0.f) bs = BsdfSample{wiLocal, f * std::abs(wiLocal.z) / mix, mix, false};
   }
@@ -349,6 +361,7 @@ bool PathTracer::scatter(State& st, const Vertex& v, PathSampler& smp, PathSampl
   st.lastPdfGuide = pdfG;
   st.lastPdfMix = bs->pdf;
   st.lastWeight = bs->weight;
+  st.lastGuideCell = cell;
 
   st.prevP = v.p;
   st.prevN = v.pickN;
@@ -369,8 +382,14 @@ uint32_t PathTracer::attachGuide(const learning::GuideState& guide, Vertex& v,
   if (guide.trained()) {
     v.bsdfShare = guide.share(leaf);
     // A leaf whose BSDF draws everything still reads the guide's density under a learned
-    // mix: what the share would have cost is how it learns to change.
-    if (v.bsdfShare < 1.f || s_.guideMix == GuideMix::Learned) v.guide = &guide.at(leaf);
+    // mix, at one vertex in 8 (chosen by a hash of its position): what a smaller share would
+    // have cost is how it learns to change.
+    if (v.bsdfShare < 1.f) {
+      v.guide = &guide.at(leaf);
+    } else if (s_.guideMix == GuideMix::Learned) {
+      const uint32_t h = hashBits(p);
+      if ((h & 7u) == 0u) v.guide = &guide.at(leaf);
+    }
   }
   return leaf;
 }
@@ -387,7 +406,9 @@ bool PathTracer::vertex(State& st, const Hit* hit, PathSampler& smp, PathSample&
   const vec3 beta = st.beta;
   if (!scatter(st, v, smp, out, shadow, Half::Both, 0.f)) return false;
   if (st.trail && leaf != ~0u && !st.prevDelta && st.lastPdfMix > 0.f) {
-    st.trail->entries.push_back({leaf, st.guide->at(leaf).leafCell(st.ray.d), st.lastPdfBsdf,
+    const uint32_t cell = st.lastGuideCell != ~0u ? st.lastGuideCell
+                                                  : st.guide->at(leaf).leafCell(st.ray.d);
+    st.trail->entries.push_back({leaf, cell, st.lastPdfBsdf,
                                  st.lastPdfGuide, st.lastPdfMix, beta, st.beta, st.lastWeight,
                                  vec3(0.f)});
     st.trail->open = true;
@@ -463,12 +484,14 @@ void PathTracer::traceLearned(State& st, PathSampler& smp, PathSample& out, cons
     // throughput that what comes back along it will carry.
     const vec3 wi = branch.ray.d, betaAfter = branch.beta, weight = branch.lastWeight;
     const float pdfB = branch.lastPdfBsdf, pdfG = branch.lastPdfGuide, pdf = branch.lastPdfMix;
+    const uint32_t cell = branch.lastGuideCell;
     const bool guided = alive && lp.guideTraining && guideLeaf != ~0u && !branch.prevDelta;
     if (alive) traceLearned(branch, s, out, lp, childBudget, firstBranch && c == 0, nullptr);
     if (guided && pdf > 0.f) {
       const vec3 li = divideWherePositive(out.L - L0, betaAfter);
-      lp.guideTraining->push_back(guideRecord(guideLeaf, lp.guide->at(guideLeaf).leafCell(wi),
-                                              li, beta, weight, pdfB, pdfG, pdf));
+      lp.guideTraining->push_back(
+          guideRecord(guideLeaf, cell != ~0u ? cell : lp.guide->at(guideLeaf).leafCell(wi), li,
+                      beta, weight, pdfB, pdfG, pdf));
     }
     if (lp.training && key != ~0u) {
       // Lr: the light this continuation brought back, before the path's throughput and the

@@ -82,6 +82,22 @@ float DTree::pdfSquare(vec2 p) const {
   }
 }
 
+float DTree::pdf(const vec3& d, uint32_t& cell) const {
+  vec2 p = directionToSquare(d);
+  float density = 1.f / (4.f * kPi);
+  uint32_t n = 0;
+  for (;;) {
+    const Node& node = nodes_[n];
+    const int q = quadrant(p);
+    density *= node.scale[q];
+    if (!node.child[q]) {
+      cell = n * 4 + uint32_t(q);
+      return density;
+    }
+    n = node.child[q];
+  }
+}
+
 void DTree::record(const vec3& d, float weight) {
   if (!(weight > 0.f) || !std::isfinite(weight)) return;
   vec2 p = directionToSquare(d);

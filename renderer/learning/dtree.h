@@ -38,6 +38,8 @@ class DTree {
   float pdf(const vec3& d) const { return pdfSquare(directionToSquare(d)); }
   /// The same for a direction given by its point of the square (directionToSquare).
   float pdfSquare(vec2 p) const;
+  /// pdf(d), and the leaf cell that holds d (leafCell(d)) from the same walk.
+  float pdf(const vec3& d, uint32_t& cell) const;
 
   /// Adds `weight` (>= 0; anything else is ignored) at direction `d`.
   void record(const vec3& d, float weight);

@@ -9,6 +9,7 @@
 namespace paprsek::learning {
 
 void ShareSums::add(const GuideRecord& r) {
+  if (!(r.pdfGuide >= 0.f)) return;  // the guide was not read there
   samples += 1;
   if (!(r.e2 > 0.f) || !std::isfinite(r.e2) || !(r.pdfMix > 0.f) || !std::isfinite(r.pdfMix))
     return;  // a zero contributes nothing whatever the share; bad data nothing at all

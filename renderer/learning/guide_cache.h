@@ -37,7 +37,7 @@ struct GuideRecord {
   uint32_t cell;
   float weight;
   float e2 = 0.f;
-  float pdfBsdf = 0.f, pdfGuide = 0.f, pdfMix = 0.f;
+  float pdfBsdf = 0.f, pdfGuide = -1.f, pdfMix = 0.f;  ///< pdfGuide < 0: not read
 };
 
 /// The shares of the BSDF among which `--guide-mix learned` picks, per leaf (the smallest is
