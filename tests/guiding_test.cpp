@@ -60,7 +60,7 @@ TEST(GuideLearner, ReducesInTileOrderAndDropsBadSamples) {
   // All the energy was in cos theta > 0.6, recorded into the root's four quadrants (the tree
   // of iteration 0): the guide now samples the upper half of the sphere, uniformly within it
   // (each iteration resolves one level more), and never the lower.
-  const uint32_t leaf = sa->leafOf(vec3(0.5f));
+  const uint32_t leaf = sa->binOf(vec3(0.5f), vec3(1.f, 0.f, 0.f));  // node 0 split: a child
   EXPECT_NEAR(sa->at(leaf).pdf(vec3(0.f, 0.f, 1.f)), 1.0 / (2.0 * M_PI), 0.02 / (2.0 * M_PI));
   EXPECT_EQ(sa->at(leaf).pdf(vec3(0.f, 0.f, -1.f)), 0.f);
   a.rebuild();  // nothing recorded

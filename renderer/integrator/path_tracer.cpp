@@ -378,7 +378,7 @@ bool PathTracer::scatter(State& st, const Vertex& v, PathSampler& smp, PathSampl
 uint32_t PathTracer::attachGuide(const learning::GuideState& guide, Vertex& v,
                                  const vec3& p) const {
   if (v.bsdf.isDelta()) return ~0u;
-  const uint32_t leaf = guide.leafOf(p);
+  const uint32_t leaf = guide.binOf(p, v.ng);
   if (guide.trained()) {
     v.bsdfShare = guide.share(leaf);
     // A leaf whose BSDF draws everything still reads the guide's density under a learned
@@ -620,7 +620,7 @@ bool PathTracer::firstVertexDistributions(const Ray& ray, const learning::GuideS
   Hit hit;
   Vertex v;
   if (!guide.trained() || w < 1 || h < 1 || !firstVertex(ray, hit, v)) return false;
-  const learning::DTree& tree = guide.at(guide.leafOf(hit.p));
+  const learning::DTree& tree = guide.at(guide.binOf(hit.p, v.ng));
   guidePdf.resize(size_t(w) * h);
   bsdfPdf.resize(size_t(w) * h);
   for (int y = 0; y < h; ++y)

@@ -106,7 +106,7 @@ class PathTracer {
   static void followGuide(State& st, const LearnedPath& lp, GuideTrail& trail);
   static void teachGuide(const State& st, const LearnedPath& lp, const PathSample& out);
   /// The guide's tree and share at a vertex at `p` (none at a delta BSDF or before it has
-  /// learned); returns the leaf it learns into (~0u: none).
+  /// learned); returns the bin it learns into (GuideState::binOf; ~0u: none).
   uint32_t attachGuide(const learning::GuideState& guide, Vertex& v, const vec3& p) const;
   /// Sets up a default-constructed `st` for a path leaving the camera along `ray`, in place
   /// (assigning a State from a temporary costs partial-store forwarding stalls). `cameraPicker`

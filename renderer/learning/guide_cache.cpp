@@ -40,8 +40,8 @@ GuideLearner::GuideLearner(const vec3& lo, const vec3& hi, int tileCount, float 
     : tiles_(size_t(tileCount)), initialShare_(bsdfShare), learnShare_(learnShare) {
   auto s = std::make_shared<GuideState>();
   s->tree = SpatialTree(lo, hi);
-  s->trees.assign(1, DTree());
-  s->bsdfShare.assign(1, bsdfShare);
+  s->trees.assign(kGuideFaces, DTree());
+  s->bsdfShare.assign(kGuideFaces, bsdfShare);
   state_ = std::move(s);
 }
 
@@ -110,8 +110,8 @@ void GuideLearner::rebuild() {
   std::vector<DTree> recording;
   recording.reserve(prev->trees.size());
   for (const DTree& t : prev->trees) recording.push_back(t.emptied());
-  std::vector<double> samples(prev->tree.nodeCount(), 0.0);
-  std::vector<ShareSums> shares(learnShare_ ? prev->tree.nodeCount() : 0);
+  std::vector<double> samples(prev->tree.nodeCount(), 0.0);  // per spatial node
+  std::vector<ShareSums> shares(learnShare_ ? prev->trees.size() : 0);
   for (Tile& t : tiles_) {
     std::lock_guard lock(t.mutex);
     for (const auto& [leaf, sums] : t.shares) {
@@ -123,10 +123,10 @@ void GuideLearner::rebuild() {
     t.shares.clear();
     t.shares.shrink_to_fit();
     for (const auto& [key, acc] : t.sums) {
-      const uint32_t leaf = uint32_t(key >> 32);
-      if (leaf >= recording.size()) continue;
-      recording[leaf].addToCell(uint32_t(key), acc.sum);
-      samples[leaf] += acc.samples;
+      const uint32_t bin = uint32_t(key >> 32);
+      if (bin >= recording.size()) continue;
+      recording[bin].addToCell(uint32_t(key), acc.sum);
+      samples[bin / kGuideFaces] += acc.samples;
     }
     t.sums.clear();
     t.sums.shrink_to_fit();
@@ -137,7 +137,7 @@ void GuideLearner::rebuild() {
   next->trees.resize(prev->trees.size());
   next->bsdfShare = prev->bsdfShare;
   for (size_t n = 0; n < recording.size(); ++n) {
-    if (!prev->tree.isLeaf(uint32_t(n))) continue;
+    if (!prev->tree.isLeaf(uint32_t(n / kGuideFaces))) continue;
     // The share that would have made this iteration's estimates the least noisy, judged
     // with the guide it sampled (the first trained iteration keeps the initial share: the
     // untrained guide is not the one the next iteration samples).
@@ -150,12 +150,14 @@ void GuideLearner::rebuild() {
   // Finer cells where the samples were many: children start from their parent's tree.
   const size_t before = next->tree.nodeCount();
   next->tree.refine(samples, kGuideSplitSamples, kGuideMaxNodes, 20);
-  next->trees.resize(next->tree.nodeCount());
-  next->bsdfShare.resize(next->tree.nodeCount());
-  for (size_t n = before; n < next->tree.nodeCount(); ++n) {
-    next->trees[n] = next->trees[next->tree.parent(uint32_t(n))];
-    next->bsdfShare[n] = next->bsdfShare[next->tree.parent(uint32_t(n))];
-  }
+  next->trees.resize(next->tree.nodeCount() * kGuideFaces);
+  next->bsdfShare.resize(next->tree.nodeCount() * kGuideFaces);
+  for (size_t n = before; n < next->tree.nodeCount(); ++n)
+    for (uint32_t f = 0; f < kGuideFaces; ++f) {
+      const size_t from = next->tree.parent(uint32_t(n)) * kGuideFaces + f;
+      next->trees[n * kGuideFaces + f] = next->trees[from];
+      next->bsdfShare[n * kGuideFaces + f] = next->bsdfShare[from];
+    }
   std::lock_guard lock(stateMutex_);
   state_ = std::move(next);
 }

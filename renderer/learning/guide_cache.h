@@ -28,7 +28,7 @@ namespace paprsek::learning {
 inline constexpr double kGuideSplitSamples = 8000;
 inline constexpr size_t kGuideMaxNodes = 1u << 14;
 
-/// One continuation's training sample: the spatial leaf, the cell of that leaf's tree the
+/// One continuation's training sample: the bin (GuideState::binOf), the cell of that leaf's tree the
 /// direction falls in, and luminance(Li) / pdf; for the learned share of the BSDF, the
 /// sample's squared contribution `e2` (beta f |cos| Li / mix, luminance, squared) and the
 /// densities of its direction under the BSDF, the guide and the mixture it was drawn from.
@@ -58,19 +58,33 @@ struct ShareSums {
   float best() const;
 };
 
+/// Each spatial node keeps one distribution per face of the cube its surfaces face (the major
+/// axis of the normal, and its sign): a cell that holds a floor and a wall, or both sides of
+/// a thin object, learns each side's light apart, and never sends one side's directions into
+/// the other's surface.
+inline constexpr uint32_t kGuideFaces = 6;
+inline uint32_t guideFace(const vec3& n) {
+  const vec3 a = glm::abs(n);
+  const int axis = a.x >= a.y && a.x >= a.z ? 0 : a.y >= a.z ? 1 : 2;
+  return uint32_t(axis * 2) + (n[axis] < 0.f ? 1u : 0u);
+}
+
 /// The guide as one iteration reads it: immutable, shared by the workers.
 struct GuideState {
   int iteration = 0;  ///< 0: nothing learned (BSDF sampling alone)
   SpatialTree tree;
-  std::vector<DTree> trees;  ///< per node of `tree` (the leaves' are used)
-  /// Per node of `tree`: the share of the directions the BSDF draws there (1 - the guide
-  /// probability; learned per leaf under `--guide-mix learned`).
+  /// Per bin (node x kGuideFaces + face) of `tree` (the leaves' are used).
+  std::vector<DTree> trees;
+  /// Per bin: the share of the directions the BSDF draws there (1 - the guide probability;
+  /// learned per bin under `--guide-mix learned`).
   std::vector<float> bsdfShare;
   bool trained() const { return iteration > 0; }
-  /// The leaf that holds `p` and its tree.
-  uint32_t leafOf(const vec3& p) const { return tree.leafOf(p); }
-  const DTree& at(uint32_t leaf) const { return trees[leaf]; }
-  float share(uint32_t leaf) const { return bsdfShare[leaf]; }
+  /// The bin of a surface point `p` whose normal, towards the side the path is on, is `n`.
+  uint32_t binOf(const vec3& p, const vec3& n) const {
+    return tree.leafOf(p) * kGuideFaces + guideFace(n);
+  }
+  const DTree& at(uint32_t bin) const { return trees[bin]; }
+  float share(uint32_t bin) const { return bsdfShare[bin]; }
   size_t bytes() const;
 };
 
