@@ -47,7 +47,7 @@ TEST(GuideLearner, ReducesInTileOrderAndDropsBadSamples) {
   b.rebuild();
   const auto sa = a.state(), sb = b.state();
   EXPECT_TRUE(sa->trained());
-  // 20,000 samples in the root: it split (kGuideSplitSamples 8,000), children start from its tree.
+  // 20,000 samples in the root: it split (kGuideSplitSamples 12,000 after iteration 0), children start from its tree.
   EXPECT_GT(sa->tree.nodeCount(), 1u);
   ASSERT_EQ(sa->trees.size(), sb->trees.size());
   for (int i = 0; i < 200; ++i) {

@@ -149,7 +149,11 @@ void GuideLearner::rebuild() {
   }
   // Finer cells where the samples were many: children start from their parent's tree.
   const size_t before = next->tree.nodeCount();
-  next->tree.refine(samples, kGuideSplitSamples, kGuideMaxNodes, 20);
+  // The paper's threshold, c sqrt(2^k) after iteration k: the leaves grow as the square root
+  // of the iterations' doubling budgets (a constant c split a 512 x 512 film's octree into
+  // 8,000 nodes, 155 MiB of trees, by 32 spp).
+  next->tree.refine(samples, kGuideSplitSamples * std::sqrt(std::ldexp(1.0, prev->iteration)),
+                    kGuideMaxNodes, 20);
   next->trees.resize(next->tree.nodeCount() * kGuideFaces);
   next->bsdfShare.resize(next->tree.nodeCount() * kGuideFaces);
   for (size_t n = before; n < next->tree.nodeCount(); ++n)

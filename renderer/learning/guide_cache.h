@@ -9,8 +9,8 @@
 // the same barrier in the session): the samples of an iteration are summed per tile by cell in
 // the tile's order, the tiles in tile order when it ends, so a render is the same for a seed
 // whatever the thread count. Then each leaf's tree is refined by the energy shares of its cells
-// (the paper's rho = 0.01, at most 20 levels) and a leaf that saw kGuideSplitSamples samples is
-// split in 8, its children starting from its tree (the paper: sqrt(2^k) c, here a constant).
+// (the paper's rho = 0.01, at most 20 levels) and a leaf that saw c sqrt(2^k) samples in
+// iteration k (the paper's c = 12,000) is split in 8, its children starting from its trees.
 // The guide of iteration k is learned from iteration k - 1 alone; iteration 0 has none.
 #pragma once
 
@@ -25,7 +25,7 @@
 
 namespace paprsek::learning {
 
-inline constexpr double kGuideSplitSamples = 8000;
+inline constexpr double kGuideSplitSamples = 12000;  ///< c, times sqrt(2^k) after iteration k
 inline constexpr size_t kGuideMaxNodes = 1u << 14;
 
 /// One continuation's training sample: the bin (GuideState::binOf), the cell of that leaf's tree the
