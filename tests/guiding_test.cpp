@@ -121,5 +121,93 @@ TEST(Guiding, AgreesWithUnguidedOnTheManyLightsRooms) {
   expectAgreesWithUnguided("assets/scenes/many-lights-rooms.json", 40, 25, 256);
 }
 
+// The viewer's guide-share view (RenderSession::setGuideShareImage): a floor lit from behind
+// the camera, a mirror ball on it, the black sky above. After four iterations the image has
+// the film's size; it is NaN exactly where the centre ray escapes or first hits the mirror
+// (a delta lobe); elsewhere it is the guide's share of the directions, 1 - the BSDF's share of
+// the hit's leaf under the iteration's guide, in [0, 0.95]. Only when asked, only when guided.
+TEST(GuidingSession, GuideShareImageForTheViewer) {
+  const int w = 32, h = 24;
+  SceneDesc d = test::emptyScene({0, 1.6, 4.2}, {0, 0.5, 0}, w, h, 45.f);
+  const uint32_t floor = test::addMaterial(d, test::lambert(vec3(0.7f)));
+  MaterialDesc mirror;
+  mirror.name = "mirror";
+  mirror.type = MaterialType::Mirror;
+  mirror.specular = vec3(0.9f);
+  const uint32_t ball = test::addMaterial(d, mirror);
+  const uint32_t lamp = test::addMaterial(d, test::lambert(vec3(0.f), vec3(200.f)));
+  MeshDesc plane;
+  plane.material = floor;
+  plane.positions = {{-2.5, 0, -2}, {-2.5, 0, 2.5}, {2.5, 0, 2.5}, {2.5, 0, -2}};
+  plane.triangles = {{0, 1, 2}, {0, 2, 3}};
+  d.meshes.push_back(plane);
+  SphereDesc sphere;
+  sphere.material = ball;
+  sphere.center = {0.3, 0.6, 0};
+  sphere.radius = 0.6;
+  d.spheres.push_back(sphere);
+  SphereDesc light;  // above and behind the camera: never seen
+  light.material = lamp;
+  light.center = {-1, 3.5, 5.5};
+  light.radius = 0.3;
+  d.spheres.push_back(light);
+  const auto scene = Scene::build(d);
+
+  RenderSettings s = guided(Survival::RrAlbedo, w, h, 16, 7);
+  RenderSession session(scene, s, scene->camera());
+  session.setGuideShareImage(true);
+  session.start();
+  session.wait();
+  EXPECT_EQ(session.stats().learnedIterations, 4);  // 1 + 2 + 4 + 8 = 15 of 16 spp
+  const auto image = session.guideShareImage();
+  const auto guide = session.guideState();
+  ASSERT_TRUE(image);
+  ASSERT_TRUE(guide && guide->trained());
+  ASSERT_EQ(image->size(), size_t(w * h));
+  EXPECT_EQ(session.capture(CaptureSource::Film, 0).guideShare, image) << "what the viewer fetches";
+  const Camera cam(scene->camera());
+  int escaped = 0, mirrored = 0, onFloor = 0, learned = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      SCOPED_TRACE(testing::Message() << "pixel " << x << ", " << y);
+      const float v = (*image)[size_t(y) * w + x];
+      Hit hit;
+      const bool found =
+          scene->intersect(cam.generateRay(float(x) + 0.5f, float(y) + 0.5f), hit);
+      if (!found || hit.material == ball) {
+        EXPECT_TRUE(std::isnan(v)) << v;
+        ++(found ? mirrored : escaped);
+        continue;
+      }
+      ASSERT_EQ(hit.material, floor);
+      ++onFloor;
+      ASSERT_FALSE(std::isnan(v));
+      EXPECT_GE(v, 0.f);
+      EXPECT_LE(v, 0.95f);
+      EXPECT_EQ(v, 1.f - guide->share(guide->leafOf(hit.p)));
+      if (v != 1.f - s.guideProbability) ++learned;  // a leaf that learned its own share
+    }
+  EXPECT_GT(escaped, 0);
+  EXPECT_GT(mirrored, 0);
+  EXPECT_GT(onFloor, w * h / 4);
+  EXPECT_GT(learned, 0) << "no leaf learned a share of its own";
+  session.stop();
+
+  // Not asked for, or not guided: no image.
+  RenderSession quiet(scene, s, scene->camera());
+  quiet.start();
+  quiet.wait();
+  EXPECT_FALSE(quiet.guideShareImage());
+  quiet.stop();
+  s.guiding = Guiding::Off;
+  RenderSession plain(scene, s, scene->camera());
+  plain.setGuideShareImage(true);
+  plain.start();
+  plain.wait();
+  EXPECT_FALSE(plain.guideShareImage());
+  EXPECT_FALSE(plain.capture(CaptureSource::Film, 0).guideShare);
+  plain.stop();
+}
+
 }  // namespace
 }  // namespace paprsek

@@ -612,6 +612,13 @@ bool PathTracer::firstVertexDistributions(const Ray& ray, const learning::GuideS
   return true;
 }
 
+float PathTracer::firstVertexGuideShare(const Ray& ray, const learning::GuideState& guide) const {
+  Hit hit;
+  Vertex v;
+  if (!guide.trained() || !firstVertex(ray, hit, v)) return std::numeric_limits<float>::quiet_NaN();
+  return 1.f - guide.share(guide.leafOf(hit.p));
+}
+
 PathSample PathTracer::Li(Ray ray, PathSampler& smp) const {
   if (learnsInIterations(s_)) return LiLearned(ray, smp, LearnedPath{});
   PathSample out;

@@ -79,6 +79,11 @@ class PathTracer {
   /// the surface is black or a delta lobe) or the guide has not learned yet.
   bool firstVertexDistributions(const Ray& ray, const learning::GuideState& guide, int w, int h,
                                 std::vector<float>& guidePdf, std::vector<float>& bsdfPdf) const;
+  /// The guide's share of the directions at the first vertex along `ray` (1 - the BSDF's share
+  /// of its spatial leaf, GuideState::share); NaN where there is none to draw (as
+  /// firstVertexDistributions: it escapes, the surface is black or a delta lobe, nothing
+  /// learned yet).
+  float firstVertexGuideShare(const Ray& ray, const learning::GuideState& guide) const;
   /// LiBlock without packets, as on an Embree that lacks them (for tests and comparisons).
   void disablePackets() { packets_ = false; }
 

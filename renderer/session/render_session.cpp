@@ -73,6 +73,8 @@ struct RenderSession::Epoch {
   // Learned survival: the learner, and the iterations rebuilt (guarded by the session mutex).
   std::unique_ptr<learning::RrsLearner> learner;
   std::unique_ptr<learning::GuideLearner> guide;  // `--guiding`
+  // The guide share image of the current iteration, if asked for (guarded by the session mutex).
+  std::shared_ptr<const std::vector<float>> guideShare;
   bool learns() const { return learner || guide; }
   int learnedIterations = 0;
   bool rebuilding = false;
@@ -311,6 +313,11 @@ std::shared_ptr<const learning::GuideState> RenderSession::guideState() const {
   return epoch_->guide ? epoch_->guide->state() : nullptr;
 }
 
+std::shared_ptr<const std::vector<float>> RenderSession::guideShareImage() const {
+  std::lock_guard lock(mutex_);
+  return epoch_->guideShare;
+}
+
 std::shared_ptr<const learning::RrsState> RenderSession::learnedState() const {
   std::lock_guard lock(mutex_);
   return epoch_->learner ? epoch_->learner->state() : nullptr;
@@ -431,6 +438,7 @@ void RenderSession::capture(CaptureSource source, unsigned layers, SessionCaptur
     c.camera = ep->cameraDesc;
     previewReady = ep->previewReady();
     c.learned = ep->learner ? ep->learner->state() : nullptr;
+    c.guideShare = ep->guideShare;
   }
   // The copy happens outside the session lock (tile by tile, under the tile locks).
   if (source == CaptureSource::Film)
@@ -632,8 +640,22 @@ void RenderSession::workerLoop(int) {
                       cam.generateRay(float(x) + 0.5f, float(y) + 0.5f), st, st.pixel(x, y));
             };
           if (ep->learner) ep->learner->rebuild(film.mean, spp, finish);
-          if (ep->guide) ep->guide->rebuild();
+          std::shared_ptr<const std::vector<float>> share;
+          if (ep->guide) {
+            ep->guide->rebuild();
+            if (shareImage_.load()) {
+              const std::shared_ptr<const learning::GuideState> st = ep->guide->state();
+              const Camera& cam = ep->camera;
+              auto img = std::make_shared<std::vector<float>>(size_t(cam.width()) * cam.height());
+              for (int y = 0; y < cam.height(); ++y)
+                for (int x = 0; x < cam.width(); ++x)
+                  (*img)[size_t(y) * cam.width() + x] = ep->tracer.firstVertexGuideShare(
+                      cam.generateRay(float(x) + 0.5f, float(y) + 0.5f), *st);
+              share = std::move(img);
+            }
+          }
           lock.lock();
+          ep->guideShare = std::move(share);  // none unless asked: never an older guide's
           ep->rebuilding = false;
           ++ep->learnedIterations;
           wake_.notify_all();

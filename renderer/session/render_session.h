@@ -77,6 +77,9 @@ struct SessionCapture {
   FilmSnapshot image;
   /// A learned survival's cache as the capture was taken (null under the other strategies).
   std::shared_ptr<const learning::RrsState> learned;
+  /// Under `--guiding`, if asked (RenderSession::setGuideShareImage): the guide's share image
+  /// of the current iteration (RenderSession::guideShareImage); else null.
+  std::shared_ptr<const std::vector<float>> guideShare;
 };
 
 class RenderSession {
@@ -145,6 +148,15 @@ class RenderSession {
   /// (RrsState::firstHitFactor: one ray per pixel, traced while the next iteration waits).
   /// Off unless asked (the viewer's view of the factor); from the next iteration on.
   void setLearnedFactorImage(bool on) { factorImage_.store(on); }
+  /// Whether each learning iteration under `--guiding` also makes the guide's share image:
+  /// per pixel (row-major, the film's size), the guide's share of the directions at the first
+  /// vertex through the pixel's centre (PathTracer::firstVertexGuideShare, NaN where there is
+  /// none), with the guide the iteration samples with; one ray per pixel, traced while the
+  /// next iteration waits. Off unless asked (the viewer's guide-share view); from the next
+  /// iteration on.
+  void setGuideShareImage(bool on) { shareImage_.store(on); }
+  /// The current iteration's guide share image, if it was asked for; else null.
+  std::shared_ptr<const std::vector<float>> guideShareImage() const;
   /// The decisions (vertex, factor, continuations) along the first branch of one path of
   /// pixel (x, y) under a learned survival: the last sample the film holds, traced again with
   /// the current cache (which rendered it unless an iteration ended since). Empty otherwise.
@@ -188,6 +200,7 @@ class RenderSession {
   std::atomic<unsigned> filmLayers_{0};
   std::atomic<int> workerNice_{0};
   std::atomic<bool> factorImage_{false};
+  std::atomic<bool> shareImage_{false};
   ProgressCallback progress_;
   std::vector<std::thread> workers_;
 };
