@@ -5,6 +5,8 @@
 //                NaN (no estimate) shows grey
 //             3  signed RGB: the channel mean x 2^exposure on a diverging map (red: image
 //                brighter than the reference, blue: darker), sRGB transfer curve
+//             4  one value per pixel (.r) in [0, 1] as false colour on a linear scale; NaN
+//                (no data) shows grey
 // Keep in sync with viewer::Encoding.
 #version 330 core
 
@@ -55,6 +57,8 @@ void main() {
       float l = s > 0.0 ? log(s) / log(10.0) : uLogRange.x;
       c = falseColour((l - uLogRange.x) / (uLogRange.y - uLogRange.x));
     }
+  } else if (uEncoding == 4) {
+    c = isnan(v.r) ? vec3(0.35) : falseColour(v.r);
   } else {
     float d = (v.r + v.g + v.b) / 3.0 * exp2(uExposure);
     float t = d / (1.0 + abs(d));

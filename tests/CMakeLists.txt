@@ -113,6 +113,7 @@ if(PAPRSEK_BUILD_VIEWER)
   # The A/B split at equal time, under Xvfb as the smoke test.
   paprsek_add_test(viewer_ab_test viewer/viewer_ab_test.cpp ${smoke_env} LABELS viewer)
   add_dependencies(viewer_ab_test paprsek)
+  target_link_libraries(viewer_ab_test PRIVATE paprsek_viewer_core)  # the colour map
   target_compile_definitions(viewer_ab_test PRIVATE PAPRSEK_EXE="$<TARGET_FILE:paprsek>"
     PAPRSEK_TEST_OUTPUT="${CMAKE_CURRENT_BINARY_DIR}/viewer-out")
   # The lecture presets (app/viewer/presets/presets.h), each opened and rendered, under Xvfb.

@@ -108,6 +108,7 @@ void ViewerApp::installScene(cli::LoadedScene loaded, const std::string& path) {
   // the UI leaves idle, and a frame never waits for a tile to let go of a core.
   session_->setWorkerNice(options_.workerNice);
   session_->setLearnedFactorImage(view_ == View::LearnedFactor);
+  session_->setGuideShareImage(view_ == View::GuideShare);
   userPaused_ = pausedByTarget_ = false;  // a new scene renders
   session_->start();
   restartTime_ = nowSeconds();

@@ -94,9 +94,11 @@ void ViewerApp::changeView(View v) {
     screen_->params().logLo = range->first;
     screen_->params().logHi = range->second;
   }
-  // The factor view's image is traced once per learning iteration, only while it is shown.
+  // The learning views' images are traced once per learning iteration, only while shown.
   session_->setLearnedFactorImage(v == View::LearnedFactor);
   ab_.setLearnedFactorImage(v == View::LearnedFactor);
+  session_->setGuideShareImage(v == View::GuideShare);
+  ab_.setGuideShareImage(v == View::GuideShare);
   view_ = v;
   a_.invalidate();  // refetch with the layers this view needs
   ab_.invalidate();

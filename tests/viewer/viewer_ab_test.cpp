@@ -9,6 +9,7 @@
 #include <regex>
 
 #include "io/exr.h"
+#include "viewer/ui/colormap.h"
 #include "xvfb_run.h"
 
 namespace paprsek {
@@ -196,6 +197,71 @@ TEST(ViewerAb, SnapshotWritesBothSidesAndTheSplitAsDisplayed) {
   EXPECT_GT(matching(png, b, 25, 96), 0.99);
   EXPECT_LT(matching(png, b, 0, 24), 0.8) << "the left part is not B's";
   EXPECT_LT(matching(png, a, 25, 96), 0.8) << "the right part is not A's";
+}
+
+// Pixels of columns [x0, x1) of the PNG: grey (no data: shaders/display.frag's 0.35) and false
+// colour (within 2 levels of the colour map somewhere along it).
+struct FractionPixels {
+  int grey = 0, falseColour = 0, other = 0;
+};
+FractionPixels fractionPixels(const test::Png& png, int x0, int x1) {
+  std::vector<glm::ivec3> map;
+  for (int i = 0; i <= 1024; ++i) {
+    const vec3 c = viewer::falseColour(float(i) / 1024.f);
+    map.push_back(glm::ivec3(glm::round(c * 255.f)));
+  }
+  FractionPixels out;
+  for (int y = 0; y < png.h; ++y)
+    for (int x = x0; x < x1; ++x) {
+      const unsigned char* p = &png.rgb[(size_t(y) * png.w + x) * 3];
+      const glm::ivec3 c(p[0], p[1], p[2]);
+      const auto near = [&](glm::ivec3 m) {
+        return std::abs(c.x - m.x) <= 2 && std::abs(c.y - m.y) <= 2 && std::abs(c.z - m.z) <= 2;
+      };
+      if (near(glm::ivec3(89))) ++out.grey;
+      else if (std::any_of(map.begin(), map.end(), near)) ++out.falseColour;
+      else ++out.other;
+    }
+  return out;
+}
+
+// The guide-share view (`--guiding`): the Cornell box's light is grey (an emitter: no
+// direction to draw), the rest false colour once the guide has learned. With A/B on, A
+// unguided and B guided, the split shows A all grey (no data) beside B's false colour.
+TEST(ViewerAb, GuideShareViewOnASingleRenderAndOnEachSide) {
+  PAPRSEK_REQUIRE_XVFB();
+  const path dir = freshDir("ab-guide-share");
+  const std::string script =
+      "timeout 120; set guiding sd-tree; view guide-share; wait-setting guiding sd-tree; "
+      "wait-spp 16; wait-frames 2; snapshot; wait-snapshots; "
+      "set guiding off; ab-set guiding sd-tree; ab on; ab-split 0.5; wait-setting guiding off; "
+      "wait-ab-setting guiding sd-tree; wait-ab-spp 16; wait-frames 2; snapshot; wait-snapshots; "
+      "quit";
+  const test::ViewerRun run = test::underXvfb(dir, viewer(dir, "--width 64 --height 64", script));
+  ASSERT_EQ(run.exitCode, 0) << run.log << run.errors;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(run.log, m, std::regex(R"(snapshot exr=(\S+) png=(\S+))")))
+      << run.log;
+  const ExrImage single = readExr(m[1].str());
+  ASSERT_NE(single.attribute("paprsek.viewer.view"), nullptr);
+  EXPECT_EQ(*single.attribute("paprsek.viewer.view"), "guide-share");
+  const test::Png one = test::readPng(m[2].str());
+  ASSERT_EQ(one.w, 64);
+  const FractionPixels p = fractionPixels(one, 0, 64);
+  EXPECT_GT(p.grey, 20) << "the light";
+  EXPECT_LT(p.grey, 64 * 64 / 4);
+  EXPECT_EQ(p.other, 0) << "every pixel is grey or false colour";
+
+  const std::string after = m.suffix();
+  ASSERT_TRUE(std::regex_search(after, m, std::regex(R"(snapshot exr=(\S+) png=(\S+) exr_b=)")))
+      << run.log;
+  const test::Png split = test::readPng(m[2].str());
+  ASSERT_EQ(split.w, 64);
+  const FractionPixels a = fractionPixels(split, 0, 32), b = fractionPixels(split, 33, 64);
+  EXPECT_EQ(a.grey, 32 * 64) << "A is not guided: no data";
+  EXPECT_GT(b.falseColour, 31 * 64 / 2) << "B shows its guide";
+  EXPECT_GT(b.grey, 0) << "B's half of the light";
+  EXPECT_EQ(b.other, 0);
 }
 
 }  // namespace

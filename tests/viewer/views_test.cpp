@@ -79,6 +79,51 @@ TEST(Views, CyclingSkipsComparisonViewsWithoutAReference) {
   EXPECT_EQ(cycleView(View::Colour, -1, true), View::RelSquaredError);
 }
 
+// The learning's views show the session's images, one value per pixel, only at the film's
+// size; the guide-share view is listed only while a side guides, and V skips both.
+TEST(Views, LearningViewsShowTheirImages) {
+  const FilmSnapshot s = makeSnapshot(4, 3);
+  std::vector<float> share(12, 0.25f), factor(12, 2.f);
+  share[5] = NAN;
+  LearnedImages learned;
+  EXPECT_TRUE(makeViewImage(View::GuideShare, s, nullptr, learned).pixels.empty());
+  learned.factor = &factor;
+  EXPECT_TRUE(makeViewImage(View::GuideShare, s, nullptr, learned).pixels.empty())
+      << "the factor is not the share";
+  learned.guideShare = &share;
+  const ViewImage g = makeViewImage(View::GuideShare, s, nullptr, learned);
+  EXPECT_EQ(g.encoding, Encoding::Fraction);
+  ASSERT_EQ(g.pixels.size(), 12u);
+  EXPECT_EQ(g.pixels[0], vec3(0.25f));
+  EXPECT_TRUE(std::isnan(g.pixels[5].x)) << "no data stays NaN (grey)";
+  const ViewImage f = makeViewImage(View::LearnedFactor, s, nullptr, learned);
+  EXPECT_EQ(f.encoding, Encoding::LogScalar);
+  EXPECT_EQ(f.pixels[5], vec3(2.f));
+  const std::vector<float> wrongSize(11, 0.5f);
+  learned.guideShare = &wrongSize;
+  EXPECT_TRUE(makeViewImage(View::GuideShare, s, nullptr, learned).pixels.empty());
+  // A side without the data shows none (grey) in the view's own encoding, which the A/B split
+  // can compose with the other side's image; the other views have no such image.
+  for (const View lv : {View::GuideShare, View::LearnedFactor}) {
+    ViewImage none;
+    ASSERT_TRUE(makeNoDataImage(lv, s, none));
+    EXPECT_EQ(none.encoding, makeViewImage(lv, s, nullptr, LearnedImages{&factor, &share}).encoding);
+    ASSERT_EQ(none.pixels.size(), 12u);
+    for (const vec3& p : none.pixels) EXPECT_TRUE(std::isnan(p.x));
+  }
+  ViewImage colour;
+  EXPECT_FALSE(makeNoDataImage(View::Colour, s, colour));
+  EXPECT_TRUE(colour.pixels.empty());
+  EXPECT_FALSE(makeNoDataImage(View::GuideShare, FilmSnapshot{}, colour));
+
+  EXPECT_FALSE(listedView(View::GuideShare, false));
+  EXPECT_TRUE(listedView(View::GuideShare, true));
+  for (int i = 0; i < kViewCount; ++i)
+    EXPECT_EQ(listedView(View(i), false), View(i) != View::GuideShare) << kViewNames[i];
+  EXPECT_EQ(cycleView(View::RelSquaredError, 1, true), View::Colour);
+  EXPECT_EQ(cycleView(View::Colour, -1, true), View::RelSquaredError);
+}
+
 TEST(Views, RelativeStandardErrorFormula) {
   const vec3 m(1.f, 0.f, 2.f), var(4.f, 0.01f, 1.f);
   const double expected = std::sqrt((4.0 / 8 / 1.01 + 0.01 / 8 / 0.01 + 1.0 / 8 / 4.01) / 3.0);

@@ -108,6 +108,7 @@ void AbCompare::start(const SideA& a, const AbStart& s) {
   session_->setProgressCallback([](const SessionStats&) { Window::wake(); });
   session_->setWorkerNice(s.workerNice);  // as A's
   session_->setLearnedFactorImage(factorImage_);
+  session_->setGuideShareImage(shareImage_);
   session_->start();
   image_.clear();
   // Equal time from here on: the slicer keeps one of the two unpaused (ab_split.h).

@@ -118,6 +118,11 @@ class AbCompare {
     factorImage_ = on;
     if (session_) session_->setLearnedFactorImage(on);
   }
+  /// B's session keeps the guide share image under guiding (the guide-share view).
+  void setGuideShareImage(bool on) {
+    shareImage_ = on;
+    if (session_) session_->setGuideShareImage(on);
+  }
   /// B's image is fetched again (the view needs other layers).
   void invalidate() { image_.invalidate(); }
   /// A new reference: B's image is fetched again and its curve starts over.
@@ -159,6 +164,7 @@ class AbCompare {
   RenderSettings active_;  ///< what B's session renders
   std::unique_ptr<RenderSession> session_;
   bool factorImage_ = false;
+  bool shareImage_ = false;
   std::unique_ptr<AbTimeSlicer> slicer_;  ///< while B's session exists
   ShownImage image_;
   SideError error_;              ///< against the reference, over B's rendering time

@@ -18,14 +18,17 @@ bool ShownImage::accept(Fetch what, SessionCapture& cap, double now) {
     std::swap(film_, cap.image);
   stats_ = cap.stats;
   learned_ = cap.learned;
+  guideShare_ = cap.guideShare;
   source_ = what;
   return true;
 }
 
 const ViewImage& ShownImage::makeView(View view, const std::vector<vec3>* reference) {
-  if (!makeViewImage(view, film_, reference, view_,
-                     learned_ && !learned_->firstHitFactor.empty() ? &learned_->firstHitFactor
-                                                                   : nullptr))
+  LearnedImages learned;
+  if (learned_ && !learned_->firstHitFactor.empty()) learned.factor = &learned_->firstHitFactor;
+  learned.guideShare = guideShare_.get();
+  if (!makeViewImage(view, film_, reference, view_, learned) &&
+      !makeNoDataImage(view, film_, view_))
     makeViewImage(View::Colour, film_, nullptr, view_);
   return view_;
 }
@@ -34,6 +37,7 @@ void ShownImage::restart() {
   policy_ = DisplayPolicy();
   stats_ = {};
   learned_.reset();
+  guideShare_.reset();
   source_ = drawnSource_ = Fetch::None;
   drawnEpoch_ = 0;
   drawnSpp_ = -1;

@@ -34,8 +34,9 @@ class ShownImage {
   bool accept(Fetch what, SessionCapture& cap, double now);
   /// Shows `film` as it is (a snapshot's copy, when the policy refused its capture).
   void show(const FilmSnapshot& film) { film_ = film; }
-  /// The view image of the shown film, the colour view where `view` has no data (a preview);
-  /// `reference` (may be null) is the reference's mean.
+  /// The view image of the shown film; where `view` has no data, a learning view's no-data
+  /// image (makeNoDataImage), else the colour view (a preview); `reference` (may be null) is
+  /// the reference's mean.
   const ViewImage& makeView(View view, const std::vector<vec3>* reference);
 
   /// A new session: its epochs count from 1 again, so the image shown is of no epoch (it stays
@@ -67,6 +68,7 @@ class ShownImage {
   FilmSnapshot film_;
   SessionStats stats_;  ///< of the image fetched (maybe not yet drawn)
   std::shared_ptr<const learning::RrsState> learned_;  ///< its learned cache, if any
+  std::shared_ptr<const std::vector<float>> guideShare_;  ///< its guide share image, if any
   Fetch source_ = Fetch::None;
   ViewImage view_;  ///< its memory reused
   uint64_t drawnEpoch_ = 0;

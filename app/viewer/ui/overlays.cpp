@@ -1,5 +1,6 @@
 // Overlays on the image: the help (H), the pixel inspector under the cursor, the false-colour
 // legend and the preview / paused badges.
+#include <algorithm>
 #include <cstdio>
 
 #include "imgui.h"
@@ -132,7 +133,9 @@ void Panel::drawGuide(const RenderSession& session, int x, int y) {
 
 void Panel::drawLegend(const PanelView& v) {
   const Encoding e = v.screen.display().encoding();
-  if (!v.screen.display().hasImage() || (e != Encoding::LogScalar && e != Encoding::Signed)) return;
+  if (!v.screen.display().hasImage() ||
+      (e != Encoding::LogScalar && e != Encoding::Signed && e != Encoding::Fraction))
+    return;
   const Rect r = imageRect(v);
   ImGui::SetNextWindowPos(ImVec2(r.x + 10.f, r.y + r.h - 10.f), ImGuiCond_Always, ImVec2(0.f, 1.f));
   ImGui::SetNextWindowBgAlpha(0.75f);
@@ -141,7 +144,7 @@ void Panel::drawLegend(const PanelView& v) {
   const float w = 260.f, h = 14.f;
   const ImVec2 p = ImGui::GetCursorScreenPos();
   ImDrawList* dl = ImGui::GetWindowDrawList();
-  if (e == Encoding::LogScalar) {
+  if (e == Encoding::LogScalar || e == Encoding::Fraction) {
     const int steps = 64;
     for (int i = 0; i < steps; ++i) {
       const float t0 = float(i) / steps, t1 = float(i + 1) / steps;
@@ -152,15 +155,28 @@ void Panel::drawLegend(const PanelView& v) {
     ImGui::Dummy(ImVec2(w, h + 16.f));
     const DisplayParams& params = v.screen.params();
     char label[32];
-    for (float tick : decadeTicks(params.logLo, params.logHi)) {
-      const float x = p.x + logScalePosition(tick, params.logLo, params.logHi) * w;
+    const auto tick = [&](float value, float position) {
+      const float x = p.x + position * w;
       dl->AddLine(ImVec2(x, p.y + h), ImVec2(x, p.y + h + 4.f), IM_COL32(230, 230, 230, 255));
-      std::snprintf(label, sizeof label, "%g", tick);
-      dl->AddText(ImVec2(x - 8.f, p.y + h + 3.f), IM_COL32(230, 230, 230, 255), label);
-    }
+      std::snprintf(label, sizeof label, "%g", value);
+      // Centred on its tick, kept inside the bar's width.
+      const float tw = ImGui::CalcTextSize(label).x;
+      const float tx = std::clamp(x - 0.5f * tw, p.x, p.x + w - tw);
+      dl->AddText(ImVec2(tx, p.y + h + 3.f), IM_COL32(230, 230, 230, 255), label);
+    };
+    if (e == Encoding::Fraction)
+      for (int i = 0; i <= 4; ++i) tick(0.25f * float(i), 0.25f * float(i));
+    else
+      for (float t : decadeTicks(params.logLo, params.logHi))
+        tick(t, logScalePosition(t, params.logLo, params.logHi));
     if (v.view == View::LearnedFactor) {
       ImGui::TextDisabled("below 1: roulette, above 1: splitting (continuations per vertex)");
       ImGui::TextDisabled("grey: no decision there (no hit, a mirror) or nothing learned yet");
+    }
+    if (v.view == View::GuideShare) {
+      ImGui::TextDisabled("0: the BSDF draws every direction, 1: the guide (at most 0.95)");
+      ImGui::TextDisabled("grey: nothing to guide there (no hit, a mirror, a light) or nothing "
+                          "learned yet");
     }
     if (v.view == View::RelStdError) {
       ImGui::TextDisabled("grey: no estimate (fewer than 2 samples)");

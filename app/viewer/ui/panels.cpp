@@ -175,7 +175,11 @@ void Panel::drawStatsSection(const PanelView& v) {
 void Panel::drawViewSection(const PanelView& v) {
   ImGui::PushItemWidth(-110.f);
   if (ImGui::BeginCombo("view (V)", kViewLabels[int(v.view)])) {
+    const bool guiding =
+        v.restart.settings().guiding != Guiding::Off ||
+        (v.ab.active() && v.ab.session().settings().guiding != Guiding::Off);
     for (int i = 0; i < kViewCount; ++i) {
+      if (!listedView(View(i), guiding) && int(v.view) != i) continue;
       const bool usable = !needsReference(View(i)) || !v.reference.empty();
       if (ImGui::Selectable(kViewLabels[i], int(v.view) == i,
                             usable ? 0 : ImGuiSelectableFlags_Disabled))

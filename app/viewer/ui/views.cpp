@@ -53,12 +53,15 @@ View cycleView(View v, int step, bool haveReference) {
   int i = int(v);
   for (int tries = 0; tries < kViewCount; ++tries) {
     i = ((i + step) % kViewCount + kViewCount) % kViewCount;
-    // The learned-factor view is chosen from the list only (it has data under adrrs and ears).
-    if (View(i) == View::LearnedFactor) continue;
+    // The learning's views are chosen from the list only (they have data under adrrs and
+    // ears, or under guiding).
+    if (View(i) == View::LearnedFactor || View(i) == View::GuideShare) continue;
     if (haveReference || !needsReference(View(i))) return View(i);
   }
   return v;
 }
+
+bool listedView(View v, bool guiding) { return v != View::GuideShare || guiding; }
 
 float relativeStandardError(const vec3& mean, const vec3& variance, uint32_t n) {
   if (n < 2) return std::numeric_limits<float>::quiet_NaN();
@@ -99,14 +102,14 @@ std::optional<std::pair<float, float>> defaultLogRange(View v) {
 }
 
 ViewImage makeViewImage(View view, const FilmSnapshot& s, const std::vector<vec3>* ref,
-                        const std::vector<float>* learnedFactor) {
+                        const LearnedImages& learned) {
   ViewImage v;
-  makeViewImage(view, s, ref, v, learnedFactor);
+  makeViewImage(view, s, ref, v, learned);
   return v;
 }
 
 bool makeViewImage(View view, const FilmSnapshot& s, const std::vector<vec3>* ref, ViewImage& v,
-                   const std::vector<float>* learnedFactor) {
+                   const LearnedImages& learned) {
   const size_t n = size_t(s.width) * s.height;
   v.width = s.width;
   v.height = s.height;
@@ -142,11 +145,15 @@ bool makeViewImage(View view, const FilmSnapshot& s, const std::vector<vec3>* re
         for (size_t i = 0; i < n; ++i) v.pixels[i] = s.mean[i] - (*ref)[i];
         return true;
       case View::LearnedFactor:
-        if (!learnedFactor || learnedFactor->size() != n) return false;
-        v.encoding = Encoding::LogScalar;
+      case View::GuideShare: {
+        const std::vector<float>* values =
+            view == View::LearnedFactor ? learned.factor : learned.guideShare;
+        if (!values || values->size() != n) return false;
+        v.encoding = view == View::LearnedFactor ? Encoding::LogScalar : Encoding::Fraction;
         v.pixels.resize(n);
-        for (size_t i = 0; i < n; ++i) v.pixels[i] = vec3((*learnedFactor)[i]);
+        for (size_t i = 0; i < n; ++i) v.pixels[i] = vec3((*values)[i]);
         return true;
+      }
       case View::RelSquaredError: {
         v.encoding = Encoding::LogScalar;
         const std::vector<float> e = relativeSquaredErrorImage(s.mean, *ref);
@@ -162,6 +169,20 @@ bool makeViewImage(View view, const FilmSnapshot& s, const std::vector<vec3>* re
     v.pixels.clear();
   }
   return ok;
+}
+
+bool makeNoDataImage(View view, const FilmSnapshot& s, ViewImage& v) {
+  const bool learning = view == View::LearnedFactor || view == View::GuideShare;
+  if (!learning || s.width <= 0 || s.height <= 0) {
+    v.width = v.height = 0;
+    v.pixels.clear();
+    return false;
+  }
+  v.width = s.width;
+  v.height = s.height;
+  v.encoding = view == View::LearnedFactor ? Encoding::LogScalar : Encoding::Fraction;
+  v.pixels.assign(size_t(s.width) * s.height, vec3(std::numeric_limits<float>::quiet_NaN()));
+  return true;
 }
 
 FilmSnapshot expandPreview(const FilmSnapshot& p, int block, int width, int height) {
