@@ -27,6 +27,7 @@ SMALL_SCENES = [
     ("assets/scenes/many-lights-rooms.json", 160, 100),
     ("assets/scenes/cornell-box.glb", 128, 128),
     ("assets/scenes/interior.glb", 192, 128),
+    ("assets/scenes/caustic.json", 160, 120),
 ]
 
 
