@@ -60,7 +60,7 @@ view options (keys: press H in the viewer):
                           --preset list describes them): fig2-bsdf-light, fig2-light-mis,
                           fig4-layers, fig5-8-bsdf-map, fig5-8-map-mis, sec1-survival,
                           sec3-roulette, sec9-light-selection, sec1-correlated, samplers-sobol,
-                          tree-lobe, ears-roulette
+                          tree-lobe, ears-roulette, guided-caustic
 
 render options:
   -o, --output FILE.exr   output (default: <scene name>.exr); a PNG is written beside it

@@ -160,6 +160,27 @@ const std::vector<Preset>& presets() {
        "rr-albedo from the third vertex, which stays ahead of both); on the Cornell box EARS is "
        "0.7x the lecture's roulette.",
        "docs/measurements/survival.md"},
+      {"guided-caustic",
+       "Path guiding: BSDF sampling vs the learned SD-tree (caustic)",
+       "caustic.json",
+       {{"heuristic", "power"}, {"lights", "auto"}},  // as measured (--estimator best)
+       {{"guiding", "off"}},
+       {{"guiding", "sd-tree"}, {"guide-mix", "learned"}},
+       "colour",
+       "The floor beside the glossy ball is lit by the small lamp directly and by the lamp's "
+       "light the ball reflects onto it (a caustic): BSDF sampling finds that light only by "
+       "chance, and a shadow ray from the floor cannot follow it via the ball. Path guiding "
+       "learns from the render's own paths, per region of the scene (an octree) and direction "
+       "(a quadtree in each region), where the incident light comes from, and draws a share of "
+       "the directions from it; under the learned mix each region also learns that share. The "
+       "guide-share view shows the share at the first hit; hover the floor to see the learned "
+       "distribution beside the BSDF's.",
+       "caustic.json 160 x 120, 10 s per render, 2 threads, commit ba667f4 (main's 14ee5c8 "
+       "renderer), shared machine: efficiency (1 / (relative variance x CPU s)) of guided "
+       "rendering 0.96x and 1.00x of unguided in two runs; it renders a third of the samples "
+       "(291-299 against 834-978 spp) with about 3x less variance per sample. Issue 34's goal "
+       "(3x on a caustic scene) is not met; guiding is still being optimised.",
+       "docs/measurements/guiding.md"},
   };
   return table;
 }
