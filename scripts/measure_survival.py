@@ -50,13 +50,15 @@ def render(scene, w, h, flags, seed, out, seconds=None, spp=None):
             "rays": num("paprsek.rays"), "samples": num("paprsek.samples"),
             "iterations": int(num("paprsek.learned_iterations", "0")),
             "nodes": int(num("paprsek.learned_nodes", "0")),
-            "bytes": int(num("paprsek.learned_bytes", "0"))}
+            "bytes": int(num("paprsek.learned_bytes", "0")),
+            "guide_nodes": int(num("paprsek.guide_nodes", "0")),
+            "guide_bytes": int(num("paprsek.guide_bytes", "0"))}
 
 
 def efficiency_table(scenes, seconds, tmp, configs=None):
     configs = configs or CONFIGS
     lines = ["| scene | configuration | efficiency | relative variance | spp | rays / sample "
-             "| ns / ray | learned: iterations, nodes, KiB |", "|---|---|---:|---:|---:|---:|---:|---|"]
+             "| ns / ray | learned: iterations, nodes, KiB; guide: nodes, MiB |", "|---|---|---:|---:|---:|---:|---:|---|"]
     for scene, w, h in scenes:
         runs = {}
         # Seed by seed through the configurations, so that a change in the machine's load
@@ -76,21 +78,27 @@ def efficiency_table(scenes, seconds, tmp, configs=None):
             base = base or cost
             rays = (a["rays"] + b["rays"]) / (a["samples"] + b["samples"])
             nsray = 1e9 * (a["cpu"] + b["cpu"]) / (a["rays"] + b["rays"])
-            learned = (f"{a['iterations']}, {a['nodes']}, {a['bytes'] / 1024:.0f}"
-                       if a["iterations"] else "")
-            lines.append(f"| {os.path.basename(scene)} | {name} | {base / cost:.2f}x | {v:.3e} "
+            learned = "; ".join(
+                ([f"{a['iterations']}, {a['nodes']}, {a['bytes'] / 1024:.0f}"]
+                 if a["nodes"] else []) +
+                ([f"guide {a['guide_nodes']}, {a['guide_bytes'] / 2**20:.1f}"]
+                 if a["guide_nodes"] else []))
+            lines.append(f"| {os.path.basename(scene)} {w} x {h} | {name} | {base / cost:.2f}x | {v:.3e} "
                          f"| {a['spp']} | {rays:.2f} | {nsray:.0f} | {learned} |")
             print(lines[-1], flush=True)
     return lines
 
 
-def learning_curve(scene, w, h, tmp, iterations=8):
-    lines = [f"Learning curve, {os.path.basename(scene)} {w} x {h}: at the end of each EARS "
+def learning_curve(scene, w, h, tmp, iterations=8, base=None, other=None):
+    """`other` against `base` ((name, flags) each; today's default and EARS unless told) at the
+    ends of the learning iterations, 1, 3, 7, ... spp."""
+    (bn, bf), (on, of) = base or ("today", CONFIGS[0][1]), other or ("ears", CONFIGS[3][1])
+    lines = [f"Learning curve, {os.path.basename(scene)} {w} x {h}: at the end of each learning "
              "iteration, two seeds each; efficiency = 1 / (relative variance x CPU seconds), "
-             "relative to today's default at the same spp.", "",
-             "| spp | today: variance | today: CPU s | ears: variance | ears: CPU s "
-             "| ears: efficiency |", "|---:|---:|---:|---:|---:|---:|"]
-    cfg = {"today": CONFIGS[0][1], "ears": CONFIGS[3][1]}
+             f"{on} relative to {bn} at the same spp.", "",
+             f"| spp | {bn}: variance | {bn}: CPU s | {on}: variance | {on}: CPU s "
+             f"| {on}: efficiency |", "|---:|---:|---:|---:|---:|---:|"]
+    cfg = {bn: bf, on: of}
     for k in range(1, iterations + 1):
         spp = 2 ** k - 1
         runs = {name: [render(scene, w, h, flags, seed, os.path.join(tmp, f"c-{name}-{k}-{seed}.exr"),
@@ -100,9 +108,9 @@ def learning_curve(scene, w, h, tmp, iterations=8):
         for name in cfg:
             a, b = runs[name]
             row[name] = (two_seed_variance(a["lum"], b["lum"], ref), (a["cpu"] + b["cpu"]) / 2)
-        eff = (row["today"][0] * row["today"][1]) / (row["ears"][0] * row["ears"][1])
-        lines.append(f"| {spp} | {row['today'][0]:.3e} | {row['today'][1]:.2f} | "
-                     f"{row['ears'][0]:.3e} | {row['ears'][1]:.2f} | {eff:.2f}x |")
+        eff = (row[bn][0] * row[bn][1]) / (row[on][0] * row[on][1])
+        lines.append(f"| {spp} | {row[bn][0]:.3e} | {row[bn][1]:.2f} | "
+                     f"{row[on][0]:.3e} | {row[on][1]:.2f} | {eff:.2f}x |")
         print(lines[-1], flush=True)
     return lines
 
