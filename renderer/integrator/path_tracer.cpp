@@ -61,9 +61,9 @@ struct PathTracer::State {
   // `--guiding` on the iterative path: the iteration's guide and where its training goes.
   const learning::GuideState* guide = nullptr;
   GuideTrail* trail = nullptr;
-  // The last continuation's direction: its densities under the BSDF, the guide it was drawn from, and f |cos| / mixture.
-  // (< 0: the guide was not read), the mixture it was drawn from, and f |cos| / mixture; the
-  // guide's cell that holds it (~0u: not looked up).
+  // The last continuation's direction: its densities under the BSDF, the guide (< 0: the
+  // guide was not read) and the mixture it was drawn from, f |cos| / mixture, and the guide's
+  // cell that holds it (~0u: not looked up).
   float lastPdfBsdf = 0.f, lastPdfGuide = -1.f, lastPdfMix = 0.f;
   vec3 lastWeight{0.f};
   uint32_t lastGuideCell = ~0u;
@@ -94,6 +94,13 @@ inline uint32_t hashBits(const vec3& p) {
   h = (h ^ std::bit_cast<uint32_t>(p.y)) * 0x85EBCA77u;
   h = (h ^ std::bit_cast<uint32_t>(p.z)) * 0xC2B2AE3Du;
   return h ^ (h >> 16);
+}
+
+// The cell of bin `bin`'s tree that holds the last continuation's direction `wi`: the one the
+// sampling looked up, if it did.
+inline uint32_t lastCell(const learning::GuideState& guide, uint32_t bin, uint32_t cell,
+                         const vec3& wi) {
+  return cell != ~0u ? cell : guide.at(bin).leafCell(wi);
 }
 
 // What one continuation teaches the guide, `li` the radiance that came back along it.
@@ -406,11 +413,9 @@ bool PathTracer::vertex(State& st, const Hit* hit, PathSampler& smp, PathSample&
   const vec3 beta = st.beta;
   if (!scatter(st, v, smp, out, shadow, Half::Both, 0.f)) return false;
   if (st.trail && leaf != ~0u && !st.prevDelta && st.lastPdfMix > 0.f) {
-    const uint32_t cell = st.lastGuideCell != ~0u ? st.lastGuideCell
-                                                  : st.guide->at(leaf).leafCell(st.ray.d);
-    st.trail->entries.push_back({leaf, cell, st.lastPdfBsdf,
-                                 st.lastPdfGuide, st.lastPdfMix, beta, st.beta, st.lastWeight,
-                                 vec3(0.f)});
+    st.trail->entries.push_back({leaf, lastCell(*st.guide, leaf, st.lastGuideCell, st.ray.d),
+                                 st.lastPdfBsdf, st.lastPdfGuide, st.lastPdfMix, beta, st.beta,
+                                 st.lastWeight, vec3(0.f)});
     st.trail->open = true;
   }
   return true;
@@ -489,9 +494,8 @@ void PathTracer::traceLearned(State& st, PathSampler& smp, PathSample& out, cons
     if (alive) traceLearned(branch, s, out, lp, childBudget, firstBranch && c == 0, nullptr);
     if (guided && pdf > 0.f) {
       const vec3 li = divideWherePositive(out.L - L0, betaAfter);
-      lp.guideTraining->push_back(
-          guideRecord(guideLeaf, cell != ~0u ? cell : lp.guide->at(guideLeaf).leafCell(wi), li,
-                      beta, weight, pdfB, pdfG, pdf));
+      lp.guideTraining->push_back(guideRecord(guideLeaf, lastCell(*lp.guide, guideLeaf, cell, wi),
+                                              li, beta, weight, pdfB, pdfG, pdf));
     }
     if (lp.training && key != ~0u) {
       // Lr: the light this continuation brought back, before the path's throughput and the
@@ -536,8 +540,10 @@ void PathTracer::followGuide(State& st, const LearnedPath& lp, GuideTrail& trail
 
 void PathTracer::teachGuide(const State& st, const LearnedPath& lp, const PathSample& out) {
   if (!st.trail) return;
-  for (const GuideTrail::Entry& e : st.trail->entries) {
-    if (&e == &st.trail->entries.back() && st.trail->open) break;  // (never arrived)
+  const auto& entries = st.trail->entries;
+  // (An entry still open never arrived: nothing came back along it to learn from.)
+  for (size_t i = 0; i + (st.trail->open ? 1 : 0) < entries.size(); ++i) {
+    const GuideTrail::Entry& e = entries[i];
     lp.guideTraining->push_back(guideRecord(e.leaf, e.cell,
                                             divideWherePositive(out.L - e.L0, e.betaAfter),
                                             e.beta, e.weight, e.pdfBsdf, e.pdfGuide, e.pdfMix));

@@ -190,9 +190,6 @@ static_assert(bsdf(7) == lightSample(7) + 1 && roulette(7) == lightSample(7) + 2
 /// 1D: the lobe a BSDF of several lobes samples at vertex `depth` (glTF's metallic-roughness
 /// material); a padded dimension of its own.
 constexpr uint32_t bsdfLobe(int depth) { return 0xC0000000u | uint32_t(depth); }
-/// 1D: whether vertex `depth` draws its direction from the BSDF or from the path guide
-/// (`--guiding`); a padded dimension of its own.
-constexpr uint32_t guideSelect(int depth) { return 0xA0000000u | uint32_t(depth); }
 /// 2D: the sample of the k-th light (k >= 1) at one vertex under `--lights all`; the first
 /// light takes lightSample(depth).
 inline uint32_t extraLightSample(int depth, uint32_t k) {
