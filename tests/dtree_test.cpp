@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 
 #include "core/rng.h"
 #include "learning/dtree.h"
@@ -100,11 +101,46 @@ TEST(DTree, SamplingMatchesItsDensity) {
   }
   const auto r = test::chiSquareTest(observed, expected);
   EXPECT_GT(r.pValue, 1e-4) << r.report;
-  // Each sample's density is the one pdf() gives it (sample and pdf walk the same tree).
-  for (int i = 0; i < 2000; ++i) {
-    const vec3 d = t.sample(rng.next2D());
-    EXPECT_GT(t.pdf(d), 0.f);
+  // Each sample's density and cell, from its own walk, are the ones pdf() finds for its
+  // direction (but at a cell's very edge, where rounding may cross it).
+  int differ = 0;
+  for (int i = 0; i < 20000; ++i) {
+    float pdf;
+    uint32_t cell, found;
+    const vec3 d = t.sample(rng.next2D(), pdf, cell);
+    EXPECT_GT(pdf, 0.f);
+    const float again = t.pdf(d, found);
+    differ += found != cell;
+    if (found == cell) {
+      EXPECT_FLOAT_EQ(pdf, again);
+    }
   }
+  EXPECT_LE(differ, 2);
+}
+
+// The map's phi from the polynomial atan2: within 6e-7 rad (about a float's spacing at 2 pi)
+// of the library's in double over the circle,
+// every octant and both axes, in [0, 2 pi).
+TEST(DTree, PolynomialAtan2MatchesTheLibrary) {
+  Pcg32 rng(5, 1);
+  double worst = 0;
+  for (int i = 0; i < 1000000; ++i) {
+    const float a = float(2.0 * M_PI) * rng.next1D(), r = 0.001f + 10.f * rng.next1D();
+    const float y = r * std::sin(a), x = r * std::cos(a);
+    double ref = std::atan2(double(y), double(x));
+    if (ref < 0) ref += 2.0 * M_PI;
+    const float got = learning::atan2Positive(y, x);
+    ASSERT_GE(got, 0.f);
+    ASSERT_LE(got, float(2.0 * M_PI));
+    double err = std::abs(double(got) - ref);
+    worst = std::max(worst, std::min(err, 2.0 * M_PI - err));
+  }
+  EXPECT_LT(worst, 6e-7) << worst;
+  for (const auto& [y, x, want] : {std::tuple{0.f, 1.f, 0.0}, {1.f, 0.f, M_PI / 2}, {0.f, -1.f, M_PI},
+                                   {-1.f, 0.f, 1.5 * M_PI}, {1.f, 1.f, M_PI / 4}, {-1.f, -1.f, 1.25 * M_PI}})
+    EXPECT_NEAR(learning::atan2Positive(y, x), want, 1e-6) << y << " " << x;
+  EXPECT_EQ(learning::atan2Positive(0.f, 0.f), 0.f);
+  EXPECT_EQ(learning::atan2Positive(NAN, 1.f), 0.f);
 }
 
 }  // namespace

@@ -344,11 +344,10 @@ bool PathTracer::scatter(State& st, const Vertex& v, PathSampler& smp, PathSampl
   } else {
     // Guided, from the guide.
     ub.x = std::min((ub.x - bsdfShare) / (1.f - bsdfShare), kBelowOne);
-    const vec3 w = v.guide->sample(ub);
+    const vec3 w = v.guide->sample(ub, pdfG, cell);
     const vec3 wiLocal = frame.toLocal(w);
     const vec3 f = bsdf.eval(wo, wiLocal);
     pdfB = bsdf.pdf(wo, wiLocal);
-    pdfG = v.guide->pdf(w, cell);
     const float mix = bsdfShare * pdfB + (1.f - bsdfShare) * pdfG;
     if (!isBlack(f) && mix > 0.f) bs = BsdfSample{wiLocal, f * std::abs(wiLocal.z) / mix, mix, false};
   }

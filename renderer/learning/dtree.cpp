@@ -5,10 +5,27 @@
 
 namespace paprsek::learning {
 
+float atan2Positive(float y, float x) {
+  const float ax = std::abs(x), ay = std::abs(y);
+  const float hi = std::max(ax, ay), lo = std::min(ax, ay);
+  if (!(ax + ay > 0.f)) return 0.f;  // also NaN
+  float t = lo / hi, base = 0.f;  // atan(lo / hi) in [0, pi / 4]
+  if (t > 0.414213562f) {  // tan(pi / 8): atan(t) = pi / 4 + atan((t - 1) / (t + 1))
+    t = (t - 1.f) / (t + 1.f);
+    base = 0.25f * kPi;
+  }
+  const float z = t * t;
+  float a = base + ((((8.05374449538e-2f * z - 1.38776856032e-1f) * z + 1.99777106478e-1f) * z -
+                     3.33329491539e-1f) * z * t + t);
+  if (ay > ax) a = 0.5f * kPi - a;  // the octant above the diagonal
+  if (x < 0.f) a = kPi - a;
+  if (y < 0.f) a = 2.f * kPi - a;
+  return a;
+}
+
 vec2 directionToSquare(const vec3& d) {
   const float cosTheta = std::clamp(d.z, -1.f, 1.f);
-  float phi = std::atan2(d.y, d.x);
-  if (phi < 0.f) phi += 2.f * kPi;
+  const float phi = atan2Positive(d.y, d.x);
   const vec2 p((cosTheta + 1.f) * 0.5f, phi * (0.5f / kPi));
   // Just below 1: a quadrant test p >= 0.5 must never see 1 (NaN goes to 0).
   constexpr float kBelowOne = 0x1.fffffep-1f;
@@ -19,11 +36,12 @@ vec2 directionToSquare(const vec3& d) {
 vec3 squareToDirection(const vec2& p) {
   const float cosTheta = 2.f * p.x - 1.f;
   const float sinTheta = std::sqrt(std::max(0.f, 1.f - cosTheta * cosTheta));
-  const float phi = 2.f * kPi * p.y;
-  return vec3(sinTheta * std::cos(phi), sinTheta * std::sin(phi), cosTheta);
+  float sinPhi, cosPhi;
+  ::sincosf(2.f * kPi * p.y, &sinPhi, &cosPhi);
+  return vec3(sinTheta * cosPhi, sinTheta * sinPhi, cosTheta);
 }
 
-DTree::DTree() : nodes_(1) {}
+DTree::DTree() : nodes_(1), energy_(1, Energy{}) {}
 
 int DTree::quadrant(vec2& p) {
   const int qx = p.x >= 0.5f, qy = p.y >= 0.5f;
@@ -32,9 +50,10 @@ int DTree::quadrant(vec2& p) {
   return qx | (qy << 1);
 }
 
-vec3 DTree::sample(vec2 u) const {
+vec3 DTree::sample(vec2 u, float& pdf, uint32_t& cell) const {
   vec2 origin(0.f);
   float size = 1.f;
+  float density = 1.f / (4.f * kPi);
   uint32_t n = 0;
   for (;;) {
     const Node& node = nodes_[n];
@@ -64,9 +83,14 @@ vec3 DTree::sample(vec2 u) const {
     const int q = qx | (qy << 1);
     size *= 0.5f;
     origin += vec2(float(qx), float(qy)) * size;
-    if (!node.child[q]) break;
+    density *= sc[q];
+    if (!node.child[q]) {
+      cell = n * 4 + uint32_t(q);
+      break;
+    }
     n = node.child[q];
   }
+  pdf = density;
   return squareToDirection(origin + u * size);
 }
 
@@ -104,7 +128,7 @@ void DTree::record(const vec3& d, float weight) {
   uint32_t n = 0;
   for (;;) {
     const int q = quadrant(p);
-    nodes_[n].energy[q] += weight;
+    energy_[n][q] += weight;
     if (!nodes_[n].child[q]) return;
     n = nodes_[n].child[q];
   }
@@ -112,7 +136,7 @@ void DTree::record(const vec3& d, float weight) {
 
 DTree DTree::emptied() const {
   DTree t = *this;
-  for (Node& n : t.nodes_) n.energy = {};  // (the scales stay: it samples as this one)
+  for (Energy& e : t.energy_) e = {};  // (the scales stay: it samples as this one)
   return t;
 }
 
@@ -128,7 +152,7 @@ uint32_t DTree::leafCell(const vec3& d) const {
 
 void DTree::addToCell(uint32_t cell, double weight) {
   if (cell / 4 < nodes_.size() && weight > 0 && std::isfinite(weight))
-    nodes_[cell / 4].energy[cell % 4] += float(weight);
+    energy_[cell / 4][cell % 4] += float(weight);
 }
 
 void DTree::sumUp() {
@@ -136,7 +160,7 @@ void DTree::sumUp() {
   // child takes that child's sum.
   for (size_t n = nodes_.size(); n-- > 0;)
     for (int q = 0; q < 4; ++q)
-      if (const uint32_t c = nodes_[n].child[q]) nodes_[n].energy[q] = float(nodes_[c].sum());
+      if (const uint32_t c = nodes_[n].child[q]) energy_[n][q] = float(sum(c));
 }
 
 int DTree::depth() const {
@@ -155,11 +179,12 @@ void DTree::build(const DTree& from, uint32_t src, double srcScale, uint32_t dst
                   double total, float splitShare, int maxDepth) {
   for (int q = 0; q < 4; ++q) {
     const bool real = src != ~0u;
-    const double e = real ? from.nodes_[src].energy[q] : srcScale / 4.0;
-    nodes_[dst].energy[q] = float(e);
+    const double e = real ? from.energy_[src][q] : srcScale / 4.0;
+    energy_[dst][q] = float(e);
     if (depth >= maxDepth || !(e > splitShare * total)) continue;
     const uint32_t c = uint32_t(nodes_.size());
     nodes_.emplace_back();
+    energy_.emplace_back();
     nodes_[dst].child[q] = c;
     const uint32_t srcChild = real && from.nodes_[src].child[q] ? from.nodes_[src].child[q] : ~0u;
     build(from, srcChild, e, c, depth + 1, total, splitShare, maxDepth);
@@ -176,9 +201,10 @@ DTree DTree::refined(float splitShare, int maxDepth) const {
 }
 
 void DTree::rescale() {
-  for (Node& n : nodes_) {
-    const double s = n.sum();
-    for (int q = 0; q < 4; ++q) n.scale[q] = s > 0.0 ? float(4.0 * n.energy[q] / s) : 1.f;
+  for (uint32_t n = 0; n < nodes_.size(); ++n) {
+    const double s = sum(n);
+    for (int q = 0; q < 4; ++q)
+      nodes_[n].scale[q] = s > 0.0 ? float(4.0 * energy_[n][q] / s) : 1.f;
   }
 }
 

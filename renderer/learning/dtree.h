@@ -21,8 +21,13 @@
 
 namespace paprsek::learning {
 
-/// Unit direction <-> the square [0, 1)^2 of the cylindrical equal-area map.
+/// Unit direction <-> the square [0, 1)^2 of the cylindrical equal-area map (its phi from
+/// atan2Positive: within 6e-7 rad of atan2's, a float's spacing near 2 pi, at a fraction of
+/// its cost).
 vec2 directionToSquare(const vec3& d);
+/// atan2(y, x) in [0, 2 pi) (0 for x = y = 0 or NaN): an octant reduction and the minimax
+/// polynomial of Cephes' atanf (Moshier 1989) on |t| <= tan(pi / 8).
+float atan2Positive(float y, float x);
 vec3 squareToDirection(const vec2& p);
 
 class DTree {
@@ -33,7 +38,14 @@ class DTree {
   /// square: stratification carries over, as the map is continuous within each cell). The
   /// distribution is the tree's as refined() made it (record() changes only what the next
   /// refined() learns).
-  vec3 sample(vec2 u) const;
+  vec3 sample(vec2 u) const {
+    float pdf;
+    uint32_t cell;
+    return sample(u, pdf, cell);
+  }
+  /// The same, with its density (as pdf() gives it, up to rounding at a cell's edge) and its
+  /// leaf cell from the same walk.
+  vec3 sample(vec2 u, float& pdf, uint32_t& cell) const;
   /// Solid-angle density of `d` (1 / 4 pi with no energy).
   float pdf(const vec3& d) const { return pdfSquare(directionToSquare(d)); }
   /// The same for a direction given by its point of the square (directionToSquare).
@@ -54,26 +66,35 @@ class DTree {
   void addToCell(uint32_t cell, double weight);
   void sumUp();
 
-  double energy() const { return nodes_[0].sum(); }
+  double energy() const { return sum(0); }
   size_t nodeCount() const { return nodes_.size(); }
   int depth() const;
-  size_t bytes() const { return nodes_.capacity() * sizeof(Node); }
+  size_t bytes() const {
+    return nodes_.capacity() * sizeof(Node) + energy_.capacity() * sizeof(Energy);
+  }
 
  private:
-  struct Node {
-    std::array<float, 4> energy{};    ///< per quadrant (x-major: bit 0 = upper u, bit 1 = upper v)
+  // What sampling and pdf() walk (32 bytes: two nodes a cache line); the energies, which only
+  // learning reads, are apart (energy_, by node).
+  struct alignas(32) Node {
     std::array<uint32_t, 4> child{};  ///< 0: the quadrant is a leaf
     /// 4 x each quadrant's share of the energy as refined() left it (1: no energy), the
     /// factor by which the density of the square grows in that quadrant.
     std::array<float, 4> scale{1.f, 1.f, 1.f, 1.f};
-    double sum() const { return double(energy[0]) + energy[1] + energy[2] + energy[3]; }
   };
+  /// Per node, per quadrant (x-major: bit 0 = upper u, bit 1 = upper v).
+  using Energy = std::array<float, 4>;
+  double sum(uint32_t n) const {
+    const Energy& e = energy_[n];
+    return double(e[0]) + e[1] + e[2] + e[3];
+  }
   static int quadrant(vec2& p);  // of p in the unit square, rescaling p into it
   void build(const DTree& from, uint32_t src, double srcScale, uint32_t dst, int depth,
              double total, float splitShare, int maxDepth);
   void rescale();  // scale from energy, every node
 
   std::vector<Node> nodes_;
+  std::vector<Energy> energy_;
 };
 
 }  // namespace paprsek::learning

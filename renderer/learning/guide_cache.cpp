@@ -50,6 +50,30 @@ std::shared_ptr<const GuideState> GuideLearner::state() const {
   return state_;
 }
 
+namespace {
+
+// The union of two key-sorted lists, the values of a key in both combined by add(a's, b's).
+template <typename K, typename V, typename Add>
+std::vector<std::pair<K, V>> mergeSorted(const std::vector<std::pair<K, V>>& a,
+                                         const std::vector<std::pair<K, V>>& b, Add&& add) {
+  std::vector<std::pair<K, V>> out;
+  out.reserve(a.size() + b.size());
+  size_t i = 0, j = 0;
+  while (i < a.size() || j < b.size()) {
+    if (j == b.size() || (i < a.size() && a[i].first < b[j].first)) {
+      out.push_back(a[i++]);
+    } else if (i == a.size() || b[j].first < a[i].first) {
+      out.push_back(b[j++]);
+    } else {
+      out.push_back(a[i++]);
+      add(out.back().second, b[j++].second);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 void GuideLearner::absorb(int tile, std::vector<GuideRecord>& records) {
   // Sorted by key, equal keys in sample order: the sums are the same whatever thread rendered
   // the tile.
@@ -74,33 +98,23 @@ void GuideLearner::absorb(int tile, std::vector<GuideRecord>& records) {
   records.clear();
   Tile& t = tiles_[size_t(tile)];
   std::lock_guard lock(t.mutex);
-  std::vector<std::pair<uint64_t, Acc>> merged;
-  merged.reserve(t.sums.size() + pass.size());
-  std::merge(t.sums.begin(), t.sums.end(), pass.begin(), pass.end(), std::back_inserter(merged),
-             [](const auto& a, const auto& b) { return a.first < b.first; });
-  // Equal keys are now neighbours, the tile's earlier sum first: fold them.
-  t.sums.clear();
-  for (const auto& e : merged) {
-    if (!t.sums.empty() && t.sums.back().first == e.first) {
-      t.sums.back().second.sum += e.second.sum;
-      t.sums.back().second.samples += e.second.samples;
-    } else
-      t.sums.push_back(e);
-  }
-  if (passShares.empty()) return;
-  std::vector<std::pair<uint32_t, ShareSums>> mergedShares;
-  mergedShares.reserve(t.shares.size() + passShares.size());
-  std::merge(t.shares.begin(), t.shares.end(), passShares.begin(), passShares.end(),
-             std::back_inserter(mergedShares),
-             [](const auto& a, const auto& b) { return a.first < b.first; });
-  t.shares.clear();
-  for (const auto& e : mergedShares) {
-    if (!t.shares.empty() && t.shares.back().first == e.first) {
-      ShareSums& to = t.shares.back().second;
-      for (size_t j = 0; j < kShareGrid.size(); ++j) to.moment[j] += e.second.moment[j];
-      to.samples += e.second.samples;
-    } else
-      t.shares.push_back(e);
+  t.runs.push_back(Run{std::move(pass), std::move(passShares), 1});
+  // Two runs of as many passes merge, the earlier one's sums first: the grouping of each
+  // sum follows from the tile's pass count alone.
+  while (t.runs.size() >= 2 && t.runs[t.runs.size() - 2].passes == t.runs.back().passes) {
+    Run later = std::move(t.runs.back());
+    t.runs.pop_back();
+    Run& earlier = t.runs.back();
+    earlier.sums = mergeSorted(earlier.sums, later.sums, [](Acc& to, const Acc& from) {
+      to.sum += from.sum;
+      to.samples += from.samples;
+    });
+    earlier.shares =
+        mergeSorted(earlier.shares, later.shares, [](ShareSums& to, const ShareSums& from) {
+      for (size_t j = 0; j < kShareGrid.size(); ++j) to.moment[j] += from.moment[j];
+      to.samples += from.samples;
+    });
+    earlier.passes += later.passes;
   }
 }
 
@@ -114,22 +128,21 @@ void GuideLearner::rebuild() {
   std::vector<ShareSums> shares(learnShare_ ? prev->trees.size() : 0);
   for (Tile& t : tiles_) {
     std::lock_guard lock(t.mutex);
-    for (const auto& [leaf, sums] : t.shares) {
-      if (leaf >= shares.size()) continue;
-      ShareSums& to = shares[leaf];
-      for (size_t j = 0; j < kShareGrid.size(); ++j) to.moment[j] += sums.moment[j];
-      to.samples += sums.samples;
+    for (const Run& run : t.runs) {
+      for (const auto& [leaf, sums] : run.shares) {
+        if (leaf >= shares.size()) continue;
+        ShareSums& to = shares[leaf];
+        for (size_t j = 0; j < kShareGrid.size(); ++j) to.moment[j] += sums.moment[j];
+        to.samples += sums.samples;
+      }
+      for (const auto& [key, acc] : run.sums) {
+        const uint32_t bin = uint32_t(key >> 32);
+        if (bin >= recording.size()) continue;
+        recording[bin].addToCell(uint32_t(key), acc.sum);
+        samples[bin / kGuideFaces] += acc.samples;
+      }
     }
-    t.shares.clear();
-    t.shares.shrink_to_fit();
-    for (const auto& [key, acc] : t.sums) {
-      const uint32_t bin = uint32_t(key >> 32);
-      if (bin >= recording.size()) continue;
-      recording[bin].addToCell(uint32_t(key), acc.sum);
-      samples[bin / kGuideFaces] += acc.samples;
-    }
-    t.sums.clear();
-    t.sums.shrink_to_fit();
+    std::vector<Run>().swap(t.runs);
   }
   auto next = std::make_shared<GuideState>();
   next->iteration = prev->iteration + 1;

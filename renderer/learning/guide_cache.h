@@ -104,10 +104,18 @@ class GuideLearner {
   struct Acc {
     double sum = 0, samples = 0;
   };
+  // The sums of a run of a tile's passes, sorted by key.
+  struct Run {
+    std::vector<std::pair<uint64_t, Acc>> sums;          // (bin << 32 | cell) -> sums
+    std::vector<std::pair<uint32_t, ShareSums>> shares;  // bin -> moments
+    uint32_t passes = 1;
+  };
+  // A tile's runs hold 2^k passes each, k falling, as the bits of a binary counter of its
+  // passes: merging a pass into everything before it would cost the tile's whole sums every
+  // pass; this way each sum is merged about log2(passes) times.
   struct Tile {
     std::mutex mutex;
-    std::vector<std::pair<uint64_t, Acc>> sums;  // (leaf << 32 | cell) -> sums, sorted
-    std::vector<std::pair<uint32_t, ShareSums>> shares;  // leaf -> moments, sorted
+    std::vector<Run> runs;
   };
   std::vector<Tile> tiles_;
   float initialShare_;
