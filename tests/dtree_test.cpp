@@ -118,6 +118,27 @@ TEST(DTree, SamplingMatchesItsDensity) {
   EXPECT_LE(differ, 2);
 }
 
+// The box filter: one leaf's energy over the square of twice its side around it, clipped at
+// u = 1, wrapping in v, the total kept. A sample in the root's quadrant u >= 1/2, v < 1/2
+// spreads over u in [1/4, 1), v in [-1/4, 3/4): of that area (3/4), each quadrant holds
+// 1/8, 1/4, 1/8 and 1/4 (the part below v = 0 lands at the top).
+TEST(DTree, BoxFilterSpreadsALeafOverItsNeighboursAndKeepsTheEnergy) {
+  DTree t;
+  t.record(learning::squareToDirection(vec2(0.75f, 0.25f)), 3.f);
+  const DTree f = t.filtered();
+  EXPECT_NEAR(f.energy(), 3.0, 1e-6);
+  const DTree r = f.refined(0.5f, 20);  // no quadrant holds half: the root alone
+  ASSERT_EQ(r.nodeCount(), 1u);
+  const double share[4] = {1.0 / 6, 1.0 / 3, 1.0 / 6, 1.0 / 3};
+  for (int q = 0; q < 4; ++q) {
+    const vec2 centre(0.25f + 0.5f * float(q & 1), 0.25f + 0.5f * float(q >> 1));
+    EXPECT_NEAR(r.pdf(learning::squareToDirection(centre)) * 4.0 * M_PI, 4.0 * share[q], 1e-5)
+        << q;
+  }
+  // A tree with nothing recorded stays empty.
+  EXPECT_EQ(DTree().filtered().energy(), 0.0);
+}
+
 // The map's phi from the polynomial atan2: within 6e-7 rad (about a float's spacing at 2 pi)
 // of the library's in double over the circle,
 // every octant and both axes, in [0, 2 pi).

@@ -58,11 +58,14 @@ TEST(GuideLearner, ReducesInTileOrderAndDropsBadSamples) {
     }
   }
   // All the energy was in cos theta > 0.6, recorded into the root's four quadrants (the tree
-  // of iteration 0): the guide now samples the upper half of the sphere, uniformly within it
-  // (each iteration resolves one level more), and never the lower.
+  // of iteration 0), the upper two (u >= 1/2). The box filter spreads each over u in
+  // [1/4, 5/4), clipped at 1: 2/3 stays in the upper half, a third goes to u in [1/4, 1/2),
+  // which lies in the lower quadrants, spread over them. So the guide samples the upper half
+  // at (2/3) / (1/2) of the square's density and the lower at (1/3) / (1/2) (each iteration
+  // resolves one level more).
   const uint32_t leaf = sa->binOf(vec3(0.5f), vec3(1.f, 0.f, 0.f));  // node 0 split: a child
-  EXPECT_NEAR(sa->at(leaf).pdf(vec3(0.f, 0.f, 1.f)), 1.0 / (2.0 * M_PI), 0.02 / (2.0 * M_PI));
-  EXPECT_EQ(sa->at(leaf).pdf(vec3(0.f, 0.f, -1.f)), 0.f);
+  EXPECT_NEAR(sa->at(leaf).pdf(vec3(0.f, 0.f, 1.f)), 1.0 / (3.0 * M_PI), 0.02 / (3.0 * M_PI));
+  EXPECT_NEAR(sa->at(leaf).pdf(vec3(0.f, 0.f, -1.f)), 1.0 / (6.0 * M_PI), 0.02 / (6.0 * M_PI));
   a.rebuild();  // nothing recorded
   const auto s2 = a.state();
   EXPECT_EQ(s2->iteration, 2);

@@ -140,6 +140,57 @@ DTree DTree::emptied() const {
   return t;
 }
 
+void DTree::deposit(uint32_t n, vec2 o, float size, vec2 lo, vec2 hi, double density) {
+  const float half = size * 0.5f;
+  for (int q = 0; q < 4; ++q) {
+    const vec2 qo = o + vec2(float(q & 1), float(q >> 1)) * half;
+    const double w = double(std::min(hi.x, qo.x + half)) - std::max(lo.x, qo.x);
+    const double h = double(std::min(hi.y, qo.y + half)) - std::max(lo.y, qo.y);
+    if (!(w > 0.0) || !(h > 0.0)) continue;
+    if (const uint32_t c = nodes_[n].child[q])
+      deposit(c, qo, half, lo, hi, density);
+    else
+      energy_[n][q] += float(density * w * h);
+  }
+}
+
+DTree DTree::filtered() const {
+  DTree out = emptied();
+  // Every leaf of this tree, with its square: a walk from the root.
+  struct Item {
+    uint32_t n;
+    vec2 o;
+    float size;
+  };
+  std::vector<Item> stack{{0u, vec2(0.f), 1.f}};
+  while (!stack.empty()) {
+    const Item it = stack.back();
+    stack.pop_back();
+    const float half = it.size * 0.5f;
+    for (int q = 0; q < 4; ++q) {
+      const vec2 qo = it.o + vec2(float(q & 1), float(q >> 1)) * half;
+      if (const uint32_t c = nodes_[it.n].child[q]) {
+        stack.push_back({c, qo, half});
+        continue;
+      }
+      const double e = energy_[it.n][q];
+      if (!(e > 0.0)) continue;
+      // The box: the leaf's square grown by half its side each way, clipped in u, its area
+      // within the square (so the leaf's energy is kept whole).
+      const vec2 lo = qo - vec2(half * 0.5f), hi = qo + vec2(half * 1.5f);
+      const float ulo = std::max(lo.x, 0.f), uhi = std::min(hi.x, 1.f);
+      const double density = e / (double(uhi - ulo) * (hi.y - lo.y));
+      // v wraps: the parts of the box below 0 and above 1 land at the other end.
+      for (const float shift : {-1.f, 0.f, 1.f}) {
+        const vec2 plo(ulo, lo.y + shift), phi(uhi, hi.y + shift);
+        if (phi.y > 0.f && plo.y < 1.f) out.deposit(0, vec2(0.f), 1.f, plo, phi, density);
+      }
+    }
+  }
+  out.sumUp();
+  return out;
+}
+
 uint32_t DTree::leafCell(const vec3& d) const {
   vec2 p = directionToSquare(d);
   uint32_t n = 0;

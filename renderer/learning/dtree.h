@@ -59,6 +59,12 @@ class DTree {
   DTree refined(float splitShare = 0.01f, int maxDepth = 20) const;
   /// The same cells with no energy: what an iteration records into.
   DTree emptied() const;
+  /// The same cells, each leaf's energy spread evenly over a square of twice its side around
+  /// its centre (wrapping around in v, clipped at u = 0 and 1, the total kept): the box filter
+  /// of Mueller, Gross and Novak 2017 (section 5.3), which spreads each sample over a box of
+  /// its leaf's size around its direction, applied to the leaves' sums (the samples in a leaf
+  /// spread that way cover the square of twice its side). Needs the energies summed up.
+  DTree filtered() const;
   /// The leaf cell that holds `d` (node x 4 + quadrant), and adding to one without its
   /// ancestors (sumUp() then makes every node's quadrants the sums of their children): how a
   /// learner adds the sums of many samples in a fixed order.
@@ -92,6 +98,8 @@ class DTree {
   void build(const DTree& from, uint32_t src, double srcScale, uint32_t dst, int depth,
              double total, float splitShare, int maxDepth);
   void rescale();  // scale from energy, every node
+  // Adds `density` x the area of [lo, hi] within each leaf under node n (square [o, o + size)).
+  void deposit(uint32_t n, vec2 o, float size, vec2 lo, vec2 hi, double density);
 
   std::vector<Node> nodes_;
   std::vector<Energy> energy_;

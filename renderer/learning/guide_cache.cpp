@@ -157,6 +157,8 @@ void GuideLearner::rebuild() {
     if (learnShare_ && prev->trained() && shares[n].samples >= kShareMinSamples)
       next->bsdfShare[n] = shares[n].best();
     recording[n].sumUp();
+    // Each leaf's energy over the square of twice its side (a sample's box, its leaf's size).
+    if (recording[n].energy() > 0) recording[n] = recording[n].filtered();
     // A leaf that learned nothing this time keeps what it knew.
     next->trees[n] = recording[n].energy() > 0 ? recording[n].refined() : prev->trees[n];
   }
