@@ -175,11 +175,11 @@ const std::vector<Preset>& presets() {
        "the directions from it; under the learned mix each region also learns that share. The "
        "guide-share view shows the share at the first hit; hover the floor to see the learned "
        "distribution beside the BSDF's.",
-       "caustic.json 160 x 120, 10 s per render, 2 threads, commit ba667f4 (main's 14ee5c8 "
-       "renderer), shared machine: efficiency (1 / (relative variance x CPU s)) of guided "
-       "rendering 0.96x and 1.00x of unguided in two runs; it renders a third of the samples "
-       "(291-299 against 834-978 spp) with about 3x less variance per sample. Issue 34's goal "
-       "(3x on a caustic scene) is not met; guiding is still being optimised.",
+       "caustic.json 160 x 120, 10 s per render, 2 threads, commit a2f5a9d, shared machine: "
+       "efficiency (1 / (relative variance x CPU s)) of guided rendering 1.16x of unguided; it "
+       "renders 0.41x the samples (663 against 1634 spp) with 2.8x less variance per sample "
+       "(at 320 x 240, 1.31x over three pairs of seeds). Issue 34's goal (3x on a caustic "
+       "scene) is not met; guiding is still being optimised.",
        "docs/measurements/guiding.md"},
   };
   return table;
