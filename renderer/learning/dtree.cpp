@@ -94,20 +94,7 @@ vec3 DTree::sample(vec2 u, float& pdf, uint32_t& cell) const {
   return squareToDirection(origin + u * size);
 }
 
-float DTree::pdfSquare(vec2 p) const {
-  float density = 1.f / (4.f * kPi);
-  uint32_t n = 0;
-  for (;;) {
-    const Node& node = nodes_[n];
-    const int q = quadrant(p);
-    density *= node.scale[q];
-    if (!node.child[q] || density == 0.f) return density;
-    n = node.child[q];
-  }
-}
-
-float DTree::pdf(const vec3& d, uint32_t& cell) const {
-  vec2 p = directionToSquare(d);
+float DTree::walk(vec2 p, uint32_t& cell) const {
   float density = 1.f / (4.f * kPi);
   uint32_t n = 0;
   for (;;) {
@@ -121,6 +108,13 @@ float DTree::pdf(const vec3& d, uint32_t& cell) const {
     n = node.child[q];
   }
 }
+
+float DTree::pdfSquare(vec2 p) const {
+  uint32_t cell;
+  return walk(p, cell);
+}
+
+float DTree::pdf(const vec3& d, uint32_t& cell) const { return walk(directionToSquare(d), cell); }
 
 void DTree::record(const vec3& d, float weight) {
   if (!(weight > 0.f) || !std::isfinite(weight)) return;
@@ -192,13 +186,9 @@ DTree DTree::filtered() const {
 }
 
 uint32_t DTree::leafCell(const vec3& d) const {
-  vec2 p = directionToSquare(d);
-  uint32_t n = 0;
-  for (;;) {
-    const int q = quadrant(p);
-    if (!nodes_[n].child[q]) return n * 4 + uint32_t(q);
-    n = nodes_[n].child[q];
-  }
+  uint32_t cell;
+  walk(directionToSquare(d), cell);
+  return cell;
 }
 
 void DTree::addToCell(uint32_t cell, double weight) {

@@ -95,6 +95,9 @@ class DTree {
     return double(e[0]) + e[1] + e[2] + e[3];
   }
   static int quadrant(vec2& p);  // of p in the unit square, rescaling p into it
+  // The density at point p of the square and the leaf cell that holds it: the walk pdf(),
+  // pdfSquare() and leafCell() share.
+  float walk(vec2 p, uint32_t& cell) const;
   void build(const DTree& from, uint32_t src, double srcScale, uint32_t dst, int depth,
              double total, float splitShare, int maxDepth);
   void rescale();  // scale from energy, every node

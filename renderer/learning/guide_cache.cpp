@@ -52,10 +52,10 @@ std::shared_ptr<const GuideState> GuideLearner::state() const {
 
 namespace {
 
-// The union of two key-sorted lists, the values of a key in both combined by add(a's, b's).
-template <typename K, typename V, typename Add>
+// The union of two key-sorted lists, a key in both with a's value += b's.
+template <typename K, typename V>
 std::vector<std::pair<K, V>> mergeSorted(const std::vector<std::pair<K, V>>& a,
-                                         const std::vector<std::pair<K, V>>& b, Add&& add) {
+                                         const std::vector<std::pair<K, V>>& b) {
   std::vector<std::pair<K, V>> out;
   out.reserve(a.size() + b.size());
   size_t i = 0, j = 0;
@@ -66,7 +66,7 @@ std::vector<std::pair<K, V>> mergeSorted(const std::vector<std::pair<K, V>>& a,
       out.push_back(b[j++]);
     } else {
       out.push_back(a[i++]);
-      add(out.back().second, b[j++].second);
+      out.back().second += b[j++].second;
     }
   }
   return out;
@@ -105,15 +105,8 @@ void GuideLearner::absorb(int tile, std::vector<GuideRecord>& records) {
     Run later = std::move(t.runs.back());
     t.runs.pop_back();
     Run& earlier = t.runs.back();
-    earlier.sums = mergeSorted(earlier.sums, later.sums, [](Acc& to, const Acc& from) {
-      to.sum += from.sum;
-      to.samples += from.samples;
-    });
-    earlier.shares =
-        mergeSorted(earlier.shares, later.shares, [](ShareSums& to, const ShareSums& from) {
-      for (size_t j = 0; j < kShareGrid.size(); ++j) to.moment[j] += from.moment[j];
-      to.samples += from.samples;
-    });
+    earlier.sums = mergeSorted(earlier.sums, later.sums);
+    earlier.shares = mergeSorted(earlier.shares, later.shares);
     earlier.passes += later.passes;
   }
 }
@@ -129,12 +122,8 @@ void GuideLearner::rebuild() {
   for (Tile& t : tiles_) {
     std::lock_guard lock(t.mutex);
     for (const Run& run : t.runs) {
-      for (const auto& [leaf, sums] : run.shares) {
-        if (leaf >= shares.size()) continue;
-        ShareSums& to = shares[leaf];
-        for (size_t j = 0; j < kShareGrid.size(); ++j) to.moment[j] += sums.moment[j];
-        to.samples += sums.samples;
-      }
+      for (const auto& [leaf, sums] : run.shares)
+        if (leaf < shares.size()) shares[leaf] += sums;
       for (const auto& [key, acc] : run.sums) {
         const uint32_t bin = uint32_t(key >> 32);
         if (bin >= recording.size()) continue;

@@ -54,6 +54,11 @@ struct ShareSums {
   std::array<double, kShareGrid.size()> moment{};
   double samples = 0;
   void add(const GuideRecord& r);
+  ShareSums& operator+=(const ShareSums& o) {
+    for (size_t j = 0; j < moment.size(); ++j) moment[j] += o.moment[j];
+    samples += o.samples;
+    return *this;
+  }
   /// The share of the smallest moment (ties: the larger share, which costs less).
   float best() const;
 };
@@ -103,6 +108,11 @@ class GuideLearner {
  private:
   struct Acc {
     double sum = 0, samples = 0;
+    Acc& operator+=(const Acc& o) {
+      sum += o.sum;
+      samples += o.samples;
+      return *this;
+    }
   };
   // The sums of a run of a tile's passes, sorted by key.
   struct Run {
