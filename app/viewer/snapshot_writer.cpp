@@ -1,6 +1,7 @@
 #include "viewer/snapshot_writer.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 
 #include "io/exr.h"
@@ -92,8 +93,19 @@ std::string dateText(std::time_t when) {
 }  // namespace
 
 std::string snapshotSettingsPart(const RenderSettings& s) {
-  return std::string(name(s.direct)) + "-" + name(s.heuristic) + "-" + name(s.lights) + "-" +
-         name(s.survival) + "_" + name(s.sampler);
+  std::string part = std::string(name(s.direct)) + "-" + name(s.heuristic) + "-" +
+                     name(s.lights) + "-" + name(s.survival);
+  // Guiding only where it is on, so unguided names stay as they were; a fixed mix names its
+  // probability (the learned mix starts from it, but learns its own).
+  if (s.guiding != Guiding::Off) {
+    part += std::string("-") + name(s.guiding);
+    if (s.guideMix == GuideMix::Fixed) {
+      char p[24];
+      std::snprintf(p, sizeof p, "-fixed%g", double(s.guideProbability));
+      part += p;
+    }
+  }
+  return part + "_" + name(s.sampler);
 }
 
 std::string snapshotStem(const std::string& sceneName, const RenderSettings& s, int spp,

@@ -104,6 +104,13 @@ TEST(SnapshotWriter, StemNamesSceneTimeSettingsAndSpp) {
   s.sampler = SamplerType::ZSobol;
   EXPECT_EQ(snapshotStem("cornell-box", s, 64, std::mktime(&tm)),
             "cornell-box_20261213-101502_light-balance-power-rr-albedo_zsobol_64spp");
+  s.guiding = Guiding::SdTree;
+  EXPECT_EQ(snapshotStem("cornell-box", s, 64, std::mktime(&tm)),
+            "cornell-box_20261213-101502_light-balance-power-rr-albedo-sd-tree_zsobol_64spp");
+  s.guideMix = GuideMix::Fixed;
+  s.guideProbability = 0.25f;
+  EXPECT_EQ(snapshotStem("cornell-box", s, 64, std::mktime(&tm)),
+            "cornell-box_20261213-101502_light-balance-power-rr-albedo-sd-tree-fixed0.25_zsobol_64spp");
 }
 
 TEST(SnapshotWriter, AnAbJobWritesBothSidesAndTheSplitPng) {

@@ -105,20 +105,29 @@ void AbCompare::drawOverlay(const SideA& a, const Rect& r, const Display& displa
   const float x = r.x + float(dividerColumn(split_, display.width())) /
                             float(std::max(display.width(), 1)) * r.w;
   dl->AddLine(ImVec2(x, r.y), ImVec2(x, r.y + r.h), IM_COL32(255, 255, 255, 220), 1.5f);
-  const auto label = [&](const std::string& text, bool right, ImU32 colour) {
+  const auto label = [&](const std::string& text, float lx, ImU32 colour) {
     const ImVec2 size = ImGui::CalcTextSize(text.c_str());
-    const float lx = right ? x + 6.f : x - 6.f - size.x, ly = r.y + r.h - size.y - 8.f;
+    const float ly = r.y + r.h - size.y - 8.f;
     dl->AddRectFilled(ImVec2(lx - 3.f, ly - 2.f), ImVec2(lx + size.x + 3.f, ly + size.y + 2.f),
                       IM_COL32(0, 0, 0, 170));
     dl->AddText(ImVec2(lx, ly), colour, text.c_str());
   };
   const RenderSettings& as = a.restart.activeSettings();
-  label("A  " + settingsDifferences(as, active_, false) + "  " +
-            std::to_string(a.image.stats().spp) + " spp",
-        false, kColourA);
-  label("B  " + settingsDifferences(as, active_, true) + "  " + std::to_string(image_.stats().spp) +
-            " spp",
-        true, kColourB);
+  const std::string textA = "A  " + settingsDifferences(as, active_, false) + "  " +
+                            std::to_string(a.image.stats().spp) + " spp";
+  const std::string textB = "B  " + settingsDifferences(as, active_, true) + "  " +
+                            std::to_string(image_.stats().spp) + " spp";
+  // Each beside the divider, A left of it and B right of it; moved inward, in one row without
+  // overlapping, where the divider is near an edge of the image.
+  const float wa = ImGui::CalcTextSize(textA.c_str()).x, wb = ImGui::CalcTextSize(textB.c_str()).x;
+  const float left = r.x + 6.f, right = r.x + r.w - 6.f;
+  float la = std::max(x - 6.f - wa, left), lb = std::max(x + 6.f, la + wa + 12.f);
+  if (lb + wb > right) {
+    lb = std::max(right - wb, left);
+    la = std::max(std::min(la, lb - 12.f - wa), left);
+  }
+  label(textA, la, kColourA);
+  label(textB, lb, kColourB);
 }
 
 }  // namespace paprsek::viewer

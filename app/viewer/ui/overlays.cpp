@@ -137,7 +137,10 @@ void Panel::drawLegend(const PanelView& v) {
       (e != Encoding::LogScalar && e != Encoding::Signed && e != Encoding::Fraction))
     return;
   const Rect r = imageRect(v);
-  ImGui::SetNextWindowPos(ImVec2(r.x + 10.f, r.y + r.h - 10.f), ImGuiCond_Always, ImVec2(0.f, 1.f));
+  // Above the A/B labels, which sit a line high at the image's foot (AbCompare::drawOverlay).
+  const float lift = v.ab.active() ? ImGui::GetTextLineHeight() + 6.f : 0.f;
+  ImGui::SetNextWindowPos(ImVec2(r.x + 10.f, r.y + r.h - 10.f - lift), ImGuiCond_Always,
+                          ImVec2(0.f, 1.f));
   ImGui::SetNextWindowBgAlpha(0.75f);
   ImGui::Begin("legend", nullptr, kOverlay);
   ImGui::TextUnformatted(kViewLabels[int(v.view)]);
