@@ -214,7 +214,9 @@ TEST(LearnedSurvival, WorstCaseSplittingIsBoundedAndBothExtremesStayUnbiased) {
     }
     const char* what = split ? "largest splitting" : "smallest factor";
     EXPECT_LE(maxRays, uint32_t(learning::kMaxPaths * (maxDepth + 1) * 2)) << what;
-    if (split) EXPECT_GT(maxRays, uint32_t(learning::kMaxPaths)) << "the cap was never reached";
+    if (split) {
+      EXPECT_GT(maxRays, uint32_t(learning::kMaxPaths)) << "the cap was never reached";
+    }
     // (+ float rounding: split 20 ways at every vertex, the furnace's estimate barely varies)
     EXPECT_NEAR(est.mean, expected, 5 * est.standardError() + 2e-5 * expected)
         << what << " se " << est.standardError();
