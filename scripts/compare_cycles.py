@@ -6,9 +6,10 @@ usage: compare_cycles.py SCENE.glb [SCENE.glb ...] [--spp 64] [--seeds 1 2] [--t
            [--camera NAME] [--lambert] [--bounces 64] [--ref-spp N [--ref-renderer cycles]]
            [--only cycles|paprsek] [--out-dir DIR] [--md FILE.md] [--json FILE.json]
            [--paprsek build/app/paprsek] [--blender blender] [--reuse]
-           [--paprsek-scene SCENE.json]
+           [--paprsek-scene SCENE.json] [--paprsek-flags "..."] [--paprsek-spp N]
 
-For every scene and seed (two seeds by default, the same spp for both renderers):
+For every scene and seed (two seeds by default, the same spp for both renderers unless
+--paprsek-spp; --paprsek-flags adds paprsek settings, e.g. --guiding sd-tree --survival ears):
   paprsek: build/app/paprsek render SCENE.glb --spp N --seed S --threads T --width W
            --height H --quiet --exr-compression zip -o DIR/<scene>-paprsek-sS.exr
            (its time: the EXR's paprsek.seconds attribute, the render without loading)
@@ -163,6 +164,7 @@ def render_paprsek(scene, out, spp, seed, w, h, args):
             cmd += shlex.split(flags.format(file=shlex.quote(args.env), strength=args.env_strength))
         if args.camera:
             cmd += ["--camera", args.camera]
+        cmd += shlex.split(args.paprsek_flags)
         wall = run(cmd, os.path.splitext(out)[0] + ".paprsek.log")
     attrs = read_exr(out).attributes
     seconds = float(attrs.get("paprsek.seconds", attrs.get("seconds", "nan")))
@@ -216,7 +218,9 @@ def compare_scene(scene, args):
     renderers = {"paprsek": render_paprsek, "cycles": render_cycles}
     if args.only:
         renderers = {args.only: renderers[args.only]}
-    res = {"scene": scene, "paprsek_scene": args.paprsek_scene or scene, "width": w, "height": h, "spp": args.spp, "seeds": args.seeds,
+    res = {"scene": scene, "paprsek_scene": args.paprsek_scene or scene,
+           "paprsek_flags": args.paprsek_flags, "width": w, "height": h, "spp": args.spp,
+           "seeds": args.seeds,
            "threads": args.threads, "bounces": args.bounces, "env": args.env,
            "lambert": args.lambert, "renderers": {}}
     images = {}
@@ -224,13 +228,14 @@ def compare_scene(scene, args):
         runs, imgs = [], []
         for seed in args.seeds:
             out = os.path.join(args.out_dir, f"{stem}-{name}-s{seed}.exr")
-            print(f"[{stem}] {name} seed {seed} ({args.spp} spp, {w} x {h}) ...", flush=True)
-            info = fn(scene, out, args.spp, seed, w, h, args)
+            spp = args.paprsek_spp if name == "paprsek" and args.paprsek_spp else args.spp
+            print(f"[{stem}] {name} seed {seed} ({spp} spp, {w} x {h}) ...", flush=True)
+            info = fn(scene, out, spp, seed, w, h, args)
             info["exr"] = out
             runs.append(info)
             imgs.append(load_rgb(out, w, h))
         images[name] = imgs
-        res["renderers"][name] = {"runs": runs,
+        res["renderers"][name] = {"runs": runs, "spp": spp,
                                   "seconds": sum(r["seconds"] for r in runs) / len(runs)}
     if args.ref_spp:
         out = os.path.join(args.out_dir, f"{stem}-{args.ref_renderer}-ref{args.ref_spp}.exr")
@@ -279,8 +284,8 @@ def markdown(results):
             both = len(res["renderers"]) == 2
             rows.append(
                 f"| {os.path.basename(res['scene'])}{' (lambert)' if res['lambert'] else ''}"
-                f"{' env' if res['env'] else ''} | {res['spp']} | {res['width']}x{res['height']} | "
-                f"{name} | {m['R']:.4f} {m['G']:.4f} {m['B']:.4f} | {m['Y']:.4f} | "
+                f"{' env' if res['env'] else ''} | {r.get('spp', res['spp'])} | {res['width']}x{res['height']} | "
+                f"{name}{' ' + res['paprsek_flags'] if name == 'paprsek' and res.get('paprsek_flags') else ''} | {m['R']:.4f} {m['G']:.4f} {m['B']:.4f} | {m['Y']:.4f} | "
                 f"{fmt(res['ratio_paprsek_over_cycles']['Y'], '.4f') if both else '–'} | "
                 f"{fmt(r.get('var_relmse'), '.3e')} | {r['seconds']:.2f} | "
                 + (f"{fmt(res.get('diff_relmse'), '.3e')} ({fmt(res.get('diff_relmse_noise'), '.3e')}) | "
@@ -313,6 +318,12 @@ def main():
     p.add_argument("--paprsek", default=os.path.join(HERE, "..", "build", "app", "paprsek"))
     p.add_argument("--blender", default="blender")
     p.add_argument("--reuse", action="store_true", help="keep renders already in --out-dir")
+    p.add_argument("--paprsek-flags", default="",
+                   help="more of paprsek's flags, e.g. '--guiding sd-tree --survival ears'")
+    p.add_argument("--paprsek-spp", type=int,
+                   help="paprsek's samples per pixel (default --spp): near the spp where its "
+                   "error meets Cycles', so that the time to Cycles' error is measured, not "
+                   "extrapolated (a learning render's error is not ~ 1/spp)")
     p.add_argument("--paprsek-scene", help="render this file with paprsek instead of SCENE (one "
                    "scene only; e.g. cornell-box.json beside cornell-box.glb)")
     args = p.parse_args()
