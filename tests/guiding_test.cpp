@@ -72,25 +72,6 @@ TEST(GuideLearner, ReducesInTileOrderAndDropsBadSamples) {
   EXPECT_EQ(s2->at(leaf).pdf(vec3(0.f, 0.f, 1.f)), sa->at(leaf).pdf(vec3(0.f, 0.f, 1.f)));
 }
 
-// A record's count is the vertices it stands for (kGuideTeachEvery where a leaf's BSDF draws
-// everything and one vertex in that many teaches): the spatial tree splits on the counts, so
-// 2,000 records of count 8 split the root (16,000 > kGuideSplitSamples), 2,000 of count 1 do not.
-TEST(GuideLearner, ARecordCountsAsTheVerticesItStandsFor) {
-  const learning::DTree uniform;
-  for (const float count : {1.f, float(learning::kGuideTeachEvery)}) {
-    GuideLearner g(vec3(0.f), vec3(1.f), 1);
-    std::vector<GuideRecord> recs;
-    Pcg32 rng(2, 3);
-    for (int i = 0; i < 2000; ++i) {
-      const vec3 d = learning::squareToDirection(rng.next2D());
-      recs.push_back({0, uniform.leafCell(d), count, 0.f, 0.f, -1.f, 0.f, count});
-    }
-    g.absorb(0, recs);
-    g.rebuild();
-    EXPECT_EQ(g.state()->tree.nodeCount() > 1, count > 1.f) << "count " << count;
-  }
-}
-
 // The share's second moments: samples whose contribution follows the guide's density make the
 // guide's largest share the best, samples that follow the BSDF's make the BSDF alone the best;
 // records where the guide was not read, and bad ones, are left out.
@@ -218,8 +199,8 @@ TEST(Guiding, AgreesWithUnguidedOnTheCausticScene) {
 }
 
 // A guide probability of 0 (a BSDF share of 1 in every leaf): the image is the unguided one,
-// bit for bit, and the guide still learns, from one vertex in kGuideTeachEvery, its spatial
-// tree as fine as under probability 0.5 (9 nodes each here; 1 if those vertices counted once).
+// bit for bit, and the guide still learns from every vertex, its spatial tree as fine as under
+// probability 0.5 (9 nodes each here).
 TEST(Guiding, AShareOfOneRendersTheUnguidedImageAndStillLearns) {
   const auto scene = test::loadAsset("assets/scenes/cornell-box.json");
   RenderSettings s = guided(Survival::RrAlbedo, 48, 48, 128, 9);
@@ -237,8 +218,7 @@ TEST(Guiding, AShareOfOneRendersTheUnguidedImageAndStillLearns) {
   ASSERT_EQ(f.mean.size(), r.mean.size());
   for (size_t i = 0; i < f.mean.size(); ++i) ASSERT_EQ(f.mean[i], r.mean[i]) << "pixel " << i;
   ASSERT_TRUE(guide && guide->trained());
-  // The spatial tree grew as far as under a guide that draws half the directions (every
-  // vertex teaching): the counts make up for the vertices left out.
+  // The spatial tree grew as far as under a guide that draws half the directions.
   s.guiding = Guiding::SdTree;
   s.guideProbability = 0.5f;
   RenderSession half(scene, s, scene->camera());

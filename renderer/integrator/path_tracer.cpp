@@ -75,7 +75,7 @@ struct PathTracer::State {
 struct PathTracer::GuideTrail {
   struct Entry {
     uint32_t leaf, cell;
-    float pdfBsdf, pdfGuide, pdfMix, count;
+    float pdfBsdf, pdfGuide, pdfMix;
     vec3 beta, betaAfter, weight, L0;
   };
   std::vector<Entry> entries;
@@ -104,12 +104,11 @@ inline uint32_t lastCell(const learning::GuideState& guide, uint32_t bin, uint32
 }
 
 // What one continuation teaches the guide, `li` the radiance that came back along it.
-// `count`: the vertices it stands for (GuideRecord::count).
 learning::GuideRecord guideRecord(uint32_t leaf, uint32_t cell, const vec3& li, const vec3& beta,
                                   const vec3& weight, float pdfBsdf, float pdfGuide,
-                                  float pdfMix, float count) {
+                                  float pdfMix) {
   const float e = luminance(beta * weight * li);
-  return {leaf, cell, count * luminance(li) / pdfMix, e * e, pdfBsdf, pdfGuide, pdfMix, count};
+  return {leaf, cell, luminance(li) / pdfMix, e * e, pdfBsdf, pdfGuide, pdfMix};
 }
 
 }  // namespace
@@ -141,7 +140,6 @@ struct PathTracer::Vertex {
   LightPicker picker;
   const learning::DTree* guide = nullptr;  ///< `--guiding`, where it has learned: its tree here
   float bsdfShare = 1.f;                    ///< and the share of the directions the BSDF draws
-  float teaches = 1.f;  ///< the vertices its training stands for (GuideRecord::count)
 };
 
 bool PathTracer::arrive(State& st, const Hit* hitPtr, PathSampler& smp, PathSample& out,
@@ -389,15 +387,14 @@ uint32_t PathTracer::attachGuide(const learning::GuideState& guide, Vertex& v,
   const uint32_t leaf = guide.binOf(p, v.ng);
   if (guide.trained()) {
     v.bsdfShare = guide.share(leaf);
+    // A leaf whose BSDF draws everything still reads the guide's density under a learned
+    // mix, at one vertex in 8 (chosen by a hash of its position): what a smaller share would
+    // have cost is how it learns to change.
     if (v.bsdfShare < 1.f) {
       v.guide = &guide.at(leaf);
-    } else {
-      // A leaf whose BSDF draws everything reads and teaches the guide at one vertex in
-      // kGuideTeachEvery (learning/guide_cache.h); the others learn nothing.
-      static_assert((learning::kGuideTeachEvery & (learning::kGuideTeachEvery - 1)) == 0);
-      if ((hashBits(p) & (learning::kGuideTeachEvery - 1)) != 0u) return ~0u;
-      v.guide = &guide.at(leaf);
-      v.teaches = float(learning::kGuideTeachEvery);
+    } else if (s_.guideMix == GuideMix::Learned) {
+      const uint32_t h = hashBits(p);
+      if ((h & 7u) == 0u) v.guide = &guide.at(leaf);
     }
   }
   return leaf;
@@ -416,8 +413,8 @@ bool PathTracer::vertex(State& st, const Hit* hit, PathSampler& smp, PathSample&
   if (!scatter(st, v, smp, out, shadow, Half::Both, 0.f)) return false;
   if (st.trail && leaf != ~0u && !st.prevDelta && st.lastPdfMix > 0.f) {
     st.trail->entries.push_back({leaf, lastCell(*st.guide, leaf, st.lastGuideCell, st.ray.d),
-                                 st.lastPdfBsdf, st.lastPdfGuide, st.lastPdfMix, v.teaches, beta,
-                                 st.beta, st.lastWeight, vec3(0.f)});
+                                 st.lastPdfBsdf, st.lastPdfGuide, st.lastPdfMix, beta, st.beta,
+                                 st.lastWeight, vec3(0.f)});
     st.trail->open = true;
   }
   return true;
@@ -497,7 +494,7 @@ void PathTracer::traceLearned(State& st, PathSampler& smp, PathSample& out, cons
     if (guided && pdf > 0.f) {
       const vec3 li = divideWherePositive(out.L - L0, betaAfter);
       lp.guideTraining->push_back(guideRecord(guideLeaf, lastCell(*lp.guide, guideLeaf, cell, wi),
-                                              li, beta, weight, pdfB, pdfG, pdf, v.teaches));
+                                              li, beta, weight, pdfB, pdfG, pdf));
     }
     if (lp.training && key != ~0u) {
       // Lr: the light this continuation brought back, before the path's throughput and the
@@ -548,8 +545,7 @@ void PathTracer::teachGuide(const State& st, const LearnedPath& lp, const PathSa
     const GuideTrail::Entry& e = entries[i];
     lp.guideTraining->push_back(guideRecord(e.leaf, e.cell,
                                             divideWherePositive(out.L - e.L0, e.betaAfter),
-                                            e.beta, e.weight, e.pdfBsdf, e.pdfGuide, e.pdfMix,
-                                            e.count));
+                                            e.beta, e.weight, e.pdfBsdf, e.pdfGuide, e.pdfMix));
   }
 }
 

@@ -93,7 +93,7 @@ void GuideLearner::absorb(int tile, std::vector<GuideRecord>& records) {
     if (!(w >= 0.f) || !std::isfinite(w)) continue;  // a zero still counts as a sample
     if (pass.empty() || pass.back().first != key) pass.emplace_back(key, Acc{});
     pass.back().second.sum += w;
-    pass.back().second.samples += records[i].count;
+    pass.back().second.samples += 1;
   }
   records.clear();
   Tile& t = tiles_[size_t(tile)];

@@ -38,16 +38,7 @@ struct GuideRecord {
   float weight;
   float e2 = 0.f;
   float pdfBsdf = 0.f, pdfGuide = -1.f, pdfMix = 0.f;  ///< pdfGuide < 0: not read
-  /// The vertices it stands for: 1, or kGuideTeachEvery where its leaf's BSDF draws
-  /// everything and only one vertex in that many teaches (weight and count scaled by it).
-  float count = 1.f;
 };
-
-/// Where a leaf's BSDF draws every direction (a learned share of 1, or a guide probability of
-/// 0), the guide is read and taught at one vertex in this many, chosen by a hash of its
-/// position, each standing for as many: what a smaller share would cost is how the share
-/// learns to change, and the leaf's tree keeps learning, at an eighth of the cost.
-inline constexpr uint32_t kGuideTeachEvery = 8;
 
 /// The shares of the BSDF among which `--guide-mix learned` picks, per leaf (the smallest is
 /// 1 - the largest guide probability the setting allows).
